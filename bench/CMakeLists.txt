@@ -1,0 +1,9 @@
+# Benchmarks (Google Benchmark): one bench_<topic>.cpp each; speed is reported as ratios against
+# a baseline measured in the same run, never asserted in tests.
+file(GLOB MIMIC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${MIMIC_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE mimic benchmark::benchmark ${OpenCV_LIBS} yaml-cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/plugins)
+endforeach()

@@ -1,0 +1,29 @@
+# mimic_add_plugin(<name> SOURCES <files>... [LIBRARIES <targets>...] [NO_INSTALL])
+#
+# Builds <name>.so, a MODULE library that the mimic loader can dlopen, against mimic::mimic. The
+# file name is the plugin name (no "lib" prefix): the loader looks for "<stage kind>.so" first, so
+# name a plugin after the stage kind it provides. In the mimic tree it lands in the build tree's
+# plugin folder; out of tree it lands in the caller's build folder and installs to
+# <prefix>/lib/mimic/plugins.
+function(mimic_add_plugin name)
+  cmake_parse_arguments(ARG "NO_INSTALL" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_library(${name} MODULE ${ARG_SOURCES})
+  if(TARGET mimic)
+    target_link_libraries(${name} PRIVATE mimic ${ARG_LIBRARIES})
+  else()
+    target_link_libraries(${name} PRIVATE mimic::mimic ${ARG_LIBRARIES})
+  endif()
+  set_target_properties(${name} PROPERTIES
+    PREFIX ""
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON
+    INSTALL_RPATH "$ORIGIN/../..")
+  if(DEFINED MIMIC_PLUGIN_OUTPUT_DIR)
+    set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${MIMIC_PLUGIN_OUTPUT_DIR})
+    if(NOT ARG_NO_INSTALL)
+      install(TARGETS ${name} LIBRARY DESTINATION ${MIMIC_PLUGIN_DIR})
+    endif()
+  elseif(NOT ARG_NO_INSTALL)
+    install(TARGETS ${name} LIBRARY DESTINATION lib/mimic/plugins)
+  endif()
+endfunction()

@@ -1,0 +1,41 @@
+// Running a validated pipeline: a thread per stage, bounded queues between them, end of stream
+// flowing through the graph, and a stop request (SIGINT / SIGTERM) that ends the demonstration
+// cleanly.
+#pragma once
+
+#include <atomic>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "mimic/pipeline.hpp"
+
+namespace mimic {
+
+struct RunOptions {
+  bool progress = true;       // on stderr, only when it is a terminal and the run exceeds 1 s
+  bool handle_signals = true; // install SIGINT / SIGTERM handlers for the run
+  std::ostream* log = nullptr;  // warnings and the summary; std::cerr when null
+};
+
+struct EdgeStats {
+  std::string from, to;  // "stage.port"
+  uint64_t delivered = 0, dropped = 0;
+  size_t high_water = 0;
+};
+
+struct RunResult {
+  bool ok = true;
+  bool stopped = false;     // ended by a stop request
+  std::string error;        // the failing stage and packet, when !ok
+  std::vector<EdgeStats> edges;
+  uint64_t source_packets = 0;
+  uint64_t warnings = 0;
+};
+
+RunResult run_pipeline(const Pipeline& pipeline, const RunOptions& options = {});
+
+// Asks a running pipeline to stop as at SIGINT (for embedding and tests).
+void request_stop();
+
+}  // namespace mimic

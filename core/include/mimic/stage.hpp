@@ -1,0 +1,106 @@
+// What a plugin author implements. A stage kind is a class with
+//   static void declare(mimic::StageSpec&);          // ports and parameters, once
+//   explicit Kind(const mimic::StageContext&);       // read parameters and resources
+// and overrides of process() / finish() (or produce() for a source). The runtime calls each stage
+// from one thread at a time, so a stage needs no locking of its own state.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "mimic/packet.hpp"
+#include "mimic/params.hpp"
+#include "mimic/spec.hpp"
+
+namespace mimic {
+
+// Where a stage's emitted packets go. Emitting on an undeclared port is a plugin bug and throws.
+class Emitter {
+ public:
+  virtual ~Emitter() = default;
+  virtual void emit(int port, Packet p) = 0;
+  void emit(const std::string& port, Packet p);
+  // Non-fatal news for the user ("camera 1: frame 42 skipped"), printed on stderr and counted.
+  virtual void warn(const std::string& message) = 0;
+  const StageSpec* spec = nullptr;
+};
+
+struct Input {
+  int port = 0;           // index into StageSpec::inputs()
+  const std::string* port_name = nullptr;
+  const Packet& packet;
+};
+
+// Shared resources (rig calibration, marker model, robot cell) are built once per run by the
+// resource kind's loader and handed to every stage that names them.
+class Resources {
+ public:
+  template <typename T>
+  std::shared_ptr<const T> get(const std::string& name) const {
+    auto it = find(name);
+    if (!it) throw std::runtime_error("resource '" + name + "' is not available");
+    return std::static_pointer_cast<const T>(it);
+  }
+  std::shared_ptr<const void> find(const std::string& name) const;
+  void add(const std::string& name, std::shared_ptr<const void> value);
+
+ private:
+  std::vector<std::pair<std::string, std::shared_ptr<const void>>> items_;
+};
+
+struct StageContext {
+  std::string name;  // the stage's name in the pipeline
+  const StageSpec* spec = nullptr;
+  Params params;
+  const Resources* resources = nullptr;
+  const std::atomic<bool>* stop_requested = nullptr;  // set on SIGINT / SIGTERM / a failure
+
+  // The resource named by a `resource` parameter: ctx.resource<RigCalibration>("rig").
+  template <typename T>
+  std::shared_ptr<const T> resource(const std::string& param) const {
+    return resources->get<T>(params.string(param));
+  }
+  bool stopping() const { return stop_requested && stop_requested->load(); }
+};
+
+class Stage {
+ public:
+  virtual ~Stage() = default;
+  // One packet on one input. Packets of one input arrive in the order they were emitted.
+  virtual void process(const Input& in, Emitter& out) {
+    (void)in;
+    (void)out;
+  }
+  // Every input has ended: emit what was accumulated (an accumulator emits its trajectory here,
+  // and a batch stage after it runs then). Runs once, also after a stop request.
+  virtual void finish(Emitter& out) { (void)out; }
+};
+
+class Source : public Stage {
+ public:
+  // Produce the next packet(s); return false at the end of the stream. Called in a loop on the
+  // source's own thread until it returns false or a stop is requested.
+  virtual bool produce(Emitter& out) = 0;
+};
+
+// How the runtime builds a stage: filled by Registrar::add_stage<T>() from T::declare and T's
+// constructor.
+struct StageFactory {
+  StageSpec spec;
+  std::function<std::unique_ptr<Stage>(const StageContext&)> create;
+  std::string plugin_file;  // filled in by the loader
+};
+
+struct ResourceFactory {
+  ResourceSpec spec;
+  // Loads the resource from its validated fields; throws std::runtime_error with a message that
+  // names the file and the problem.
+  std::function<std::shared_ptr<const void>(const Params&)> load;
+  std::string plugin_file;
+};
+
+}  // namespace mimic

@@ -1,0 +1,8 @@
+# One folder per plugin, grouped by role: plugins/<role>/<plugin>/CMakeLists.txt, each calling
+# mimic_add_plugin(). Adding a folder is all it takes to add a plugin.
+file(GLOB MIMIC_PLUGIN_LISTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*/CMakeLists.txt)
+list(SORT MIMIC_PLUGIN_LISTS)
+foreach(list_file ${MIMIC_PLUGIN_LISTS})
+  get_filename_component(dir ${list_file} DIRECTORY)
+  add_subdirectory(${dir})
+endforeach()

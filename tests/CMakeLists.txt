@@ -1,0 +1,28 @@
+# Tests: CTest + GoogleTest. Each area has a folder tests/<area>/ with its own CMakeLists.txt that
+# calls mimic_add_test(); a folder is picked up by being there.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Debian's python3 (numpy, scipy, opencv from apt) for independent references in test scripts.
+set(MIMIC_REFERENCE_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with numpy/scipy/cv2")
+
+# mimic_add_test(<name> SOURCES <files>... [LIBRARIES <targets>...])
+function(mimic_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE mimic GTest::gtest GTest::gtest_main ${ARG_LIBRARIES})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/plugins ${CMAKE_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE
+    MIMIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    MIMIC_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    MIMIC_CLI="$<TARGET_FILE:mimic_cli>"
+    MIMIC_REFERENCE_PYTHON="${MIMIC_REFERENCE_PYTHON}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+file(GLOB MIMIC_TEST_LISTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
+list(SORT MIMIC_TEST_LISTS)
+foreach(list_file ${MIMIC_TEST_LISTS})
+  get_filename_component(dir ${list_file} DIRECTORY)
+  add_subdirectory(${dir})
+endforeach()
