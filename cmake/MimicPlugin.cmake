@@ -27,3 +27,20 @@ function(mimic_add_plugin name)
     install(TARGETS ${name} LIBRARY DESTINATION lib/mimic/plugins)
   endif()
 endfunction()
+
+# mimic_add_algo_library(<name> SOURCES <files>... [LIBRARIES <targets>...])
+#
+# The plain functions behind a plugin, as a static PIC library that the plugin, its tests and the
+# benchmarks link (in the mimic tree, benchmarks link every such library).
+function(mimic_add_algo_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  if(TARGET mimic)
+    target_link_libraries(${name} PUBLIC mimic ${ARG_LIBRARIES})
+  else()
+    target_link_libraries(${name} PUBLIC mimic::mimic ${ARG_LIBRARIES})
+  endif()
+  set_property(GLOBAL APPEND PROPERTY MIMIC_ALGO_LIBRARIES ${name})
+endfunction()
