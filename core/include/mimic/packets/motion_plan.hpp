@@ -1,5 +1,16 @@
 // A robot-independent program: linear moves with speeds and blending, and I/O actions between
 // them (thesis §4.4.2-4.4.3). Every writer takes this one input.
+//
+// Produced by the `segmenter` stage (plugins/trajectory/segmenter). What a writer can rely on:
+//  - every move is inside the robot's workspace box and its speed is in (0, max_tcp_speed_mm_s]
+//    (the segmenter fails, or clips and reports, before a plan is emitted: issue 5 point 8);
+//  - positions are millimetres in the robot base frame, or in the user frame when in_user_frame;
+//    orientations are unit quaternions (w >= 0 is NOT guaranteed; neighbours have consistent sign);
+//  - blend_mm is the wanted blending distance; on MOTOMAN the PL level is a controller setting,
+//    so `pl_mm[k]` (copied from the robot resource) is the blending distance of PL=k in mm and a
+//    writer picks the largest k with pl_mm[k] <= blend_mm (PL=0 when blend_mm is 0);
+//  - the first step of a plan is a move (the approach to the first point), I/O actions and waits
+//    sit between moves in demonstration order.
 #pragma once
 
 #include <Eigen/Core>
@@ -17,11 +28,17 @@ struct LinearMove {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
   double speed_mm_s = 0.0;
   double blend_mm = 0.0;  // 0 = stop exactly at the point (fine)
+  // Additive fields (informative; writers may put them in comments):
+  double t_s = 0.0;    // demonstration time at which the operator's tool was at this target
+  int segment = 0;     // index into MotionPlan::segments
+  bool compensation = false;  // a tolerance compensation point M' / M'' of eq. 4.37
 };
 
 struct SetOutput {
   int output = 0;  // robot digital output number
   bool on = false;
+  std::string signal;  // the demonstration signal it comes from ("spray"), for comments
+  double t_s = 0.0;    // demonstration time of the I/O change
 };
 
 struct Wait {
@@ -35,10 +52,29 @@ struct PlanStep {
   Wait wait;
 };
 
+// A piece of the plan between two I/O changes or stops (thesis §4.4.2), for reports and for the
+// timing-fidelity check: the operator took `demo_duration_s`; at the programmed speeds the robot
+// takes sum(length / V) + waits.
+struct PlanSegment {
+  double begin_s = 0.0, end_s = 0.0;  // demonstration time span
+  int first_step = 0, end_step = 0;   // [first_step, end_step) in MotionPlan::steps
+  enum class Kind : uint8_t { motion, stop } kind = Kind::motion;
+  double demo_duration_s = 0.0;
+  double programmed_duration_s = 0.0;
+  double length_mm = 0.0;
+};
+
 struct MotionPlan {
   std::string name = "MIMIC";  // program name before each language's own naming rules
   bool in_user_frame = false;  // positions are in the robot cell's user frame
   std::vector<PlanStep> steps;
+  // Additive fields:
+  std::vector<PlanSegment> segments;
+  std::vector<double> pl_mm;  // MOTOMAN: blending distance of PL=0,1,2,... (robot resource)
+  double max_tcp_speed_mm_s = 1500.0;
+  Eigen::Isometry3d base_from_user = Eigen::Isometry3d::Identity();  // when in_user_frame
+  Eigen::Isometry3d marker_from_tcp = Eigen::Isometry3d::Identity();  // tool (already applied)
+  std::vector<std::string> notes;  // one line each: clipped samples, split gaps, ...; for headers
 };
 MIMIC_PACKET_TYPE(MotionPlan, "motion_plan");
 

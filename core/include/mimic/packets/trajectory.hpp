@@ -38,6 +38,16 @@ struct Trajectory {
   std::vector<std::vector<TrajectorySample>> pieces;
   std::vector<IoEvent> io;          // sorted by time
   std::vector<TimeSpan> long_gaps;  // reported, not bridged
+  // Additive fields:
+  double period_s = 0.0;           // nominal sample period (median time step of the tracked poses)
+  size_t lost_poses = 0;           // poses the tracker reported lost (dropped by the accumulator)
+  size_t filled_samples = 0;       // samples the gap filler interpolated
+  std::vector<std::string> notes;  // one line each, for reports and program headers
+  size_t sample_count() const {
+    size_t n = 0;
+    for (const auto& p : pieces) n += p.size();
+    return n;
+  }
 };
 MIMIC_PACKET_TYPE(Trajectory, "trajectory");
 
