@@ -1,0 +1,2 @@
+# Synthetic rig, camera model, calibration and marker files, image files (issue 3).
+mimic_add_test(sim_camera SOURCES test_camera.cpp LIBRARIES ${OpenCV_LIBS})
