@@ -1,6 +1,145 @@
-// Placeholder until the domain issue fills it in.
+// The `robot` resource kind (issue 5 point 8): safety envelope, speed limit, tool, user frame,
+// I/O mapping and MOTOMAN PL table.
+#include "mimic/robot_cell.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
 #include "builtin_resources.hpp"
 
 namespace mimic {
-void register_robot_cell_resource(Registrar& registrar) { (void)registrar; }
+
+RobotCell demonstrator_robot_cell() {
+  RobotCell c;
+  c.outputs = {{"spray", 1}, {"turntable", 2}};
+  c.pl_mm = {0, 5, 10, 25, 50, 100, 200, 400, 800};
+  return c;
+}
+
+namespace {
+
+Eigen::Vector3d vec3(const Params& p, const std::string& name) {
+  const auto& v = p.reals(name);
+  if (v.size() != 3)
+    throw std::runtime_error("robot resource: '" + name +
+                             "' needs 3 numbers [x, y, z] in mm, got " + std::to_string(v.size()));
+  for (double x : v)
+    if (!std::isfinite(x)) throw std::runtime_error("robot resource: '" + name + "' is not finite");
+  return {v[0], v[1], v[2]};
+}
+
+// [x, y, z, qw, qx, qy, qz]: translation in mm and a unit quaternion.
+Eigen::Isometry3d frame7(const std::vector<double>& v, const std::string& name) {
+  if (v.size() != 7)
+    throw std::runtime_error(
+        "robot resource: '" + name +
+        "' needs 7 numbers [x, y, z, qw, qx, qy, qz] (mm, unit quaternion), got " +
+        std::to_string(v.size()));
+  for (double x : v)
+    if (!std::isfinite(x)) throw std::runtime_error("robot resource: '" + name + "' is not finite");
+  Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+  if (std::abs(q.norm() - 1.0) > 1e-3)
+    throw std::runtime_error("robot resource: the quaternion of '" + name + "' has norm " +
+                             std::to_string(q.norm()) + ", not 1");
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = q.normalized().toRotationMatrix();
+  t.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+  return t;
+}
+
+}  // namespace
+
+RobotCell robot_cell_from_params(const Params& p) {
+  RobotCell c = demonstrator_robot_cell();
+  if (p.has("name")) c.name = p.string("name");
+  c.workspace_min_mm = vec3(p, "workspace_min_mm");
+  c.workspace_max_mm = vec3(p, "workspace_max_mm");
+  for (int k = 0; k < 3; ++k)
+    if (!(c.workspace_min_mm[k] < c.workspace_max_mm[k]))
+      throw std::runtime_error(
+          "robot resource: workspace_min_mm must be below workspace_max_mm on "
+          "every axis (axis " +
+          std::string(1, "xyz"[k]) + ")");
+  c.margin_mm = p.real("margin_mm");
+  c.max_tcp_speed_mm_s = p.real("max_tcp_speed_mm_s");
+  c.envelope_policy = p.string("envelope") == "clip" ? EnvelopePolicy::clip : EnvelopePolicy::fail;
+  c.marker_from_tcp = frame7(p.reals("tool"), "tool");
+  const auto& uf = p.reals("user_frame");
+  c.has_user_frame = !uf.empty();
+  if (c.has_user_frame) c.base_from_user = frame7(uf, "user_frame");
+  c.outputs.clear();
+  for (const auto& m : p.strings("outputs")) {
+    const auto eq = m.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == m.size())
+      throw std::runtime_error("robot resource: output mapping '" + m +
+                               "' is not of the form signal=number (e.g. spray=1)");
+    const std::string sig = m.substr(0, eq), num = m.substr(eq + 1);
+    size_t used = 0;
+    int out = -1;
+    try {
+      out = std::stoi(num, &used);
+    } catch (...) {
+      used = 0;
+    }
+    if (used != num.size() || out < 1)
+      throw std::runtime_error("robot resource: output mapping '" + m +
+                               "' needs a positive output number after '='");
+    if (c.outputs.count(sig))
+      throw std::runtime_error("robot resource: signal '" + sig + "' is mapped twice");
+    c.outputs[sig] = out;
+  }
+  c.pl_mm = p.reals("pl_mm");
+  for (size_t k = 0; k < c.pl_mm.size(); ++k)
+    if (!(c.pl_mm[k] >= 0) || (k > 0 && c.pl_mm[k] < c.pl_mm[k - 1]))
+      throw std::runtime_error(
+          "robot resource: pl_mm must be non-negative and non-decreasing "
+          "(entry " +
+          std::to_string(k) + ")");
+  return c;
+}
+
+void register_robot_cell_resource(Registrar& registrar) {
+  const RobotCell d = demonstrator_robot_cell();
+  ResourceFactory f;
+  f.spec.kind("robot").doc(
+      "the robot a program is for: safety envelope, TCP speed limit, tool, user frame, I/O "
+      "mapping, MOTOMAN PL table (issue 5 point 8; defaults: the thesis demonstrator, §5.1)");
+  f.spec.string("name", d.name).doc("robot name, for messages and program headers");
+  f.spec.reals("workspace_min_mm", {700, -500, 0})
+      .unit("mm")
+      .doc("workspace box corner [x, y, z] in the robot base frame");
+  f.spec.reals("workspace_max_mm", {1700, 500, 400})
+      .unit("mm")
+      .doc("workspace box corner [x, y, z] in the robot base frame");
+  f.spec.real("margin_mm", d.margin_mm)
+      .unit("mm")
+      .range(0, 10000)
+      .doc("the envelope is the box grown by this margin on every side");
+  f.spec.real("max_tcp_speed_mm_s", d.max_tcp_speed_mm_s)
+      .unit("mm/s")
+      .range(0.1, 20000)
+      .doc("no programmed move may be faster");
+  f.spec.choice("envelope", "fail", {"fail", "clip"})
+      .doc(
+          "a sample outside the envelope or over the speed limit: fail naming it, or clip every "
+          "such sample to the limit and report the count");
+  f.spec.reals("tool", {0, 0, 0, 1, 0, 0, 0})
+      .unit("mm")
+      .doc("TCP in the marker frame [x, y, z, qw, qx, qy, qz] (mm, unit quaternion)");
+  f.spec.reals("user_frame", {})
+      .unit("mm")
+      .doc(
+          "user frame in the base frame [x, y, z, qw, qx, qy, qz]; empty: positions in the base "
+          "frame");
+  f.spec.strings("outputs", {"spray=1", "turntable=2"})
+      .doc("demonstration signal = robot digital output number");
+  f.spec.reals("pl_mm", d.pl_mm)
+      .unit("mm")
+      .doc("MOTOMAN: blending distance of PL=0,1,2,... (a controller parameter; measure yours)");
+  f.load = [](const Params& p) -> std::shared_ptr<const void> {
+    return std::make_shared<const RobotCell>(robot_cell_from_params(p));
+  };
+  registrar.add_resource(std::move(f));
+}
+
 }  // namespace mimic

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "mimic/params.hpp"
+
 namespace mimic {
 
 enum class EnvelopePolicy : uint8_t { fail, clip };
@@ -22,7 +24,28 @@ struct RobotCell {
   bool has_user_frame = false;
   Eigen::Isometry3d base_from_user = Eigen::Isometry3d::Identity();
   std::map<std::string, int> outputs;  // demonstration signal -> robot digital output number
-  std::vector<double> pl_mm;  // MOTOMAN: blending distance of PL=0,1,2,... in mm
+  std::vector<double> pl_mm;           // MOTOMAN: blending distance of PL=0,1,2,... in mm
+  // Additive fields:
+  double margin_mm = 50.0;  // the envelope is the workspace box grown by this margin on every side
+  Eigen::Vector3d envelope_min_mm() const { return workspace_min_mm.array() - margin_mm; }
+  Eigen::Vector3d envelope_max_mm() const { return workspace_max_mm.array() + margin_mm; }
+  bool inside(const Eigen::Vector3d& p_mm) const {
+    return (p_mm.array() >= envelope_min_mm().array()).all() &&
+           (p_mm.array() <= envelope_max_mm().array()).all();
+  }
+  // Robot output for a demonstration signal; -1 when it is not mapped.
+  int output_for(const std::string& signal) const {
+    auto it = outputs.find(signal);
+    return it == outputs.end() ? -1 : it->second;
+  }
 };
+
+// The thesis demonstrator (§5.1): the workspace of the rig, 1500 mm/s, spray on output 1 and the
+// turntable on output 2, PL levels of a MOTOMAN controller with its default blending table.
+RobotCell demonstrator_robot_cell();
+
+// Builds a RobotCell from the validated fields of a `robot` resource (see robot_cell.cpp for the
+// field list); throws std::runtime_error naming the field on a malformed value.
+RobotCell robot_cell_from_params(const Params& fields);
 
 }  // namespace mimic

@@ -29,8 +29,8 @@ struct LinearMove {
   double speed_mm_s = 0.0;
   double blend_mm = 0.0;  // 0 = stop exactly at the point (fine)
   // Additive fields (informative; writers may put them in comments):
-  double t_s = 0.0;    // demonstration time at which the operator's tool was at this target
-  int segment = 0;     // index into MotionPlan::segments
+  double t_s = 0.0;           // demonstration time at which the operator's tool was at this target
+  int segment = 0;            // index into MotionPlan::segments
   bool compensation = false;  // a tolerance compensation point M' / M'' of eq. 4.37
 };
 
@@ -72,7 +72,7 @@ struct MotionPlan {
   std::vector<PlanSegment> segments;
   std::vector<double> pl_mm;  // MOTOMAN: blending distance of PL=0,1,2,... (robot resource)
   double max_tcp_speed_mm_s = 1500.0;
-  Eigen::Isometry3d base_from_user = Eigen::Isometry3d::Identity();  // when in_user_frame
+  Eigen::Isometry3d base_from_user = Eigen::Isometry3d::Identity();   // when in_user_frame
   Eigen::Isometry3d marker_from_tcp = Eigen::Isometry3d::Identity();  // tool (already applied)
   std::vector<std::string> notes;  // one line each: clipped samples, split gaps, ...; for headers
 };

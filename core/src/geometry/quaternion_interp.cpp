@@ -1,0 +1,105 @@
+#include "mimic/geometry/quaternion_interp.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mimic {
+
+void make_signs_consistent(std::span<Eigen::Quaterniond> q) {
+  for (size_t i = 1; i < q.size(); ++i)
+    if (q[i - 1].dot(q[i]) < 0.0) q[i].coeffs() = -q[i].coeffs();
+}
+
+double rotation_angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  const double d = std::min(1.0, std::abs(a.dot(b)));
+  return 2.0 * std::acos(d);
+}
+
+Eigen::Vector3d quat_log(const Eigen::Quaterniond& q) {
+  const Eigen::Vector3d v = q.vec();
+  const double s = v.norm();
+  if (s < 1e-12) return v;  // theta ~ sin theta
+  const double theta = std::atan2(s, q.w());
+  return v * (theta / s);
+}
+
+Eigen::Quaterniond quat_exp(const Eigen::Vector3d& v) {
+  const double theta = v.norm();
+  if (theta < 1e-12) return Eigen::Quaterniond(1.0, v.x(), v.y(), v.z()).normalized();
+  const Eigen::Vector3d axis = v * (std::sin(theta) / theta);
+  return Eigen::Quaterniond(std::cos(theta), axis.x(), axis.y(), axis.z());
+}
+
+Eigen::Quaterniond slerp(const Eigen::Quaterniond& q0, const Eigen::Quaterniond& q1, double t) {
+  const double c = std::clamp(q0.dot(q1), -1.0, 1.0);
+  const double theta = std::acos(c);
+  const double s = std::sin(theta);
+  Eigen::Quaterniond r;
+  if (s < 1e-9) {
+    r.coeffs() = (1.0 - t) * q0.coeffs() + t * q1.coeffs();
+  } else {
+    r.coeffs() = (std::sin((1.0 - t) * theta) / s) * q0.coeffs() +
+                 (std::sin(t * theta) / s) * q1.coeffs();  // eq. 4.19
+  }
+  return r.normalized();
+}
+
+Eigen::Quaterniond squad_control(const Eigen::Quaterniond& q_prev, const Eigen::Quaterniond& q,
+                                 const Eigen::Quaterniond& q_next) {
+  const Eigen::Quaterniond qi = q.conjugate();
+  // Make both relative rotations take the short way, whatever the caller's signs.
+  Eigen::Quaterniond a = qi * q_next, b = qi * q_prev;
+  if (a.w() < 0) a.coeffs() = -a.coeffs();
+  if (b.w() < 0) b.coeffs() = -b.coeffs();
+  const Eigen::Vector3d e = -(quat_log(a) + quat_log(b)) / 4.0;  // eq. 4.21
+  Eigen::Quaterniond s = q * quat_exp(e);
+  if (s.dot(q) < 0) s.coeffs() = -s.coeffs();
+  return s.normalized();
+}
+
+Eigen::Quaterniond squad(const Eigen::Quaterniond& q_i, const Eigen::Quaterniond& q_i1,
+                         const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, double t) {
+  Eigen::Quaterniond x = slerp(q_i, q_i1, t), y = slerp(a, b, t);
+  if (x.dot(y) < 0) y.coeffs() = -y.coeffs();
+  return slerp(x, y, 2.0 * t * (1.0 - t));  // eq. 4.20
+}
+
+SquadSpline::SquadSpline(std::vector<Eigen::Quaterniond> q) : q_(std::move(q)) {
+  for (auto& x : q_) x.normalize();
+  make_signs_consistent(q_);
+  s_.resize(q_.size());
+  for (size_t i = 0; i < q_.size(); ++i)
+    s_[i] = (i == 0 || i + 1 == q_.size()) ? q_[i] : squad_control(q_[i - 1], q_[i], q_[i + 1]);
+}
+
+Eigen::Quaterniond SquadSpline::operator()(size_t i, double t) const {
+  if (q_.size() == 1) return q_[0];
+  i = std::min(i, q_.size() - 2);
+  return squad(q_[i], q_[i + 1], s_[i], s_[i + 1], std::clamp(t, 0.0, 1.0));
+}
+
+std::vector<Eigen::Quaterniond> squad_filter(std::span<const Eigen::Quaterniond> in,
+                                             double measurement_weight) {
+  std::vector<Eigen::Quaterniond> q(in.begin(), in.end());
+  for (auto& x : q) x.normalize();
+  make_signs_consistent(q);
+  const size_t n = q.size();
+  if (n < 3) return q;
+  // q_i^s = f(q_{i-2}, q_{i-1}, q_{i+1}, q_{i+2}): the control points of the neighbours are those
+  // of the sequence with q_i left out, so the smooth estimate does not lean on q_i itself.
+  std::vector<Eigen::Quaterniond> out(q);
+  for (size_t i = 1; i + 1 < n; ++i) {
+    const Eigen::Quaterniond s_prev = i == 1 ? q[0] : squad_control(q[i - 2], q[i - 1], q[i + 1]);
+    const Eigen::Quaterniond s_next =
+        i + 2 == n ? q[n - 1] : squad_control(q[i - 1], q[i + 1], q[i + 2]);
+    const double a = rotation_angle_between(q[i - 1], q[i]);
+    const double b = rotation_angle_between(q[i], q[i + 1]);
+    const double t = (a + b) > 1e-12 ? a / (a + b) : 0.5;
+    Eigen::Quaterniond qs = squad(q[i - 1], q[i + 1], s_prev, s_next, t);
+    if (qs.dot(q[i]) < 0) qs.coeffs() = -qs.coeffs();
+    out[i] = slerp(qs, q[i], measurement_weight);
+  }
+  return out;
+}
+
+}  // namespace mimic

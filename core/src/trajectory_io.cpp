@@ -1,0 +1,213 @@
+#include "mimic/trajectory_io.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace mimic {
+
+namespace {
+
+std::string read_all(const std::filesystem::path& file, const char* what) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in)
+    throw std::runtime_error(std::string("cannot open the ") + what + " '" + file.string() + "'");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> f;
+  std::string cur;
+  for (char c : line) {
+    if (c == ',') {
+      f.push_back(cur);
+      cur.clear();
+    } else if (c != '\r') {
+      cur += c;
+    }
+  }
+  f.push_back(cur);
+  for (auto& s : f) {  // trim spaces
+    size_t a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+    s = a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+  }
+  return f;
+}
+
+double number(const std::string& s, const std::string& where, int line, const std::string& col) {
+  double v = 0;
+  const char* b = s.data();
+  const char* e = b + s.size();
+  auto r = std::from_chars(b, e, v);
+  if (s.empty() || r.ec != std::errc() || r.ptr != e)
+    throw std::runtime_error(where + ":" + std::to_string(line) + ": column '" + col + "': '" + s +
+                             "' is not a number");
+  if (!std::isfinite(v))
+    throw std::runtime_error(where + ":" + std::to_string(line) + ": column '" + col + "' is " + s +
+                             " (not finite)");
+  return v;
+}
+
+struct Table {
+  std::map<std::string, size_t> col;
+  std::vector<std::pair<int, std::vector<std::string>>> rows;  // line number, fields
+};
+
+Table parse_table(const std::string& text, const std::string& where,
+                  const std::vector<std::string>& required) {
+  Table t;
+  std::istringstream in(text);
+  std::string line;
+  int n = 0;
+  bool header = false;
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
+    auto f = split_csv(line);
+    if (!header) {
+      for (size_t i = 0; i < f.size(); ++i) t.col[f[i]] = i;
+      if (t.col.count("t_s") && !t.col.count("t")) t.col["t"] = t.col["t_s"];
+      for (const auto& r : required)
+        if (!t.col.count(r))
+          throw std::runtime_error(where + ":" + std::to_string(n) +
+                                   ": the header has no column '" + r + "' (expected " +
+                                   [&] {
+                                     std::string s;
+                                     for (const auto& x : required) s += (s.empty() ? "" : ",") + x;
+                                     return s;
+                                   }() +
+                                   ")");
+      header = true;
+      continue;
+    }
+    if (f.size() < t.col.size())
+      throw std::runtime_error(where + ":" + std::to_string(n) + ": " + std::to_string(f.size()) +
+                               " fields, the header has " + std::to_string(t.col.size()));
+    t.rows.emplace_back(n, std::move(f));
+  }
+  if (!header) throw std::runtime_error(where + ": empty file (no header line)");
+  return t;
+}
+
+}  // namespace
+
+std::vector<MarkerPose> parse_pose_csv(const std::string& text, const std::string& where) {
+  const std::vector<std::string> req = {"frame", "t",  "x",  "y",  "z",
+                                        "qw",    "qx", "qy", "qz", "status"};
+  Table tab = parse_table(text, where, req);
+  std::vector<MarkerPose> out;
+  out.reserve(tab.rows.size());
+  auto c = [&](const char* k) { return tab.col.at(k); };
+  for (const auto& [ln, f] : tab.rows) {
+    MarkerPose p;
+    const std::string& st = f[c("status")];
+    p.status = st == "ok" ? PoseStatus::ok : PoseStatus::lost;
+    if (st != "ok" && st != "lost") p.lost_reason = st;
+    p.frame = int64_t(number(f[c("frame")], where, ln, "frame"));
+    p.t_s = number(f[c("t")], where, ln, "t");
+    if (p.status == PoseStatus::ok) {
+      p.position_mm = {number(f[c("x")], where, ln, "x"), number(f[c("y")], where, ln, "y"),
+                       number(f[c("z")], where, ln, "z")};
+      Eigen::Quaterniond q(number(f[c("qw")], where, ln, "qw"), number(f[c("qx")], where, ln, "qx"),
+                           number(f[c("qy")], where, ln, "qy"),
+                           number(f[c("qz")], where, ln, "qz"));
+      if (std::abs(q.norm() - 1.0) > 1e-3)
+        throw std::runtime_error(where + ":" + std::to_string(ln) + ": quaternion norm " +
+                                 std::to_string(q.norm()) + " is not 1");
+      p.orientation = q.normalized();
+    }
+    if (tab.col.count("leds_used") && !f[c("leds_used")].empty())
+      p.leds_used = int(number(f[c("leds_used")], where, ln, "leds_used"));
+    if (tab.col.count("rms_px") && !f[c("rms_px")].empty())
+      p.rms_px = number(f[c("rms_px")], where, ln, "rms_px");
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+std::vector<MarkerPose> read_pose_csv(const std::filesystem::path& file) {
+  return parse_pose_csv(read_all(file, "pose CSV"), file.string());
+}
+
+std::vector<IoEvent> parse_io_csv(const std::string& text, const std::string& where) {
+  Table tab = parse_table(text, where, {"t", "signal", "value"});
+  std::vector<IoEvent> out;
+  for (const auto& [ln, f] : tab.rows) {
+    IoEvent e;
+    e.t_s = number(f[tab.col.at("t")], where, ln, "t");
+    e.signal = f[tab.col.at("signal")];
+    if (e.signal.empty())
+      throw std::runtime_error(where + ":" + std::to_string(ln) + ": empty signal name");
+    e.value = number(f[tab.col.at("value")], where, ln, "value");
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+std::vector<IoEvent> read_io_csv(const std::filesystem::path& file) {
+  return parse_io_csv(read_all(file, "I/O CSV"), file.string());
+}
+
+namespace {
+void append_row(std::string& s, int64_t frame, double t, const Eigen::Vector3d& p,
+                const Eigen::Quaterniond& q, const char* status) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%lld,%.6f,%.4f,%.4f,%.4f,%.8f,%.8f,%.8f,%.8f,%s",
+                (long long)frame, t, p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z(), status);
+  s += buf;
+}
+}  // namespace
+
+std::string format_trajectory_csv(const Trajectory& tr) {
+  std::string s = "frame,t,x,y,z,qw,qx,qy,qz,status,speed_mm_s,source\n";
+  s.reserve(s.size() + tr.sample_count() * 110);
+  for (const auto& piece : tr.pieces)
+    for (const auto& x : piece) {
+      append_row(s, x.frame, x.t_s, x.position_mm, x.orientation, "ok");
+      char buf[64];
+      std::snprintf(buf, sizeof buf, ",%.4f,%s\n", x.speed_mm_s,
+                    x.source == SampleSource::tracked  ? "tracked"
+                    : x.source == SampleSource::filled ? "filled"
+                                                       : "smoothed");
+      s += buf;
+    }
+  return s;
+}
+
+std::string format_pose_csv(const std::vector<MarkerPose>& poses) {
+  std::string s = "frame,t,x,y,z,qw,qx,qy,qz,status\n";
+  for (const auto& p : poses) {
+    append_row(s, p.frame, p.t_s, p.position_mm, p.orientation,
+               p.status == PoseStatus::ok ? "ok" : "lost");
+    s += '\n';
+  }
+  return s;
+}
+
+std::string format_io_csv(const std::vector<IoEvent>& events) {
+  std::string s = "t,signal,value\n";
+  for (const auto& e : events) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%.6f,%s,%g\n", e.t_s, e.signal.c_str(), e.value);
+    s += buf;
+  }
+  return s;
+}
+
+void write_text_file(const std::filesystem::path& file, const std::string& text) {
+  std::error_code ec;
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error("cannot write '" + file.string() + "'");
+  out << text;
+  if (!out.flush()) throw std::runtime_error("writing '" + file.string() + "' failed");
+}
+
+}  // namespace mimic
