@@ -1,6 +1,208 @@
-// Placeholder until the domain issue fills it in.
+// Marker model file (issue 3 point 1; thesis §4.3.1.1 and Table 4.3). See marker_model.hpp.
+#include "mimic/marker_model.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
 #include "builtin_resources.hpp"
 
 namespace mimic {
-void register_marker_model_resource(Registrar& registrar) { (void)registrar; }
+
+int MarkerModel::index_of(int led_id) const {
+  for (size_t i = 0; i < leds.size(); ++i)
+    if (leds[i].id == led_id) return static_cast<int>(i);
+  return -1;
+}
+
+int MarkerModel::colour_index(const std::string& n) const {
+  for (size_t i = 0; i < colours.size(); ++i)
+    if (colours[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
+bool hue_in_interval(double hue_deg, double min_deg, double max_deg) {
+  auto wrap = [](double a) {
+    a = std::fmod(a, 360.0);
+    return a < 0.0 ? a + 360.0 : a;
+  };
+  const double h = wrap(hue_deg), lo = wrap(min_deg), hi = wrap(max_deg);
+  return lo <= hi ? (h >= lo && h <= hi) : (h >= lo || h <= hi);
+}
+
+void validate_marker_model(const MarkerModel& m, const std::string& where) {
+  auto bad = [&](const std::string& what) { throw std::runtime_error(where + ": " + what); };
+  if (!(m.radius_mm > 0.0) || !std::isfinite(m.radius_mm))
+    bad("radius_mm must be a positive number");
+  if (!(m.emission_half_angle_deg > 0.0 && m.emission_half_angle_deg <= 180.0))
+    bad("emission_half_angle_deg must be in (0, 180]");
+  if (!(m.led_radius_mm > 0.0) || !std::isfinite(m.led_radius_mm))
+    bad("led_radius_mm must be a positive number");
+  if (m.colours.empty()) bad("the colour set is empty");
+  std::set<std::string> names;
+  for (const auto& c : m.colours) {
+    if (c.name.empty()) bad("a colour has no name");
+    if (!names.insert(c.name).second) bad("colour " + c.name + " is listed twice");
+    if (!std::isfinite(c.hue_min_deg) || !std::isfinite(c.hue_max_deg))
+      bad("colour " + c.name + " has a non-finite hue interval");
+  }
+  if (m.leds.empty()) bad("the marker has no LEDs");
+  std::map<int, size_t> by_id;
+  for (size_t i = 0; i < m.leds.size(); ++i) {
+    const auto& led = m.leds[i];
+    if (!by_id.emplace(led.id, i).second) bad("LED " + std::to_string(led.id) + " is listed twice");
+  }
+  // Positions on the sphere: sphere fitting recovers the centre (§4.3.1.5), so an LED off the
+  // sphere would bias every position. Tolerance: 0.1 % of the radius, at least 0.01 mm.
+  const double tol_mm = std::max(0.01, 1e-3 * m.radius_mm);
+  for (const auto& led : m.leds) {
+    const std::string who = "LED " + std::to_string(led.id);
+    if (led.colour < 0 || led.colour >= static_cast<int>(m.colours.size()))
+      bad(who + " has colour index " + std::to_string(led.colour) + " outside the colour set");
+    if (!led.position_mm.allFinite()) bad(who + " has a non-finite position");
+    const double r = led.position_mm.norm();
+    if (std::abs(r - m.radius_mm) > tol_mm) {
+      std::ostringstream s;
+      s << who << " is " << r << " mm from the centre, not on the sphere of radius_mm "
+        << m.radius_mm << " (tolerance " << tol_mm << " mm)";
+      bad(s.str());
+    }
+    std::set<int> seen;
+    for (int n : led.neighbours) {
+      if (n == led.id) bad(who + " lists itself as a neighbour");
+      if (!seen.insert(n).second) bad(who + " lists neighbour " + std::to_string(n) + " twice");
+      if (!by_id.count(n)) bad(who + " has neighbour " + std::to_string(n) + ", which is no LED");
+    }
+  }
+  for (const auto& led : m.leds) {
+    for (int n : led.neighbours) {
+      const auto& other = m.leds[by_id.at(n)].neighbours;
+      if (std::find(other.begin(), other.end(), led.id) == other.end())
+        bad("LED " + std::to_string(led.id) + " has neighbour " + std::to_string(n) + ", but LED " +
+            std::to_string(n) + " does not list " + std::to_string(led.id) +
+            " (neighbours must be symmetric)");
+    }
+  }
+  // Stars (§4.3.1.6): an LED's colour with the multiset of its neighbours' colours. Two equal
+  // stars would make one observed Y match two orientations.
+  std::map<std::pair<int, std::vector<int>>, int> stars;
+  for (const auto& led : m.leds) {
+    std::vector<int> around;
+    for (int n : led.neighbours) around.push_back(m.leds[by_id.at(n)].colour);
+    std::sort(around.begin(), around.end());
+    auto [it, fresh] = stars.emplace(std::make_pair(led.colour, around), led.id);
+    if (!fresh) {
+      std::string list;
+      for (int c : around) list += (list.empty() ? "" : ", ") + m.colours[c].name;
+      bad("LED " + std::to_string(led.id) + " has the same star as LED " +
+          std::to_string(it->second) + " (" + m.colours[led.colour].name + " with neighbours " +
+          list + "): every star must be unique");
+    }
+  }
+}
+
+namespace {
+
+[[noreturn]] void fail(const std::filesystem::path& file, const std::string& what,
+                       const YAML::Node* node = nullptr) {
+  std::string where = "marker model " + file.string();
+  if (node && node->Mark().line >= 0)
+    where +=
+        ":" + std::to_string(node->Mark().line + 1) + ":" + std::to_string(node->Mark().column + 1);
+  throw std::runtime_error(where + ": " + what);
+}
+
+template <typename T>
+T scalar(const std::filesystem::path& file, const YAML::Node& parent, const std::string& key,
+         const std::string& who) {
+  const YAML::Node n = parent[key];
+  if (!n) fail(file, who + " has no '" + key + "'", &parent);
+  try {
+    return n.as<T>();
+  } catch (const YAML::Exception&) {
+    fail(file, who + ": '" + key + "' has the wrong type", &n);
+  }
+}
+
+}  // namespace
+
+MarkerModel read_marker_model(const std::filesystem::path& file) {
+  if (!std::filesystem::exists(file)) fail(file, "file not found");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::Exception& e) {
+    fail(file, "is not valid YAML (" + e.msg + " at line " + std::to_string(e.mark.line + 1) + ")");
+  }
+  if (!root.IsMap()) fail(file, "expected a mapping with radius_mm, colours and leds");
+  MarkerModel m;
+  m.name =
+      root["name"] ? scalar<std::string>(file, root, "name", "the marker") : file.stem().string();
+  m.radius_mm = scalar<double>(file, root, "radius_mm", "the marker");
+  if (root["emission_half_angle_deg"])
+    m.emission_half_angle_deg = scalar<double>(file, root, "emission_half_angle_deg", "the marker");
+  if (root["led_radius_mm"])
+    m.led_radius_mm = scalar<double>(file, root, "led_radius_mm", "the marker");
+  const YAML::Node colours = root["colours"];
+  if (!colours || !colours.IsSequence()) fail(file, "'colours' must be a list", &root);
+  for (const auto& c : colours) {
+    if (!c.IsMap()) fail(file, "a colour must be a map {name, hue_min_deg, hue_max_deg}", &c);
+    MarkerColour mc;
+    mc.name = scalar<std::string>(file, c, "name", "a colour");
+    mc.hue_min_deg = scalar<double>(file, c, "hue_min_deg", "colour " + mc.name);
+    mc.hue_max_deg = scalar<double>(file, c, "hue_max_deg", "colour " + mc.name);
+    m.colours.push_back(mc);
+  }
+  const YAML::Node leds = root["leds"];
+  if (!leds || !leds.IsSequence()) fail(file, "'leds' must be a list", &root);
+  for (const auto& l : leds) {
+    if (!l.IsMap()) fail(file, "an LED must be a map {id, colour, position_mm, neighbours}", &l);
+    MarkerLed led;
+    led.id = scalar<int>(file, l, "id", "an LED");
+    const std::string who = "LED " + std::to_string(led.id);
+    const std::string colour = scalar<std::string>(file, l, "colour", who);
+    led.colour = m.colour_index(colour);
+    if (led.colour < 0)
+      fail(file, who + " has colour '" + colour + "', which is not in the colour set", &l);
+    const YAML::Node p = l["position_mm"];
+    if (!p || !p.IsSequence() || p.size() != 3)
+      fail(file, who + ": position_mm must be a list of 3 numbers", &l);
+    for (int k = 0; k < 3; ++k) {
+      try {
+        led.position_mm[k] = p[k].as<double>();
+      } catch (const YAML::Exception&) {
+        fail(file, who + ": position_mm must be a list of 3 numbers", &l);
+      }
+    }
+    const YAML::Node nb = l["neighbours"];
+    if (!nb || !nb.IsSequence()) fail(file, who + ": neighbours must be a list of LED ids", &l);
+    for (const auto& n : nb) {
+      try {
+        led.neighbours.push_back(n.as<int>());
+      } catch (const YAML::Exception&) {
+        fail(file, who + ": neighbours must be a list of LED ids", &l);
+      }
+    }
+    m.leds.push_back(led);
+  }
+  validate_marker_model(m, "marker model " + file.string());
+  return m;
+}
+
+void register_marker_model_resource(Registrar& registrar) {
+  ResourceFactory f;
+  f.spec.kind("marker_model")
+      .doc("luminous marker: LED positions, colours, neighbours and colour set (thesis §4.3.1.1)");
+  f.spec.required("file", ParamType::path).doc("the marker YAML file (pipelines/markers/)");
+  f.load = [](const Params& p) -> std::shared_ptr<const void> {
+    return std::make_shared<const MarkerModel>(read_marker_model(p.string("file")));
+  };
+  registrar.add_resource(std::move(f));
+}
+
 }  // namespace mimic
