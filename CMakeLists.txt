@@ -46,6 +46,7 @@ add_subdirectory(plugins)
 
 install(DIRECTORY pipelines/ DESTINATION ${MIMIC_SHARE_DIR}/pipelines)
 # The build tree gets the same share/ folder so that `mimic` finds shipped pipelines there too.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/${MIMIC_SHARE_DIR})
 file(CREATE_LINK ${CMAKE_SOURCE_DIR}/pipelines ${CMAKE_BINARY_DIR}/${MIMIC_SHARE_DIR}/pipelines
      SYMBOLIC)
 

@@ -4,5 +4,8 @@ file(GLOB MIMIC_PLUGIN_LISTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*/C
 list(SORT MIMIC_PLUGIN_LISTS)
 foreach(list_file ${MIMIC_PLUGIN_LISTS})
   get_filename_component(dir ${list_file} DIRECTORY)
-  add_subdirectory(${dir})
+  # examples/ holds out-of-tree plugins (find_package(mimic)); the tests build them that way.
+  if(NOT dir MATCHES "/examples/")
+    add_subdirectory(${dir})
+  endif()
 endforeach()

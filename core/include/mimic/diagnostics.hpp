@@ -2,6 +2,7 @@
 #pragma once
 
 #include <ostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,8 @@ class Diagnostics {
   Diagnostic& error(SourceLoc loc, std::string message);
   bool ok() const { return errors_.empty(); }
   const std::vector<Diagnostic>& errors() const { return errors_; }
+  // Reading order: the file's errors by position, then the command line's.
+  void sort();
   void print(std::ostream& os) const;
   std::string str() const;
 

@@ -34,9 +34,9 @@ class StageHarness {
   void resource(const std::string& name, std::shared_ptr<const void> value);
 
   void push(const std::string& port, Packet packet);
-  bool produce();                  // a source's produce(); false at its end of stream
+  bool produce();  // a source's produce(); false at its end of stream
   size_t run_source(size_t max_calls = SIZE_MAX);  // produce() until the end; returns calls
-  void end();                      // finish(), as when every input ended
+  void end();                                      // finish(), as when every input ended
 
   const std::vector<Packet>& packets(const std::string& port) const;
   template <typename T>

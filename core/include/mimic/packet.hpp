@@ -17,10 +17,10 @@ namespace mimic {
 template <typename T>
 struct PacketTraits;
 
-#define MIMIC_PACKET_TYPE(T, NAME)                  \
-  template <>                                       \
-  struct PacketTraits<T> {                          \
-    static constexpr std::string_view name = NAME;  \
+#define MIMIC_PACKET_TYPE(T, NAME)                 \
+  template <>                                      \
+  struct PacketTraits<T> {                         \
+    static constexpr std::string_view name = NAME; \
   }
 
 class Packet {

@@ -13,20 +13,19 @@ namespace mimic {
 enum class ParamType : uint8_t {
   boolean,
   integer,
-  real,         // an integer in YAML is accepted and converted exactly
+  real,  // an integer in YAML is accepted and converted exactly
   string,
   path,         // resolved to an absolute path (file paths: the pipeline's folder; --set: the cwd)
   choice,       // one of a declared list of words
   string_list,  // a YAML list, or one comma-separated string from --set
   path_list,    // as string_list, every element resolved like `path`
   real_list,
-  resource      // the name of a shared resource of a declared kind
+  resource  // the name of a shared resource of a declared kind
 };
 const char* to_string(ParamType t);
 
-using ParamValue =
-    std::variant<std::monostate, bool, int64_t, double, std::string, std::vector<std::string>,
-                 std::vector<double>>;
+using ParamValue = std::variant<std::monostate, bool, int64_t, double, std::string,
+                                std::vector<std::string>, std::vector<double>>;
 
 class Params {
  public:

@@ -14,6 +14,7 @@
 
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,7 @@ struct Override {
   std::string target;  // stage or resource name
   std::string key;     // parameter, field, or "plugin"
   std::string value;
-  std::string text;    // the whole argument, for messages
+  std::string text;  // the whole argument, for messages
 };
 // Parses "NAME.key=value"; returns false (and says why) when malformed.
 bool parse_override(const std::string& arg, Override& out, std::string& why);
@@ -59,6 +60,7 @@ struct PipelineResource {
   const ResourceFactory* factory = nullptr;
   Params fields;
   SourceLoc loc;
+  std::shared_ptr<const void> value;  // loaded during validation
 };
 
 struct Pipeline {
@@ -68,9 +70,9 @@ struct Pipeline {
   int stage_index(const std::string& name) const;
 };
 
-// Parses and validates; every problem goes into `diag`. Loads only the plugins the file names.
-// With `load_resources`, also loads every resource (reading calibration files and the like), so
-// that their errors are reported before a run.
+// Parses and validates; every problem goes into `diag`. Loads only the plugins the file names,
+// and loads every resource (reading calibration files and the like), so that their errors are
+// reported before a run.
 Pipeline load_pipeline(const std::filesystem::path& file, const std::vector<Override>& overrides,
                        Registry& registry, Diagnostics& diag);
 

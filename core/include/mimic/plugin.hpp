@@ -87,7 +87,6 @@ typedef struct mimic_plugin_descriptor {
   // non-zero. Exceptions never cross: the macro below catches them.
   int (*init)(mimic::Registrar* registrar, mimic_error_buffer* error);
 } mimic_plugin_descriptor;
-
 }
 
 namespace mimic::detail {
@@ -96,20 +95,26 @@ void write_error(mimic_error_buffer* error, const char* text);
 
 #define MIMIC_PLUGIN_ENTRY_SYMBOL "mimic_plugin_entry"
 
-#define MIMIC_PLUGIN(NAME, DOC)                                                                  \
-  static void mimic_plugin_register(mimic::Registrar& registrar);                               \
-  static int mimic_plugin_init(mimic::Registrar* registrar, mimic_error_buffer* error) {        \
-    try {                                                                                        \
-      mimic_plugin_register(*registrar);                                                         \
-      return 0;                                                                                  \
-    } catch (const std::exception& e) {                                                          \
-      mimic::detail::write_error(error, e.what());                                               \
-    } catch (...) {                                                                              \
-      mimic::detail::write_error(error, "unknown exception");                                    \
-    }                                                                                            \
-    return 1;                                                                                    \
-  }                                                                                              \
-  extern "C" __attribute__((visibility("default"))) const mimic_plugin_descriptor mimic_plugin_entry = \
-      {sizeof(mimic_plugin_descriptor), MIMIC_ABI_MAJOR, MIMIC_ABI_MINOR, MIMIC_TOOLCHAIN,            \
-       MIMIC_COMPILER,             NAME,            DOC,             &mimic_plugin_init};        \
+#define MIMIC_PLUGIN(NAME, DOC)                                                          \
+  static void mimic_plugin_register(mimic::Registrar& registrar);                        \
+  static int mimic_plugin_init(mimic::Registrar* registrar, mimic_error_buffer* error) { \
+    try {                                                                                \
+      mimic_plugin_register(*registrar);                                                 \
+      return 0;                                                                          \
+    } catch (const std::exception& e) {                                                  \
+      mimic::detail::write_error(error, e.what());                                       \
+    } catch (...) {                                                                      \
+      mimic::detail::write_error(error, "unknown exception");                            \
+    }                                                                                    \
+    return 1;                                                                            \
+  }                                                                                      \
+  extern "C" __attribute__((visibility("default")))                                      \
+  const mimic_plugin_descriptor mimic_plugin_entry = {sizeof(mimic_plugin_descriptor),   \
+                                                      MIMIC_ABI_MAJOR,                   \
+                                                      MIMIC_ABI_MINOR,                   \
+                                                      MIMIC_TOOLCHAIN,                   \
+                                                      MIMIC_COMPILER,                    \
+                                                      NAME,                              \
+                                                      DOC,                               \
+                                                      &mimic_plugin_init};               \
   static void mimic_plugin_register(mimic::Registrar& registrar)

@@ -12,6 +12,8 @@
 
 namespace mimic {
 
+class Registrar;
+
 struct LoadedPlugin {
   std::string file;
   std::string name, doc, compiler;

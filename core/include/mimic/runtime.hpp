@@ -13,8 +13,8 @@
 namespace mimic {
 
 struct RunOptions {
-  bool progress = true;       // on stderr, only when it is a terminal and the run exceeds 1 s
-  bool handle_signals = true; // install SIGINT / SIGTERM handlers for the run
+  bool progress = true;         // on stderr, only when it is a terminal and the run exceeds 1 s
+  bool handle_signals = true;   // install SIGINT / SIGTERM handlers for the run
   std::ostream* log = nullptr;  // warnings and the summary; std::cerr when null
 };
 
@@ -26,8 +26,8 @@ struct EdgeStats {
 
 struct RunResult {
   bool ok = true;
-  bool stopped = false;     // ended by a stop request
-  std::string error;        // the failing stage and packet, when !ok
+  bool stopped = false;  // ended by a stop request
+  std::string error;     // the failing stage and packet, when !ok
   std::vector<EdgeStats> edges;
   uint64_t source_packets = 0;
   uint64_t warnings = 0;

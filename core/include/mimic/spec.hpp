@@ -16,10 +16,10 @@ namespace mimic {
 struct ParamSpec {
   std::string name;
   ParamType type = ParamType::real;
-  ParamValue default_value;  // monostate: no default
-  bool required = false;     // no default, must be given
-  std::string unit;          // "mm", "s", "px", "deg", "mm/s", ...
-  std::optional<double> min, max;  // inclusive, for integer, real and real_list
+  ParamValue default_value;          // monostate: no default
+  bool required = false;             // no default, must be given
+  std::string unit;                  // "mm", "s", "px", "deg", "mm/s", ...
+  std::optional<double> min, max;    // inclusive, for integer, real and real_list
   std::vector<std::string> choices;  // for choice
   std::string resource_kind;         // for resource
   std::string doc;
@@ -30,10 +30,23 @@ struct ParamSpec {
 class ParamRef {
  public:
   explicit ParamRef(ParamSpec& p) : p_(&p) {}
-  ParamRef& unit(std::string u) { p_->unit = std::move(u); return *this; }
-  ParamRef& range(double lo, double hi) { p_->min = lo; p_->max = hi; return *this; }
-  ParamRef& at_least(double lo) { p_->min = lo; return *this; }
-  ParamRef& doc(std::string d) { p_->doc = std::move(d); return *this; }
+  ParamRef& unit(std::string u) {
+    p_->unit = std::move(u);
+    return *this;
+  }
+  ParamRef& range(double lo, double hi) {
+    p_->min = lo;
+    p_->max = hi;
+    return *this;
+  }
+  ParamRef& at_least(double lo) {
+    p_->min = lo;
+    return *this;
+  }
+  ParamRef& doc(std::string d) {
+    p_->doc = std::move(d);
+    return *this;
+  }
 
  private:
   ParamSpec* p_;
@@ -78,8 +91,14 @@ enum class StageRole : uint8_t {
 
 class StageSpec : public ParamListSpec {
  public:
-  StageSpec& name(std::string n) { name_ = std::move(n); return *this; }
-  StageSpec& doc(std::string d) { doc_ = std::move(d); return *this; }
+  StageSpec& name(std::string n) {
+    name_ = std::move(n);
+    return *this;
+  }
+  StageSpec& doc(std::string d) {
+    doc_ = std::move(d);
+    return *this;
+  }
 
   template <typename T>
   StageSpec& input(std::string port, std::string doc = {}) {
@@ -112,8 +131,14 @@ class StageSpec : public ParamListSpec {
 
 class ResourceSpec : public ParamListSpec {
  public:
-  ResourceSpec& kind(std::string k) { kind_ = std::move(k); return *this; }
-  ResourceSpec& doc(std::string d) { doc_ = std::move(d); return *this; }
+  ResourceSpec& kind(std::string k) {
+    kind_ = std::move(k);
+    return *this;
+  }
+  ResourceSpec& doc(std::string d) {
+    doc_ = std::move(d);
+    return *this;
+  }
   const std::string& kind() const { return kind_; }
   const std::string& doc() const { return doc_; }
 

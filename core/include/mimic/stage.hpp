@@ -30,7 +30,7 @@ class Emitter {
 };
 
 struct Input {
-  int port = 0;           // index into StageSpec::inputs()
+  int port = 0;  // index into StageSpec::inputs()
   const std::string* port_name = nullptr;
   const Packet& packet;
 };

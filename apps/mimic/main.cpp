@@ -1,0 +1,261 @@
+// The `mimic` command: run, validate, plugins, describe.
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <mimic/pipeline.hpp>
+#include <mimic/plugin.hpp>
+#include <mimic/registry.hpp>
+#include <mimic/runtime.hpp>
+#include <mimic/version.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailed = 1;   // failure while running
+constexpr int kExitInvalid = 2;  // invalid pipeline or arguments
+
+const char* kUsage = R"(mimic — program industrial robots by demonstration
+
+usage:
+  mimic run FILE [--set NAME.key=value]... [--quiet]   run a pipeline
+  mimic validate FILE [--set NAME.key=value]...        check a pipeline without running it
+  mimic plugins [--broken]                             list plugins and their stage kinds
+  mimic describe KIND                                  ports and parameters of a stage kind
+                                                       (or the fields of a resource kind)
+  mimic --help | --version
+
+options:
+  --set NAME.key=value   override a stage parameter or a resource field; NAME.plugin=KIND swaps
+                         the stage kind behind a stage (e.g. --set writer.plugin=abb_rapid)
+  --plugin-path DIR      also look for plugins in DIR (before $MIMIC_PLUGIN_PATH and the
+                         built-in plugin folder); may be repeated
+  --quiet                no progress display
+  --broken               list the plugins that were refused, and why
+
+FILE may also name a shipped pipeline (e.g. demo.yaml). Exit status: 0 success, 2 invalid
+pipeline or arguments, 1 failure while running.
+)";
+
+struct Args {
+  std::string command;
+  std::vector<std::string> positional;
+  std::vector<mimic::Override> overrides;
+  std::vector<fs::path> plugin_dirs;
+  bool quiet = false, broken = false;
+};
+
+int usage_error(const std::string& message) {
+  std::cerr << "mimic: " << message << "\n(see mimic --help)\n";
+  return kExitInvalid;
+}
+
+std::string param_default(const mimic::ParamSpec& p) {
+  if (p.required) return "(required)";
+  if (std::holds_alternative<std::monostate>(p.default_value)) return "(unset)";
+  std::string v = mimic::format_value(p.default_value);
+  return v.empty() ? "\"\"" : v;
+}
+
+std::string param_constraint(const mimic::ParamSpec& p) {
+  std::ostringstream os;
+  os.precision(10);
+  if (p.type == mimic::ParamType::choice) {
+    for (size_t i = 0; i < p.choices.size(); ++i) os << (i ? " | " : "") << p.choices[i];
+  } else if (p.type == mimic::ParamType::resource) {
+    os << "kind " << p.resource_kind;
+  } else if (p.min && p.max) {
+    os << "[" << *p.min << ", " << *p.max << "]";
+  } else if (p.min) {
+    os << ">= " << *p.min;
+  } else if (p.max) {
+    os << "<= " << *p.max;
+  }
+  return os.str();
+}
+
+void print_params(const std::vector<mimic::ParamSpec>& params) {
+  if (params.empty()) {
+    std::cout << "  (none)\n";
+    return;
+  }
+  for (const auto& p : params) {
+    std::cout << "  " << std::left << std::setw(22) << p.name << std::setw(16)
+              << mimic::to_string(p.type) << " default " << param_default(p);
+    if (!p.unit.empty()) std::cout << " " << p.unit;
+    std::string c = param_constraint(p);
+    if (!c.empty()) std::cout << "  (" << c << ")";
+    std::cout << "\n";
+    if (!p.doc.empty()) std::cout << "      " << p.doc << "\n";
+  }
+}
+
+void print_ports(const std::vector<mimic::PortSpec>& ports) {
+  if (ports.empty()) std::cout << "  (none)\n";
+  for (const auto& p : ports) {
+    std::cout << "  " << std::left << std::setw(22) << p.name << std::setw(16) << p.type
+              << (p.optional ? " (optional)" : "");
+    if (!p.doc.empty()) std::cout << " " << p.doc;
+    std::cout << "\n";
+  }
+}
+
+int cmd_describe(const Args& a) {
+  if (a.positional.size() != 1) return usage_error("describe takes one stage kind");
+  mimic::Registry registry(a.plugin_dirs);
+  const std::string& kind = a.positional[0];
+  if (const auto* f = registry.require_stage(kind)) {
+    const auto& s = f->spec;
+    std::cout << s.name() << " — " << s.doc() << "\n"
+              << "  " << (s.role == mimic::StageRole::source ? "source" : "stage") << ", from "
+              << f->plugin_file << "\n\ninputs:\n";
+    print_ports(s.inputs());
+    std::cout << "\noutputs:\n";
+    print_ports(s.outputs());
+    std::cout << "\nparameters:\n";
+    print_params(s.params());
+    return kExitOk;
+  }
+  if (const auto* f = registry.require_resource(kind)) {
+    std::cout << f->spec.kind() << " — " << f->spec.doc() << "\n  resource kind, from "
+              << f->plugin_file << "\n\nfields:\n";
+    print_params(f->spec.params());
+    return kExitOk;
+  }
+  std::cerr << "mimic: no stage or resource kind '" << kind << "'";
+  auto names = registry.stage_names();
+  auto resources = registry.resource_names();
+  names.insert(names.end(), resources.begin(), resources.end());
+  auto close = mimic::closest_names(kind, names);
+  if (!close.empty()) std::cerr << "; did you mean '" << close.front() << "'?";
+  std::cerr << "\n(see mimic plugins)\n";
+  return kExitInvalid;
+}
+
+int cmd_plugins(const Args& a) {
+  mimic::Registry registry(a.plugin_dirs);
+  registry.load_all();
+  if (a.broken) {
+    if (registry.refused().empty()) std::cout << "no plugin was refused\n";
+    for (const auto& r : registry.refused()) std::cout << r.reason << "\n";
+    return kExitOk;
+  }
+  std::cout << "search path:";
+  for (const auto& d : registry.search_path()) std::cout << " " << d.string();
+  std::cout << "\n\n";
+  for (const auto& p : registry.loaded()) {
+    std::cout << p.name << " — " << p.doc << "\n  " << p.file << "\n";
+    for (const auto& s : p.stages)
+      std::cout << "    " << std::left << std::setw(24) << s << registry.find_stage(s)->spec.doc()
+                << "\n";
+    for (const auto& r : p.resources)
+      std::cout << "    " << std::left << std::setw(24) << r << "(resource) "
+                << registry.find_resource(r)->spec.doc() << "\n";
+  }
+  std::cout << "built in: resource kinds";
+  for (const auto& r : registry.resource_names())
+    if (registry.find_resource(r)->plugin_file.rfind("libmimic", 0) == 0) std::cout << " " << r;
+  std::cout << "\n";
+  if (!registry.refused().empty())
+    std::cout << "\n"
+              << registry.refused().size()
+              << " plugin file(s) refused; see mimic plugins --broken\n";
+  return kExitOk;
+}
+
+fs::path find_pipeline(const std::string& given) {
+  fs::path p(given);
+  std::error_code ec;
+  if (fs::exists(p, ec) || p.is_absolute()) return p;
+  for (const fs::path& candidate :
+       {mimic::builtin_pipeline_dir() / p, mimic::builtin_pipeline_dir() / (given + ".yaml")})
+    if (fs::exists(candidate, ec)) return candidate;
+  return p;
+}
+
+int cmd_validate_or_run(const Args& a, bool run) {
+  if (a.positional.size() != 1)
+    return usage_error(std::string(run ? "run" : "validate") + " takes one pipeline file");
+  fs::path file = find_pipeline(a.positional[0]);
+  mimic::Registry registry(a.plugin_dirs);
+  mimic::Diagnostics diag;
+  mimic::Pipeline pipeline = mimic::load_pipeline(file, a.overrides, registry, diag);
+  if (!diag.ok()) {
+    diag.print(std::cerr);
+    return kExitInvalid;
+  }
+  if (!run) {
+    std::cout << file.string() << ": valid (" << pipeline.stages.size() << " stages, "
+              << pipeline.resources.size() << " resources)\n";
+    return kExitOk;
+  }
+  mimic::RunOptions options;
+  options.progress = !a.quiet;
+  mimic::RunResult result = mimic::run_pipeline(pipeline, options);
+  if (!result.ok) {
+    std::cerr << "mimic: " << result.error << "\n";
+    return kExitFailed;
+  }
+  if (result.stopped && !a.quiet)
+    std::cerr << "mimic: stopped on request; every stage finished and wrote its outputs\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) {
+    std::cerr << kUsage;
+    return kExitInvalid;
+  }
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& s = args[i];
+    auto value = [&](const char* opt) -> const std::string* {
+      if (i + 1 >= args.size()) return nullptr;
+      (void)opt;
+      return &args[++i];
+    };
+    if (s == "--help" || s == "-h") {
+      std::cout << kUsage;
+      return kExitOk;
+    } else if (s == "--version") {
+      std::cout << "mimic " << MIMIC_VERSION_STRING << " (plugin ABI " << MIMIC_ABI_MAJOR << "."
+                << MIMIC_ABI_MINOR << ", " << MIMIC_TOOLCHAIN << ")\n";
+      return kExitOk;
+    } else if (s == "--set" || s.rfind("--set=", 0) == 0) {
+      const std::string* v = s == "--set" ? value("--set") : nullptr;
+      std::string text = v ? *v : s.substr(6);
+      if (s == "--set" && !v) return usage_error("--set needs NAME.key=value");
+      mimic::Override o;
+      std::string why;
+      if (!mimic::parse_override(text, o, why)) return usage_error(why);
+      a.overrides.push_back(o);
+    } else if (s == "--plugin-path") {
+      const std::string* v = value("--plugin-path");
+      if (!v) return usage_error("--plugin-path needs a directory");
+      a.plugin_dirs.emplace_back(*v);
+    } else if (s == "--quiet" || s == "-q") {
+      a.quiet = true;
+    } else if (s == "--broken") {
+      a.broken = true;
+    } else if (!s.empty() && s[0] == '-') {
+      return usage_error("unknown option '" + s + "'");
+    } else if (a.command.empty()) {
+      a.command = s;
+    } else {
+      a.positional.push_back(s);
+    }
+  }
+  if (a.command == "run") return cmd_validate_or_run(a, true);
+  if (a.command == "validate") return cmd_validate_or_run(a, false);
+  if (a.command == "plugins") return cmd_plugins(a);
+  if (a.command == "describe") return cmd_describe(a);
+  return usage_error("unknown command '" + a.command + "'");
+}

@@ -1,0 +1,346 @@
+#include "mimic/runtime.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <deque>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+namespace mimic {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signals{0};
+
+extern "C" void on_stop_signal(int) {
+  // First signal: stop the demonstration (sources stop, every stage finishes, outputs are
+  // written). Second: the user really means it.
+  if (g_signals.fetch_add(1) >= 1) {
+    const char msg[] = "\nmimic: second interrupt, aborting without writing outputs\n";
+    ssize_t ignored = write(STDERR_FILENO, msg, sizeof msg - 1);
+    (void)ignored;
+    _exit(130);
+  }
+  g_stop.store(true);
+}
+
+// Frames, blobs and candidates may be dropped on a live source's edges; poses, trajectories and
+// programs never are.
+bool droppable(std::string_view type) {
+  return type == "frames" || type == "blobs" || type == "candidates";
+}
+
+struct Item {
+  int port = 0;
+  int edge = 0;
+  bool eos = false;
+  Packet packet;
+};
+
+struct Edge {
+  int to = 0;  // node index
+  int to_port = 0;
+  bool drop = false;
+  EdgeStats stats;
+};
+
+class InQueue {
+ public:
+  explicit InQueue(size_t capacity) : capacity_(capacity) {}
+
+  void push(Item item, Edge& edge) {
+    std::unique_lock lock(mu_);
+    if (edge.drop && !item.eos) {
+      while (items_.size() >= capacity_) {
+        auto it = std::find_if(items_.begin(), items_.end(),
+                               [&](const Item& i) { return i.edge == item.edge && !i.eos; });
+        if (it == items_.end()) break;
+        items_.erase(it);
+        ++edge.stats.dropped;
+      }
+    }
+    not_full_.wait(lock, [&] { return items_.size() < capacity_; });
+    if (!item.eos) ++edge.stats.delivered;
+    items_.push_back(std::move(item));
+    edge.stats.high_water = std::max(edge.stats.high_water, items_.size());
+    not_empty_.notify_one();
+  }
+
+  Item pop() {
+    std::unique_lock lock(mu_);
+    not_empty_.wait(lock, [&] { return !items_.empty(); });
+    Item item = std::move(items_.front());
+    items_.pop_front();
+    not_full_.notify_one();
+    return item;
+  }
+
+ private:
+  size_t capacity_;
+  std::mutex mu_;
+  std::condition_variable not_empty_, not_full_;
+  std::deque<Item> items_;
+};
+
+struct Node;
+
+struct Shared {
+  std::vector<std::unique_ptr<Node>> nodes;
+  std::vector<Edge> edges;
+  std::mutex mu;  // guards `error`, `warnings`, the log
+  std::string error;
+  uint64_t warnings = 0;
+  std::ostream* log = nullptr;
+  std::atomic<uint64_t> source_packets{0};
+};
+
+struct Node : Emitter {
+  Shared* shared = nullptr;
+  const PipelineStage* stage = nullptr;
+  std::unique_ptr<Stage> instance;
+  std::unique_ptr<InQueue> queue;
+  std::vector<std::vector<int>> out_edges;  // per output port: edge indices
+  int in_edges = 0;
+  bool is_source = false;
+  bool failed = false;
+  uint64_t warned = 0;
+
+  void emit(int port, Packet p) override {
+    if (port < 0 || port >= static_cast<int>(out_edges.size()))
+      throw std::logic_error("emitted on output port " + std::to_string(port) +
+                             ", which is not declared");
+    if (is_source) shared->source_packets.fetch_add(1);
+    for (int e : out_edges[port]) {
+      Edge& edge = shared->edges[e];
+      shared->nodes[edge.to]->queue->push(Item{edge.to_port, e, false, p}, edge);
+    }
+  }
+
+  void warn(const std::string& message) override {
+    std::lock_guard lock(shared->mu);
+    ++shared->warnings;
+    // The first few of each stage are printed; the rest are counted in the summary.
+    if (++warned <= 20)
+      *shared->log << "\rwarning: stage '" << stage->name << "' (" << stage->kind
+                   << "): " << message << '\n';
+  }
+
+  void fail(const std::string& where, const std::exception* e) {
+    failed = true;
+    g_stop.store(true);
+    std::lock_guard lock(shared->mu);
+    if (shared->error.empty())
+      shared->error = "stage '" + stage->name + "' (" + stage->kind + ") failed " + where + ": " +
+                      (e ? e->what() : "unknown exception");
+  }
+
+  void end_outputs() {
+    for (const auto& port : out_edges)
+      for (int e : port) {
+        Edge& edge = shared->edges[e];
+        shared->nodes[edge.to]->queue->push(Item{edge.to_port, e, true, {}}, edge);
+      }
+  }
+
+  void finish_stage() {
+    if (failed) return;
+    try {
+      instance->finish(*this);
+    } catch (const std::exception& e) {
+      fail("at end of stream", &e);
+    } catch (...) {
+      fail("at end of stream", nullptr);
+    }
+  }
+
+  void run_source() {
+    auto* source = static_cast<Source*>(instance.get());
+    int64_t last_frame = -1;
+    while (!g_stop.load()) {
+      try {
+        if (!source->produce(*this)) break;
+      } catch (const std::exception& e) {
+        fail("while producing" +
+                 (last_frame >= 0 ? " after frame " + std::to_string(last_frame) : std::string()),
+             &e);
+        break;
+      } catch (...) {
+        fail("while producing", nullptr);
+        break;
+      }
+      ++last_frame;
+    }
+    finish_stage();
+    end_outputs();
+  }
+
+  void run_stage() {
+    int ended = 0;
+    while (ended < in_edges) {
+      Item item = queue->pop();
+      if (item.eos) {
+        ++ended;
+        continue;
+      }
+      if (failed) continue;  // keep draining so that upstream never blocks on us
+      const std::string& port_name = stage->factory->spec.inputs()[item.port].name;
+      try {
+        instance->process(Input{item.port, &port_name, item.packet}, *this);
+      } catch (const std::exception& e) {
+        fail("on " + item.packet.describe() + " at input '" + port_name + "'", &e);
+      } catch (...) {
+        fail("on " + item.packet.describe() + " at input '" + port_name + "'", nullptr);
+      }
+    }
+    finish_stage();
+    end_outputs();
+  }
+};
+
+}  // namespace
+
+void request_stop() { g_stop.store(true); }
+
+RunResult run_pipeline(const Pipeline& pipeline, const RunOptions& options) {
+  RunResult result;
+  Shared shared;
+  shared.log = options.log ? options.log : &std::cerr;
+  g_stop.store(false);
+  g_signals.store(0);
+
+  Resources resources;
+  for (const auto& r : pipeline.resources) resources.add(r.name, r.value);
+
+  // Live (drop_oldest) sources make every droppable edge downstream of them lossy.
+  std::vector<bool> live(pipeline.stages.size(), false);
+  for (size_t i = 0; i < pipeline.stages.size(); ++i) {
+    const auto& s = pipeline.stages[i];
+    live[i] = s.factory->spec.role == StageRole::source && s.policy == SourcePolicy::drop_oldest;
+    for (const auto& c : s.inputs) live[i] = live[i] || live[c.from_stage_index];
+  }
+
+  for (size_t i = 0; i < pipeline.stages.size(); ++i) {
+    const auto& s = pipeline.stages[i];
+    auto node = std::make_unique<Node>();
+    node->shared = &shared;
+    node->stage = &s;
+    node->spec = &s.factory->spec;
+    node->is_source = s.factory->spec.role == StageRole::source;
+    node->queue = std::make_unique<InQueue>(static_cast<size_t>(s.queue_capacity));
+    node->out_edges.resize(s.factory->spec.outputs().size());
+    node->in_edges = static_cast<int>(s.inputs.size());
+    shared.nodes.push_back(std::move(node));
+  }
+  for (size_t i = 0; i < pipeline.stages.size(); ++i)
+    for (const auto& c : pipeline.stages[i].inputs) {
+      Edge e;
+      e.to = static_cast<int>(i);
+      e.to_port = c.port_index;
+      const auto& from = pipeline.stages[c.from_stage_index];
+      e.drop = live[c.from_stage_index] &&
+               droppable(from.factory->spec.outputs()[c.from_port_index].type);
+      e.stats.from = c.from_stage + "." + c.from_port;
+      e.stats.to = pipeline.stages[i].name + "." + c.port;
+      shared.edges.push_back(e);
+      shared.nodes[c.from_stage_index]->out_edges[c.from_port_index].push_back(
+          static_cast<int>(shared.edges.size() - 1));
+    }
+
+  // Build every stage before any runs: a stage that cannot start (a file it cannot open) stops
+  // the run before a single frame is produced.
+  for (auto& node : shared.nodes) {
+    StageContext ctx;
+    ctx.name = node->stage->name;
+    ctx.spec = &node->stage->factory->spec;
+    ctx.params = node->stage->params;
+    ctx.resources = &resources;
+    ctx.stop_requested = &g_stop;
+    try {
+      node->instance = node->stage->factory->create(ctx);
+    } catch (const std::exception& e) {
+      result.ok = false;
+      result.error = "stage '" + node->stage->name + "' (" + node->stage->kind +
+                     ") could not start: " + e.what();
+      return result;
+    }
+  }
+
+  struct sigaction old_int {
+  }, old_term{};
+  if (options.handle_signals) {
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::thread> threads;
+  for (auto& node : shared.nodes) {
+    Node* n = node.get();
+    threads.emplace_back([n] { n->is_source ? n->run_source() : n->run_stage(); });
+  }
+
+  // Progress on a terminal, for runs over a second.
+  std::mutex progress_mu;
+  std::condition_variable progress_cv;
+  bool done = false, printed = false;
+  std::thread progress;
+  if (options.progress && isatty(STDERR_FILENO)) {
+    progress = std::thread([&] {
+      std::unique_lock lock(progress_mu);
+      while (!progress_cv.wait_for(lock, std::chrono::milliseconds(250), [&] { return done; })) {
+        double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (elapsed < 1.0) continue;
+        uint64_t frames = shared.source_packets.load();
+        std::lock_guard log_lock(shared.mu);
+        std::fprintf(stderr, "\rmimic: %llu packets from sources, %.1f/s, %.1f s elapsed   ",
+                     static_cast<unsigned long long>(frames), frames / elapsed, elapsed);
+        std::fflush(stderr);
+        printed = true;
+      }
+    });
+  }
+
+  for (auto& t : threads) t.join();
+  if (progress.joinable()) {
+    {
+      std::lock_guard lock(progress_mu);
+      done = true;
+    }
+    progress_cv.notify_all();
+    progress.join();
+    if (printed) std::fprintf(stderr, "\n");
+  }
+  if (options.handle_signals) {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  }
+
+  result.stopped = g_signals.load() > 0;
+  result.error = shared.error;
+  result.ok = shared.error.empty();
+  result.source_packets = shared.source_packets.load();
+  result.warnings = shared.warnings;
+  for (const auto& e : shared.edges) {
+    result.edges.push_back(e.stats);
+    if (e.stats.dropped)
+      *shared.log << "note: " << e.stats.from << " -> " << e.stats.to << ": " << e.stats.dropped
+                  << " packets dropped (live source, policy drop_oldest)\n";
+  }
+  for (const auto& node : shared.nodes)
+    if (node->warned > 20)
+      *shared.log << "note: stage '" << node->stage->name << "' gave " << node->warned
+                  << " warnings; the first 20 were shown\n";
+  return result;
+}
+
+}  // namespace mimic

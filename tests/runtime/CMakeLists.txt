@@ -1,0 +1,14 @@
+mimic_add_test(runtime_tests SOURCES loader_test.cpp pipeline_test.cpp runtime_test.cpp
+  harness_test.cpp)
+add_dependencies(runtime_tests mimic_test_plugins mimic_cli)
+target_compile_definitions(runtime_tests PRIVATE
+  MIMIC_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test-plugins"
+  MIMIC_BAD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/bad-plugins"
+  MIMIC_TEST_PIPELINES="${CMAKE_CURRENT_SOURCE_DIR}/pipelines")
+
+# Install into a temporary prefix, build the example plugin against the installed package, run
+# a pipeline that loads it (from --plugin-path and from MIMIC_PLUGIN_PATH).
+add_test(NAME out_of_tree_plugin
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_plugin.sh ${CMAKE_BINARY_DIR}
+          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-plugins)
+set_tests_properties(out_of_tree_plugin PROPERTIES TIMEOUT 900)

@@ -1,0 +1,4 @@
+# expect: 4:3: stage 'source' has no 'plugin' key
+version: 1
+stages:
+  source: {count: 3}
