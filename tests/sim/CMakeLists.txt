@@ -2,3 +2,4 @@
 mimic_add_test(sim_camera SOURCES test_camera.cpp LIBRARIES ${OpenCV_LIBS})
 mimic_add_test(sim_rig_calibration SOURCES test_rig_calibration.cpp)
 mimic_add_test(sim_marker_model SOURCES test_marker_model.cpp)
+mimic_add_test(sim_synthetic_rig SOURCES test_synthetic_rig.cpp LIBRARIES synthetic_rig_algo ${OpenCV_LIBS})
