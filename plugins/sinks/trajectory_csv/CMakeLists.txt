@@ -1,0 +1,1 @@
+mimic_add_plugin(trajectory_csv SOURCES plugin.cpp)

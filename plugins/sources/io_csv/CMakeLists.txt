@@ -1,0 +1,1 @@
+mimic_add_plugin(io_csv SOURCES plugin.cpp)

@@ -1,0 +1,35 @@
+// `io_csv`: a recorded I/O CSV (t,signal,value) as an I/O event stream (issue 5 point 1).
+#include <mimic/plugin.hpp>
+#include <mimic/trajectory_io.hpp>
+
+namespace {
+
+class IoCsv : public mimic::Source {
+ public:
+  static void declare(mimic::StageSpec& s) {
+    s.name("io_csv").doc("reads an I/O CSV: t,signal,value (s, name, 0/1 for digital signals)");
+    s.output<mimic::IoEvent>("events");
+    s.required("path", mimic::ParamType::path).doc("the I/O CSV file");
+  }
+  explicit IoCsv(const mimic::StageContext& ctx) : path_(ctx.params.string("path")) {}
+  bool produce(mimic::Emitter& out) override {
+    if (!loaded_) {
+      events_ = mimic::read_io_csv(path_);
+      loaded_ = true;
+    }
+    if (next_ >= events_.size()) return false;
+    const auto& e = events_[next_++];
+    out.emit("events", mimic::Packet::make(e, -1, e.t_s));
+    return next_ < events_.size();
+  }
+
+ private:
+  std::string path_;
+  std::vector<mimic::IoEvent> events_;
+  size_t next_ = 0;
+  bool loaded_ = false;
+};
+
+}  // namespace
+
+MIMIC_PLUGIN("io_csv", "I/O CSV file source") { registrar.add_stage<IoCsv>(); }

@@ -1,0 +1,1 @@
+mimic_add_plugin(pose_csv SOURCES plugin.cpp)

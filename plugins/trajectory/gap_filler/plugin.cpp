@@ -1,0 +1,40 @@
+// `gap_filler`: bridges short tracking gaps (linear position, Slerp orientation) and splits the
+// path at long ones, reporting their time spans (issue 5 point 2).
+#include <mimic/plugin.hpp>
+
+#include "gap_fill.hpp"
+
+namespace {
+
+class GapFiller : public mimic::Stage {
+ public:
+  static void declare(mimic::StageSpec& s) {
+    s.name("gap_filler")
+        .doc(
+            "fills gaps of lost poses up to max_gap_s (linear position, Slerp orientation); a "
+            "longer gap splits the path and is reported with its span");
+    s.input<mimic::Trajectory>("trajectory");
+    s.output<mimic::Trajectory>("trajectory");
+    s.real("max_gap_s", 0.5).unit("s").range(0, 3600).doc("longest gap that is bridged");
+    s.real("period_s", 0).unit("s").range(0, 10).doc("sample period; 0 = median time step");
+  }
+  explicit GapFiller(const mimic::StageContext& ctx) {
+    opt_.max_gap_s = ctx.params.real("max_gap_s");
+    opt_.period_s = ctx.params.real("period_s");
+  }
+  void process(const mimic::Input& in, mimic::Emitter& out) override {
+    std::vector<std::string> warnings;
+    auto tr = mimic::trajectory::fill_gaps(in.packet.get<mimic::Trajectory>(), opt_, warnings);
+    for (const auto& w : warnings) out.warn(w);
+    out.emit("trajectory", mimic::Packet::make(std::move(tr), in.packet.frame(), in.packet.t_s()));
+  }
+
+ private:
+  mimic::trajectory::GapFillOptions opt_;
+};
+
+}  // namespace
+
+MIMIC_PLUGIN("gap_filler", "bridges short tracking gaps, splits at long ones") {
+  registrar.add_stage<GapFiller>();
+}

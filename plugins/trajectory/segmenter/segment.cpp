@@ -1,0 +1,467 @@
+#include "segment.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <map>
+#include <stdexcept>
+
+#include "mimic/geometry/line_fit.hpp"
+#include "mimic/geometry/quaternion_interp.hpp"
+
+namespace mimic::trajectory {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string strf(const char* f, ...) __attribute__((format(printf, 1, 2)));
+std::string strf(const char* f, ...) {
+  char buf[512];
+  va_list ap;
+  va_start(ap, f);
+  std::vsnprintf(buf, sizeof buf, f, ap);
+  va_end(ap);
+  return buf;
+}
+
+struct Node {
+  double t_s;
+  Eigen::Vector3d p;  // TCP in the base frame
+  Eigen::Quaterniond q;
+  double speed_mm_s;        // the sample's own speed (for SpeedSource::carried)
+  std::vector<IoEvent> io;  // I/O actions right after reaching this node
+};
+
+// The envelope check of issue 5 point 8 on one position.
+bool check_envelope(const RobotCell& robot, Eigen::Vector3d& p, double t_s, const char* what,
+                    SegmentReport& rep) {
+  if (robot.inside(p)) return true;
+  const Eigen::Vector3d lo = robot.envelope_min_mm(), hi = robot.envelope_max_mm();
+  if (robot.envelope_policy == EnvelopePolicy::fail) {
+    for (int k = 0; k < 3; ++k) {
+      const char axis = "xyz"[k];
+      if (p[k] < lo[k] || p[k] > hi[k] || !std::isfinite(p[k]))
+        throw std::runtime_error(
+            strf("the path leaves the robot envelope at t = %.3f s (%s): position (%.1f, %.1f, "
+                 "%.1f) mm, "
+                 "%c = %.1f mm is %s the limit %.1f mm (workspace %.1f..%.1f mm + margin %.1f mm); "
+                 "set envelope: clip on the robot resource to clip such samples instead",
+                 t_s, what, p.x(), p.y(), p.z(), axis, p[k], p[k] < lo[k] ? "below" : "above",
+                 p[k] < lo[k] ? lo[k] : hi[k], robot.workspace_min_mm[k], robot.workspace_max_mm[k],
+                 robot.margin_mm));
+    }
+  }
+  p = p.cwiseMax(lo).cwiseMin(hi);
+  ++rep.clipped_positions;
+  return false;
+}
+
+Eigen::Vector3d unit_or_zero(const Eigen::Vector3d& v) {
+  const double n = v.norm();
+  return n > 1e-12 ? Eigen::Vector3d(v / n) : Eigen::Vector3d::Zero();
+}
+
+// A target of one move and the demonstration interval it belongs to (for the speeds).
+struct Target {
+  Eigen::Vector3d p;
+  Eigen::Quaterniond q;
+  double t_s;
+  double carried_speed;
+  double blend_mm;
+  bool compensation;
+  int interval;  // moves of one interval share its demonstration time
+};
+
+class Builder {
+ public:
+  Builder(const RobotCell& robot, const SegmentOptions& opt, SegmentReport& rep, MotionPlan& plan)
+      : robot_(robot), opt_(opt), rep_(rep), plan_(plan) {}
+
+  void approach(const Node& n) {
+    LinearMove m;
+    m.position_mm = n.p;
+    m.orientation = n.q;
+    m.speed_mm_s = std::min(opt_.approach_speed_mm_s, robot_.max_tcp_speed_mm_s);
+    m.t_s = n.t_s;
+    m.segment = -1;
+    push_move(m);
+    at_ = n.p;
+  }
+
+  // A motion segment over the nodes [a, b] (the robot is at node a already).
+  void motion(const std::vector<Node>& nodes, size_t a, size_t b, bool bridge = false) {
+    PlanSegment seg;
+    seg.kind = PlanSegment::Kind::motion;
+    seg.begin_s = nodes[a].t_s;
+    seg.end_s = nodes[b].t_s;
+    seg.first_step = int(plan_.steps.size());
+    const int seg_index = int(plan_.segments.size());
+    // Vertices: indices into nodes, and their positions (lines: on the fitted lines).
+    std::vector<size_t> idx;
+    std::vector<Eigen::Vector3d> pos;
+    if (opt_.mode == SegmentMode::lines && !bridge && b - a >= 2) {
+      double len = 0;
+      for (size_t i = a + 1; i <= b; ++i) len += (nodes[i].p - nodes[i - 1].p).norm();
+      const double dur = std::max(1e-9, nodes[b].t_s - nodes[a].t_s);
+      const double scale =
+          opt_.time_scale_mm_per_s > 0 ? opt_.time_scale_mm_per_s : std::max(1.0, len / dur);
+      std::vector<Vector4d> pts(b - a + 1);
+      for (size_t i = a; i <= b; ++i)
+        pts[i - a] << nodes[i].p, (nodes[i].t_s - nodes[a].t_s) * scale;
+      const auto breaks = recursive_line_breaks(pts, opt_.line_tolerance_mm);
+      std::vector<Line4> lines;
+      for (size_t k = 0; k + 1 < breaks.size(); ++k)
+        lines.push_back(fit_line(
+            std::span<const Vector4d>(pts).subspan(breaks[k], breaks[k + 1] - breaks[k] + 1)));
+      for (size_t k = 1; k < breaks.size(); ++k) {
+        const size_t i = breaks[k];
+        idx.push_back(a + i);
+        if (k + 1 == breaks.size()) {
+          pos.push_back(nodes[a + i].p);  // segment ends stay exact (I/O switch points, stops)
+        } else {  // the corner: mean of the projections onto both lines (eq. 4.25)
+          const Line4& l0 = lines[k - 1];
+          const Line4& l1 = lines[k];
+          const Vector4d p0 = l0.at(l0.parameter_of(pts[i])), p1 = l1.at(l1.parameter_of(pts[i]));
+          pos.push_back(0.5 * (p0.head<3>() + p1.head<3>()));
+        }
+      }
+    } else {
+      Eigen::Vector3d last = at_;
+      for (size_t i = a + 1; i <= b; ++i) {
+        if (i < b && (nodes[i].p - last).norm() < opt_.min_move_mm) continue;  // merged
+        idx.push_back(i);
+        pos.push_back(nodes[i].p);
+        last = nodes[i].p;
+      }
+    }
+    // Targets with tolerance compensation (eq. 4.37) at interior vertices that turn.
+    std::vector<Target> targets;
+    const double tol = opt_.tolerance_mm;
+    const double cos_min = std::cos(opt_.compensation_angle_deg * kPi / 180.0);
+    Eigen::Vector3d prev = at_;
+    for (size_t k = 0; k < idx.size(); ++k) {
+      const Node& n = nodes[idx[k]];
+      const bool last = k + 1 == idx.size();
+      const Eigen::Vector3d din = unit_or_zero(pos[k] - prev);
+      const Eigen::Vector3d dout =
+          last ? Eigen::Vector3d::Zero() : unit_or_zero(pos[k + 1] - pos[k]);
+      const bool turns = !last && tol > 0 && din.squaredNorm() > 0 && dout.squaredNorm() > 0 &&
+                         din.dot(dout) < cos_min;
+      if (turns) {
+        // M' = M + tol (M_i - M_{i-1}) / |.|  and  M'' = M + tol (M_{i+1} - M_i) / |.|
+        targets.push_back({pos[k] + tol * din, n.q, n.t_s, n.speed_mm_s, tol, true, int(k)});
+        targets.push_back({pos[k] + tol * dout, n.q, n.t_s, n.speed_mm_s, tol, true, int(k + 1)});
+      } else {
+        targets.push_back({pos[k], n.q, n.t_s, n.speed_mm_s, last ? 0.0 : tol, false, int(k)});
+      }
+      prev = pos[k];
+    }
+    // Interval durations and lengths -> speeds (all moves of an interval share its time).
+    std::vector<double> dur(idx.size() + 1, 0.0), len(idx.size() + 1, 0.0);
+    double t_prev = nodes[a].t_s;
+    for (size_t k = 0; k < idx.size(); ++k) {
+      dur[k] = nodes[idx[k]].t_s - t_prev;
+      t_prev = nodes[idx[k]].t_s;
+    }
+    Eigen::Vector3d from = at_;
+    for (auto& tg : targets) {
+      check_envelope(robot_, tg.p, tg.t_s, tg.compensation ? "compensation point" : "move target",
+                     rep_);
+      len[size_t(tg.interval)] += (tg.p - from).norm();
+      from = tg.p;
+    }
+    from = at_;
+    for (const auto& tg : targets) {
+      LinearMove m;
+      m.position_mm = tg.p;
+      m.orientation = tg.q;
+      m.blend_mm = tg.blend_mm;
+      m.t_s = tg.t_s;
+      m.segment = seg_index;
+      m.compensation = tg.compensation;
+      const size_t iv = size_t(tg.interval);
+      double v =
+          opt_.speed == SpeedSource::carried ? tg.carried_speed : len[iv] / std::max(1e-9, dur[iv]);
+      if (len[iv] <= 1e-9) v = opt_.min_speed_mm_s;
+      m.speed_mm_s = limit_speed(v, tg.t_s, tg.p);
+      seg.length_mm += (tg.p - from).norm();
+      from = tg.p;
+      push_move(m);
+    }
+    at_ = from;
+    // I/O actions at the end node of the segment.
+    add_io(nodes[b]);
+    finish_segment(seg);
+  }
+
+  void stop(const std::vector<Node>& nodes, size_t a, size_t b) {
+    PlanSegment seg;
+    seg.kind = PlanSegment::Kind::stop;
+    seg.begin_s = nodes[a].t_s;
+    seg.end_s = nodes[b].t_s;
+    seg.first_step = int(plan_.steps.size());
+    PlanStep w;
+    w.kind = PlanStep::Kind::wait;
+    w.wait.duration_s = nodes[b].t_s - nodes[a].t_s;
+    plan_.steps.push_back(w);
+    add_io(nodes[b]);
+    ++rep_.stops;
+    finish_segment(seg);
+  }
+
+  void add_io(const Node& n) {
+    for (const auto& e : n.io) {
+      const int out = robot_.output_for(e.signal);
+      if (out < 0) {
+        if (unmapped_.insert({e.signal, 0}).second)
+          rep_.warnings.push_back("I/O signal '" + e.signal +
+                                  "' has no robot output in the robot resource's `outputs`: its "
+                                  "events are left out of the program");
+        ++rep_.unmapped_events;
+        continue;
+      }
+      PlanStep s;
+      s.kind = PlanStep::Kind::set_output;
+      s.set_output.output = out;
+      s.set_output.on = e.value > 0.5;
+      s.set_output.signal = e.signal;
+      s.set_output.t_s = e.t_s;
+      plan_.steps.push_back(s);
+    }
+  }
+
+ private:
+  double limit_speed(double v, double t_s, const Eigen::Vector3d& p) {
+    if (!std::isfinite(v) || v > robot_.max_tcp_speed_mm_s) {
+      if (robot_.envelope_policy == EnvelopePolicy::fail)
+        throw std::runtime_error(strf(
+            "the path is too fast at t = %.3f s: %.1f mm/s at (%.1f, %.1f, %.1f) mm is over the "
+            "robot's max_tcp_speed_mm_s = %.1f mm/s; set envelope: clip on the robot resource to "
+            "clip such moves instead",
+            t_s, v, p.x(), p.y(), p.z(), robot_.max_tcp_speed_mm_s));
+      ++rep_.clipped_speeds;
+      return robot_.max_tcp_speed_mm_s;
+    }
+    if (v < opt_.min_speed_mm_s) {
+      ++rep_.raised_speeds;
+      return opt_.min_speed_mm_s;
+    }
+    return v;
+  }
+  void push_move(const LinearMove& m) {
+    PlanStep s;
+    s.kind = PlanStep::Kind::move;
+    s.move = m;
+    plan_.steps.push_back(s);
+    ++rep_.moves;
+  }
+  void finish_segment(PlanSegment& seg) {
+    seg.end_step = int(plan_.steps.size());
+    seg.demo_duration_s = seg.end_s - seg.begin_s;
+    plan_.segments.push_back(seg);
+    plan_.segments.back().programmed_duration_s =
+        programmed_duration_s(plan_, plan_.segments.back());
+    if (seg.kind == PlanSegment::Kind::motion) ++rep_.motion_segments;
+  }
+
+  const RobotCell& robot_;
+  const SegmentOptions& opt_;
+  SegmentReport& rep_;
+  MotionPlan& plan_;
+  Eigen::Vector3d at_ = Eigen::Vector3d::Zero();
+  std::map<std::string, int> unmapped_;
+};
+
+// Inserts a node at every I/O event time (interpolated) and attaches the event to it.
+void attach_io(std::vector<Node>& nodes, std::vector<IoEvent> events) {
+  size_t i = 0;
+  std::vector<Node> out;
+  out.reserve(nodes.size() + events.size());
+  size_t e = 0;
+  for (i = 0; i < nodes.size(); ++i) {
+    while (e < events.size() && events[e].t_s < nodes[i].t_s - 1e-6 && !out.empty()) {
+      const Node& a = out.back();
+      const Node& b = nodes[i];
+      const double u = (events[e].t_s - a.t_s) / (b.t_s - a.t_s);
+      Node n;
+      n.t_s = events[e].t_s;
+      n.p = a.p + u * (b.p - a.p);
+      Eigen::Quaterniond qb = b.q;
+      if (a.q.dot(qb) < 0) qb.coeffs() = -qb.coeffs();
+      n.q = slerp(a.q, qb, u);
+      n.speed_mm_s = a.speed_mm_s + u * (b.speed_mm_s - a.speed_mm_s);
+      while (e < events.size() && std::abs(events[e].t_s - n.t_s) <= 1e-6)
+        n.io.push_back(events[e++]);
+      out.push_back(std::move(n));
+    }
+    out.push_back(nodes[i]);
+    while (e < events.size() && events[e].t_s <= nodes[i].t_s + 1e-6)
+      out.back().io.push_back(events[e++]);
+  }
+  for (; e < events.size(); ++e) out.back().io.push_back(events[e]);  // after the end
+  nodes = std::move(out);
+}
+
+}  // namespace
+
+double programmed_duration_s(const MotionPlan& plan, const PlanSegment& seg) {
+  Eigen::Vector3d at = Eigen::Vector3d::Zero();
+  bool have = false;
+  for (int i = seg.first_step - 1; i >= 0 && !have; --i)
+    if (plan.steps[size_t(i)].kind == PlanStep::Kind::move)
+      at = plan.steps[size_t(i)].move.position_mm, have = true;
+  double t = 0;
+  for (int i = seg.first_step; i < seg.end_step; ++i) {
+    const auto& s = plan.steps[size_t(i)];
+    if (s.kind == PlanStep::Kind::wait) t += s.wait.duration_s;
+    if (s.kind != PlanStep::Kind::move) continue;
+    if (have) t += (s.move.position_mm - at).norm() / std::max(1e-12, s.move.speed_mm_s);
+    at = s.move.position_mm;
+    have = true;
+  }
+  return t;
+}
+
+MotionPlan segment_trajectory(const Trajectory& tr, const RobotCell& robot,
+                              const SegmentOptions& opt, SegmentReport& rep) {
+  if (tr.sample_count() < 2)
+    throw std::runtime_error("the trajectory has " + std::to_string(tr.sample_count()) +
+                             " sample(s): at least 2 are needed to program a motion");
+  MotionPlan plan;
+  plan.name = opt.name;
+  plan.pl_mm = robot.pl_mm;
+  plan.max_tcp_speed_mm_s = robot.max_tcp_speed_mm_s;
+  plan.marker_from_tcp = robot.marker_from_tcp;
+  plan.in_user_frame = robot.has_user_frame;
+  plan.base_from_user = robot.base_from_user;
+  plan.notes = tr.notes;
+
+  // Nodes per piece: TCP = marker pose * tool, in the base frame; envelope on every sample.
+  std::vector<std::vector<Node>> pieces;
+  double prev_t = -1e300;
+  for (const auto& piece : tr.pieces) {
+    if (piece.empty()) continue;
+    std::vector<Node> nodes;
+    nodes.reserve(piece.size());
+    for (const auto& s : piece) {
+      if (!s.position_mm.allFinite() || !s.orientation.coeffs().allFinite() ||
+          !std::isfinite(s.t_s))
+        throw std::runtime_error(
+            strf("the trajectory has a NaN or infinite sample at t = %.3f s", s.t_s));
+      if (s.t_s <= prev_t)
+        throw std::runtime_error(
+            strf("the trajectory's time does not increase at t = %.6f s (after "
+                 "%.6f s)",
+                 s.t_s, prev_t));
+      prev_t = s.t_s;
+      Node n;
+      n.t_s = s.t_s;
+      const Eigen::Quaterniond q = s.orientation.normalized();
+      n.p = s.position_mm + q * robot.marker_from_tcp.translation();
+      n.q = (q * Eigen::Quaterniond(robot.marker_from_tcp.linear())).normalized();
+      n.speed_mm_s = s.speed_mm_s;
+      check_envelope(robot, n.p, n.t_s, "trajectory sample", rep);
+      nodes.push_back(std::move(n));
+    }
+    pieces.push_back(std::move(nodes));
+  }
+  // Consistent quaternion signs along the whole path (writers convert to Euler / axis-angle).
+  {
+    Eigen::Quaterniond last = pieces.front().front().q;
+    for (auto& piece : pieces)
+      for (auto& n : piece) {
+        if (last.dot(n.q) < 0) n.q.coeffs() = -n.q.coeffs();
+        last = n.q;
+      }
+  }
+  // I/O events: to the piece whose time span holds them (an event in a long gap goes to the start
+  // of the next piece).
+  {
+    std::vector<std::vector<IoEvent>> per(pieces.size());
+    for (const auto& e : tr.io) {
+      size_t k = 0;
+      while (k + 1 < pieces.size() && e.t_s > pieces[k].back().t_s) ++k;
+      IoEvent ev = e;
+      if (ev.t_s < pieces[k].front().t_s) {
+        if (k > 0)
+          rep.warnings.push_back(
+              strf("I/O event '%s' at t = %.3f s falls in a tracking gap: it is "
+                   "done at the start of the next piece (t = %.3f s)",
+                   e.signal.c_str(), e.t_s, pieces[k].front().t_s));
+        ev.t_s = pieces[k].front().t_s;
+      }
+      per[k].push_back(ev);
+    }
+    for (size_t k = 0; k < pieces.size(); ++k) attach_io(pieces[k], per[k]);
+  }
+
+  size_t total = 0;
+  for (const auto& piece : pieces) total += piece.size();
+  plan.steps.reserve(2 * total + 2 * tr.io.size() + 8);
+  Builder b(robot, opt, rep, plan);
+  b.approach(pieces.front().front());
+  b.add_io(pieces.front().front());
+  for (size_t k = 0; k < pieces.size(); ++k) {
+    auto& nodes = pieces[k];
+    if (k > 0) {
+      // A long gap: one straight move across it, timed by the gap (reported by the gap filler).
+      std::vector<Node> bridge{pieces[k - 1].back(), nodes.front()};
+      bridge[0].io.clear();
+      b.motion(bridge, 0, 1, true);
+    }
+    // Stops: runs of intervals slower than v_stop lasting at least min_stop_s.
+    const size_t n = nodes.size();
+    std::vector<char> slow(n, 0);  // slow[i]: interval (i-1, i) is slow
+    for (size_t i = 1; i < n; ++i)
+      slow[i] = (nodes[i].p - nodes[i - 1].p).norm() <
+                opt.v_stop_mm_s * (nodes[i].t_s - nodes[i - 1].t_s);
+    std::vector<char> stopped(n, 0);  // stopped[i]: interval (i-1, i) belongs to a stop
+    for (size_t i = 1; i < n;) {
+      if (!slow[i]) {
+        ++i;
+        continue;
+      }
+      size_t j = i;
+      while (j + 1 < n && slow[j + 1]) ++j;
+      if (nodes[j].t_s - nodes[i - 1].t_s >= opt.min_stop_s)
+        for (size_t m = i; m <= j; ++m) stopped[m] = 1;
+      i = j + 1;
+    }
+    // Segments: cut at I/O nodes and where stopped[] changes.
+    size_t a = 0;
+    for (size_t i = 1; i < n; ++i) {
+      const bool cut = i + 1 == n || !nodes[i].io.empty() || stopped[i] != stopped[i + 1];
+      if (!cut) continue;
+      if (stopped[i]) {
+        // A stop: the robot holds at node a's position (the stop is still by definition).
+        b.stop(nodes, a, i);
+      } else {
+        b.motion(nodes, a, i);
+      }
+      a = i;
+    }
+  }
+  if (rep.clipped_positions > 0)
+    plan.notes.push_back(std::to_string(rep.clipped_positions) +
+                         " positions clipped to the robot envelope");
+  if (rep.clipped_speeds > 0)
+    plan.notes.push_back(std::to_string(rep.clipped_speeds) +
+                         " moves slowed to the TCP speed limit");
+  if (rep.raised_speeds > 0)
+    plan.notes.push_back(std::to_string(rep.raised_speeds) + " moves raised to the minimum speed");
+  // User frame: targets in user coordinates (the envelope was checked in the base frame).
+  if (robot.has_user_frame) {
+    const Eigen::Isometry3d user_from_base = robot.base_from_user.inverse();
+    const Eigen::Quaterniond r(user_from_base.linear());
+    for (auto& s : plan.steps)
+      if (s.kind == PlanStep::Kind::move) {
+        s.move.position_mm = user_from_base * s.move.position_mm;
+        s.move.orientation = (r * s.move.orientation).normalized();
+      }
+  }
+  return plan;
+}
+
+}  // namespace mimic::trajectory

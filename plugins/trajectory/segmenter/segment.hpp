@@ -1,0 +1,53 @@
+// Path segmentation and code generation (issue 5 points 5, 6, 8; thesis §4.4.2-4.4.3): split at
+// I/O changes, detect stops (speed under v_stop), then free-hand (every sample a linear move) or
+// lines (recursive 4D line fitting with time as the fourth axis, eq. 4.25-4.35), per-move speeds
+// from the timestamps, tolerance compensation points (eq. 4.37), the safety envelope of the
+// `robot` resource, and I/O actions between moves.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "mimic/packets/motion_plan.hpp"
+#include "mimic/packets/trajectory.hpp"
+#include "mimic/robot_cell.hpp"
+
+namespace mimic::trajectory {
+
+enum class SegmentMode { free_hand, lines };
+enum class SpeedSource { timestamps, carried };
+
+struct SegmentOptions {
+  SegmentMode mode = SegmentMode::free_hand;
+  double v_stop_mm_s = 20;  // slower than this for at least min_stop_s: a stop
+  double min_stop_s = 0.4;
+  double line_tolerance_mm = 2.0;  // lines: the largest orthogonal 4D distance of a sample
+  double time_scale_mm_per_s = 0;  // lines: the 4th axis is t * scale; 0 = the segment's mean speed
+  double tolerance_mm = 2.0;       // eq. 4.37 tolerance (blend distance); 0 = fine points only
+  double compensation_angle_deg = 20;  // M'/M'' only where the path turns more than this
+  double min_move_mm = 0.5;            // free-hand: closer targets are merged (their time is kept)
+  double approach_speed_mm_s = 100;    // the move to the first point (no demonstration time)
+  double min_speed_mm_s = 1.0;         // slower programmed speeds are raised (and reported)
+  SpeedSource speed = SpeedSource::timestamps;  // carried: each sample's own speed (thesis)
+  std::string name = "MIMIC";
+};
+
+struct SegmentReport {
+  size_t clipped_positions = 0;  // samples / targets moved back inside the envelope (clip policy)
+  size_t clipped_speeds = 0;     // moves slowed to the TCP limit (clip policy)
+  size_t raised_speeds = 0;      // moves raised to min_speed_mm_s
+  size_t unmapped_events = 0;    // I/O events of signals the robot does not map
+  size_t stops = 0, motion_segments = 0, moves = 0;
+  std::vector<std::string> warnings;
+};
+
+// Throws std::runtime_error: fewer than 2 samples in all; with the fail policy, the first sample
+// or move outside the envelope (time, position, limit) or over the speed limit (time, speed,
+// limit).
+MotionPlan segment_trajectory(const Trajectory& trajectory, const RobotCell& robot,
+                              const SegmentOptions& opt, SegmentReport& report);
+
+// Robot time of a segment at the programmed speeds: sum of |move| / V plus waits.
+double programmed_duration_s(const MotionPlan& plan, const PlanSegment& seg);
+
+}  // namespace mimic::trajectory

@@ -1,0 +1,337 @@
+#include "smooth.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "mimic/geometry/bspline.hpp"
+#include "mimic/geometry/quaternion_interp.hpp"
+
+namespace mimic::trajectory {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// Symmetric banded matrix, half bandwidth b: a[i*(b+1) + k] = A(i, i+k).
+struct Banded {
+  size_t n;
+  int b;
+  std::vector<double> a;
+  Banded(size_t n_, int b_) : n(n_), b(b_), a(n_ * size_t(b_ + 1), 0.0) {}
+  double& at(size_t i, int k) { return a[i * size_t(b + 1) + size_t(k)]; }
+  // In-place LDL^T; returns false when not positive definite.
+  bool factor() {
+    for (size_t j = 0; j < n; ++j) {
+      // d_j = A(j,j) - sum_k L(j,k)^2 d_k ; stored: at(j,0) = d_j, at(k, j-k) = L(j,k)
+      double d = at(j, 0);
+      const size_t k0 = j >= size_t(b) ? j - size_t(b) : 0;
+      for (size_t k = k0; k < j; ++k) {
+        const double l = at(k, int(j - k));
+        d -= l * l * at(k, 0);
+      }
+      if (!(d > 0)) return false;
+      at(j, 0) = d;
+      for (int r = 1; r <= b && j + size_t(r) < n; ++r) {
+        const size_t i = j + size_t(r);
+        double s = at(j, r);
+        const size_t m0 = i >= size_t(b) ? i - size_t(b) : 0;
+        for (size_t k = std::max(k0, m0); k < j; ++k)
+          s -= at(k, int(i - k)) * at(k, int(j - k)) * at(k, 0);
+        at(j, r) = s / d;
+      }
+    }
+    return true;
+  }
+  void solve(double* x, size_t stride) {  // x[i*stride]
+    for (size_t i = 0; i < n; ++i) {
+      double s = x[i * stride];
+      const size_t k0 = i >= size_t(b) ? i - size_t(b) : 0;
+      for (size_t k = k0; k < i; ++k) s -= at(k, int(i - k)) * x[k * stride];
+      x[i * stride] = s;
+    }
+    for (size_t i = 0; i < n; ++i) x[i * stride] /= at(i, 0);
+    for (size_t ii = n; ii-- > 0;) {
+      double s = x[ii * stride];
+      for (int r = 1; r <= b && ii + size_t(r) < n; ++r)
+        s -= at(ii, r) * x[(ii + size_t(r)) * stride];
+      x[ii * stride] = s;
+    }
+  }
+};
+
+double factorial(int d) {
+  double f = 1;
+  for (int i = 2; i <= d; ++i) f *= i;
+  return f;
+}
+
+}  // namespace
+
+double estimate_noise_sigma(std::span<const double> y) {
+  if (y.size() < 6) return 0.0;
+  std::vector<double> d4;
+  d4.reserve(y.size() - 4);
+  for (size_t i = 0; i + 4 < y.size(); ++i)
+    d4.push_back(std::abs(y[i] - 4 * y[i + 1] + 6 * y[i + 2] - 4 * y[i + 3] + y[i + 4]));
+  return 1.4826 * median(std::move(d4)) / std::sqrt(70.0);
+}
+
+std::vector<double> whittaker_smooth(std::span<const double> t, std::span<const double> y, int dims,
+                                     std::span<const double> w, double lambda, int order) {
+  const size_t n = t.size();
+  std::vector<double> z(y.begin(), y.end());
+  if (n <= size_t(order)) return z;
+  std::vector<double> steps;
+  steps.reserve(n - 1);
+  for (size_t i = 1; i < n; ++i) steps.push_back(t[i] - t[i - 1]);
+  const double h = median(steps);
+  const double scale = factorial(order) * std::pow(h, order);
+  Banded a(n, order);
+  for (size_t i = 0; i < n; ++i) a.at(i, 0) = w[i];
+  double c[16];
+  for (size_t r = 0; r + size_t(order) < n; ++r) {
+    // divided difference f[t_r..t_{r+d}] = sum_j f_j / prod_{m != j} (t_j - t_m)
+    for (int j = 0; j <= order; ++j) {
+      double p = 1;
+      for (int m = 0; m <= order; ++m)
+        if (m != j) p *= t[r + size_t(j)] - t[r + size_t(m)];
+      c[j] = scale / p;
+    }
+    for (int i = 0; i <= order; ++i)
+      for (int j = i; j <= order; ++j) a.at(r + size_t(i), j - i) += lambda * c[i] * c[j];
+  }
+  if (!a.factor()) throw std::runtime_error("smoother: the smoothing system is singular");
+  for (size_t i = 0; i < n; ++i)
+    for (int k = 0; k < dims; ++k)
+      z[i * size_t(dims) + size_t(k)] = w[i] * y[i * size_t(dims) + size_t(k)];
+  for (int k = 0; k < dims; ++k) a.solve(z.data() + k, size_t(dims));
+  return z;
+}
+
+double whittaker_trace(size_t n, double lambda, int order) {
+  // Circulant approximation: eigenvalues of D^T D are (2 sin(w/2))^(2d), w = 2 pi k / n; the mean
+  // of 1 / (1 + lambda e(w)) over w in (0, pi) by the midpoint rule on a fixed grid.
+  constexpr int m = 512;
+  static thread_local int cached_order = -1;
+  static thread_local std::vector<double> e;
+  if (cached_order != order) {
+    e.resize(m);
+    for (int k = 0; k < m; ++k)
+      e[size_t(k)] = std::pow(2 * std::sin(kPi * (k + 0.5) / m / 2), 2 * order);
+    cached_order = order;
+  }
+  double s = 0;
+  for (int k = 0; k < m; ++k) s += 1.0 / (1.0 + lambda * e[size_t(k)]);
+  return double(n) * s / m;
+}
+
+double choose_lambda_sure(std::span<const double> t, std::span<const double> y, int dims,
+                          std::span<const double> w, std::span<const double> sigma, int order,
+                          std::vector<double>* z_out) {
+  const size_t n = t.size();
+  auto risk = [&](double log_lambda, std::vector<double>& z) {
+    const double lambda = std::pow(10.0, log_lambda);
+    z = whittaker_smooth(t, y, dims, w, lambda, order);
+    double rss = 0;
+    for (size_t i = 0; i < n; ++i)
+      for (int k = 0; k < dims; ++k) {
+        const double r = y[i * size_t(dims) + size_t(k)] - z[i * size_t(dims) + size_t(k)];
+        rss += w[i] * r * r / (sigma[size_t(k)] * sigma[size_t(k)]);
+      }
+    return rss + 2.0 * dims * whittaker_trace(n, lambda, order);
+  };
+  std::vector<double> z;
+  double best = 1e300, best_l = 0;
+  // Coarse grid over log10(lambda), then golden-section search around the best grid point
+  // (SURE is smooth and, in practice, unimodal there).
+  for (double l = -2; l <= 12.0; l += 1.0) {
+    const double r = risk(l, z);
+    if (r < best) best = r, best_l = l;
+  }
+  double a = best_l - 1.0, b = best_l + 1.0;
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double x1 = b - g * (b - a), x2 = a + g * (b - a);
+  double f1 = risk(x1, z), f2 = risk(x2, z);
+  for (int it = 0; it < 8; ++it) {
+    if (f1 < f2) {
+      b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = risk(x1, z);
+    } else {
+      a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a), f2 = risk(x2, z);
+    }
+  }
+  if (std::min(f1, f2) < best) best_l = f1 < f2 ? x1 : x2;
+  if (z_out) *z_out = whittaker_smooth(t, y, dims, w, std::pow(10.0, best_l), order);
+  return std::pow(10.0, best_l);
+}
+
+namespace {
+
+std::vector<TrajectorySample> thesis_piece(std::span<const TrajectorySample> in,
+                                           const SmoothOptions& opt) {
+  const size_t n = in.size();
+  std::vector<Eigen::Vector3d> p(n);
+  std::vector<Eigen::Quaterniond> q(n);
+  for (size_t i = 0; i < n; ++i) p[i] = in[i].position_mm, q[i] = in[i].orientation;
+  const BSplineCurve curve = thesis_bspline(p, opt.decimate);
+  const std::vector<double> u = chord_length_parameters(p);  // u_eval (§4.4.1.1)
+  std::vector<double> v(n);                                  // eq. 4.24 on the original points
+  for (size_t i = 0; i + 1 < n; ++i)
+    v[i] = (p[i + 1] - p[i]).norm() / std::max(1e-12, in[i + 1].t_s - in[i].t_s);
+  v[n - 1] = n > 1 ? v[n - 2] : 0.0;
+  std::vector<Eigen::Quaterniond> qf =
+      opt.orientation == OrientationSmoothing::none ? q : squad_filter(q, opt.squad_weight);
+  const SquadSpline qs(qf);
+  const int k = std::max(1, opt.oversample);
+  std::vector<double> ue;
+  ue.reserve((n - 1) * size_t(k) + 1);
+  for (size_t i = 0; i + 1 < n; ++i)
+    for (int j = 0; j < k; ++j) ue.push_back(u[i] + (u[i + 1] - u[i]) * j / k);
+  ue.push_back(u[n - 1]);
+  const auto pos = curve.evaluate(ue);
+  std::vector<TrajectorySample> out;
+  out.reserve(ue.size());
+  for (size_t i = 0; i + 1 < n; ++i)
+    for (int j = 0; j < k; ++j) {
+      const double a = double(j) / k;
+      TrajectorySample s;
+      s.frame = j == 0 ? in[i].frame : -1;
+      s.t_s = in[i].t_s + a * (in[i + 1].t_s - in[i].t_s);
+      s.position_mm = pos[out.size()];
+      s.orientation = qs(i, a);
+      s.speed_mm_s = v[i] + a * (v[i + 1] - v[i]);
+      s.source = SampleSource::smoothed;
+      out.push_back(s);
+    }
+  TrajectorySample last;
+  last.frame = in[n - 1].frame;
+  last.t_s = in[n - 1].t_s;
+  last.position_mm = pos.back();
+  last.orientation = qf.back();
+  last.speed_mm_s = v[n - 1];
+  last.source = SampleSource::smoothed;
+  out.push_back(last);
+  return out;
+}
+
+std::vector<TrajectorySample> time_spline_piece(std::span<const TrajectorySample> in,
+                                                const SmoothOptions& opt) {
+  const size_t n = in.size();
+  std::vector<double> t(n), w(n), y(n * 3), yq(n * 4);
+  std::vector<Eigen::Quaterniond> q(n);
+  for (size_t i = 0; i < n; ++i) q[i] = in[i].orientation.normalized();
+  make_signs_consistent(q);
+  for (size_t i = 0; i < n; ++i) {
+    t[i] = in[i].t_s;
+    // Filled samples are interpolations of two measurements, not measurements: they barely pull.
+    w[i] = in[i].source == SampleSource::filled ? 1e-3 : 1.0;
+    for (int k = 0; k < 3; ++k) y[i * 3 + size_t(k)] = in[i].position_mm[k];
+    for (int k = 0; k < 4; ++k) yq[i * 4 + size_t(k)] = q[i].coeffs()[k];
+  }
+  std::vector<double> z = y, zq = yq;
+  const bool enough = n >= size_t(opt.order + 3);
+  if (enough) {
+    // Noise from the tracked samples only (a filled run has zero 4th differences).
+    auto sigma_of = [&](const std::vector<double>& data, int dims, int k) {
+      std::vector<double> c;
+      c.reserve(n);
+      for (size_t i = 0; i < n; ++i)
+        if (in[i].source != SampleSource::filled) c.push_back(data[i * size_t(dims) + size_t(k)]);
+      return estimate_noise_sigma(c);
+    };
+    std::vector<double> sp(3), sq(4);
+    for (int k = 0; k < 3; ++k)
+      sp[size_t(k)] = opt.noise_mm > 0 ? opt.noise_mm : std::max(1e-4, sigma_of(y, 3, k));
+    choose_lambda_sure(t, y, 3, w, sp, opt.order, &z);
+    if (opt.orientation == OrientationSmoothing::spline) {
+      const double s_given = opt.noise_deg * kPi / 180.0 / 2.0;  // quaternion components ~ angle/2
+      for (int k = 0; k < 4; ++k)
+        sq[size_t(k)] = opt.noise_deg > 0 ? s_given : std::max(1e-6, sigma_of(yq, 4, k));
+      choose_lambda_sure(t, yq, 4, w, sq, opt.order, &zq);
+    }
+  }
+  std::vector<Eigen::Quaterniond> qf(n);
+  if (opt.orientation == OrientationSmoothing::squad) {
+    qf = squad_filter(q, opt.squad_weight);
+  } else {
+    for (size_t i = 0; i < n; ++i)
+      qf[i] = Eigen::Quaterniond(zq[i * 4 + 3], zq[i * 4 + 0], zq[i * 4 + 1], zq[i * 4 + 2])
+                  .normalized();
+  }
+  std::vector<Eigen::Vector3d> p(n), m(n);
+  for (size_t i = 0; i < n; ++i) p[i] = {z[i * 3], z[i * 3 + 1], z[i * 3 + 2]};
+  for (size_t i = 0; i < n; ++i) {  // Hermite tangents: central differences in time
+    const size_t a = i == 0 ? 0 : i - 1, b = i + 1 == n ? i : i + 1;
+    m[i] = b > a ? Eigen::Vector3d((p[b] - p[a]) / std::max(1e-12, t[b] - t[a]))
+                 : Eigen::Vector3d::Zero();
+  }
+  const SquadSpline qs(qf);
+  const int k = std::max(1, opt.oversample);
+  std::vector<TrajectorySample> out;
+  out.reserve((n - 1) * size_t(k) + 1);
+  for (size_t i = 0; i + 1 < n; ++i) {
+    const double h = t[i + 1] - t[i];
+    for (int j = 0; j < k; ++j) {
+      const double a = double(j) / k;
+      const double h00 = 2 * a * a * a - 3 * a * a + 1, h10 = a * a * a - 2 * a * a + a,
+                   h01 = -2 * a * a * a + 3 * a * a, h11 = a * a * a - a * a;
+      const double d00 = 6 * a * a - 6 * a, d10 = 3 * a * a - 4 * a + 1, d01 = -6 * a * a + 6 * a,
+                   d11 = 3 * a * a - 2 * a;
+      TrajectorySample s;
+      s.frame = j == 0 ? in[i].frame : -1;
+      s.t_s = t[i] + a * h;
+      s.position_mm = h00 * p[i] + h10 * h * m[i] + h01 * p[i + 1] + h11 * h * m[i + 1];
+      const Eigen::Vector3d vel =
+          (d00 * p[i] + d01 * p[i + 1]) / std::max(1e-12, h) + d10 * m[i] + d11 * m[i + 1];
+      s.speed_mm_s = vel.norm();
+      s.orientation = qs(i, a);
+      s.source = SampleSource::smoothed;
+      out.push_back(s);
+    }
+  }
+  TrajectorySample last;
+  last.frame = in[n - 1].frame;
+  last.t_s = t[n - 1];
+  last.position_mm = p[n - 1];
+  last.orientation = qs.nodes().back();
+  last.speed_mm_s = m[n - 1].norm();
+  last.source = SampleSource::smoothed;
+  out.push_back(last);
+  return out;
+}
+
+}  // namespace
+
+std::vector<TrajectorySample> smooth_piece(std::span<const TrajectorySample> in,
+                                           const SmoothOptions& opt) {
+  if (in.size() < 2 || opt.method == SmoothMethod::none) {
+    std::vector<TrajectorySample> out(in.begin(), in.end());
+    for (size_t i = 0; i < out.size(); ++i) {
+      const size_t a = i == 0 ? 0 : i - 1, b = i + 1 == out.size() ? i : i + 1;
+      out[i].speed_mm_s = b > a ? (out[b].position_mm - out[a].position_mm).norm() /
+                                      std::max(1e-12, out[b].t_s - out[a].t_s)
+                                : 0.0;
+    }
+    return out;
+  }
+  return opt.method == SmoothMethod::thesis ? thesis_piece(in, opt) : time_spline_piece(in, opt);
+}
+
+Trajectory smooth_trajectory(const Trajectory& in, const SmoothOptions& opt) {
+  Trajectory out;
+  out.io = in.io;
+  out.long_gaps = in.long_gaps;
+  out.period_s = in.period_s / std::max(1, opt.method == SmoothMethod::none ? 1 : opt.oversample);
+  out.lost_poses = in.lost_poses;
+  out.filled_samples = in.filled_samples;
+  out.notes = in.notes;
+  for (const auto& piece : in.pieces) out.pieces.push_back(smooth_piece(piece, opt));
+  return out;
+}
+
+}  // namespace mimic::trajectory
