@@ -79,8 +79,10 @@ double angle_diff_deg(double a, double b) { return std::abs(std::remainder(a - b
 
 bool gimbal(const Vector3d& e) { return std::abs(std::abs(e.y()) - 90.0) < 1e-6; }
 
+// atan2 form: exact for tiny angles, where 2 acos|a.b| loses half the digits
 double quat_distance(const Quaterniond& a, const Quaterniond& b) {
-  return mimic::rotation_angle_between(a, b);
+  const Quaterniond d = a.normalized().conjugate() * b.normalized();
+  return 2.0 * std::atan2(d.vec().norm(), std::abs(d.w()));
 }
 
 TEST(Rotation, ReferenceLoaded) {

@@ -137,9 +137,4 @@ size_t make_quaternion_signs_continuous(std::vector<Eigen::Quaterniond>& qs) {
   return flips;
 }
 
-double rotation_angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
-  const Eigen::Quaterniond d = a.normalized().conjugate() * b.normalized();
-  return 2.0 * std::atan2(d.vec().norm(), std::abs(d.w()));
-}
-
 }  // namespace mimic

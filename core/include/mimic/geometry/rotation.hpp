@@ -70,7 +70,6 @@ Eigen::Quaterniond quaternion_near(const Eigen::Quaterniond& q, const Eigen::Qua
 // Flips signs along a sequence so that consecutive dot products are >= 0; returns the flip count.
 size_t make_quaternion_signs_continuous(std::vector<Eigen::Quaterniond>& qs);
 
-// Angle between two orientations in radians, in [0, pi].
-double rotation_angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
+// The angle between two orientations is rotation_angle_between() in quaternion_interp.hpp.
 
 }  // namespace mimic
