@@ -37,6 +37,11 @@ if(PkgConfig_FOUND)
 endif()
 
 add_compile_options(-Wall -Wextra)
+if(MIMIC_FUZZ)
+  # Everything instrumented for coverage and checked by ASan/UBSan; the fuzz target links libFuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(cmake/MimicPlugin.cmake)
 

@@ -9,3 +9,10 @@ foreach(list_file ${MIMIC_PLUGIN_LISTS})
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# `mimic_plugins` builds every shipped plugin (what `mimic run` needs besides the command).
+get_property(MIMIC_PLUGIN_TARGETS GLOBAL PROPERTY MIMIC_PLUGIN_TARGETS)
+add_custom_target(mimic_plugins)
+if(MIMIC_PLUGIN_TARGETS)
+  add_dependencies(mimic_plugins ${MIMIC_PLUGIN_TARGETS})
+endif()
