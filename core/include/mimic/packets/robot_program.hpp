@@ -1,6 +1,7 @@
 // A program in a robot's own language: a set of named text files ready for the controller.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,11 @@ struct TextFile {
 struct RobotProgram {
   std::string language;  // "motoman_inform", "abb_rapid", ...
   std::vector<TextFile> files;
+  // Additive fields, for reports:
+  std::string main_file;           // the file to select and run (the main job when split)
+  size_t positions = 0;            // robot targets written, over all files
+  size_t parts = 1;                // program parts (MOTOMAN jobs, KUKA/Fanuc programs) besides main
+  std::vector<std::string> notes;  // what the writer adjusted (clamped speeds, reduced zones, ...)
 };
 MIMIC_PACKET_TYPE(RobotProgram, "robot_program");
 

@@ -1,0 +1,141 @@
+#include "mimic/program_text.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+
+namespace mimic {
+
+std::string format_fixed(double value, int decimals) {
+  if (!std::isfinite(value)) throw std::runtime_error("format_fixed: non-finite number");
+  char buf[64];
+  // std::to_chars ignores the locale, unlike printf (a German LC_NUMERIC would write "1,5").
+  auto r = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::fixed, decimals);
+  if (r.ec != std::errc()) throw std::runtime_error("format_fixed: number too large");
+  std::string s(buf, r.ptr);
+  if (s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s.erase(0, 1);
+  return s;
+}
+
+std::string safe_identifier(const std::string& wanted, size_t max_length, bool upper,
+                            const std::string& fallback, char lead) {
+  std::string s;
+  for (char c : wanted) {
+    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9');
+    if (ok) {
+      s += upper && c >= 'a' && c <= 'z' ? char(c - 'a' + 'A') : c;
+    } else if (!s.empty() && s.back() != '_') {
+      s += '_';
+    }
+  }
+  while (!s.empty() && s.back() == '_') s.pop_back();
+  if (s.empty()) s = fallback;
+  if (!((s[0] >= 'A' && s[0] <= 'Z') || (s[0] >= 'a' && s[0] <= 'z'))) s.insert(s.begin(), lead);
+  if (s.size() > max_length) s.resize(max_length);
+  while (s.size() > 1 && s.back() == '_') s.pop_back();
+  return s;
+}
+
+void check_plan(const MotionPlan& plan, const std::string& writer, int min_output) {
+  if (plan.steps.empty()) throw std::runtime_error(writer + ": the motion plan has no steps");
+  bool any_move = false;
+  for (size_t i = 0; i < plan.steps.size(); ++i) {
+    const auto& st = plan.steps[i];
+    auto fail = [&](const std::string& what) {
+      throw std::runtime_error(writer + ": step " + std::to_string(i) +
+                               " of the motion plan: " + what);
+    };
+    switch (st.kind) {
+      case PlanStep::Kind::move: {
+        any_move = true;
+        const auto& m = st.move;
+        if (!m.position_mm.allFinite()) fail("position is not finite");
+        if (!m.orientation.coeffs().allFinite() || m.orientation.norm() < 1e-6)
+          fail("orientation is not a valid quaternion");
+        if (!std::isfinite(m.speed_mm_s) || m.speed_mm_s <= 0)
+          fail("speed " + std::to_string(m.speed_mm_s) + " mm/s is not > 0");
+        if (!std::isfinite(m.blend_mm) || m.blend_mm < 0)
+          fail("blend " + std::to_string(m.blend_mm) + " mm is negative or not finite");
+        break;
+      }
+      case PlanStep::Kind::set_output:
+        if (st.set_output.output < min_output)
+          fail("output number " + std::to_string(st.set_output.output) + " is below " +
+               std::to_string(min_output));
+        break;
+      case PlanStep::Kind::wait:
+        if (!std::isfinite(st.wait.duration_s) || st.wait.duration_s < 0)
+          fail("wait of " + std::to_string(st.wait.duration_s) + " s");
+        break;
+    }
+  }
+  if (!any_move) throw std::runtime_error(writer + ": the motion plan has no move");
+}
+
+NeighbourLengths neighbour_lengths(const MotionPlan& plan) {
+  NeighbourLengths n;
+  n.before_mm.assign(plan.steps.size(), 0.0);
+  n.after_mm.assign(plan.steps.size(), 0.0);
+  long prev = -1;
+  for (size_t i = 0; i < plan.steps.size(); ++i) {
+    if (plan.steps[i].kind != PlanStep::Kind::move) continue;
+    if (prev >= 0) {
+      const double d =
+          (plan.steps[i].move.position_mm - plan.steps[size_t(prev)].move.position_mm).norm();
+      n.before_mm[i] = d;
+      n.after_mm[size_t(prev)] = d;
+    }
+    prev = long(i);
+  }
+  return n;
+}
+
+double limited_blend_mm(const MotionPlan& plan, const NeighbourLengths& lengths, size_t i,
+                        double fraction) {
+  const auto& m = plan.steps[i].move;
+  if (m.blend_mm <= 0 || lengths.after_mm[i] <= 0) return 0.0;
+  double shorter = lengths.after_mm[i];
+  if (lengths.before_mm[i] > 0) shorter = std::min(shorter, lengths.before_mm[i]);
+  return std::min(m.blend_mm, fraction * shorter);
+}
+
+std::vector<std::pair<size_t, size_t>> split_by_cost(const std::vector<size_t>& costs,
+                                                     size_t budget) {
+  std::vector<std::pair<size_t, size_t>> parts;
+  size_t begin = 0, used = 0;
+  for (size_t i = 0; i < costs.size(); ++i) {
+    if (used + costs[i] > budget && i > begin) {
+      parts.push_back({begin, i});
+      begin = i;
+      used = 0;
+    }
+    used += costs[i];
+  }
+  if (begin < costs.size()) parts.push_back({begin, costs.size()});
+  return parts;
+}
+
+std::vector<std::pair<size_t, size_t>> split_steps(const MotionPlan& plan, size_t budget,
+                                                   size_t move_cost, size_t other_cost) {
+  std::vector<size_t> costs;
+  costs.reserve(plan.steps.size());
+  for (const auto& st : plan.steps)
+    costs.push_back(st.kind == PlanStep::Kind::move ? move_cost : other_cost);
+  return split_by_cost(costs, budget);
+}
+
+int decimal_digits(size_t n) {
+  int d = 1;
+  while (n >= 10) {
+    n /= 10;
+    ++d;
+  }
+  return d;
+}
+
+size_t count_lines(const std::string& text) {
+  return size_t(std::count(text.begin(), text.end(), '\n'));
+}
+
+}  // namespace mimic

@@ -1,0 +1,55 @@
+// program_files: writes a RobotProgram's files into `dir`, and the filtered trajectory as
+// dir/filtered.csv when the optional `trajectory` input is connected (issue 5 points 9-10).
+#include <cstdio>
+#include <mimic/packets/robot_program.hpp>
+#include <mimic/packets/trajectory.hpp>
+#include <mimic/plugin.hpp>
+#include <mimic/program_text.hpp>
+
+#include "program_files.hpp"
+
+namespace {
+
+class ProgramFiles : public mimic::Stage {
+ public:
+  static void declare(mimic::StageSpec& s) {
+    s.name("program_files")
+        .doc(
+            "writes every file of a robot program into a folder (and the filtered trajectory "
+            "as filtered.csv when connected)");
+    s.input<mimic::RobotProgram>("program", "the program to write");
+    s.optional_input<mimic::Trajectory>("trajectory", "written as <dir>/filtered.csv");
+    s.path("dir", "out").doc("output folder, created when missing");
+  }
+  explicit ProgramFiles(const mimic::StageContext& ctx) : dir_(ctx.params.string("dir")) {}
+  void process(const mimic::Input& in, mimic::Emitter&) override {
+    if (in.packet.holds<mimic::RobotProgram>()) {
+      const auto& prog = in.packet.get<mimic::RobotProgram>();
+      const auto files = mimic::program_files::write_program(prog, dir_);
+      size_t lines = 0;
+      for (const auto& f : prog.files) lines += mimic::count_lines(f.content);
+      // A summary, not a warning: straight to stderr like the runtime's progress lines.
+      std::fprintf(
+          stderr, "program_files: %s: %zu positions, %zu files, %zu lines written to %s (run %s)\n",
+          prog.language.c_str(), prog.positions, files.size(), lines, dir_.string().c_str(),
+          prog.main_file.c_str());
+      ++programs_;
+    } else {
+      const auto& traj = in.packet.get<mimic::Trajectory>();
+      mimic::program_files::write_file(dir_ / "filtered.csv",
+                                       mimic::program_files::format_filtered_csv(traj));
+    }
+  }
+  void finish(mimic::Emitter& out) override {
+    if (programs_ == 0)
+      out.warn("program_files: no program arrived; nothing written to " + dir_.string());
+  }
+
+ private:
+  std::filesystem::path dir_;
+  size_t programs_ = 0;
+};
+
+}  // namespace
+
+MIMIC_PLUGIN("program_files", "robot program file sink") { registrar.add_stage<ProgramFiles>(); }

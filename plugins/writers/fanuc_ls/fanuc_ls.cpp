@@ -1,0 +1,164 @@
+#include "fanuc_ls.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <stdexcept>
+
+#include "mimic/geometry/rotation.hpp"
+#include "mimic/program_text.hpp"
+
+namespace mimic::fanuc {
+namespace {
+
+constexpr const char* kWriter = "fanuc_ls";
+
+std::string today() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[16];
+  std::strftime(buf, sizeof buf, "%y-%m-%d", &tm);
+  return buf;
+}
+
+std::string join(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const auto& l : lines) s += l + "\r\n";
+  return s;
+}
+
+std::string numbered(size_t n, const std::string& body) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%4zu:", n);
+  return buf + body;
+}
+
+// "   100.000" as ROBOGUIDE aligns the /POS values
+std::string padded(double v, int decimals, size_t width) {
+  std::string s = format_fixed(v, decimals);
+  if (s.size() < width) s.insert(0, width - s.size(), ' ');
+  return s;
+}
+
+std::string program(const std::string& name, const std::string& date,
+                    const std::vector<std::string>& mn, const std::vector<std::string>& pos) {
+  std::vector<std::string> l = {
+      "/PROG  " + name,
+      "/ATTR",
+      "OWNER\t\t= MNEDITOR;",
+      "COMMENT\t\t= \"mimic\";",
+      "PROG_SIZE\t= 0;",
+      "CREATE\t\t= DATE " + date + "  TIME 00:00:00;",
+      "MODIFIED\t= DATE " + date + "  TIME 00:00:00;",
+      "FILE_NAME\t= ;",
+      "VERSION\t\t= 0;",
+      "LINE_COUNT\t= " + std::to_string(mn.size()) + ";",
+      "MEMORY_SIZE\t= 0;",
+      "PROTECT\t\t= READ_WRITE;",
+      "TCD:  STACK_SIZE\t= 0,",
+      "      TASK_PRIORITY\t= 50,",
+      "      TIME_SLICE\t= 0,",
+      "      BUSY_LAMP_OFF\t= 0,",
+      "      ABORT_REQUEST\t= 0,",
+      "      PAUSE_REQUEST\t= 0;",
+      "DEFAULT_GROUP\t= " + std::string(pos.empty() ? "*" : "1") + ",*,*,*,*;",
+      "CONTROL_CODE\t= 00000000 00000000;",
+      "/MN"};
+  for (size_t i = 0; i < mn.size(); ++i) l.push_back(numbered(i + 1, mn[i]));
+  l.push_back("/POS");
+  l.insert(l.end(), pos.begin(), pos.end());
+  l.push_back("/END");
+  return join(l);
+}
+
+}  // namespace
+
+RobotProgram write(const MotionPlan& plan, const Options& o) {
+  check_plan(plan, kWriter, 1);  // DO[1..]
+  if (o.name_length < 4 || o.name_length > 36)
+    throw std::runtime_error(std::string(kWriter) + ": name_length must be 4-36");
+  if (o.user_frame < 1 || o.user_frame > 9 || o.tool < 1 || o.tool > 10)
+    throw std::runtime_error(std::string(kWriter) + ": user frame must be 1-9 and tool 1-10");
+  const size_t L = size_t(o.name_length);
+  const std::string base = safe_identifier(o.name.empty() ? plan.name : o.name, L, true);
+  const std::string date = o.date.empty() ? today() : o.date;
+  const int uf = plan.in_user_frame ? o.user_frame : 0;
+  const double vmax = std::min(o.max_speed_mm_s, plan.max_tcp_speed_mm_s);
+
+  RobotProgram prog;
+  prog.language = kWriter;
+  size_t raised = 0, capped_cnt = 0;
+  // /MN: UFRAME_NUM and UTOOL_NUM first, then one line per step.
+  const size_t budget = size_t(std::max(o.max_lines, 10)) - 2;
+  const auto parts = split_steps(plan, budget, 1, 1);
+  const int width = decimal_digits(parts.size());
+  const std::string pb = base.substr(0, std::min(base.size(), L - size_t(width) - 1));
+
+  for (size_t p = 0; p < parts.size(); ++p) {
+    const std::string name = parts.size() == 1 ? base : pb + "_" + std::to_string(p + 1);
+    std::vector<std::string> mn = {"  UFRAME_NUM=" + std::to_string(uf) + " ;",
+                                   "  UTOOL_NUM=" + std::to_string(o.tool) + " ;"};
+    std::vector<std::string> pos;
+    size_t n = 0;
+    for (size_t i = parts[p].first; i < parts[p].second; ++i) {
+      const auto& st = plan.steps[i];
+      if (st.kind == PlanStep::Kind::move) {
+        const auto& m = st.move;
+        double v = std::round(m.speed_mm_s);  // TP takes whole mm/sec
+        if (v < 1) {
+          v = 1;
+          ++raised;
+        }
+        if (v > vmax + 0.5)
+          throw std::runtime_error(std::string(kWriter) + ": step " + std::to_string(i) +
+                                   ": speed " + format_fixed(m.speed_mm_s, 1) + " mm/s exceeds " +
+                                   format_fixed(vmax, 0) + " mm/sec");
+        std::string term = "FINE";
+        if (m.blend_mm > 0) {
+          double c = std::round(m.blend_mm * o.cnt_per_mm);
+          if (c > 100) ++capped_cnt;
+          term = "CNT" + std::to_string(int(std::clamp(c, 1.0, 100.0)));
+        }
+        ++n;
+        mn.push_back("L P[" + std::to_string(n) + "] " + format_fixed(v, 0) + "mm/sec " + term +
+                     " ;");
+        const Eigen::Vector3d wpr = fanuc_wpr_deg(m.orientation);
+        pos.push_back("P[" + std::to_string(n) + "]{");
+        pos.push_back("   GP1:");
+        pos.push_back("\tUF : " + std::to_string(uf) + ", UT : " + std::to_string(o.tool) +
+                      ",\t\tCONFIG : '" + o.config + "',");
+        pos.push_back("\tX = " + padded(m.position_mm.x(), 3, 9) +
+                      "  mm,\tY = " + padded(m.position_mm.y(), 3, 9) +
+                      "  mm,\tZ = " + padded(m.position_mm.z(), 3, 9) + "  mm,");
+        pos.push_back("\tW = " + padded(wpr[0], 3, 9) + " deg,\tP = " + padded(wpr[1], 3, 9) +
+                      " deg,\tR = " + padded(wpr[2], 3, 9) + " deg");
+        pos.push_back("};");
+      } else if (st.kind == PlanStep::Kind::set_output) {
+        mn.push_back("  DO[" + std::to_string(st.set_output.output) +
+                     "]=" + (st.set_output.on ? "ON" : "OFF") + " ;");
+      } else {
+        mn.push_back("  WAIT " + padded(st.wait.duration_s, 2, 6) + "(sec) ;");
+      }
+    }
+    prog.positions += n;
+    prog.files.push_back({name + ".ls", program(name, date, mn, pos)});
+  }
+  prog.parts = parts.size();
+  if (parts.size() > 1) {
+    std::vector<std::string> mn;
+    for (size_t p = 0; p < parts.size(); ++p)
+      mn.push_back("  CALL " + pb + "_" + std::to_string(p + 1) + " ;");
+    prog.files.insert(prog.files.begin(), {base + ".ls", program(base, date, mn, {})});
+    prog.notes.push_back("split into " + std::to_string(parts.size()) + " programs of at most " +
+                         std::to_string(o.max_lines) + " lines, called in order by " + base);
+  }
+  prog.main_file = base + ".ls";
+  if (raised) prog.notes.push_back(std::to_string(raised) + " speeds below 1 mm/sec raised to 1");
+  if (capped_cnt) prog.notes.push_back(std::to_string(capped_cnt) + " blends capped at CNT100");
+  return prog;
+}
+
+}  // namespace mimic::fanuc

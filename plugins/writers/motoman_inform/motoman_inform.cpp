@@ -1,0 +1,200 @@
+#include "motoman_inform.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <stdexcept>
+
+#include "mimic/geometry/rotation.hpp"
+#include "mimic/program_text.hpp"
+
+namespace mimic::motoman {
+namespace {
+
+constexpr const char* kWriter = "motoman_inform";
+constexpr double kMinSpeed = 0.1;       // V= resolution; V=0 is an INFORM error
+constexpr double kMaxTimer_s = 655.35;  // TIMER T= range 0.01-655.35 s
+constexpr size_t kHeaderLines = 20;     // /JOB ... NOP plus END, with margin
+
+std::string now_utc() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y/%m/%d %H:%M", &tm);
+  return buf;
+}
+
+// Lines are collected without terminator and joined with CRLF: LF-only files give
+// "ERROR 3200: NOP or END instruction not found" on the controller.
+std::string join_crlf(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const auto& l : lines) s += l + "\r\n";
+  return s;
+}
+
+std::string rconf_line(const std::vector<int>& flags) {
+  std::string s = "///RCONF ";
+  for (size_t i = 0; i < 24; ++i) {
+    if (i) s += ',';
+    s += std::to_string(i < flags.size() ? flags[i] : 0);
+  }
+  return s;
+}
+
+struct JobText {
+  std::string name;
+  std::vector<std::string> pos, inst;
+  size_t positions = 0;
+};
+
+std::string render(const JobText& job, const MotionPlan& plan, const Options& o,
+                   const std::string& date, bool calls_only) {
+  std::vector<std::string> l;
+  l.push_back("/JOB");
+  l.push_back("//NAME " + job.name);
+  l.push_back("//POS");
+  l.push_back("///NPOS " + std::to_string(job.positions) + ",0,0,0,0,0");
+  if (job.positions > 0) {
+    if (plan.in_user_frame) l.push_back("///USER " + std::to_string(o.user_frame));
+    l.push_back("///TOOL " + std::to_string(o.tool));
+    l.push_back(plan.in_user_frame ? "///POSTYPE USER" : "///POSTYPE BASE");
+    l.push_back("///RECTAN");
+    l.push_back(rconf_line(o.rconf));
+    l.insert(l.end(), job.pos.begin(), job.pos.end());
+  }
+  l.push_back("//INST");
+  l.push_back("///DATE " + date);
+  std::string comm = o.comment.substr(0, 32);
+  if (!comm.empty()) l.push_back("///COMM " + comm);
+  // RJ: a relative (cartesian) job; it needs the Relative Job function on the controller.
+  l.push_back(calls_only ? "///ATTR SC,RW" : "///ATTR SC,RW,RJ");
+  if (!calls_only)
+    l.push_back(plan.in_user_frame ? "///FRAME USER " + std::to_string(o.user_frame)
+                                   : "///FRAME BASE");
+  l.push_back("///GROUP1 RB1");
+  l.push_back("NOP");
+  l.insert(l.end(), job.inst.begin(), job.inst.end());
+  l.push_back("END");
+  return join_crlf(l);
+}
+
+}  // namespace
+
+const std::vector<double>& default_pl_mm() {
+  static const std::vector<double> t = {0, 12.5, 25, 50, 100, 200, 400, 800, 1600};
+  return t;
+}
+
+int pl_level(const std::vector<double>& pl_mm, double blend_mm) {
+  int k = 0;
+  for (size_t i = 1; i < pl_mm.size() && i <= 8; ++i)
+    if (pl_mm[i] <= blend_mm + 1e-9) k = int(i);
+  return blend_mm <= 0 ? 0 : k;
+}
+
+RobotProgram write(const MotionPlan& plan, const Options& o) {
+  check_plan(plan, kWriter, 1);  // OT#(n) starts at 1
+  if (o.name_length < 4 || o.name_length > 32)
+    throw std::runtime_error(std::string(kWriter) + ": name_length must be 4-32 characters");
+  if (o.user_frame < 1 || o.user_frame > 63)
+    throw std::runtime_error(std::string(kWriter) + ": user frame must be 1-63");
+  if (o.tool < 0 || o.tool > 63)
+    throw std::runtime_error(std::string(kWriter) + ": tool must be 0-63");
+  if (o.rconf.size() > 24)
+    throw std::runtime_error(std::string(kWriter) + ": ///RCONF has 24 fields, got " +
+                             std::to_string(o.rconf.size()));
+  const std::vector<double>& pl = !o.pl_mm.empty()      ? o.pl_mm
+                                  : !plan.pl_mm.empty() ? plan.pl_mm
+                                                        : default_pl_mm();
+  const std::string date = o.date.empty() ? now_utc() : o.date;
+  const size_t L = size_t(o.name_length);
+  std::string base = safe_identifier(o.name.empty() ? plan.name : o.name, L, true);
+
+  RobotProgram prog;
+  prog.language = kWriter;
+  size_t raised = 0, timers_split = 0;
+
+  const size_t budget = size_t(std::max(o.max_lines, 40)) - kHeaderLines;
+  const auto parts = split_steps(plan, budget, 2, 1);  // a move: C record + MOVL
+  const int width = std::max(2, decimal_digits(parts.size()));
+  std::string part_base = base.substr(0, std::min(base.size(), L - size_t(width) - 1));
+
+  Eigen::Vector3d prev_euler(0, 0, 0);
+  std::vector<JobText> jobs;
+  for (size_t p = 0; p < parts.size(); ++p) {
+    JobText job;
+    if (parts.size() == 1) {
+      job.name = base;
+    } else {
+      std::string num = std::to_string(p + 1);
+      num.insert(0, size_t(width) - num.size(), '0');
+      job.name = part_base + "_" + num;
+    }
+    for (size_t i = parts[p].first; i < parts[p].second; ++i) {
+      const auto& st = plan.steps[i];
+      if (st.kind == PlanStep::Kind::move) {
+        const auto& m = st.move;
+        const Eigen::Vector3d e = euler_xyz_deg_near(m.orientation, prev_euler);
+        prev_euler = e;
+        char label[16];
+        std::snprintf(label, sizeof label, "C%05zu", job.positions++);
+        job.pos.push_back(std::string(label) + "=" + format_fixed(m.position_mm.x(), 3) + "," +
+                          format_fixed(m.position_mm.y(), 3) + "," +
+                          format_fixed(m.position_mm.z(), 3) + "," + format_fixed(e.x(), 4) + "," +
+                          format_fixed(e.y(), 4) + "," + format_fixed(e.z(), 4));
+        double v = std::round(m.speed_mm_s * 10.0) / 10.0;
+        if (v < kMinSpeed) {
+          v = kMinSpeed;
+          ++raised;
+        }
+        if (v > plan.max_tcp_speed_mm_s + 0.05)
+          throw std::runtime_error(std::string(kWriter) + ": step " + std::to_string(i) +
+                                   ": speed " + format_fixed(m.speed_mm_s, 1) +
+                                   " mm/s exceeds the robot's " +
+                                   format_fixed(plan.max_tcp_speed_mm_s, 1) + " mm/s");
+        job.inst.push_back("MOVL " + std::string(label) + " V=" + format_fixed(v, 1) +
+                           " PL=" + std::to_string(pl_level(pl, m.blend_mm)));
+      } else if (st.kind == PlanStep::Kind::set_output) {
+        job.inst.push_back("DOUT OT#(" + std::to_string(st.set_output.output) + ") " +
+                           (st.set_output.on ? "ON" : "OFF"));
+      } else {
+        double rest = std::round(st.wait.duration_s * 100.0) / 100.0;
+        if (rest > kMaxTimer_s) ++timers_split;
+        while (rest > 0.0) {
+          const double t = std::min(rest, kMaxTimer_s);
+          job.inst.push_back("TIMER T=" + format_fixed(t, 2));
+          rest = std::round((rest - t) * 100.0) / 100.0;
+        }
+      }
+    }
+    prog.positions += job.positions;
+    jobs.push_back(std::move(job));
+  }
+  for (const auto& job : jobs)
+    prog.files.push_back({job.name + ".JBI", render(job, plan, o, date, false)});
+  prog.parts = jobs.size();
+  if (jobs.size() > 1) {
+    JobText main;
+    main.name = base;
+    if (std::any_of(jobs.begin(), jobs.end(), [&](const JobText& j) { return j.name == base; }))
+      main.name.back() = main.name.back() == 'M' ? 'N' : 'M';
+    for (const auto& j : jobs) main.inst.push_back("CALL JOB:" + j.name);
+    prog.files.insert(prog.files.begin(), {main.name + ".JBI", render(main, plan, o, date, true)});
+    prog.main_file = main.name + ".JBI";
+    prog.notes.push_back("split into " + std::to_string(jobs.size()) + " jobs of at most " +
+                         std::to_string(o.max_lines) + " lines, called in order by " + main.name +
+                         " (blending does not carry across CALL JOB)");
+  } else {
+    prog.main_file = prog.files.front().name;
+  }
+  if (raised)
+    prog.notes.push_back(std::to_string(raised) + " speeds below 0.1 mm/s raised to V=0.1");
+  if (timers_split)
+    prog.notes.push_back(std::to_string(timers_split) +
+                         " waits longer than 655.35 s written as several TIMERs");
+  return prog;
+}
+
+}  // namespace mimic::motoman

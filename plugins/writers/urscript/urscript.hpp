@@ -1,0 +1,24 @@
+// Universal Robots URScript (.script) from a motion plan (thesis §4.4.3). Format facts:
+// ../shared/reference/anchors-robot-languages.md §2.4: movel(p[x,y,z,rx,ry,rz], a, v, r) in
+// metres, axis-angle radians, m/s^2, m/s and m; set_standard_digital_out(n, True|False); sleep.
+#pragma once
+
+#include <string>
+
+#include "mimic/packets/motion_plan.hpp"
+#include "mimic/packets/robot_program.hpp"
+
+namespace mimic::ur {
+
+struct Options {
+  std::string name;             // function and file name; empty: the plan's name
+  double accel_m_s2 = 1.2;      // tool acceleration of every movel
+  double blend_fraction = 0.4;  // blend radius <= this fraction of the shorter neighbouring move
+};
+
+// One NAME.script defining NAME() and calling it. A blend radius larger than blend_fraction of
+// the shorter neighbouring segment is reduced to it (overlapping blends make the controller skip
+// moves) and counted in the notes; the last move stops (r=0).
+RobotProgram write(const MotionPlan& plan, const Options& options);
+
+}  // namespace mimic::ur
