@@ -61,9 +61,22 @@ std::vector<size_t> recursive_line_breaks(std::span<const Vector4d> points, doub
       breaks.push_back(e);
       continue;
     }
-    // The worst point is often an end (a line through a corner leaves both ends far): split
-    // inside so that both sides shrink. Both sides share M_me.
-    worst = std::clamp(worst, b + 1, e - 1);
+    // Where to split: the worst point of the least-squares line is often an end of the range (a
+    // line fitted through a corner leaves both ends far off), which is no place to split. Split
+    // at the point farthest from the chord between the range's ends instead: for a corner or a
+    // back-track (in 4D) that is the corner.
+    const Vector4d a = points[b], ab = points[e] - points[b];
+    const double l2 = ab.squaredNorm();
+    double far_d2 = -1.0;
+    for (size_t i = b + 1; i < e; ++i) {
+      const Vector4d ap = points[i] - a;
+      const double k = l2 > 0 ? ap.dot(ab) / l2 : 0.0;
+      const double d2 = (ap - k * ab).squaredNorm();
+      if (d2 > far_d2) {
+        far_d2 = d2;
+        worst = i;
+      }
+    }
     todo.push_back({worst, e});
     todo.push_back({b, worst});
   }

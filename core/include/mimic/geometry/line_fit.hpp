@@ -26,9 +26,10 @@ Line4 fit_line(std::span<const Vector4d> points);
 
 // Recursive line fitting (§4.4.2): fit all points; if the line's worst orthogonal distance
 // exceeds `max_distance` (the thesis' sigma_max, taken per point so that it does not grow with
-// the number of points; eq. 4.35's summed error is reported by `fit_line` users if needed), split
-// at the point of largest error M_me and fit both sides again, each side sharing M_me. Returns the
-// indices of the break points, first 0 and last n-1; each line covers [b_k, b_{k+1}].
+// the number of points as eq. 4.35's sum does), split at a point M_me and fit both sides again,
+// each side sharing M_me. M_me is the point farthest from the chord of the range: the thesis'
+// "point of largest error" of the fitted line is often an end of the range, no place to split.
+// Returns the indices of the break points, first 0 and last n-1; line k covers [b_k, b_{k+1}].
 std::vector<size_t> recursive_line_breaks(std::span<const Vector4d> points, double max_distance);
 
 }  // namespace mimic

@@ -1,0 +1,1 @@
+mimic_add_test(trajectory_geometry SOURCES test_geometry.cpp)
