@@ -21,6 +21,14 @@ std::vector<HueInterval> default_classes() {
   return {{0, 330, 30}, {1, 90, 150}, {2, 210, 270}, {3, 30, 90}, {4, 270, 330}};
 }
 
+// Our test images have a 4 DN background with 2 DN noise (the synthetic rig is quieter, hence the
+// detector's 12 DN default): 30 DN keeps noise out of the clusters.
+DetectorParams tp() {
+  DetectorParams p;
+  p.threshold_r = p.threshold_g = p.threshold_b = 30;
+  return p;
+}
+
 // Textbook HSV hue (hexcone), the reference eq. 4.4 approximates within 1.2 deg (thesis §4.3.1.3).
 double hsv_hue_deg(double r, double g, double b) {
   const double mx = std::max({r, g, b}), mn = std::min({r, g, b}), d = mx - mn;
@@ -151,7 +159,7 @@ TEST_P(CentroidAccuracy, RgbAndBayerAgainstTruth) {
   auto L = test::render_linear(1024, 768, spots);
   for (PixelFormat f : {PixelFormat::rgb8, PixelFormat::bayer_rggb8}) {
     Image img = f == PixelFormat::rgb8 ? test::to_rgb8(L, 2.0, 5) : test::to_bayer(L, 2.0, 5);
-    auto cb = detect(img, DetectorParams{}, default_classes());
+    auto cb = detect(img, tp(), default_classes());
     ASSERT_TRUE(cb.ok) << cb.status;
     auto m = match(spots, cb);
     const double rms = std::sqrt(m.sum_sq / std::max(1, m.found));
@@ -175,8 +183,8 @@ TEST(Detect, BayerAndRgbAgreeOnTheSameLight) {
   std::vector<int> colours;
   auto spots = test::spot_grid(640, 480, 32, 1.5, 200, 23, &colours);
   auto L = test::render_linear(640, 480, spots);
-  auto rgb = detect(test::to_rgb8(L), DetectorParams{}, default_classes());
-  auto bay = detect(test::to_bayer(L), DetectorParams{}, default_classes());
+  auto rgb = detect(test::to_rgb8(L), tp(), default_classes());
+  auto bay = detect(test::to_bayer(L), tp(), default_classes());
   ASSERT_TRUE(rgb.ok && bay.ok);
   auto mr = match(spots, rgb), mb = match(spots, bay);
   ASSERT_EQ(mr.found, static_cast<int>(spots.size()));
@@ -203,8 +211,8 @@ TEST(Detect, BgrIsRgbWithChannelsSwapped) {
   Image bgr = rgb;
   bgr.format = PixelFormat::bgr8;
   for (size_t i = 0; i < bgr.pixels.size(); i += 3) std::swap(bgr.pixels[i], bgr.pixels[i + 2]);
-  auto a = detect(rgb, DetectorParams{}, default_classes());
-  auto b = detect(bgr, DetectorParams{}, default_classes());
+  auto a = detect(rgb, tp(), default_classes());
+  auto b = detect(bgr, tp(), default_classes());
   ASSERT_EQ(a.blobs.size(), b.blobs.size());
   for (size_t i = 0; i < a.blobs.size(); ++i) {
     EXPECT_DOUBLE_EQ(a.blobs[i].u_px, b.blobs[i].u_px);
@@ -233,6 +241,7 @@ TEST(Detect, ClusteringMatchesOpenCvConnectedComponents) {
     p.max_bright_fraction = 1.0;
     p.window_sigma_px = 0;  // the thresholded (here unweighted) centroid of pass 1
     p.hot_pixel_ratio = 0;
+    p.min_fill = 0;
     auto cb = detect(img, p, {});
     ASSERT_TRUE(cb.ok) << cb.status;
     cv::Mat labels, stats, centroids;
@@ -265,7 +274,7 @@ TEST(Detect, AreaAndShapeLimits) {
     for (int y = 20; y < 24; ++y) set(x, y, 0, 200, 0);  // a tube: 60 x 4
   for (int y = 60; y < 64; ++y)
     for (int x = 150; x < 154; ++x) set(x, y, 0, 0, 200);  // a real spot: 16 px
-  DetectorParams p;
+  DetectorParams p = tp();
   p.max_area_px = 1000;
   p.max_bright_fraction = 0.5;  // the lamp covers 12 % of this small image
   auto cb = detect(img, p, default_classes());
@@ -281,7 +290,7 @@ TEST(Detect, AreaAndShapeLimits) {
 
 TEST(Detect, WhiteClusterHasUnknownColour) {
   auto L = test::render_linear(100, 100, {{50.3, 50.6, 1.5, {200, 200, 200}}});
-  auto cb = detect(test::to_rgb8(L), DetectorParams{}, default_classes());
+  auto cb = detect(test::to_rgb8(L), tp(), default_classes());
   ASSERT_EQ(cb.blobs.size(), 1u);
   EXPECT_EQ(cb.blobs[0].colour, kUnknownColour);
 }
@@ -295,7 +304,7 @@ TEST(Detect, ClustersAtTheImageBorder) {
                              {99.0, 79.0, 1.5, {200, 0, 200}}};
   auto L = test::render_linear(100, 80, spots);
   for (auto img : {test::to_rgb8(L), test::to_bayer(L)}) {
-    auto cb = detect(img, DetectorParams{}, default_classes());
+    auto cb = detect(img, tp(), default_classes());
     ASSERT_TRUE(cb.ok);
     EXPECT_EQ(cb.blobs.size(), 4u);
   }
@@ -309,12 +318,12 @@ TEST(BadInput, ZeroSizeFrames) {
     img.width = w;
     img.height = h;
     img.format = PixelFormat::rgb8;
-    auto cb = detect(img, DetectorParams{}, default_classes());
+    auto cb = detect(img, tp(), default_classes());
     EXPECT_FALSE(cb.ok);
     EXPECT_NE(cb.status.find("empty image"), std::string::npos) << cb.status;
   }
   Image one = blank(1, 1, PixelFormat::bayer_rggb8);
-  auto cb = detect(one, DetectorParams{}, default_classes());
+  auto cb = detect(one, tp(), default_classes());
   EXPECT_FALSE(cb.ok);
   EXPECT_NE(cb.status.find("2x2"), std::string::npos) << cb.status;
 }
@@ -323,19 +332,19 @@ TEST(BadInput, WrongChannelCount) {
   // A mono buffer labelled rgb8: stride says 1 byte per pixel.
   Image img = blank(64, 48, PixelFormat::mono8, 100);
   img.format = PixelFormat::rgb8;
-  auto cb = detect(img, DetectorParams{}, default_classes());
+  auto cb = detect(img, tp(), default_classes());
   EXPECT_FALSE(cb.ok);
   EXPECT_NE(cb.status.find("channel"), std::string::npos) << cb.status;
   // Right stride, buffer truncated (an RGB frame cut short).
   Image t = blank(64, 48, PixelFormat::rgb8);
   t.pixels.resize(t.pixels.size() / 3);
-  cb = detect(t, DetectorParams{}, default_classes());
+  cb = detect(t, tp(), default_classes());
   EXPECT_FALSE(cb.ok);
   EXPECT_NE(cb.status.find("smaller than"), std::string::npos) << cb.status;
   // Unknown enum value.
   Image u = blank(8, 8, PixelFormat::mono8);
   u.format = static_cast<PixelFormat>(77);
-  cb = detect(u, DetectorParams{}, default_classes());
+  cb = detect(u, tp(), default_classes());
   EXPECT_FALSE(cb.ok);
   EXPECT_NE(cb.status.find("pixel format"), std::string::npos) << cb.status;
 }
@@ -344,7 +353,7 @@ TEST(BadInput, AllWhiteFrameIsReportedNotReturned) {
   for (PixelFormat f : {PixelFormat::rgb8, PixelFormat::bayer_rggb8}) {
     Image img = blank(1024, 768, f, 255);
     const auto t0 = std::chrono::steady_clock::now();
-    auto cb = detect(img, DetectorParams{}, default_classes());
+    auto cb = detect(img, tp(), default_classes());
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_FALSE(cb.ok);
@@ -367,7 +376,7 @@ TEST(BadInput, TenThousandSpecks) {
         for (int c = 0; c < bpp; ++c) img.row(y)[x * bpp + c] = 250;
     ASSERT_EQ(placed, 10000);
     const auto t0 = std::chrono::steady_clock::now();
-    auto cb = detect(img, DetectorParams{}, default_classes());
+    auto cb = detect(img, tp(), default_classes());
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_FALSE(cb.ok);
@@ -376,7 +385,7 @@ TEST(BadInput, TenThousandSpecks) {
     std::printf("10000 specks %s: '%s' in %.2f ms\n", f == PixelFormat::rgb8 ? "rgb8" : "bayer",
                 cb.status.c_str(), ms);
     // Under the cap, the specks are simply below min_area: ok, no blobs.
-    DetectorParams big;
+    DetectorParams big = tp();
     big.max_clusters = 20000;
     big.max_bright_fraction = 0.2;  // 10,000 Bayer cells are 5.1 % of the image
     cb = detect(img, big, default_classes());
@@ -393,8 +402,8 @@ TEST(BadInput, StrideLargerThanRowIsHonoured) {
   padded.stride_bytes = 50 * 3 + 13;
   padded.pixels.assign(static_cast<size_t>(padded.stride_bytes) * 40, 250);  // bright padding
   for (int y = 0; y < 40; ++y) std::copy_n(tight.row(y), 150, padded.row(y));
-  auto a = detect(tight, DetectorParams{}, default_classes());
-  auto b = detect(padded, DetectorParams{}, default_classes());
+  auto a = detect(tight, tp(), default_classes());
+  auto b = detect(padded, tp(), default_classes());
   ASSERT_EQ(a.blobs.size(), 1u);
   ASSERT_EQ(b.blobs.size(), 1u);
   EXPECT_DOUBLE_EQ(a.blobs[0].u_px, b.blobs[0].u_px);
@@ -407,7 +416,7 @@ TEST(Detect, HotPixelIsDroppedButASmallSpotOnOneMosaicPixelIsKept) {
   Image img = test::to_bayer(L);
   img.row(40)[41] = 200;  // hot B pixel
   img.row(10)[50] = 255;  // hot R pixel
-  auto cb = detect(img, DetectorParams{}, default_classes());
+  auto cb = detect(img, tp(), default_classes());
   ASSERT_TRUE(cb.ok);
   ASSERT_EQ(cb.blobs.size(), 1u);
   EXPECT_NEAR(cb.blobs[0].u_px, 20.0, 0.1);

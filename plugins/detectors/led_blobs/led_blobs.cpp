@@ -315,6 +315,28 @@ bool scan_bayer(const Image& img, const DetectorParams& p, Clusterer& c) {
   return true;
 }
 
+// A hot pixel inside or beside a spot: far brighter than every same-channel neighbour. A sampled
+// Gaussian spot of sigma >= 1 px keeps its peak within e^0.5 = 1.6x of its brightest neighbour
+// 1 px away (RGB), e^1 = 2.7x at sqrt(2) px (Bayer G, whose nearest G pixels are diagonal) and
+// e^2 = 7.4x at 2 px (Bayer R and B), so 4x, 4x and 10x are safe.
+bool is_impulse(const Image& img, int x, int y, int bpp, int offset, bool bayer, int val) {
+  const bool green = bayer && ((x ^ y) & 1);
+  const int d = bayer && !green ? 2 : 1;
+  const int k = bayer && !green ? 10 : 4;
+  int m = 0;
+  auto look = [&](int dx, int dy) {
+    const int xx = x + dx, yy = y + dy;
+    if (xx < 0 || yy < 0 || xx >= img.width || yy >= img.height) return;
+    m = std::max<int>(m, img.row(yy)[xx * bpp + offset]);
+  };
+  if (green) {
+    look(1, 1), look(1, -1), look(-1, 1), look(-1, -1);
+  } else {
+    look(d, 0), look(-d, 0), look(0, d), look(0, -d);
+  }
+  return val > k * std::max(m, 4);
+}
+
 // The second, local pass (see DetectorParams::window_sigma_px): an iterated Gaussian-windowed
 // centroid. With the window centred on the estimate, x <- sum(W I x) / sum(W I) has its fixed
 // point at the centre of any symmetric spot, whatever the threshold, the background pedestal or
@@ -360,6 +382,7 @@ bool refine_centroid(const Image& img, const DetectorParams& p, const Workspace:
           if (!(active & (1 << c))) continue;
           const int val = row[x * bpp + (bpp == 3 ? off[c] : 0)];
           if (!inside && val >= thr[c]) continue;  // light of a neighbouring cluster
+          if (val >= thr[c] && is_impulse(img, x, y, bpp, bayer ? 0 : off[c], bayer, val)) continue;
           lx += gain[c] * val;
         }
         const double wt = lx * wexp[x - wx0] * wexpy[y - wy0];
@@ -575,6 +598,9 @@ CameraBlobs detect(const Image& img, const DetectorParams& p,
       // +1 on both sides so that tiny clusters (1x3) are not judged by their quantised shape.
       if ((std::max(bw, bh) + 1.0) / (std::min(bw, bh) + 1.0) > p.max_elongation) continue;
     }
+    if (p.min_fill > 0 &&
+        s.samples < p.min_fill * static_cast<double>(s.x1 - s.x0 + 1) * (s.y1 - s.y0 + 1))
+      continue;
     Blob b;
     b.u_px = s.wx / s.w;
     b.v_px = s.wy / s.w;

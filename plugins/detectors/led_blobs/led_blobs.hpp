@@ -28,7 +28,9 @@ struct DetectorParams {
   // A channel is active in a pixel when its value >= its threshold; a pixel (Bayer: a 2x2 cell)
   // belongs to a cluster when any channel is active (thesis §4.3.1.3: "thresholding each component
   // then computes brightness from the active ones").
-  int threshold_r = 40, threshold_g = 40, threshold_b = 40;  // DN
+  // 12 DN: 7 read-noise sigmas above the synthetic rig's black level (3 DN), low enough to keep
+  // LEDs seen at 80-85 deg (peaks of 25-50 DN) for recall >= 99.9 %.
+  int threshold_r = 12, threshold_g = 12, threshold_b = 12;  // DN
   // Cluster footprint limits (RGB: pixels; Bayer: 4 px per 2x2 cell).
   int min_area_px = 4;
   int max_area_px = 2500;  // larger are not LEDs (lamps, reflections)
@@ -40,6 +42,9 @@ struct DetectorParams {
   // Clusters whose bounding box is longer than max_elongation x its width are not LED spots
   // (a fluorescent tube seen edge-on); 0 disables the test.
   double max_elongation = 3.0;
+  // Clusters covering less than this share of their bounding box are not spots either (a lamp
+  // streak seen diagonally has a square box but fills a fifth of it); 0 disables the test.
+  double min_fill = 0.4;
   // Cap on provisional clusters per image (each starts as one run of bright pixels that touches
   // nothing in the row above). When hit, the image is abandoned at once with a status: this
   // bounds time and memory on noise frames (thousands of specks). Documented in the stage spec.

@@ -21,9 +21,9 @@ class LedBlobs : public Stage {
             "(thesis §4.3.1.3); works on the Bayer RGGB mosaic without debayering, and on RGB");
     s.input<FrameSet>("frames", "synchronised frames (rgb8, bgr8, bayer_rggb8 or mono8)");
     s.output<BlobSet>("blobs", "per camera: blobs, or ok = false with a status");
-    s.integer("threshold_r", 40).range(1, 255).unit("DN").doc("red channel threshold");
-    s.integer("threshold_g", 40).range(1, 255).unit("DN").doc("green channel threshold");
-    s.integer("threshold_b", 40).range(1, 255).unit("DN").doc("blue channel threshold");
+    s.integer("threshold_r", 12).range(1, 255).unit("DN").doc("red channel threshold");
+    s.integer("threshold_g", 12).range(1, 255).unit("DN").doc("green channel threshold");
+    s.integer("threshold_b", 12).range(1, 255).unit("DN").doc("blue channel threshold");
     s.integer("min_area_px", 4)
         .range(1, 1000000)
         .unit("px")
@@ -43,6 +43,17 @@ class LedBlobs : public Stage {
         .doc(
             "bounding-box length over width (+1 each) above which a cluster is not an LED spot; 0 "
             "= off");
+    s.real("min_fill", 0.4)
+        .range(0, 1)
+        .doc(
+            "clusters filling less of their bounding box are not spots (diagonal lamp streaks); 0 "
+            "= off");
+    s.real("window_sigma_px", 2.0)
+        .range(0, 10)
+        .unit("px")
+        .doc(
+            "Gaussian window of the sub-pixel refinement (iterated windowed centroid); 0 = the "
+            "thresholded centroid only");
     s.integer("max_clusters", 4096)
         .range(1, 10000000)
         .doc(
@@ -70,6 +81,8 @@ class LedBlobs : public Stage {
     p_.hot_pixel_ratio = ctx.params.real("hot_pixel_ratio");
     p_.max_elongation = ctx.params.real("max_elongation");
     p_.max_clusters = static_cast<int>(ctx.params.integer("max_clusters"));
+    p_.min_fill = ctx.params.real("min_fill");
+    p_.window_sigma_px = ctx.params.real("window_sigma_px");
     p_.max_bright_fraction = ctx.params.real("max_bright_fraction");
     p_.min_saturation = ctx.params.real("min_saturation");
     if (p_.min_area_px > p_.max_area_px)

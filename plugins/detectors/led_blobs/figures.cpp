@@ -1,0 +1,223 @@
+// led_blobs_figures: the detection figures of issue 3 (thesis §5.2.2.2, Table 5.3), measured on
+// the synthetic rig against its LED truth. Independent of the tests (no assertions): it prints.
+//
+//   led_blobs_figures [--frames N] [--format bayer_rggb8|rgb8] [--lamps N] [--hot N] [--seed S]
+//                     [--rig FILE] [--marker FILE]
+//
+// For every camera image: the LEDs that are visible and not overlapping another (LedTruthPoint
+// visible && !overlapping) are matched to the nearest blob within 3 px. Reported: centroid error
+// RMS and max over matched LEDs, recall, false blobs (a blob farther than 3 px from every LED that
+// reached the image, drawn or not) per stereo frame, and the colour confusion of matched LEDs in
+// the form of thesis Table 5.3 (F/P: another colour classified as this one; F/N: this colour
+// classified as another, unknown included).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "led_blobs.hpp"
+#include "mimic/marker_model.hpp"
+#include "mimic/rig_calibration.hpp"
+#include "sources/synthetic_rig/render.hpp"
+#include "sources/synthetic_rig/scenario.hpp"
+
+#ifndef MIMIC_SOURCE_DIR
+#define MIMIC_SOURCE_DIR "."
+#endif
+
+using namespace mimic;
+
+int main(int argc, char** argv) {
+  int frames = 1500, lamps = 0, hot = 0, shown = 0;
+  bool verbose = false;
+  int threshold = -1;
+  double window = -1;
+  uint64_t seed = 1;
+  std::string format = "bayer_rggb8";
+  std::string rig_file = MIMIC_SOURCE_DIR "/pipelines/rigs/demonstrator.yaml";
+  std::string marker_file = MIMIC_SOURCE_DIR "/pipelines/markers/dodecahedron20.yaml";
+  std::string scenario = "spray";
+  for (int i = 1; i < argc; ++i) {
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s needs a value\n", argv[i]);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    const std::string a = argv[i];
+    if (a == "--frames")
+      frames = std::stoi(next());
+    else if (a == "--format")
+      format = next();
+    else if (a == "--lamps")
+      lamps = std::stoi(next());
+    else if (a == "--hot")
+      hot = std::stoi(next());
+    else if (a == "--seed")
+      seed = std::stoull(next());
+    else if (a == "--rig")
+      rig_file = next();
+    else if (a == "--marker")
+      marker_file = next();
+    else if (a == "--scenario")
+      scenario = next();
+    else if (a == "--verbose")
+      verbose = true;
+    else if (a == "--threshold")
+      threshold = std::stoi(next());
+    else if (a == "--window")
+      window = std::stod(next());
+    else {
+      std::fprintf(stderr, "unknown option %s (see the comment at the top of figures.cpp)\n",
+                   a.c_str());
+      return 2;
+    }
+  }
+  const RigCalibration rig = read_rig_calibration(rig_file);
+  const MarkerModel marker = read_marker_model(marker_file);
+  sim::RenderConfig cfg;
+  cfg.format = format == "rgb8" ? PixelFormat::rgb8 : PixelFormat::bayer_rggb8;
+  cfg.lamp_spots = lamps;
+  cfg.hot_pixels = hot;
+  cfg.seed = seed;
+  sim::Renderer renderer(rig, marker, cfg);
+  sim::ScenarioOptions o;
+  o.seed = seed;
+  o.colour_count = static_cast<int>(marker.colours.size());
+  const sim::Scenario sc = sim::make_scenario(scenario, o);
+  const int count = std::min<int>(frames, static_cast<int>(sc.frame_t_s.size()));
+
+  led_blobs::DetectorParams p;
+  if (threshold > 0) p.threshold_r = p.threshold_g = p.threshold_b = threshold;
+  if (window >= 0) p.window_sigma_px = window;
+  std::vector<std::vector<led_blobs::HueInterval>> classes;
+  for (size_t c = 0; c < rig.cameras.size(); ++c)
+    classes.push_back(led_blobs::classes_for_camera(marker, &rig, static_cast<int>(c)));
+  led_blobs::Workspace ws;
+
+  const int nc = static_cast<int>(marker.colours.size());
+  std::vector<std::vector<long>> confusion(nc,
+                                           std::vector<long>(nc + 1, 0));  // [true][found|unknown]
+  long expected = 0, matched = 0, false_blobs = 0, not_ok = 0, images = 0;
+  double sum_sq = 0, max_err = 0;
+  std::vector<double> errors;
+  double detect_ms = 0;
+  for (int f = 0; f < count; ++f) {
+    const double t = sc.frame_t_s[f];
+    const sim::Pose mid = sc.pose_at(t + 0.5 * cfg.exposure_s);
+    std::vector<sim::Pose> samples;
+    for (int k = 0; k < cfg.blur_samples && cfg.blur_samples > 1; ++k)
+      samples.push_back(sc.pose_at(t + (k + 0.5) / cfg.blur_samples * cfg.exposure_s));
+    FrameSet fs;
+    LedTruth truth;
+    renderer.render(sc.frame_index[f], t, mid, samples, sc.lit_colour(t + 0.5 * cfg.exposure_s), fs,
+                    truth);
+    for (size_t c = 0; c < fs.cameras.size(); ++c) {
+      ++images;
+      const auto t0 = std::chrono::steady_clock::now();
+      const CameraBlobs cb = led_blobs::detect(fs.cameras[c].image, p, classes[c], ws);
+      detect_ms +=
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      if (!cb.ok) ++not_ok;
+      const auto& leds = truth.cameras[c];
+      std::vector<bool> used(cb.blobs.size(), false);
+      for (const auto& l : leds) {
+        if (!l.visible || l.overlapping) continue;
+        ++expected;
+        int best = -1;
+        double bd = 3.0;
+        for (size_t b = 0; b < cb.blobs.size(); ++b) {
+          const double d =
+              std::hypot(cb.blobs[b].u_px - l.pixel.x(), cb.blobs[b].v_px - l.pixel.y());
+          if (d < bd) bd = d, best = static_cast<int>(b);
+        }
+        if (best < 0) {
+          if (verbose && shown++ < 40)
+            std::printf(
+                "missed: frame %d cam %zu led %d colour %d at (%.2f, %.2f) peak %.1f DN sigma %.2f "
+                "angle %.1f deg nearest %.1f px; %s\n",
+                f, c, l.led_id, l.colour, l.pixel.x(), l.pixel.y(), l.peak_dn, l.sigma_px,
+                l.viewing_angle_deg, l.nearest_px, cb.ok ? "" : cb.status.c_str());
+          continue;
+        }
+        if (verbose && bd > 0.5 && shown++ < 40)
+          std::printf(
+              "large error %.2f px: frame %d cam %zu led %d colour %d peak %.1f sigma %.2f nearest "
+              "%.1f area %d\n",
+              bd, f, c, l.led_id, l.colour, l.peak_dn, l.sigma_px, l.nearest_px,
+              cb.blobs[best].area_px);
+        ++matched;
+        used[best] = true;
+        sum_sq += bd * bd;
+        max_err = std::max(max_err, bd);
+        errors.push_back(bd);
+        const int found = cb.blobs[best].colour;
+        confusion[l.colour][found < 0 ? nc : found]++;
+      }
+      for (size_t b = 0; b < cb.blobs.size(); ++b) {
+        if (used[b]) continue;
+        bool near_led = false;
+        for (const auto& l : leds)
+          if ((l.drawn || l.visible) &&
+              std::hypot(cb.blobs[b].u_px - l.pixel.x(), cb.blobs[b].v_px - l.pixel.y()) < 3.0)
+            near_led = true;
+        if (!near_led) {
+          ++false_blobs;
+          if (verbose && shown++ < 60)
+            std::printf(
+                "false blob: frame %d cam %zu at (%.1f, %.1f) area %d peak %d hue %.0f colour %d\n",
+                f, c, cb.blobs[b].u_px, cb.blobs[b].v_px, cb.blobs[b].area_px, cb.blobs[b].peak,
+                cb.blobs[b].hue_deg, cb.blobs[b].colour);
+        }
+      }
+    }
+    if ((f + 1) % 250 == 0) std::fprintf(stderr, "  %d / %d frames\n", f + 1, count);
+  }
+  std::sort(errors.begin(), errors.end());
+  auto pct = [&](double q) {
+    return errors.empty()
+               ? 0.0
+               : errors[std::min(errors.size() - 1, static_cast<size_t>(q * errors.size()))];
+  };
+  std::printf("synthetic rig '%s', %d stereo frames, %s, lamps %d, hot pixels %d, seed %llu\n",
+              scenario.c_str(), count, format.c_str(), lamps, hot,
+              static_cast<unsigned long long>(seed));
+  std::printf("visible non-overlapping LEDs: %ld, matched %ld, recall %.4f %%\n", expected, matched,
+              expected ? 100.0 * matched / expected : 0.0);
+  std::printf("centroid error: RMS %.4f px, median %.4f, 99th pct %.4f, max %.4f px\n",
+              matched ? std::sqrt(sum_sq / matched) : 0.0, pct(0.5), pct(0.99), max_err);
+  std::printf("false blobs: %ld in %ld images = %.4f per stereo frame\n", false_blobs, images,
+              count ? static_cast<double>(false_blobs) / count : 0.0);
+  std::printf("images with ok = false: %ld\n", not_ok);
+  std::printf("detector time: %.3f ms per image (this loop, incl. cache misses)\n",
+              images ? detect_ms / images : 0.0);
+  std::printf("\nTable 5.3 form: cluster colour classification, %ld images\n", images);
+  std::printf("%-8s %18s %18s\n", "colour", "F/P", "F/N");
+  for (int c = 0; c < nc; ++c) {
+    long fp = 0, fn = 0, total = 0, classified_as = 0;
+    for (int t = 0; t < nc; ++t) {
+      if (t != c) fp += confusion[t][c];
+      classified_as += confusion[t][c];
+    }
+    for (int k = 0; k <= nc; ++k) {
+      total += confusion[c][k];
+      if (k != c) fn += confusion[c][k];
+    }
+    std::printf("%-8s %8ld (%6.3f %%) %8ld (%6.3f %%)\n", marker.colours[c].name.c_str(), fp,
+                classified_as ? 100.0 * fp / classified_as : 0.0, fn,
+                total ? 100.0 * fn / total : 0.0);
+  }
+  std::printf("\nconfusion (rows true, columns found):\n%-8s", "");
+  for (int c = 0; c < nc; ++c) std::printf(" %8s", marker.colours[c].name.c_str());
+  std::printf(" %8s\n", "unknown");
+  for (int t = 0; t < nc; ++t) {
+    std::printf("%-8s", marker.colours[t].name.c_str());
+    for (int k = 0; k <= nc; ++k) std::printf(" %8ld", confusion[t][k]);
+    std::printf("\n");
+  }
+  return 0;
+}
