@@ -186,6 +186,45 @@ for q in p[n:]:
   }
 }
 
+TEST(Triangulation, LinearMatchesNumpyLstsqOnNormalisedCoordinates) {
+  std::vector<mimic::CameraModel> cams = {make_camera({-350, 3000, 1200}, {1200, 0, 200}),
+                                          make_camera({350, 3000, 1200}, {1200, 0, 200}),
+                                          make_camera({1200, -3000, 1200}, {1200, 0, 200})};
+  std::mt19937 rng(9);
+  std::normal_distribution<double> noise(0.0, 1e-4);  // normalised units: ~0.1 px
+  std::ostringstream in;
+  in.precision(17);
+  std::vector<Matrix34d> P;
+  for (const auto& c : cams) {
+    Matrix34d Rt;
+    Rt << c.R, c.t;
+    P.push_back(Rt);
+    for (int r = 0; r < 3; ++r) in << Rt.row(r) << '\n';
+  }
+  const Vector3d X(1250, -40, 260);
+  std::vector<Vector2d> x;
+  for (const auto& p : P) {
+    x.push_back(pinhole(p, X) + Vector2d(noise(rng), noise(rng)));
+    in << x.back().transpose() << " 0 0\n";
+  }
+  const auto ours = mimic::triangulate_linear(P, x);
+  ASSERT_TRUE(ours.ok);
+  const auto ref = run_python(R"(
+import sys, numpy as np
+d = np.loadtxt(sys.argv[1]); n = len(d) // 4
+P = [d[3 * i:3 * i + 3] for i in range(n)]; x = d[3 * n:, :2]
+A = []; b = []
+for Pi, (u, v) in zip(P, x):
+    for r in (u * Pi[2] - Pi[0], v * Pi[2] - Pi[1]):
+        s = np.linalg.norm(r[:3]); A.append(r[:3] / s); b.append(-r[3] / s)
+print(*np.linalg.lstsq(np.array(A), np.array(b), rcond=None)[0])
+)",
+                              in.str());
+  ASSERT_EQ(ref.size(), 3u);
+  EXPECT_LT((ours.point - Vector3d(ref[0], ref[1], ref[2])).norm(), 1e-6);
+  EXPECT_LT((ours.point - X).norm(), 2.0);
+}
+
 TEST(Triangulation, NViewsExactAndDistortedCameras) {
   std::vector<mimic::CameraModel> cams = {
       make_camera({-400, -1500, 300}, {0, 0, 0}), make_camera({450, -1450, 350}, {0, 50, 0}),

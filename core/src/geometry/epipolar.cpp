@@ -18,8 +18,11 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
 
 Eigen::Matrix3d fundamental_from_projections(const Matrix34d& P1, const Matrix34d& P2) {
   // Camera centre of P1: the right null vector of P1 (eq. 3.19's c).
-  Eigen::JacobiSVD<Eigen::Matrix<double, 3, 4>> svd(P1, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const auto& s = svd.singularValues();
+  // Dynamic-size SVD: the fixed 3x4 instantiation trips gcc's -Wmaybe-uninitialized; this runs
+  // once per camera pair, not per frame.
+  const Eigen::MatrixXd P1d = P1;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(P1d, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Vector3d s = svd.singularValues();
   if (!(s(2) > 1e-12 * s(0))) {
     throw std::invalid_argument(
         "fundamental_from_projections: the first projection matrix has rank < 3");

@@ -11,10 +11,8 @@ Triangulation triangulate_dlt(std::span<const Matrix34d> projections,
                               std::span<const Eigen::Vector2d> pixels) {
   Triangulation out;
   const size_t n = projections.size();
-  if (n < 2 || pixels.size() != n) return out;
-  // A^T A accumulated row by row: its eigenvector of the smallest eigenvalue is the right
-  // singular vector of A for the smallest singular value, with a 4x4 solve instead of a 2N x 4 SVD.
-  Eigen::Matrix4d AtA = Eigen::Matrix4d::Zero();
+  if (n < 2 || pixels.size() != n || n > 64) return out;
+  Eigen::Matrix<double, Eigen::Dynamic, 4, 0, 128, 4> A(2 * n, 4);
   for (size_t i = 0; i < n; ++i) {
     const auto& P = projections[i];
     const Eigen::Vector2d& p = pixels[i];
@@ -23,18 +21,44 @@ Triangulation triangulate_dlt(std::span<const Matrix34d> projections,
       Eigen::RowVector4d row = p(r) * P.row(2) - P.row(r);
       const double norm = row.norm();
       if (!(norm > 0.0)) return out;
-      row /= norm;
-      AtA.noalias() += row.transpose() * row;
+      A.row(2 * i + r) = row / norm;
     }
   }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es(AtA);
-  if (es.info() != Eigen::Success) return out;
-  const Eigen::Vector4d X = es.eigenvectors().col(0);
-  // Degenerate rays (parallel, or one camera) leave two near-zero eigenvalues.
-  const Eigen::Vector4d ev = es.eigenvalues();
-  if (!(ev(1) > 1e-14 * std::max(ev(3), 1e-300))) return out;
+  Eigen::JacobiSVD<decltype(A)> svd(A, Eigen::ComputeFullV);
+  const Eigen::Vector4d s = svd.singularValues();
+  // Degenerate rays (parallel, or one camera twice) leave two near-zero singular values.
+  if (!(s(2) > 1e-9 * s(0))) return out;
+  const Eigen::Vector4d X = svd.matrixV().col(3);
   if (std::abs(X(3)) < 1e-12 * X.head<3>().norm()) return out;
   out.point = X.head<3>() / X(3);
+  out.ok = out.point.allFinite();
+  return out;
+}
+
+Triangulation triangulate_linear(std::span<const Matrix34d> projections,
+                                 std::span<const Eigen::Vector2d> pixels) {
+  Triangulation out;
+  const size_t n = projections.size();
+  if (n < 2 || pixels.size() != n) return out;
+  Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d Atb = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < n; ++i) {
+    const auto& P = projections[i];
+    const Eigen::Vector2d& p = pixels[i];
+    if (!p.allFinite()) return out;
+    for (int r = 0; r < 2; ++r) {
+      const Eigen::RowVector4d row = p(r) * P.row(2) - P.row(r);
+      const Eigen::Vector3d a = row.head<3>().transpose();
+      const double norm = a.norm();
+      if (!(norm > 0.0)) return out;
+      AtA.noalias() += a * a.transpose() / (norm * norm);
+      Atb -= a * (row(3) / (norm * norm));
+    }
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(AtA);
+  // Parallel rays: the direction along them is unconstrained.
+  if (!(es.eigenvalues()(0) > 1e-10 * es.eigenvalues()(2))) return out;
+  out.point = AtA.ldlt().solve(Atb);
   out.ok = out.point.allFinite();
   return out;
 }
@@ -61,7 +85,8 @@ Triangulation triangulate(std::span<const CameraModel* const> cameras,
     P[i].col(3) = cameras[i]->t;
     x[i] = undistort_normalised(*cameras[i], pixels_px[i]);
   }
-  out = triangulate_dlt(std::span<const Matrix34d>(P, n), std::span<const Eigen::Vector2d>(x, n));
+  out =
+      triangulate_linear(std::span<const Matrix34d>(P, n), std::span<const Eigen::Vector2d>(x, n));
   if (!out.ok) return out;
   for (size_t i = 0; i < n; ++i) {
     if ((cameras[i]->R * out.point + cameras[i]->t).z() <= 0.0) {

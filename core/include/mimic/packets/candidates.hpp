@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "mimic/packet.hpp"
@@ -13,19 +14,29 @@ namespace mimic {
 struct BlobRef {
   int camera = 0;
   int blob = 0;  // index into BlobSet::cameras[camera].blobs
+  // The blob's centroid (distorted image, px), copied so that the pose stage can refine against
+  // the observations without the blob packet.
+  double u_px = 0.0, v_px = 0.0;
 };
 
 struct Candidate {
   Eigen::Vector3d position_mm = Eigen::Vector3d::Zero();  // robot base frame
   int colour = -1;
-  std::vector<BlobRef> views;  // every blob that was triangulated into this point
-  double residual_px = 0.0;    // RMS reprojection residual over the views
+  // A second colour the LED may have: a red-red match can be a yellow LED whose red chip
+  // dominated in both images (the configurable confusable pair, thesis Table 5.3). -1: none.
+  int alt_colour = -1;
+  std::vector<BlobRef>
+      views;  // sorted by camera  // every blob that was triangulated into this point
+  double residual_px = 0.0;  // RMS reprojection residual over the views
 };
 
 struct CandidateSet {
   int64_t frame = 0;
   double t_s = 0.0;
   std::vector<Candidate> candidates;
+  // Why the set is empty or partial ("camera 1: 3 blobs with NaN centroid dropped"); empty when
+  // nothing was unusual.
+  std::string status;
 };
 MIMIC_PACKET_TYPE(CandidateSet, "candidates");
 

@@ -1,0 +1,2 @@
+mimic_add_algo_library(epipolar_matcher_algo SOURCES epipolar_matching.cpp)
+mimic_add_plugin(epipolar_matcher SOURCES plugin.cpp LIBRARIES epipolar_matcher_algo)

@@ -1,0 +1,2 @@
+mimic_add_algo_library(marker_pose_algo SOURCES marker_pose_estimation.cpp synthetic_blobs.cpp)
+mimic_add_plugin(marker_pose SOURCES plugin.cpp LIBRARIES marker_pose_algo)

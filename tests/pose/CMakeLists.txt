@@ -1,0 +1,5 @@
+# Epipolar matcher, marker pose and poses_csv (issue 4): against ground truth from projected
+# marker LEDs, every bad input of the issue, and through the real plugins.
+mimic_add_test(pose_chain SOURCES test_pose_chain.cpp
+  LIBRARIES epipolar_matcher_algo marker_pose_algo)
+add_dependencies(pose_chain epipolar_matcher marker_pose poses_csv)

@@ -1,0 +1,358 @@
+// The matcher and the pose stage against ground truth: blobs are the marker's LEDs projected with
+// camera.hpp's project() plus noise (synthetic_blobs), so the true pose is known exactly.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include "matchers/epipolar_matcher/epipolar_matching.hpp"
+#include "mimic/harness.hpp"
+#include "mimic/marker_model.hpp"
+#include "mimic/packets/pose.hpp"
+#include "mimic/rig_calibration.hpp"
+#include "pose/marker_pose/marker_pose_estimation.hpp"
+#include "pose/marker_pose/synthetic_blobs.hpp"
+
+namespace {
+
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
+namespace fs = std::filesystem;
+
+const fs::path kSource = MIMIC_SOURCE_DIR;
+const fs::path kRig2 = kSource / "pipelines/rigs/demonstrator.yaml";
+const fs::path kRig4 = kSource / "pipelines/rigs/demonstrator-4cam.yaml";
+const fs::path kMarker = kSource / "pipelines/markers/dodecahedron20.yaml";
+
+struct Chain {
+  mimic::RigCalibration rig;
+  mimic::MarkerModel marker;
+  mimic::epipolar::Matcher matcher;
+  mimic::pose::PoseEstimator thesis, refined;
+  int yellow, red;
+  static mimic::epipolar::MatcherConfig mcfg(const mimic::MarkerModel& m) {
+    mimic::epipolar::MatcherConfig c;
+    c.confusable = {{m.colour_index("yellow"), m.colour_index("red")}};
+    return c;
+  }
+  static mimic::pose::PoseConfig pcfg(bool refine) {
+    mimic::pose::PoseConfig c;
+    c.refine = refine;
+    return c;
+  }
+  explicit Chain(const fs::path& rig_file)
+      : rig(mimic::read_rig_calibration(rig_file)),
+        marker(mimic::read_marker_model(kMarker)),
+        matcher(rig.cameras, mcfg(marker)),
+        thesis(marker, rig.cameras, pcfg(false)),
+        refined(marker, rig.cameras, pcfg(true)),
+        yellow(marker.colour_index("yellow")),
+        red(marker.colour_index("red")) {}
+};
+
+Quaterniond random_orientation(std::mt19937& rng) {
+  std::normal_distribution<double> g(0, 1);
+  return Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized();
+}
+
+Vector3d random_position(std::mt19937& rng) {
+  std::uniform_real_distribution<double> x(750, 1650), y(-450, 450), z(50, 350);
+  return {x(rng), y(rng), z(rng)};
+}
+
+struct Score {
+  int frames = 0, ok = 0, gross = 0;
+  double max_pos = 0, max_ang = 0, sum_pos = 0, sum_ang = 0;
+};
+
+void score(Score& s, const mimic::MarkerPose& p, const Quaterniond& q, const Vector3d& x) {
+  ++s.frames;
+  if (p.status != mimic::PoseStatus::ok) return;
+  ++s.ok;
+  const double e = (p.position_mm - x).norm();
+  const double a = mimic::pose::orientation_error_deg(p.orientation, q);
+  if (e > 10 || a > 10) ++s.gross;
+  s.max_pos = std::max(s.max_pos, e);
+  s.max_ang = std::max(s.max_ang, a);
+  s.sum_pos += e;
+  s.sum_ang += a;
+}
+
+TEST(EpipolarMatcher, EveryLedSeenTwiceBecomesACandidateAtItsPosition) {
+  Chain ch(kRig2);
+  std::mt19937 rng(11);
+  mimic::pose::SyntheticBlobOptions opt;
+  opt.noise_px = 0.05;
+  for (int trial = 0; trial < 30; ++trial) {
+    const Quaterniond q = random_orientation(rng);
+    const Vector3d x = random_position(rng);
+    std::vector<std::vector<int>> led;
+    const auto blobs = mimic::pose::synthetic_blobs(ch.rig, ch.marker, q, x, opt, rng, &led);
+    const auto cands = ch.matcher.match(blobs);
+    int both = 0;
+    for (int l0 : led[0])
+      for (int l1 : led[1]) both += l0 == l1;
+    int found = 0;
+    for (int i = 0; i < static_cast<int>(ch.marker.leds.size()); ++i) {
+      const Vector3d truth = q * ch.marker.leds[i].position_mm + x;
+      for (const auto& c : cands.candidates) {
+        if (c.views.size() != 2) continue;
+        if (led[0][c.views[0].blob] == i && led[1][c.views[1].blob] == i) {
+          // 0.05 px of noise moves depth by ~0.5 mm (1 sigma) at 3 m with a 700 mm baseline.
+          EXPECT_LT((c.position_mm - truth).norm(), 3.0);
+          EXPECT_LT(c.residual_px, 0.5);
+          EXPECT_EQ(c.colour, ch.marker.leds[i].colour);
+          ++found;
+        }
+      }
+    }
+    EXPECT_EQ(found, both) << "trial " << trial;
+    EXPECT_GE(cands.candidates.size(), static_cast<size_t>(both));
+  }
+}
+
+TEST(EpipolarMatcher, YellowReadAsRedStillMatchesAsYellow) {
+  Chain ch(kRig2);
+  std::mt19937 rng(12);
+  const mimic::epipolar::Matcher strict(ch.rig.cameras, {});
+  int colour = -1, alt = -1;
+  EXPECT_TRUE(ch.matcher.compatible(ch.yellow, ch.red, &colour, &alt));
+  EXPECT_EQ(colour, ch.yellow);
+  EXPECT_TRUE(ch.matcher.compatible(ch.red, ch.red, &colour, &alt));
+  EXPECT_EQ(colour, ch.red);
+  EXPECT_EQ(alt, ch.yellow);
+  EXPECT_FALSE(strict.compatible(ch.yellow, ch.red, &colour, &alt));
+  EXPECT_FALSE(ch.matcher.compatible(ch.red, ch.marker.colour_index("green"), &colour, &alt));
+}
+
+TEST(EpipolarMatcher, FourCamerasTriangulateWithEveryViewAndImproveDepth) {
+  Chain ch(kRig4);
+  std::mt19937 rng(13);
+  mimic::pose::SyntheticBlobOptions opt;
+  opt.noise_px = 0.0;
+  int multi = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const Quaterniond q = random_orientation(rng);
+    const Vector3d x = random_position(rng);
+    std::vector<std::vector<int>> led;
+    const auto blobs = mimic::pose::synthetic_blobs(ch.rig, ch.marker, q, x, opt, rng, &led);
+    const auto cands = ch.matcher.match(blobs);
+    for (const auto& c : cands.candidates) {
+      const int l = led[c.views[0].camera][c.views[0].blob];
+      bool same = true;
+      for (const auto& v : c.views) same &= led[v.camera][v.blob] == l;
+      if (!same) continue;  // a ghost match of two LEDs: the pose stage's to reject
+      EXPECT_LT(c.residual_px, 1e-3);
+      EXPECT_LT((c.position_mm - (q * ch.marker.leds[l].position_mm + x)).norm(), 1e-3);
+      multi += c.views.size() > 2;
+      for (size_t v = 1; v < c.views.size(); ++v)
+        EXPECT_LT(c.views[v - 1].camera, c.views[v].camera);
+    }
+  }
+  EXPECT_GT(multi, 0);
+}
+
+void accuracy_run(const fs::path& rig, double noise_px, double crosstalk, int frames, Score* thesis,
+                  Score* refined) {
+  Chain ch(rig);
+  std::mt19937 rng(21);
+  mimic::pose::SyntheticBlobOptions opt;
+  opt.noise_px = noise_px;
+  opt.crosstalk = crosstalk;
+  opt.yellow = ch.yellow;
+  opt.red = ch.red;
+  for (int f = 0; f < frames; ++f) {
+    const Quaterniond q = random_orientation(rng);
+    const Vector3d x = random_position(rng);
+    const auto cands =
+        ch.matcher.match(mimic::pose::synthetic_blobs(ch.rig, ch.marker, q, x, opt, rng));
+    score(*thesis, ch.thesis.estimate(cands), q, x);
+    score(*refined, ch.refined.estimate(cands), q, x);
+  }
+}
+
+TEST(MarkerPose, ThesisAndRefinedPosesMatchTheTruth) {
+  Score thesis, refined;
+  accuracy_run(kRig2, 0.15, 0.0, 300, &thesis, &refined);
+  EXPECT_EQ(thesis.gross, 0);
+  EXPECT_EQ(refined.gross, 0);
+  EXPECT_GE(refined.ok, 297) << "of 300";
+  EXPECT_GE(thesis.ok, 270) << "of 300";
+  EXPECT_LT(refined.sum_pos / refined.ok, 1.0);
+  EXPECT_LT(refined.sum_ang / refined.ok, 0.5);
+  EXPECT_LT(refined.max_pos, 3.0);
+  EXPECT_LT(refined.max_ang, 2.0);
+  // The refinement is the point of going beyond the thesis.
+  EXPECT_LT(refined.sum_pos / refined.ok, thesis.sum_pos / thesis.ok);
+  std::printf("thesis: ok %d/%d mean %.2f mm %.2f deg max %.2f mm %.2f deg\n", thesis.ok,
+              thesis.frames, thesis.sum_pos / thesis.ok, thesis.sum_ang / thesis.ok, thesis.max_pos,
+              thesis.max_ang);
+  std::printf("refine: ok %d/%d mean %.2f mm %.2f deg max %.2f mm %.2f deg\n", refined.ok,
+              refined.frames, refined.sum_pos / refined.ok, refined.sum_ang / refined.ok,
+              refined.max_pos, refined.max_ang);
+}
+
+TEST(MarkerPose, CrosstalkGivesNoGrossErrors) {
+  Score thesis, refined;
+  accuracy_run(kRig2, 0.15, 0.5, 300, &thesis, &refined);
+  EXPECT_EQ(thesis.gross, 0);
+  EXPECT_EQ(refined.gross, 0);
+  EXPECT_GE(refined.ok, 290) << "of 300";
+}
+
+// ---- bad input ----
+
+mimic::BlobSet blobs_of(const Chain& ch, std::mt19937& rng,
+                        mimic::pose::SyntheticBlobOptions opt = {}) {
+  return mimic::pose::synthetic_blobs(
+      ch.rig, ch.marker, Quaterniond(Eigen::AngleAxisd(0.4, Vector3d(1, 2, 3).normalized())),
+      Vector3d(1200, 0, 200), opt, rng);
+}
+
+TEST(BadInput, FewerThanFourLedsIsLostWithAReason) {
+  Chain ch(kRig2);
+  std::mt19937 rng(31);
+  auto blobs = blobs_of(ch, rng);
+  for (auto& cam : blobs.cameras) cam.blobs.resize(std::min<size_t>(cam.blobs.size(), 3));
+  const auto pose = ch.refined.estimate(ch.matcher.match(blobs));
+  EXPECT_EQ(pose.status, mimic::PoseStatus::lost);
+  EXPECT_NE(pose.lost_reason.find("at least 4"), std::string::npos) << pose.lost_reason;
+  blobs.cameras[0].blobs.clear();
+  blobs.cameras[1].blobs.clear();
+  EXPECT_EQ(ch.refined.estimate(ch.matcher.match(blobs)).status, mimic::PoseStatus::lost);
+}
+
+TEST(BadInput, AllBlobsOneColourNeverGivesAWrongPose) {
+  Chain ch(kRig2);
+  std::mt19937 rng(32);
+  const Quaterniond q(Eigen::AngleAxisd(0.4, Vector3d(1, 2, 3).normalized()));
+  auto blobs = blobs_of(ch, rng);
+  for (auto& cam : blobs.cameras)
+    for (auto& b : cam.blobs) b.colour = ch.marker.colour_index("green");
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto pose = ch.refined.estimate(ch.matcher.match(blobs));
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(s, 5.0);  // bounded, not a timing assertion on speed
+  if (pose.status == mimic::PoseStatus::ok) {
+    EXPECT_LT((pose.position_mm - Vector3d(1200, 0, 200)).norm(), 10.0);
+    EXPECT_LT(mimic::pose::orientation_error_deg(pose.orientation, q), 10.0);
+  } else {
+    EXPECT_FALSE(pose.lost_reason.empty());
+  }
+}
+
+TEST(BadInput, NanAndOutOfImageCentroidsAreDroppedWithAStatus) {
+  Chain ch(kRig2);
+  std::mt19937 rng(33);
+  auto blobs = blobs_of(ch, rng);
+  mimic::Blob nan_blob;
+  nan_blob.u_px = NAN;
+  nan_blob.colour = 0;
+  mimic::Blob far_blob;
+  far_blob.u_px = 1e7;
+  far_blob.v_px = -5e6;
+  far_blob.colour = 0;
+  blobs.cameras[0].blobs.push_back(nan_blob);
+  blobs.cameras[1].blobs.push_back(far_blob);
+  const auto cands = ch.matcher.match(blobs);
+  EXPECT_NE(cands.status.find("NaN or out-of-image"), std::string::npos) << cands.status;
+  for (const auto& c : cands.candidates) EXPECT_TRUE(c.position_mm.allFinite());
+  const auto pose = ch.refined.estimate(cands);
+  EXPECT_EQ(pose.status, mimic::PoseStatus::ok) << pose.lost_reason;
+  // Every blob NaN: lost, with the matcher's reason carried along.
+  for (auto& cam : blobs.cameras)
+    for (auto& b : cam.blobs) b.v_px = NAN;
+  const auto lost = ch.refined.estimate(ch.matcher.match(blobs));
+  EXPECT_EQ(lost.status, mimic::PoseStatus::lost);
+  EXPECT_NE(lost.lost_reason.find("NaN"), std::string::npos) << lost.lost_reason;
+}
+
+TEST(BadInput, TwoHundredBlobsPerImageTakeBoundedTimeAndNoWrongPose) {
+  Chain ch(kRig2);
+  std::mt19937 rng(34);
+  std::uniform_real_distribution<double> u(0, 1023), v(0, 767);
+  std::uniform_int_distribution<int> col(0, 4);
+  const Quaterniond q(Eigen::AngleAxisd(0.4, Vector3d(1, 2, 3).normalized()));
+  for (int trial = 0; trial < 3; ++trial) {
+    auto blobs = blobs_of(ch, rng);
+    for (auto& cam : blobs.cameras)
+      while (cam.blobs.size() < 200) {
+        mimic::Blob b;
+        b.u_px = u(rng);
+        b.v_px = v(rng);
+        b.colour = col(rng);
+        cam.blobs.push_back(b);
+      }
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto pose = ch.refined.estimate(ch.matcher.match(blobs));
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_LT(s, 5.0);
+    if (pose.status == mimic::PoseStatus::ok) {
+      EXPECT_LT((pose.position_mm - Vector3d(1200, 0, 200)).norm(), 10.0);
+      EXPECT_LT(mimic::pose::orientation_error_deg(pose.orientation, q), 10.0);
+    } else {
+      EXPECT_FALSE(pose.lost_reason.empty());
+    }
+  }
+}
+
+TEST(BadInput, SingularOrMissingCameraIsAClearError) {
+  Chain ch(kRig2);
+  auto cams = ch.rig.cameras;
+  cams[1] = cams[0];  // two cameras with one centre: no epipolar geometry
+  try {
+    mimic::epipolar::Matcher m(cams, {});
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cameras 0 and 1"), std::string::npos) << e.what();
+  }
+  cams[1].K.setZero();
+  EXPECT_THROW(mimic::epipolar::Matcher(cams, {}), std::runtime_error);
+  EXPECT_THROW(mimic::epipolar::Matcher({ch.rig.cameras[0]}, {}), std::runtime_error);
+  // A blobs packet with fewer cameras than the rig.
+  std::mt19937 rng(35);
+  auto blobs = blobs_of(ch, rng);
+  blobs.cameras.pop_back();
+  try {
+    ch.matcher.match(blobs);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("rig calibration has 2"), std::string::npos) << e.what();
+  }
+  // A calibration file without camera 1.
+  const fs::path bad = fs::temp_directory_path() /
+                       ("mimic_pose_missing_cam_" + std::to_string(::getpid()) + ".yaml");
+  {
+    std::ifstream in(kRig2);
+    std::ofstream out(bad);
+    std::string line;
+    bool skip = false;
+    while (std::getline(in, line)) {
+      if (line.rfind("camera_1_", 0) == 0)
+        skip = true;
+      else if (!line.empty() && line[0] != ' ')
+        skip = false;
+      if (!skip) out << line << '\n';
+    }
+  }
+  EXPECT_THROW(mimic::read_rig_calibration(bad), std::runtime_error);
+  fs::remove(bad);
+}
+
+TEST(BadInput, LostFrameOfOneCameraIsLostWithItsStatus) {
+  Chain ch(kRig2);
+  std::mt19937 rng(36);
+  auto blobs = blobs_of(ch, rng);
+  blobs.cameras[1].ok = false;
+  blobs.cameras[1].status = "file cam1/0042.png unreadable";
+  const auto pose = ch.refined.estimate(ch.matcher.match(blobs));
+  EXPECT_EQ(pose.status, mimic::PoseStatus::lost);
+  EXPECT_NE(pose.lost_reason.find("cam1/0042.png"), std::string::npos) << pose.lost_reason;
+}
+
+}  // namespace
