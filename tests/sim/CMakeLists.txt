@@ -3,3 +3,6 @@ mimic_add_test(sim_camera SOURCES test_camera.cpp LIBRARIES ${OpenCV_LIBS})
 mimic_add_test(sim_rig_calibration SOURCES test_rig_calibration.cpp)
 mimic_add_test(sim_marker_model SOURCES test_marker_model.cpp)
 mimic_add_test(sim_synthetic_rig SOURCES test_synthetic_rig.cpp LIBRARIES synthetic_rig_algo ${OpenCV_LIBS})
+mimic_add_test(sim_image_files SOURCES test_image_files.cpp LIBRARIES image_files_algo ${OpenCV_LIBS})
+# The plugins these tests load through the harness.
+add_dependencies(sim_image_files image_files image_writer synthetic_rig)

@@ -1,0 +1,34 @@
+#include "png_writer.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+namespace mimic::image_writer {
+
+void write_png(const Image& image, const std::filesystem::path& file) {
+  if (image.empty()) throw std::runtime_error("image_writer: empty image for " + file.string());
+  const int ch = channels(image.format);
+  if (image.stride_bytes < image.width * ch ||
+      image.pixels.size() < static_cast<size_t>(image.stride_bytes) * image.height)
+    throw std::runtime_error("image_writer: image for " + file.string() +
+                             " is smaller than its size says");
+  const cv::Mat view(image.height, image.width, ch == 3 ? CV_8UC3 : CV_8UC1,
+                     const_cast<uint8_t*>(image.pixels.data()),
+                     static_cast<size_t>(image.stride_bytes));
+  // A fresh buffer for the conversion: `view` is the packet's (immutable) pixels.
+  cv::Mat out;
+  if (image.format == PixelFormat::rgb8)
+    cv::cvtColor(view, out, cv::COLOR_RGB2BGR);
+  else
+    out = view;
+  bool ok = false;
+  try {
+    ok = cv::imwrite(file.string(), out);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error("image_writer: cannot write " + file.string() + " (" + e.msg + ")");
+  }
+  if (!ok) throw std::runtime_error("image_writer: cannot write " + file.string());
+}
+
+}  // namespace mimic::image_writer

@@ -1,0 +1,173 @@
+// Image sequence reading. See image_io.hpp.
+#include "image_io.hpp"
+
+#include <fnmatch.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+
+namespace fs = std::filesystem;
+
+namespace mimic::image_files {
+
+namespace {
+
+bool has_wildcard(const std::string& s) { return s.find_first_of("*?[") != std::string::npos; }
+
+// Expands the components [i, end) below `base`.
+void expand(const fs::path& base, const std::vector<std::string>& parts, size_t i,
+            std::vector<fs::path>& out) {
+  if (i == parts.size()) {
+    std::error_code ec;
+    if (fs::is_regular_file(base, ec)) out.push_back(base);
+    return;
+  }
+  const std::string& part = parts[i];
+  if (!has_wildcard(part)) {
+    const fs::path next = base / part;
+    std::error_code ec;
+    if (i + 1 == parts.size() || fs::is_directory(next, ec)) expand(next, parts, i + 1, out);
+    return;
+  }
+  std::error_code ec;
+  fs::directory_iterator it(base.empty() ? fs::path(".") : base, ec), end;
+  if (ec) return;
+  std::vector<fs::path> matches;
+  for (; it != end; it.increment(ec)) {
+    if (ec) break;
+    const std::string name = it->path().filename().string();
+    // FNM_PERIOD: a leading '.' must be matched explicitly, as in the shell.
+    if (fnmatch(part.c_str(), name.c_str(), FNM_PERIOD) == 0)
+      matches.push_back(base.empty() ? fs::path(name) : base / name);
+  }
+  std::sort(matches.begin(), matches.end());
+  for (const auto& m : matches) expand(m, parts, i + 1, out);
+}
+
+}  // namespace
+
+std::vector<fs::path> glob(const std::string& pattern) {
+  std::vector<fs::path> out;
+  if (pattern.empty()) return out;
+  const fs::path p(pattern);
+  std::vector<std::string> parts;
+  fs::path base;
+  if (p.has_root_path()) base = p.root_path();
+  for (const auto& c : p.relative_path()) parts.push_back(c.string());
+  // Leading components without wildcards form the base directory.
+  size_t i = 0;
+  while (i + 1 < parts.size() && !has_wildcard(parts[i])) base /= parts[i++];
+  expand(base, parts, i, out);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+PixelFormat parse_pixel_format(const std::string& name) {
+  if (name == "rgb8") return PixelFormat::rgb8;
+  if (name == "bgr8") return PixelFormat::bgr8;
+  if (name == "bayer_rggb8") return PixelFormat::bayer_rggb8;
+  if (name == "mono8") return PixelFormat::mono8;
+  throw std::runtime_error("unknown pixel format '" + name + "' (rgb8, bgr8, bayer_rggb8, mono8)");
+}
+
+LoadedImage load_image(const fs::path& file, PixelFormat format, int expect_width,
+                       int expect_height) {
+  LoadedImage r;
+  const std::string name = file.string();
+  std::error_code ec;
+  if (!fs::exists(file, ec)) {
+    r.status = "file " + name + " does not exist";
+    return r;
+  }
+  cv::Mat m;
+  try {
+    m = cv::imread(name, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    r.status = "file " + name + " is unreadable (" + e.msg + ")";
+    return r;
+  }
+  if (m.empty()) {
+    r.status = "file " + name + " is unreadable or not an image";
+    return r;
+  }
+  if (m.depth() != CV_8U) {
+    r.status = "file " + name + " is not 8-bit per channel";
+    return r;
+  }
+  if (expect_width > 0 && expect_height > 0 &&
+      (m.cols != expect_width || m.rows != expect_height)) {
+    r.status = "file " + name + " is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
+               ", expected " + std::to_string(expect_width) + "x" + std::to_string(expect_height);
+    return r;
+  }
+  cv::Mat out;
+  const int ch = m.channels();
+  const bool colour = format == PixelFormat::rgb8 || format == PixelFormat::bgr8;
+  if (colour) {
+    if (ch == 3)
+      out = m;
+    else if (ch == 4)
+      cv::cvtColor(m, out, cv::COLOR_BGRA2BGR);
+    else {
+      r.status = "file " + name + " has " + std::to_string(ch) +
+                 " channel(s), expected a colour image for " + to_string(format);
+      return r;
+    }
+    if (format == PixelFormat::rgb8) cv::cvtColor(out, out, cv::COLOR_BGR2RGB);
+  } else {
+    if (ch != 1) {
+      r.status = "file " + name + " has " + std::to_string(ch) + " channels, expected 1 for " +
+                 to_string(format);
+      return r;
+    }
+    out = m;
+  }
+  r.image.width = out.cols;
+  r.image.height = out.rows;
+  r.image.format = format;
+  r.image.stride_bytes = out.cols * channels(format);
+  r.image.pixels.resize(static_cast<size_t>(r.image.stride_bytes) * out.rows);
+  for (int y = 0; y < out.rows; ++y)
+    std::copy_n(out.ptr<uint8_t>(y), r.image.stride_bytes, r.image.row(y));
+  r.ok = true;
+  return r;
+}
+
+std::vector<double> read_timestamps(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("timestamps " + file.string() + ": cannot be opened");
+  std::vector<double> t;
+  std::string line;
+  size_t n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::stringstream ss(line);
+    std::string a, b;
+    std::getline(ss, a, ',');
+    std::getline(ss, b, ',');
+    char* end = nullptr;
+    const double v = std::strtod(b.c_str(), &end);
+    const bool number =
+        !b.empty() && end && (*end == '\0' || std::isspace(static_cast<unsigned char>(*end)));
+    if (!number || !std::isfinite(v)) {
+      if (n == 1 && t.empty()) continue;  // a header line
+      throw std::runtime_error("timestamps " + file.string() + ":" + std::to_string(n) +
+                               ": expected frame,t_s with a finite time, found '" + line + "'");
+    }
+    if (!t.empty() && !(v > t.back()))
+      throw std::runtime_error("timestamps " + file.string() + ":" + std::to_string(n) + ": time " +
+                               b + " does not increase");
+    t.push_back(v);
+  }
+  if (t.empty()) throw std::runtime_error("timestamps " + file.string() + ": no rows");
+  return t;
+}
+
+}  // namespace mimic::image_files
