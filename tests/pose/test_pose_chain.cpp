@@ -356,3 +356,89 @@ TEST(BadInput, LostFrameOfOneCameraIsLostWithItsStatus) {
 }
 
 }  // namespace
+
+// ---- the real plugins ----
+
+namespace harness_tests {
+
+TEST(Plugins, MatcherPoseAndCsvThroughTheirSharedObjects) {
+  Chain ch(kRig2);
+  std::mt19937 rng(41);
+  const Quaterniond q(Eigen::AngleAxisd(0.9, Vector3d(0.2, -1, 0.4).normalized()));
+  const Vector3d x(1000, 150, 250);
+  mimic::pose::SyntheticBlobOptions opt;
+  auto blobs = mimic::pose::synthetic_blobs(ch.rig, ch.marker, q, x, opt, rng);
+  blobs.frame = 7;
+  blobs.t_s = 0.28;
+
+  mimic::testing::StageHarness m("epipolar_matcher",
+                                 "{threshold_px: 2.5, confusable: [yellow:red]}");
+  m.resource("rig", "rig_calibration", "calibration: " + kRig2.string());
+  m.resource("marker", "marker_model", "file: " + kMarker.string());
+  m.push("blobs", mimic::Packet::make(blobs, 7, 0.28));
+  m.end();
+  const auto cands = m.outputs<mimic::CandidateSet>("candidates");
+  ASSERT_EQ(cands.size(), 1u);
+  EXPECT_GE(cands[0].candidates.size(), 4u);
+
+  for (const char* refine : {"true", "false"}) {
+    mimic::testing::StageHarness p("marker_pose", std::string("{refine: ") + refine + "}");
+    p.resource("rig", "rig_calibration", "calibration: " + kRig2.string());
+    p.resource("marker", "marker_model", "file: " + kMarker.string());
+    p.push("candidates", mimic::Packet::make(cands[0], 7, 0.28));
+    p.end();
+    const auto poses = p.outputs<mimic::MarkerPose>("pose");
+    ASSERT_EQ(poses.size(), 1u);
+    EXPECT_EQ(poses[0].status, mimic::PoseStatus::ok) << poses[0].lost_reason;
+    EXPECT_EQ(poses[0].frame, 7);
+    EXPECT_LT((poses[0].position_mm - x).norm(), 5.0) << refine;
+    EXPECT_LT(mimic::pose::orientation_error_deg(poses[0].orientation, q), 3.0) << refine;
+    EXPECT_GE(poses[0].leds_used, 4);
+  }
+
+  const fs::path csv =
+      fs::temp_directory_path() / ("mimic_poses_" + std::to_string(::getpid()) + ".csv");
+  {
+    mimic::testing::StageHarness s("poses_csv", "{path: " + csv.string() + "}");
+    mimic::MarkerPose ok;
+    ok.frame = 3;
+    ok.t_s = 0.12;
+    ok.position_mm = {1.5, -2.25, 3};
+    ok.orientation = Quaterniond(0.5, 0.5, -0.5, 0.5);
+    ok.status = mimic::PoseStatus::ok;
+    ok.leds_used = 9;
+    ok.rms_px = 0.25;
+    mimic::MarkerPose lost;
+    lost.frame = 4;
+    lost.lost_reason = "only 3 LED candidates, at least 4 needed";
+    s.push("pose", mimic::Packet::make(ok, 3, 0.12));
+    s.push("pose", mimic::Packet::make(lost, 4, 0.16));
+    s.end();
+  }
+  std::ifstream in(csv);
+  std::string header, row1, row2;
+  std::getline(in, header);
+  std::getline(in, row1);
+  std::getline(in, row2);
+  EXPECT_EQ(header, "frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px");
+  EXPECT_EQ(
+      row1,
+      "3,0.120000,1.5000,-2.2500,3.0000,0.50000000,0.50000000,-0.50000000,0.50000000,ok,9,0.2500");
+  EXPECT_EQ(row2.substr(0, 2), "4,");
+  EXPECT_NE(row2.find("lost: only 3 LED candidates; at least 4 needed"), std::string::npos) << row2;
+  fs::remove(csv);
+}
+
+TEST(Plugins, BadConfusableEntryIsAClearError) {
+  try {
+    mimic::testing::StageHarness m("epipolar_matcher", "{confusable: [yellow-red]}");
+    m.resource("rig", "rig_calibration", "calibration: " + kRig2.string());
+    m.resource("marker", "marker_model", "file: " + kMarker.string());
+    m.push("blobs", mimic::Packet::make(mimic::BlobSet{}, 0, 0.0));
+    FAIL() << "no error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("yellow-red"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace harness_tests

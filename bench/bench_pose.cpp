@@ -1,0 +1,134 @@
+// Match + pose per stereo frame (goal <= 0.1 ms) and the whole online chain for one stereo frame,
+// detection of both images included (goal <= 1 ms; thesis §5.2.5: 6 ms). Baselines in the same
+// run: one algebraic sphere fit of 10 points (the unit of the sphere search) and the thesis
+// method (refine off); the ratios are printed as counters.
+//
+//   build/bench/bench_pose --benchmark_counters_tabular=true
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <random>
+#include <string>
+
+#include "detectors/led_blobs/led_blobs.hpp"
+#include "matchers/epipolar_matcher/epipolar_matching.hpp"
+#include "mimic/geometry/sphere_fit.hpp"
+#include "pose/marker_pose/marker_pose_estimation.hpp"
+#include "pose/marker_pose/synthetic_blobs.hpp"
+#include "sources/synthetic_rig/render.hpp"
+#include "sources/synthetic_rig/scenario.hpp"
+
+namespace {
+
+// The source tree: bench/CMakeLists.txt passes no folder, so it is derived from this file's path
+// (absolute under CMake + Ninja), or taken from $MIMIC_SOURCE_DIR.
+const std::string kSource = [] {
+  if (const char* env = std::getenv("MIMIC_SOURCE_DIR")) return std::string(env);
+  std::string f = __FILE__;
+  return f.substr(0, f.rfind("/bench/"));
+}();
+
+struct Fixture {
+  mimic::RigCalibration rig =
+      mimic::read_rig_calibration(kSource + "/pipelines/rigs/demonstrator.yaml");
+  mimic::MarkerModel marker =
+      mimic::read_marker_model(kSource + "/pipelines/markers/dodecahedron20.yaml");
+  std::vector<mimic::BlobSet> frames;
+  Fixture() {
+    std::mt19937 rng(7);
+    mimic::pose::SyntheticBlobOptions opt;
+    opt.noise_px = 0.15;
+    opt.crosstalk = 0.045;
+    opt.yellow = marker.colour_index("yellow");
+    opt.red = marker.colour_index("red");
+    std::normal_distribution<double> g(0, 1);
+    std::uniform_real_distribution<double> x(750, 1650), y(-450, 450), z(50, 350);
+    for (int i = 0; i < 64; ++i) {
+      const Eigen::Quaterniond q = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized();
+      frames.push_back(
+          mimic::pose::synthetic_blobs(rig, marker, q, {x(rng), y(rng), z(rng)}, opt, rng));
+    }
+  }
+  mimic::epipolar::MatcherConfig mcfg() const {
+    mimic::epipolar::MatcherConfig c;
+    c.confusable = {{marker.colour_index("yellow"), marker.colour_index("red")}};
+    return c;
+  }
+};
+
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+void BM_SphereFit10(benchmark::State& state) {
+  std::vector<Eigen::Vector3d> pts;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g(0, 1);
+  for (int i = 0; i < 10; ++i)
+    pts.push_back(Eigen::Vector3d(1200, 0, 200) +
+                  50 * Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized());
+  for (auto _ : state) benchmark::DoNotOptimize(mimic::fit_sphere_algebraic(pts));
+}
+BENCHMARK(BM_SphereFit10);
+
+void match_pose(benchmark::State& state, bool refine) {
+  auto& f = fixture();
+  const mimic::epipolar::Matcher matcher(f.rig.cameras, f.mcfg());
+  mimic::pose::PoseConfig pc;
+  pc.refine = refine;
+  const mimic::pose::PoseEstimator est(f.marker, f.rig.cameras, pc);
+  size_t i = 0, ok = 0, n = 0;
+  for (auto _ : state) {
+    const auto c = matcher.match(f.frames[i++ % f.frames.size()]);
+    const auto p = est.estimate(c);
+    ok += p.status == mimic::PoseStatus::ok;
+    ++n;
+    benchmark::DoNotOptimize(p);
+  }
+  state.counters["ok_fraction"] = static_cast<double>(ok) / n;
+}
+void BM_MatchPose_Thesis(benchmark::State& s) { match_pose(s, false); }
+void BM_MatchPose_Refine(benchmark::State& s) { match_pose(s, true); }
+BENCHMARK(BM_MatchPose_Thesis)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MatchPose_Refine)->Unit(benchmark::kMicrosecond);
+
+// The whole online chain on one rendered stereo frame (synthetic rig, spray scenario, Bayer).
+void BM_OnlineChain_Stereo(benchmark::State& state) {
+  auto& f = fixture();
+  mimic::sim::ScenarioOptions so;
+  const auto scen = mimic::sim::make_scenario("spray", so);
+  mimic::sim::RenderConfig rc;
+  mimic::sim::Renderer renderer(f.rig, f.marker, rc);
+  std::vector<mimic::FrameSet> sets(8);
+  for (size_t k = 0; k < sets.size(); ++k) {
+    mimic::LedTruth truth;
+    const double t = scen.frame_t_s[100 + 40 * k];
+    renderer.render(static_cast<int64_t>(k), t, scen.pose_at(t), {}, -1, sets[k], truth);
+  }
+  mimic::led_blobs::DetectorParams dp;
+  std::vector<std::vector<mimic::led_blobs::HueInterval>> classes;
+  for (size_t c = 0; c < f.rig.cameras.size(); ++c)
+    classes.push_back(mimic::led_blobs::classes_for_camera(f.marker, &f.rig, static_cast<int>(c)));
+  std::vector<mimic::led_blobs::Workspace> ws(f.rig.cameras.size());
+  const mimic::epipolar::Matcher matcher(f.rig.cameras, f.mcfg());
+  const mimic::pose::PoseEstimator est(f.marker, f.rig.cameras, {});
+  size_t i = 0, ok = 0, n = 0;
+  for (auto _ : state) {
+    const auto& fs = sets[i++ % sets.size()];
+    mimic::BlobSet blobs;
+    blobs.frame = fs.frame;
+    for (size_t c = 0; c < fs.cameras.size(); ++c)
+      blobs.cameras.push_back(mimic::led_blobs::detect(fs.cameras[c].image, dp, classes[c], ws[c]));
+    const auto p = est.estimate(matcher.match(blobs));
+    ok += p.status == mimic::PoseStatus::ok;
+    ++n;
+    benchmark::DoNotOptimize(p);
+  }
+  state.counters["ok_fraction"] = static_cast<double>(ok) / n;
+}
+BENCHMARK(BM_OnlineChain_Stereo)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

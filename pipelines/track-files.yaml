@@ -1,0 +1,19 @@
+# Tracking from recorded image files (issue 4 point 6). This command shape is a contract:
+#
+#   mimic run pipelines/track-files.yaml --set source.paths=CAM0_GLOB,CAM1_GLOB \
+#     --set rig.calibration=CALIB.yaml --set out.path=POSES.csv [--set marker.file=MARKER.yaml]
+#
+# One glob per camera, in the order of the calibration's cameras (the camera count follows the
+# number of globs and must equal the calibration's camera_count). Images are raw Bayer RGGB by
+# default (`--set source.pixel_format=rgb8` for colour files).
+version: 1
+description: image files + calibration -> LED blobs -> epipolar matching -> marker pose -> CSV
+resources:
+  rig: {kind: rig_calibration, calibration: rigs/demonstrator.yaml}
+  marker: {kind: marker_model, file: markers/dodecahedron20.yaml}
+stages:
+  source: {plugin: image_files, paths: []}
+  detect: {plugin: led_blobs, inputs: {frames: source.frames}, rig: rig, marker: marker}
+  match: {plugin: epipolar_matcher, inputs: {blobs: detect.blobs}, rig: rig, marker: marker}
+  pose: {plugin: marker_pose, inputs: {candidates: match.candidates}, rig: rig, marker: marker}
+  out: {plugin: poses_csv, inputs: {pose: pose.pose}, path: poses.csv}

@@ -1,0 +1,28 @@
+# Tracking on the synthetic rig (issue 4 point 6): rendered frames -> LED blobs -> epipolar
+# matching -> marker pose -> poses.csv, the thesis method (refine off) on the same candidates ->
+# poses-thesis.csv, and the true poses in truth.csv, for
+#   mimic-accuracy truth.csv poses.csv        (and poses-thesis.csv)
+#
+#   build/bin/mimic run pipelines/track-synthetic.yaml --set out.path=poses.csv \
+#     --set out_thesis.path=poses-thesis.csv --set truth.path=truth.csv \
+#     [--set source.scenario=grid|orientations|spray] \
+#     [--set rig.calibration=rigs/demonstrator-4cam.yaml]
+version: 1
+description: synthetic rig -> LED blobs -> epipolar matching -> marker pose -> CSV (+ true poses)
+resources:
+  rig: {kind: rig_calibration, calibration: rigs/demonstrator.yaml}
+  marker: {kind: marker_model, file: markers/dodecahedron20.yaml}
+stages:
+  source: {plugin: synthetic_rig, scenario: spray, rig: rig, marker: marker}
+  detect: {plugin: led_blobs, inputs: {frames: source.frames}, rig: rig, marker: marker}
+  match: {plugin: epipolar_matcher, inputs: {blobs: detect.blobs}, rig: rig, marker: marker}
+  pose: {plugin: marker_pose, inputs: {candidates: match.candidates}, rig: rig, marker: marker}
+  pose_thesis:
+    plugin: marker_pose
+    inputs: {candidates: match.candidates}
+    refine: false
+    rig: rig
+    marker: marker
+  out: {plugin: poses_csv, inputs: {pose: pose.pose}, path: poses.csv}
+  out_thesis: {plugin: poses_csv, inputs: {pose: pose_thesis.pose}, path: poses-thesis.csv}
+  truth: {plugin: poses_csv, inputs: {pose: source.truth}, path: truth.csv}
