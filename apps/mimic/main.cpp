@@ -85,7 +85,7 @@ void print_params(const std::vector<mimic::ParamSpec>& params) {
     return;
   }
   for (const auto& p : params) {
-    std::cout << "  " << std::left << std::setw(22) << p.name << std::setw(16)
+    std::cout << "  " << std::left << std::setw(21) << p.name << " " << std::setw(21)
               << mimic::to_string(p.type) << " default " << param_default(p);
     if (!p.unit.empty()) std::cout << " " << p.unit;
     std::string c = param_constraint(p);
@@ -98,7 +98,7 @@ void print_params(const std::vector<mimic::ParamSpec>& params) {
 void print_ports(const std::vector<mimic::PortSpec>& ports) {
   if (ports.empty()) std::cout << "  (none)\n";
   for (const auto& p : ports) {
-    std::cout << "  " << std::left << std::setw(22) << p.name << std::setw(16) << p.type
+    std::cout << "  " << std::left << std::setw(21) << p.name << " " << std::setw(16) << p.type
               << (p.optional ? " (optional)" : "");
     if (!p.doc.empty()) std::cout << " " << p.doc;
     std::cout << "\n";

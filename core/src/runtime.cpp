@@ -302,7 +302,7 @@ RunResult run_pipeline(const Pipeline& pipeline, const RunOptions& options) {
         if (elapsed < 1.0) continue;
         uint64_t frames = shared.source_packets.load();
         std::lock_guard log_lock(shared.mu);
-        std::fprintf(stderr, "\rmimic: %llu packets from sources, %.1f/s, %.1f s elapsed   ",
+        std::fprintf(stderr, "\rmimic: %llu frames, %.1f frames/s, %.1f s elapsed   ",
                      static_cast<unsigned long long>(frames), frames / elapsed, elapsed);
         std::fflush(stderr);
         printed = true;
