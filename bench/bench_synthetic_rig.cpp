@@ -1,0 +1,98 @@
+// Synthetic rig rendering speed (issue 3 point 3: a 1500-frame stereo run well under a minute).
+// The renderer computes only windows around the spots and copies the background from a
+// pre-drawn noise table; the baseline, in the same run, renders the same frame the direct way:
+// Gaussian read noise drawn for every pixel of a float image (cv::randn), the same spots added,
+// then converted to 8 bit. Reported: time per stereo frame and the ratio.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "sources/synthetic_rig/render.hpp"
+#include "sources/synthetic_rig/scenario.hpp"
+
+namespace {
+
+// The benchmarks get no source-dir definition: $MIMIC_SOURCE_DIR, else this file's own path.
+std::string source_dir() {
+  if (const char* s = std::getenv("MIMIC_SOURCE_DIR")) return s;
+  const std::string f = __FILE__;
+  return f.substr(0, f.rfind("/bench/"));
+}
+
+struct Fixture {
+  mimic::RigCalibration rig =
+      mimic::read_rig_calibration(source_dir() + "/pipelines/rigs/demonstrator.yaml");
+  mimic::MarkerModel marker =
+      mimic::read_marker_model(source_dir() + "/pipelines/markers/dodecahedron20.yaml");
+  mimic::sim::Scenario spray = mimic::sim::spray_scenario({});
+};
+
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+void render_frames(benchmark::State& state, mimic::PixelFormat format) {
+  auto& f = fixture();
+  mimic::sim::RenderConfig cfg;
+  cfg.format = format;
+  mimic::sim::Renderer r(f.rig, f.marker, cfg);
+  size_t i = 0;
+  for (auto _ : state) {
+    const double t = f.spray.frame_t_s[i % f.spray.frame_t_s.size()];
+    std::vector<mimic::sim::Pose> samples;
+    for (int k = 0; k < cfg.blur_samples; ++k)
+      samples.push_back(f.spray.pose_at(t + (k + 0.5) / cfg.blur_samples * cfg.exposure_s));
+    mimic::FrameSet frames;
+    mimic::LedTruth truth;
+    r.render(static_cast<int64_t>(i), t, f.spray.pose_at(t + 0.0015), samples, -1, frames, truth);
+    benchmark::DoNotOptimize(frames.cameras[0].image.pixels.data());
+    ++i;
+  }
+  state.counters["stereo_frames_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+// Baseline: the same stereo frame with per-pixel noise over the whole image.
+void full_frame_baseline(benchmark::State& state, int channels) {
+  auto& f = fixture();
+  mimic::sim::RenderConfig cfg;
+  cfg.noise = false;
+  cfg.format = channels == 3 ? mimic::PixelFormat::rgb8 : mimic::PixelFormat::bayer_rggb8;
+  mimic::sim::Renderer spots(f.rig, f.marker, cfg);  // spots only; the noise is added per pixel
+  const int w = f.rig.image_width, h = f.rig.image_height;
+  cv::Mat noise(h, w, CV_32FC(channels)), out;
+  size_t i = 0;
+  for (auto _ : state) {
+    const double t = f.spray.frame_t_s[i % f.spray.frame_t_s.size()];
+    std::vector<mimic::sim::Pose> samples;
+    for (int k = 0; k < cfg.blur_samples; ++k)
+      samples.push_back(f.spray.pose_at(t + (k + 0.5) / cfg.blur_samples * cfg.exposure_s));
+    mimic::FrameSet frames;
+    mimic::LedTruth truth;
+    spots.render(static_cast<int64_t>(i), t, f.spray.pose_at(t + 0.0015), samples, -1, frames,
+                 truth);
+    for (auto& cam : frames.cameras) {
+      cv::Mat img(h, w, CV_8UC(channels), cam.image.pixels.data());
+      cv::randn(noise, cv::Scalar::all(0.0), cv::Scalar::all(cfg.read_noise_dn));
+      img.convertTo(out, CV_32F);
+      out += noise;
+      out.convertTo(img, CV_8U);
+    }
+    benchmark::DoNotOptimize(frames.cameras[0].image.pixels.data());
+    ++i;
+  }
+  state.counters["stereo_frames_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(render_frames, bayer, mimic::PixelFormat::bayer_rggb8)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(full_frame_baseline, bayer, 1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(render_frames, rgb, mimic::PixelFormat::rgb8)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(full_frame_baseline, rgb, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
