@@ -1,0 +1,8 @@
+# aravis_camera: real GigE Vision / USB3 Vision cameras through Aravis 0.8 (thesis §3.3.4, §5.1).
+# Optional: the rest of mimic builds without Aravis (libaravis-dev, pkg-config aravis-0.8).
+if(NOT TARGET PkgConfig::ARAVIS)
+  message(STATUS "aravis_camera: Aravis 0.8 not found, plugin not built")
+  return()
+endif()
+mimic_add_algo_library(aravis_camera_algo SOURCES frame_sync.cpp)
+mimic_add_plugin(aravis_camera SOURCES plugin.cpp LIBRARIES aravis_camera_algo PkgConfig::ARAVIS)
