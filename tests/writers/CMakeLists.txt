@@ -4,3 +4,5 @@ mimic_add_test(test_writers SOURCES test_writers.cpp
 mimic_add_test(test_writer_plugins SOURCES test_writer_plugins.cpp LIBRARIES program_files_algo)
 # the plugin tests load the real .so files
 add_dependencies(test_writer_plugins motoman_inform abb_rapid kuka_krl fanuc_ls urscript program_files)
+mimic_add_test(test_writer_pipeline SOURCES test_writer_pipeline.cpp)
+add_dependencies(test_writer_pipeline mimic_cli mimic_plugins)

@@ -31,7 +31,7 @@ std::string join(const std::vector<std::string>& lines) {
 }
 
 std::string numbered(size_t n, const std::string& body) {
-  char buf[16];
+  char buf[32];
   std::snprintf(buf, sizeof buf, "%4zu:", n);
   return buf + body;
 }

@@ -138,7 +138,7 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
         const auto& m = st.move;
         const Eigen::Vector3d e = euler_xyz_deg_near(m.orientation, prev_euler);
         prev_euler = e;
-        char label[16];
+        char label[32];
         std::snprintf(label, sizeof label, "C%05zu", job.positions++);
         job.pos.push_back(std::string(label) + "=" + format_fixed(m.position_mm.x(), 3) + "," +
                           format_fixed(m.position_mm.y(), 3) + "," +

@@ -1,0 +1,123 @@
+// The whole offline chain through the `mimic` command: synthetic spray demonstration -> smoothing
+// -> segmentation -> each writer -> program_files, with the language swapped by
+// --set writer.plugin=NAME. Every written program is read back from disk by the readers.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "writers/readers.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The program as found on disk; the main file is the one no other file calls.
+mimic::RobotProgram read_dir(const fs::path& dir, const std::string& language,
+                             const std::vector<std::string>& exts, const std::string& main_ext) {
+  mimic::RobotProgram p;
+  p.language = language;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string ext = e.path().extension().string();
+    if (std::find(exts.begin(), exts.end(), ext) == exts.end()) continue;
+    p.files.push_back({e.path().filename().string(), slurp(e.path())});
+  }
+  std::sort(p.files.begin(), p.files.end(),
+            [](const auto& a, const auto& b) { return a.name < b.name; });
+  for (const auto& f : p.files) {
+    if (fs::path(f.name).extension() != main_ext) continue;
+    const std::string stem = fs::path(f.name).stem().string();
+    bool called = false;
+    for (const auto& g : p.files) {
+      if (g.name == f.name || fs::path(g.name).stem() == stem) continue;
+      for (const std::string& pat :
+           {"CALL JOB:" + stem + "\r", "CALL " + stem + " ;", "    " + stem + ";", stem + "( )\r"})
+        called = called || g.content.find(pat) != std::string::npos;
+    }
+    if (!called) p.main_file = f.name;
+  }
+  return p;
+}
+
+TEST(WriterPipeline, SprayDemonstrationInEveryLanguage) {
+  const fs::path base =
+      fs::temp_directory_path() / ("mimic_writer_pipeline_" + std::to_string(getpid()));
+  fs::remove_all(base);
+  const std::string pipeline =
+      std::string(MIMIC_SOURCE_DIR) + "/tests/writers/pipelines/spray_programs.yaml";
+  struct Case {
+    std::string kind;
+    std::vector<std::string> exts;
+    std::string main_ext;
+    std::function<mimic::testing::ReadProgram(const mimic::RobotProgram&)> read;
+  };
+  const std::vector<Case> cases = {
+      {"motoman_inform",
+       {".JBI"},
+       ".JBI",
+       [](const auto& p) { return mimic::testing::read_motoman(p); }},
+      {"abb_rapid", {".mod"}, ".mod", [](const auto& p) { return mimic::testing::read_abb(p); }},
+      {"kuka_krl",
+       {".src", ".dat"},
+       ".src",
+       [](const auto& p) { return mimic::testing::read_kuka(p); }},
+      {"fanuc_ls", {".ls"}, ".ls", [](const auto& p) { return mimic::testing::read_fanuc(p); }},
+      {"urscript",
+       {".script"},
+       ".script",
+       [](const auto& p) { return mimic::testing::read_urscript(p); }},
+  };
+  size_t moves_first = 0;
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.kind);
+    const fs::path dir = base / c.kind;
+    const std::string cmd = std::string(MIMIC_CLI) + " run " + pipeline +
+                            " --set writer.plugin=" + c.kind + " --set out.dir=" + dir.string() +
+                            " > " + (base.string() + "_" + c.kind + ".log") + " 2>&1";
+    fs::create_directories(base);
+    const int rc = std::system(cmd.c_str());
+    ASSERT_EQ(rc, 0) << cmd << "\n" << slurp(base.string() + "_" + c.kind + ".log");
+    const auto prog = read_dir(dir, c.kind, c.exts, c.main_ext);
+    ASSERT_FALSE(prog.files.empty());
+    ASSERT_FALSE(prog.main_file.empty());
+    mimic::testing::ReadProgram r;
+    ASSERT_NO_THROW(r = c.read(prog)) << "main " << prog.main_file;
+    size_t moves = 0, outputs = 0, lines = 0, positions = 0;
+    bool on = false;
+    for (const auto& s : r.steps) {
+      moves += s.kind == mimic::testing::ReadStep::Kind::move;
+      if (s.kind == mimic::testing::ReadStep::Kind::output && s.output == 1) {
+        EXPECT_NE(s.on, on) << "spray switched twice the same way";
+        on = s.on;
+        ++outputs;
+      }
+    }
+    for (const auto& [f, n] : r.lines) lines += n;
+    for (const auto& [f, n] : r.positions) positions += n;
+    EXPECT_GT(moves, 50u);
+    EXPECT_EQ(positions, moves);
+    EXPECT_GE(outputs, 2u);  // spray on and off at least once
+    if (moves_first == 0) moves_first = moves;
+    EXPECT_EQ(moves, moves_first);  // one plan, every language the same moves
+    std::cout << "  " << c.kind << ": " << positions << " positions, " << prog.files.size()
+              << " files, " << lines << " lines, " << outputs << " spray switches, main "
+              << prog.main_file << "\n";
+    const std::string csv = slurp(dir / "filtered.csv");
+    EXPECT_EQ(csv.rfind("frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s\n", 0), 0u);
+  }
+  fs::remove_all(base);
+  for (const auto& c : cases) fs::remove(base.string() + "_" + c.kind + ".log");
+}
+
+}  // namespace
