@@ -82,35 +82,53 @@ double estimate_noise_sigma(std::span<const double> y) {
   return 1.4826 * median(std::move(d4)) / std::sqrt(70.0);
 }
 
+namespace {
+// The penalty P = D^T D of the scaled divided differences (banded, half bandwidth = order), built
+// once per piece: only lambda changes during the search.
+struct Penalty {
+  int order = 3;
+  Banded p{0, 0};
+  Penalty(std::span<const double> t, int d) : order(d), p(t.size(), d) {
+    const size_t n = t.size();
+    if (n <= size_t(d)) return;
+    std::vector<double> steps;
+    steps.reserve(n - 1);
+    for (size_t i = 1; i < n; ++i) steps.push_back(t[i] - t[i - 1]);
+    const double h = median(steps);
+    const double scale = factorial(d) * std::pow(h, d);
+    double c[16];
+    for (size_t r = 0; r + size_t(d) < n; ++r) {
+      // divided difference f[t_r..t_{r+d}] = sum_j f_j / prod_{m != j} (t_j - t_m)
+      for (int j = 0; j <= d; ++j) {
+        double prod = 1;
+        for (int m = 0; m <= d; ++m)
+          if (m != j) prod *= t[r + size_t(j)] - t[r + size_t(m)];
+        c[j] = scale / prod;
+      }
+      for (int i = 0; i <= d; ++i)
+        for (int j = i; j <= d; ++j) p.at(r + size_t(i), j - i) += c[i] * c[j];
+    }
+  }
+  void smooth(std::span<const double> y, int dims, std::span<const double> w, double lambda,
+              std::vector<double>& z) const {
+    const size_t n = p.n;
+    z.assign(y.begin(), y.end());
+    if (n <= size_t(order)) return;
+    Banded a(n, order);
+    for (size_t i = 0; i < a.a.size(); ++i) a.a[i] = lambda * p.a[i];
+    for (size_t i = 0; i < n; ++i) a.at(i, 0) += w[i];
+    if (!a.factor()) throw std::runtime_error("smoother: the smoothing system is singular");
+    for (size_t i = 0; i < n; ++i)
+      for (int k = 0; k < dims; ++k) z[i * size_t(dims) + size_t(k)] *= w[i];
+    for (int k = 0; k < dims; ++k) a.solve(z.data() + k, size_t(dims));
+  }
+};
+}  // namespace
+
 std::vector<double> whittaker_smooth(std::span<const double> t, std::span<const double> y, int dims,
                                      std::span<const double> w, double lambda, int order) {
-  const size_t n = t.size();
-  std::vector<double> z(y.begin(), y.end());
-  if (n <= size_t(order)) return z;
-  std::vector<double> steps;
-  steps.reserve(n - 1);
-  for (size_t i = 1; i < n; ++i) steps.push_back(t[i] - t[i - 1]);
-  const double h = median(steps);
-  const double scale = factorial(order) * std::pow(h, order);
-  Banded a(n, order);
-  for (size_t i = 0; i < n; ++i) a.at(i, 0) = w[i];
-  double c[16];
-  for (size_t r = 0; r + size_t(order) < n; ++r) {
-    // divided difference f[t_r..t_{r+d}] = sum_j f_j / prod_{m != j} (t_j - t_m)
-    for (int j = 0; j <= order; ++j) {
-      double p = 1;
-      for (int m = 0; m <= order; ++m)
-        if (m != j) p *= t[r + size_t(j)] - t[r + size_t(m)];
-      c[j] = scale / p;
-    }
-    for (int i = 0; i <= order; ++i)
-      for (int j = i; j <= order; ++j) a.at(r + size_t(i), j - i) += lambda * c[i] * c[j];
-  }
-  if (!a.factor()) throw std::runtime_error("smoother: the smoothing system is singular");
-  for (size_t i = 0; i < n; ++i)
-    for (int k = 0; k < dims; ++k)
-      z[i * size_t(dims) + size_t(k)] = w[i] * y[i * size_t(dims) + size_t(k)];
-  for (int k = 0; k < dims; ++k) a.solve(z.data() + k, size_t(dims));
+  std::vector<double> z;
+  Penalty(t, order).smooth(y, dims, w, lambda, z);
   return z;
 }
 
@@ -135,9 +153,10 @@ double choose_lambda_sure(std::span<const double> t, std::span<const double> y, 
                           std::span<const double> w, std::span<const double> sigma, int order,
                           std::vector<double>* z_out) {
   const size_t n = t.size();
+  const Penalty pen(t, order);
   auto risk = [&](double log_lambda, std::vector<double>& z) {
     const double lambda = std::pow(10.0, log_lambda);
-    z = whittaker_smooth(t, y, dims, w, lambda, order);
+    pen.smooth(y, dims, w, lambda, z);
     double rss = 0;
     for (size_t i = 0; i < n; ++i)
       for (int k = 0; k < dims; ++k) {
@@ -150,7 +169,7 @@ double choose_lambda_sure(std::span<const double> t, std::span<const double> y, 
   double best = 1e300, best_l = 0;
   // Coarse grid over log10(lambda), then golden-section search around the best grid point
   // (SURE is smooth and, in practice, unimodal there).
-  for (double l = -2; l <= 12.0; l += 1.0) {
+  for (double l = -3; l <= 9.0; l += 1.0) {
     const double r = risk(l, z);
     if (r < best) best = r, best_l = l;
   }
@@ -158,7 +177,7 @@ double choose_lambda_sure(std::span<const double> t, std::span<const double> y, 
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);
   double x1 = b - g * (b - a), x2 = a + g * (b - a);
   double f1 = risk(x1, z), f2 = risk(x2, z);
-  for (int it = 0; it < 8; ++it) {
+  for (int it = 0; it < 6; ++it) {
     if (f1 < f2) {
       b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = risk(x1, z);
     } else {
@@ -166,7 +185,7 @@ double choose_lambda_sure(std::span<const double> t, std::span<const double> y, 
     }
   }
   if (std::min(f1, f2) < best) best_l = f1 < f2 ? x1 : x2;
-  if (z_out) *z_out = whittaker_smooth(t, y, dims, w, std::pow(10.0, best_l), order);
+  if (z_out) pen.smooth(y, dims, w, std::pow(10.0, best_l), *z_out);
   return std::pow(10.0, best_l);
 }
 

@@ -1,0 +1,21 @@
+# Pose CSV + I/O CSV -> robot program (issue 5 point 10). The command shape is a contract:
+#   mimic run pipelines/program-from-trajectory.yaml --set source.path=POSES.csv \
+#     --set io.path=IO.csv --set writer.plugin=motoman_inform --set out.dir=DIR
+# writes the program files into DIR and the filtered trajectory as DIR/filtered.csv (the
+# program_files sink writes its optional `trajectory` input there, so it follows out.dir).
+# The shipped data is a synthetic spray demonstration with tracking noise and lost poses
+# (regenerate: build-X/bin/bench_offline_chain --write-demo pipelines/data).
+version: 1
+resources:
+  # The thesis demonstrator (§5.1): x 700..1700, y -500..500, z 0..400 mm + 50 mm margin,
+  # 1500 mm/s; spray -> output 1, turntable -> output 2. `envelope: clip` clips instead of failing.
+  robot: {kind: robot}
+stages:
+  source: {plugin: pose_csv, path: data/spray_poses.csv}
+  io: {plugin: io_csv, path: data/spray_io.csv}
+  collect: {plugin: trajectory_accumulator, inputs: {poses: source.poses, io: io.events}}
+  fill: {plugin: gap_filler, inputs: {trajectory: collect.trajectory}, max_gap_s: 0.5}
+  smooth: {plugin: smoother, inputs: {trajectory: fill.trajectory}, method: time_spline, oversample: 4}
+  segment: {plugin: segmenter, inputs: {trajectory: smooth.trajectory}, robot: robot, mode: free_hand}
+  writer: {plugin: motoman_inform, inputs: {plan: segment.plan}}
+  out: {plugin: program_files, inputs: {program: writer.program, trajectory: smooth.trajectory}, dir: out}
