@@ -2,6 +2,7 @@
 // run with Debian's /usr/bin/python3), plus round trips and gimbal lock.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -232,6 +233,47 @@ TEST(Rotation, EulerNearKeepsRxAtGimbalLock) {
   const Quaterniond flip = mimic::quaternion_from_euler_xyz_deg({180.0, 10.0, 0.0});
   EXPECT_EQ(mimic::euler_xyz_deg_near(flip, {-179.0, 10.0, 0.0}).x(), -180.0);
   EXPECT_EQ(mimic::euler_xyz_deg_near(flip, {179.0, 10.0, 0.0}).x(), 180.0);
+}
+
+}  // namespace
+
+namespace {
+
+// Thesis eq. 3.12 (quaternion -> Euler) as printed, and as it must read to invert eq. 3.5
+// (R = Rz(phi) Ry(theta) Rx(psi)). Returns (psi, theta, phi) = (rx, ry, rz) in degrees.
+Vector3d eq_3_12_printed(const Quaterniond& q) {
+  const double r = q.w(), i = q.x(), j = q.y(), k = q.z();
+  const double phi = std::atan2(2 * (r * i + j * k), 1 - 2 * (i * i + j * j));
+  const double theta = std::asin(2 * (r * j + k * i));
+  const double psi = std::atan2(2 * (r * k + j * j), 1 - 2 * (j * j + k * k));
+  return Vector3d(psi, theta, phi) * 180.0 / kPi;
+}
+Vector3d eq_3_12_corrected(const Quaterniond& q) {
+  const double r = q.w(), i = q.x(), j = q.y(), k = q.z();
+  const double psi = std::atan2(2 * (r * i + j * k), 1 - 2 * (i * i + j * j));  // about X
+  const double theta = std::asin(std::clamp(2 * (r * j - k * i), -1.0, 1.0));   // about Y
+  const double phi = std::atan2(2 * (r * k + i * j), 1 - 2 * (j * j + k * k));  // about Z
+  return Vector3d(psi, theta, phi) * 180.0 / kPi;
+}
+
+// The printed eq. 3.12 does not reproduce scipy's angles (its phi is the X angle, the sign in
+// arcsin is that of the X-Y-Z order and psi reads q_j q_j for q_i q_j); the corrected form does,
+// and so does our matrix route.
+TEST(Rotation, ThesisEquation312HasATypo) {
+  int printed_wrong = 0, compared = 0;
+  for (const auto& c : reference().quats) {
+    if (std::abs(std::abs(c.euler_deg.y()) - 90.0) < 1e-3) continue;
+    ++compared;
+    const Quaterniond q = c.q.normalized();
+    const Vector3d e = eq_3_12_corrected(q);
+    for (int a = 0; a < 3; ++a) EXPECT_LT(angle_diff_deg(e[a], c.euler_deg[a]), 1e-6);
+    const Vector3d p = eq_3_12_printed(q);
+    bool wrong = false;
+    for (int a = 0; a < 3; ++a) wrong = wrong || angle_diff_deg(p[a], c.euler_deg[a]) > 1e-3;
+    printed_wrong += wrong;
+  }
+  EXPECT_GT(compared, 300);
+  EXPECT_GT(printed_wrong, compared * 9 / 10);
 }
 
 }  // namespace
