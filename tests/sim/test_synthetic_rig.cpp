@@ -158,6 +158,34 @@ TEST(SyntheticRig, TruthPixelsAndSpotCentroids) {
   }
 }
 
+TEST(SyntheticRig, BuildToleranceMovesTheRealLeds) {
+  const auto cal = rig();
+  const auto m = marker();
+  auto cfg = clean_rgb();
+  cfg.led_position_error_mm = 1.0;
+  mimic::sim::Renderer r(cal, m, cfg);
+  const auto s = mimic::sim::spray_scenario({});
+  const auto out = render(r, s, 400, 1);
+  const Pose mid = s.pose_at(s.frame_t_s[400] + 0.0015);
+  std::vector<Eigen::Vector3d> world;
+  for (const auto& led : m.leds)
+    world.push_back(mid.orientation * led.position_mm + mid.position_mm);
+  const auto nominal = cv_project(cal.cameras[0], world);
+  double moved = 0.0;
+  int bright = 0;
+  for (size_t k = 0; k < m.leds.size(); ++k) {
+    const auto& t = out.truth.cameras[0][k];
+    // 1 mm at ~3 m is ~0.6 px: the real LEDs are off their nominal pixels.
+    moved = std::max(moved, std::hypot(t.pixel.x() - nominal[k].x, t.pixel.y() - nominal[k].y));
+    if (!t.visible || t.peak_dn < 60 || t.nearest_px < 6.0 * (t.sigma_px + 1.0)) continue;
+    const Eigen::Vector2d cen = centroid(out.frames.cameras[0].image, t.pixel, 7, 0.0);
+    EXPECT_LT((cen - t.pixel).norm(), 0.05) << "LED " << t.led_id;
+    ++bright;
+  }
+  EXPECT_GT(moved, 0.3);
+  EXPECT_GT(bright, 2);
+}
+
 namespace {
 
 // A one-LED marker; the LED at +z of the marker frame, emission cone `half_deg`.

@@ -55,6 +55,12 @@ class SyntheticRig : public mimic::Source {
         .doc("shot noise: var = signal / gain");
     s.boolean("noise", true).doc("false: no shot or read noise (black level and rounding stay)");
     s.real("led_spread", 0.08).range(0.0, 0.9).doc("relative brightness spread between LEDs");
+    s.real("led_position_error_mm", 0.0)
+        .range(0.0, 10.0)
+        .unit("mm")
+        .doc(
+            "marker build tolerance: each LED sits off its file position by a seeded offset "
+            "(per axis, standard deviation); truth pixels follow the real LED");
     s.real("yellow_as_red_rate", 0.045)
         .range(0.0, 1.0)
         .doc("share of yellow clusters whose red chip dominates (thesis Table 5.3: 4.5 %)");
@@ -145,6 +151,7 @@ class SyntheticRig : public mimic::Source {
     c.gain_e_per_dn = p.real("gain_e_per_dn");
     c.noise = p.boolean("noise");
     c.led_spread = p.real("led_spread");
+    c.led_position_error_mm = p.real("led_position_error_mm");
     c.yellow_as_red_rate = p.real("yellow_as_red_rate");
     c.body_radius_ratio = p.real("body_radius_ratio");
     c.lamp_spots = static_cast<int>(p.integer("lamp_spots"));

@@ -108,6 +108,12 @@ Renderer::Renderer(const RigCalibration& rig, const MarkerModel& marker, const R
   for (size_t i = 0; i < marker_.leds.size(); ++i) {
     const double u = (mix(cfg_.seed, 0x1ED, i) >> 11) * (1.0 / 9007199254740992.0);
     led_gain_.push_back(1.0 + cfg_.led_spread * (2.0 * u - 1.0));
+    // Build tolerance: where the LED really sits differs from the marker file by a seeded
+    // offset (normal, `led_position_error_mm` per axis). Rendering and truth use the real spot.
+    std::mt19937_64 r(mix(cfg_.seed, 0x9051, i));
+    std::normal_distribution<double> g(0.0, 1.0);
+    const Eigen::Vector3d off(g(r), g(r), g(r));
+    led_position_.push_back(marker_.leds[i].position_mm + cfg_.led_position_error_mm * off);
   }
   const int w = rig_.image_width, h = rig_.image_height;
   const int ch = channels(cfg_.format);
@@ -292,9 +298,9 @@ void Renderer::render(int64_t frame, double t_s, const Pose& mid, const std::vec
     // Visibility and radiometry of LED i at one pose: returns the rim factor (0 = hidden).
     auto geometry = [&](const Pose& p, size_t i, Eigen::Vector3d& x_world, double& angle_deg,
                         double& dist_mm) {
-      const Eigen::Vector3d x_marker = marker_.leds[i].position_mm;
+      const Eigen::Vector3d& x_marker = led_position_[i];
       x_world = p.orientation * x_marker + p.position_mm;
-      const Eigen::Vector3d normal = p.orientation * x_marker.normalized();
+      const Eigen::Vector3d normal = p.orientation * marker_.leds[i].position_mm.normalized();
       const Eigen::Vector3d to_cam = centre - x_world;
       dist_mm = to_cam.norm();
       angle_deg = std::acos(std::clamp(normal.dot(to_cam) / dist_mm, -1.0, 1.0)) * 180.0 / kPi;

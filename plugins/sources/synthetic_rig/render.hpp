@@ -52,9 +52,10 @@ struct RenderConfig {
   double psf_sigma_px = 1.1;       // optics and focus
   double black_level_dn = 3.0;
   double read_noise_dn = 1.2;
-  double gain_e_per_dn = 6.0;  // shot noise: variance = signal / gain
-  bool noise = true;           // false: noise-free (black level and rounding stay)
-  double led_spread = 0.08;    // relative brightness spread between LEDs
+  double gain_e_per_dn = 6.0;          // shot noise: variance = signal / gain
+  bool noise = true;                   // false: noise-free (black level and rounding stay)
+  double led_spread = 0.08;            // relative brightness spread between LEDs
+  double led_position_error_mm = 0.0;  // build tolerance: seeded offset of each LED from the file
   double yellow_as_red_rate = 0.045;
   double body_radius_ratio = 0.8;
   int lamp_spots = 0;  // per camera
@@ -103,6 +104,7 @@ class Renderer {
   RenderConfig cfg_;
   int yellow_ = -1;
   std::vector<double> led_gain_;
+  std::vector<Eigen::Vector3d> led_position_;  // marker frame, with the build tolerance
   std::vector<Eigen::Vector3f> responses_;
   Eigen::Vector3f yellow_crosstalk_;
   std::vector<CameraState> cams_;

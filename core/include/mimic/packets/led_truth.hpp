@@ -14,7 +14,9 @@ struct LedTruthPoint {
   int led_id = 0;     // MarkerLed::id
   int led_index = 0;  // index into MarkerModel::leds
   int colour = 0;     // true colour, index into MarkerModel::colours
-  // project(camera, R * x_marker + p) at mid-exposure, distortion applied; valid when
+  // project(camera, R * x_marker + p) at mid-exposure, distortion applied, x_marker the LED's
+  // position in the marker file (or where the synthetic rig's build tolerance,
+  // led_position_error_mm, really put it); valid when
   // `projected` (in front of the camera), even when the LED is not visible.
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
   bool projected = false;
