@@ -1,1 +1,3 @@
 mimic_add_test(trajectory_geometry SOURCES test_geometry.cpp)
+mimic_add_test(trajectory_stages SOURCES test_stages.cpp
+  LIBRARIES trajectory_accumulator_algo gap_filler_algo smoother_algo segmenter_algo synthetic_spray_path_algo)

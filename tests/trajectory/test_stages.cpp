@@ -1,0 +1,477 @@
+// The trajectory stages of issue 5 on plain data, against ground truth (the synthetic spray path
+// or closed-form paths), and every bad input the issue lists.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "mimic/robot_cell.hpp"
+#include "mimic/trajectory_io.hpp"
+#include "sources/synthetic_spray_path/spray_path.hpp"
+#include "trajectory/gap_filler/gap_fill.hpp"
+#include "trajectory/segmenter/segment.hpp"
+#include "trajectory/smoother/smooth.hpp"
+#include "trajectory/trajectory_accumulator/assemble.hpp"
+
+using namespace mimic;
+using namespace mimic::trajectory;
+using namespace mimic::synthetic;
+
+namespace {
+
+MarkerPose pose(int64_t frame, double t, Eigen::Vector3d p, bool ok = true) {
+  MarkerPose m;
+  m.frame = frame;
+  m.t_s = t;
+  m.position_mm = p;
+  m.orientation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.01 * double(frame), Eigen::Vector3d::UnitZ()));
+  m.status = ok ? PoseStatus::ok : PoseStatus::lost;
+  if (!ok) m.lost_reason = "occluded";
+  return m;
+}
+
+// A straight line at constant speed along x inside the demonstrator's box.
+std::vector<MarkerPose> line_poses(size_t n, double speed_mm_s = 100, double rate_hz = 25) {
+  std::vector<MarkerPose> v;
+  for (size_t i = 0; i < n; ++i)
+    v.push_back(
+        pose(int64_t(i), double(i) / rate_hz, {800 + speed_mm_s * double(i) / rate_hz, 0, 200}));
+  return v;
+}
+
+Trajectory traj_of(const std::vector<MarkerPose>& poses, std::vector<IoEvent> io = {}) {
+  std::vector<std::string> w;
+  return assemble_trajectory(poses, std::move(io), w);
+}
+
+double max_error_vs_truth(const SprayScenario& sc, const Trajectory& t, bool geometric) {
+  double m = 0;
+  for (const auto& pc : t.pieces)
+    for (const auto& s : pc)
+      m = std::max(m, geometric ? distance_to_truth(sc, s.position_mm, s.t_s, 0.3)
+                                : (s.position_mm - spray_truth(sc, s.t_s).position_mm).norm());
+  return m;
+}
+
+}  // namespace
+
+// --- assembly and its bad inputs ---
+
+TEST(Accumulator, MergesIoSortedAndDropsLost) {
+  auto poses = line_poses(10);
+  poses[3].status = PoseStatus::lost;
+  std::vector<std::string> w;
+  const auto t = assemble_trajectory(poses, {{0.2, "spray", 0}, {0.1, "spray", 1}}, w);
+  ASSERT_EQ(t.pieces.size(), 1u);
+  EXPECT_EQ(t.pieces[0].size(), 9u);
+  EXPECT_EQ(t.lost_poses, 1u);
+  ASSERT_EQ(t.io.size(), 2u);
+  EXPECT_DOUBLE_EQ(t.io[0].t_s, 0.1);
+  EXPECT_NEAR(t.period_s, 0.04, 1e-12);
+  EXPECT_TRUE(w.empty());
+}
+
+TEST(Accumulator, EmptyAndAllLostAreErrors) {
+  std::vector<std::string> w;
+  EXPECT_THROW(
+      {
+        try {
+          assemble_trajectory({}, {}, w);
+        } catch (const std::runtime_error& e) {
+          EXPECT_NE(std::string(e.what()).find("empty"), std::string::npos);
+          throw;
+        }
+      },
+      std::runtime_error);
+  auto poses = line_poses(5);
+  for (auto& p : poses) p.status = PoseStatus::lost, p.lost_reason = "occluded";
+  try {
+    assemble_trajectory(poses, {}, w);
+    FAIL() << "all lost must throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("all 5 poses were lost"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("occluded"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Accumulator, NonMonotonicTimeIsAnErrorNamingFrames) {
+  auto poses = line_poses(6);
+  std::swap(poses[2].t_s, poses[3].t_s);
+  std::vector<std::string> w;
+  try {
+    assemble_trajectory(poses, {}, w);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("backwards"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Accumulator, DuplicateTimestampsDroppedAndWarned) {
+  auto poses = line_poses(6);
+  poses.insert(poses.begin() + 3, poses[2]);
+  poses[3].frame = 99;
+  std::vector<std::string> w;
+  const auto t = assemble_trajectory(poses, {}, w);
+  EXPECT_EQ(t.pieces[0].size(), 6u);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("duplicate"), std::string::npos);
+}
+
+TEST(Accumulator, NanPoseTreatedAsLostAndWarned) {
+  auto poses = line_poses(6);
+  poses[2].position_mm.y() = std::nan("");
+  std::vector<std::string> w;
+  const auto t = assemble_trajectory(poses, {}, w);
+  EXPECT_EQ(t.pieces[0].size(), 5u);
+  ASSERT_FALSE(w.empty());
+  EXPECT_NE(w[0].find("frame 2"), std::string::npos) << w[0];
+  std::vector<std::string> w2;
+  EXPECT_THROW(assemble_trajectory(line_poses(3), {{std::nan(""), "spray", 1}}, w2),
+               std::runtime_error);
+}
+
+TEST(Accumulator, IoOutsideTheTrajectoryIsMovedAndReported) {
+  std::vector<std::string> w;
+  const auto t = assemble_trajectory(line_poses(10), {{-1.0, "spray", 1}, {5.0, "spray", 0}}, w);
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_NE(w[0].find("outside the trajectory"), std::string::npos) << w[0];
+  EXPECT_DOUBLE_EQ(t.io[0].t_s, 0.0);
+  EXPECT_DOUBLE_EQ(t.io[1].t_s, 9 * 0.04);
+}
+
+// --- gap filling ---
+
+TEST(GapFiller, ShortGapsLinearAndSlerpLongGapsSplit) {
+  auto poses = line_poses(40);
+  for (int i = 5; i < 9; ++i) poses[size_t(i)].status = PoseStatus::lost;    // 0.2 s gap
+  for (int i = 20; i < 35; ++i) poses[size_t(i)].status = PoseStatus::lost;  // 0.64 s gap
+  std::vector<std::string> w;
+  const auto f = fill_gaps(traj_of(poses), {0.5, 0}, w);
+  ASSERT_EQ(f.pieces.size(), 2u);
+  ASSERT_EQ(f.long_gaps.size(), 1u);
+  EXPECT_NEAR(f.long_gaps[0].begin_s, 19 * 0.04, 1e-9);
+  EXPECT_NEAR(f.long_gaps[0].end_s, 35 * 0.04, 1e-9);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("split"), std::string::npos);
+  EXPECT_EQ(f.filled_samples, 4u);
+  EXPECT_EQ(f.pieces[0].size(), 20u);
+  for (int i = 5; i < 9; ++i) {
+    const auto& s = f.pieces[0][size_t(i)];
+    EXPECT_EQ(s.source, SampleSource::filled);
+    EXPECT_EQ(s.frame, i);
+    EXPECT_NEAR(s.t_s, i * 0.04, 1e-12);
+    EXPECT_NEAR((s.position_mm - poses[size_t(i)].position_mm).norm(), 0.0, 1e-9);  // the line
+    // Orientation about z at 0.01 rad per frame: Slerp gives the true angle.
+    EXPECT_NEAR(Eigen::AngleAxisd(s.orientation).angle(), 0.01 * i, 1e-9);
+  }
+}
+
+// --- smoothing against the synthetic truth ---
+
+class SmootherVsTruth : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    sc_ = new SprayScenario();
+    sc_->passes = 1;  // 20 s: keep the test fast
+    std::vector<std::string> w;
+    raw_ =
+        new Trajectory(fill_gaps(assemble_trajectory(spray_poses(*sc_), spray_io(*sc_), w), {}, w));
+  }
+  static SprayScenario* sc_;
+  static Trajectory* raw_;
+};
+SprayScenario* SmootherVsTruth::sc_ = nullptr;
+Trajectory* SmootherVsTruth::raw_ = nullptr;
+
+TEST_F(SmootherVsTruth, DefaultReducesEveryErrorAgainstRaw) {
+  const Trajectory s = smooth_trajectory(*raw_, SmoothOptions{});
+  double rt = 0, rg = 0, ro = 0, st = 0, sg = 0, so = 0;
+  size_t nr = 0, ns = 0;
+  auto acc = [&](const Trajectory& t, double& a, double& g, double& o, size_t& n) {
+    for (const auto& pc : t.pieces)
+      for (const auto& x : pc) {
+        const auto tp = spray_truth(*sc_, x.t_s);
+        a += (x.position_mm - tp.position_mm).squaredNorm();
+        g += std::pow(distance_to_truth(*sc_, x.position_mm, x.t_s, 0.3), 2);
+        o += std::pow(2 * std::acos(std::min(1.0, std::abs(x.orientation.dot(tp.orientation)))), 2);
+        ++n;
+      }
+  };
+  acc(*raw_, rt, rg, ro, nr);
+  acc(s, st, sg, so, ns);
+  EXPECT_EQ(ns, (nr - 1) * 4 + 1);  // oversample 4
+  EXPECT_LT(std::sqrt(st / ns), 0.5 * std::sqrt(rt / nr));
+  EXPECT_LT(std::sqrt(sg / ns), 0.7 * std::sqrt(rg / nr));
+  EXPECT_LT(std::sqrt(so / ns), 0.7 * std::sqrt(ro / nr));
+  EXPECT_LT(max_error_vs_truth(*sc_, s, false), max_error_vs_truth(*sc_, *raw_, false));
+  EXPECT_LT(max_error_vs_truth(*sc_, s, true), max_error_vs_truth(*sc_, *raw_, true));
+  // Every filtered sample stays at its instant: the time-aligned error is near the noise level.
+  EXPECT_LT(max_error_vs_truth(*sc_, s, false), 3.0);
+}
+
+TEST_F(SmootherVsTruth, ThesisMethodLosesTimeAlignment) {
+  // The measurement behind the default (issue 5 point 3): the thesis B-spline evaluated at the
+  // chord-length parameters of the noisy samples puts samples tens of mm away from where the tool
+  // was at that instant, although it stays near the curve.
+  SmoothOptions o;
+  o.method = SmoothMethod::thesis;
+  o.orientation = OrientationSmoothing::squad;
+  const Trajectory s = smooth_trajectory(*raw_, o);
+  EXPECT_GT(max_error_vs_truth(*sc_, s, false), 20.0);
+  double g = 0;
+  size_t n = 0;
+  for (const auto& x : s.pieces[0])
+    g += std::pow(distance_to_truth(*sc_, x.position_mm, x.t_s, 0.5), 2), ++n;
+  EXPECT_LT(std::sqrt(g / n), 3.0);
+  // Ends clamped (eq. 4.15): first and last samples are the first and last measurements.
+  EXPECT_NEAR((s.pieces[0].front().position_mm - raw_->pieces[0].front().position_mm).norm(), 0,
+              1e-9);
+  EXPECT_NEAR((s.pieces[0].back().position_mm - raw_->pieces[0].back().position_mm).norm(), 0,
+              1e-9);
+}
+
+TEST(Smoother, NoiseEstimateAndClosedForms) {
+  // A quadratic in time is in the null space of the 3rd-order penalty: any lambda returns it.
+  std::vector<double> t, y, w;
+  for (int i = 0; i < 50; ++i) {
+    const double x = 0.04 * i;
+    t.push_back(x);
+    y.push_back(2 + 3 * x - x * x);
+    w.push_back(1);
+  }
+  const auto z = whittaker_smooth(t, y, 1, w, 1e6, 3);
+  for (size_t i = 0; i < z.size(); ++i) EXPECT_NEAR(z[i], y[i], 1e-6);
+  // Noise estimate of white Gaussian noise on a smooth signal.
+  std::mt19937_64 rng(2);
+  std::normal_distribution<double> g(0, 1.5);
+  std::vector<double> s;
+  for (int i = 0; i < 4000; ++i) s.push_back(100 * std::sin(0.01 * i) + g(rng));
+  EXPECT_NEAR(estimate_noise_sigma(s), 1.5, 0.1);
+  // Trace: lambda 0 is the identity (trace n), a huge lambda leaves the null space (order).
+  EXPECT_NEAR(whittaker_trace(1000, 0, 3), 1000, 1e-9);
+  EXPECT_LT(whittaker_trace(1000, 1e12, 3), 5);
+}
+
+TEST(Smoother, TinyPiecesPassThrough) {
+  const auto one = smooth_trajectory(traj_of(line_poses(1)), SmoothOptions{});
+  ASSERT_EQ(one.sample_count(), 1u);
+  SmoothOptions th;
+  th.method = SmoothMethod::thesis;
+  const auto two = smooth_trajectory(traj_of(line_poses(2)), th);
+  EXPECT_EQ(two.sample_count(), 5u);  // (2 - 1) * 4 + 1
+  // Constant speed line: the speed is carried over (100 mm/s).
+  EXPECT_NEAR(two.pieces[0][2].speed_mm_s, 100.0, 1e-6);
+}
+
+// --- segmentation and code generation ---
+
+TEST(Segmenter, SplitsAtIoAndStopsWithFaithfulTiming) {
+  // Move 2 s along x at 100 mm/s, stand still 1 s, move 1 s along y at 200 mm/s; spray on at 0.5 s,
+  // off at 3.5 s.
+  std::vector<MarkerPose> poses;
+  int f = 0;
+  for (int i = 0; i <= 50; ++i) poses.push_back(pose(f++, i * 0.04, {800 + 4.0 * i, 0, 200}));
+  for (int i = 1; i <= 25; ++i) poses.push_back(pose(f++, 2 + i * 0.04, {1000, 0, 200}));
+  for (int i = 1; i <= 25; ++i) poses.push_back(pose(f++, 3 + i * 0.04, {1000, 8.0 * i, 200}));
+  SegmentOptions o;
+  o.tolerance_mm = 0;
+  SegmentReport rep;
+  const auto plan = segment_trajectory(traj_of(poses, {{0.5, "spray", 1}, {3.5, "spray", 0}}),
+                                       demonstrator_robot_cell(), o, rep);
+  EXPECT_EQ(rep.stops, 1u);
+  // Steps: approach, moves to 0.5 s, DOUT on, moves to 2 s, wait 1 s, moves to 3.5 s, DOUT off, ...
+  std::vector<PlanStep::Kind> kinds;
+  for (const auto& s : plan.steps)
+    if (kinds.empty() || s.kind != PlanStep::Kind::move || kinds.back() != PlanStep::Kind::move)
+      kinds.push_back(s.kind);
+  using K = PlanStep::Kind;
+  const std::vector<K> want = {K::move, K::set_output, K::move, K::wait,
+                               K::move, K::set_output, K::move};
+  EXPECT_EQ(kinds, want);
+  int outputs = 0;
+  for (const auto& s : plan.steps) {
+    if (s.kind == K::set_output) {
+      EXPECT_EQ(s.set_output.output, 1);
+      EXPECT_EQ(s.set_output.on, outputs == 0);
+      ++outputs;
+    } else if (s.kind == K::wait) {
+      EXPECT_NEAR(s.wait.duration_s, 1.0, 0.05);
+    } else if (s.move.segment >= 0) {
+      EXPECT_GT(s.move.speed_mm_s, 0.0);
+    }
+  }
+  EXPECT_EQ(outputs, 2);
+  // The spray switches where the tool was at 0.5 s: x = 850.
+  for (size_t i = 1; i < plan.steps.size(); ++i)
+    if (plan.steps[i].kind == K::set_output && plan.steps[i].set_output.on) {
+      EXPECT_NEAR(plan.steps[i - 1].move.position_mm.x(), 850.0, 1e-9);
+    }
+  // Timing fidelity per segment (issue 5 figure): the robot's time equals the operator's.
+  for (const auto& g : plan.segments)
+    EXPECT_NEAR(g.programmed_duration_s, g.demo_duration_s, 0.05 * g.demo_duration_s + 1e-9);
+  // Speeds: 100 mm/s on the first leg, 200 mm/s on the last.
+  EXPECT_NEAR(plan.steps[3].move.speed_mm_s, 100.0, 1e-6);
+  EXPECT_NEAR(plan.steps[plan.steps.size() - 1].move.speed_mm_s, 200.0, 1e-6);
+}
+
+TEST(Segmenter, LinesModeFitsCornersAndBacktracks) {
+  // Out along x for 2 s and back along the same line for 2 s (a back-track) at 150 mm/s.
+  std::vector<MarkerPose> poses;
+  for (int i = 0; i <= 50; ++i) poses.push_back(pose(i, i * 0.04, {800 + 6.0 * i, 0, 200}));
+  for (int i = 1; i <= 50; ++i)
+    poses.push_back(pose(50 + i, 2 + i * 0.04, {1100 - 6.0 * i, 0, 200}));
+  SegmentOptions o;
+  o.mode = SegmentMode::lines;
+  o.tolerance_mm = 5;
+  SegmentReport rep;
+  const auto plan = segment_trajectory(traj_of(poses), demonstrator_robot_cell(), o, rep);
+  std::vector<LinearMove> moves;
+  for (const auto& s : plan.steps)
+    if (s.kind == PlanStep::Kind::move) moves.push_back(s.move);
+  // approach + M' and M'' around the turn (eq. 4.37) + the end: 4 moves.
+  ASSERT_EQ(moves.size(), 4u);
+  EXPECT_TRUE(moves[1].compensation);
+  EXPECT_NEAR(moves[1].position_mm.x(), 1105.0, 1e-6);  // M' = M + tol * direction in
+  EXPECT_NEAR(moves[2].position_mm.x(), 1095.0, 1e-6);  // M'' = M + tol * direction out
+  EXPECT_DOUBLE_EQ(moves[1].blend_mm, 5.0);
+  EXPECT_DOUBLE_EQ(moves[3].blend_mm, 0.0);
+  EXPECT_NEAR(moves[3].position_mm.x(), 800.0, 1e-9);
+  // Speeds keep the demonstration's time: 305 mm in 2 s, then 10 + 295 mm in 2 s.
+  EXPECT_NEAR(moves[1].speed_mm_s, 305.0 / 2, 1e-6);
+  EXPECT_NEAR(moves[2].speed_mm_s, 305.0 / 2, 1e-6);
+  for (const auto& g : plan.segments) EXPECT_NEAR(g.programmed_duration_s, g.demo_duration_s, 1e-6);
+}
+
+TEST(Segmenter, EnvelopeFailNamesTheFirstOffendingSample) {
+  auto poses = line_poses(30, 1000);  // x = 800, 840, ..., 1960 mm: leaves at x > 1750
+  try {
+    SegmentReport rep;
+    segment_trajectory(traj_of(poses), demonstrator_robot_cell(), SegmentOptions{}, rep);
+    FAIL() << "must throw";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("t = 0.960 s"), std::string::npos) << m;  // 800 + 1000 * 0.96 = 1760
+    EXPECT_NE(m.find("1760.0"), std::string::npos) << m;
+    EXPECT_NE(m.find("limit 1750.0"), std::string::npos) << m;
+  }
+}
+
+TEST(Segmenter, EnvelopeClipCountsEverySample) {
+  auto poses = line_poses(30, 1000);
+  RobotCell robot = demonstrator_robot_cell();
+  robot.envelope_policy = EnvelopePolicy::clip;
+  SegmentReport rep;
+  SegmentOptions o;
+  o.tolerance_mm = 0;
+  const auto plan = segment_trajectory(traj_of(poses), robot, o, rep);
+  EXPECT_EQ(rep.clipped_positions, 6u);  // samples 24..29 (x = 1760..1960)
+  for (const auto& s : plan.steps)
+    if (s.kind == PlanStep::Kind::move) {
+      EXPECT_LE(s.move.position_mm.x(), 1750.0 + 1e-9);
+    }
+  bool noted = false;
+  for (const auto& n : plan.notes) noted |= n.find("6 positions clipped") != std::string::npos;
+  EXPECT_TRUE(noted);
+}
+
+TEST(Segmenter, SpeedLimitFailsOrClips) {
+  auto poses = line_poses(10, 2000);  // 2000 mm/s, over 1500
+  try {
+    SegmentReport rep;
+    segment_trajectory(traj_of(poses), demonstrator_robot_cell(), SegmentOptions{}, rep);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("1500.0 mm/s"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("2000.0 mm/s"), std::string::npos) << e.what();
+  }
+  RobotCell robot = demonstrator_robot_cell();
+  robot.envelope_policy = EnvelopePolicy::clip;
+  SegmentReport rep;
+  const auto plan = segment_trajectory(traj_of(poses), robot, SegmentOptions{}, rep);
+  EXPECT_EQ(rep.clipped_speeds, 9u);
+  for (const auto& s : plan.steps)
+    if (s.kind == PlanStep::Kind::move) {
+      EXPECT_LE(s.move.speed_mm_s, 1500.0);
+    }
+}
+
+TEST(Segmenter, BadInputs) {
+  SegmentReport rep;
+  EXPECT_THROW(segment_trajectory(traj_of(line_poses(1)), demonstrator_robot_cell(), {}, rep),
+               std::runtime_error);  // a single pose
+  EXPECT_THROW(segment_trajectory(Trajectory{}, demonstrator_robot_cell(), {}, rep),
+               std::runtime_error);  // empty
+  Trajectory nan = traj_of(line_poses(5));
+  nan.pieces[0][2].position_mm.x() = std::nan("");
+  EXPECT_THROW(segment_trajectory(nan, demonstrator_robot_cell(), {}, rep), std::runtime_error);
+  Trajectory back = traj_of(line_poses(5));
+  std::swap(back.pieces[0][1].t_s, back.pieces[0][2].t_s);
+  EXPECT_THROW(segment_trajectory(back, demonstrator_robot_cell(), {}, rep), std::runtime_error);
+  // An unmapped signal is left out and warned, not silently dropped.
+  SegmentReport r2;
+  segment_trajectory(traj_of(line_poses(5), {{0.05, "laser", 1}}), demonstrator_robot_cell(), {},
+                     r2);
+  EXPECT_EQ(r2.unmapped_events, 1u);
+  ASSERT_EQ(r2.warnings.size(), 1u);
+  EXPECT_NE(r2.warnings[0].find("laser"), std::string::npos);
+}
+
+TEST(Segmenter, ToolAndUserFrame) {
+  RobotCell robot = demonstrator_robot_cell();
+  robot.marker_from_tcp.translation() = Eigen::Vector3d(0, 0, 100);  // TCP 100 mm along marker z
+  robot.has_user_frame = true;
+  robot.base_from_user.translation() = Eigen::Vector3d(1000, 0, 0);
+  std::vector<MarkerPose> poses;
+  for (int i = 0; i < 5; ++i) {
+    auto p = pose(i, i * 0.04, {900.0 + i, 0, 300});
+    p.orientation =
+        Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));  // z down
+    poses.push_back(p);
+  }
+  SegmentReport rep;
+  const auto plan = segment_trajectory(traj_of(poses), robot, SegmentOptions{}, rep);
+  EXPECT_TRUE(plan.in_user_frame);
+  const auto& m = plan.steps.back().move;
+  EXPECT_NEAR(m.position_mm.x(), 904.0 - 1000.0, 1e-9);
+  EXPECT_NEAR(m.position_mm.z(), 200.0, 1e-9);  // 300 - 100: the tool points down
+}
+
+// --- the files ---
+
+TEST(TrajectoryIo, PoseCsvRoundTripAndErrors) {
+  const auto poses = line_poses(4);
+  const auto back = parse_pose_csv(format_pose_csv(poses), "mem.csv");
+  ASSERT_EQ(back.size(), 4u);
+  EXPECT_NEAR(back[3].position_mm.x(), poses[3].position_mm.x(), 1e-4);
+  EXPECT_NEAR(back[3].t_s, poses[3].t_s, 1e-6);
+  // Extra columns are ignored; `lost` rows may have empty numbers.
+  const auto extra = parse_pose_csv(
+      "frame,t,x,y,z,qw,qx,qy,qz,status,leds_used,rms_px\n0,0,1,2,3,1,0,0,0,ok,6,0.2\n1,0.04,,,,,,,"
+      ",lost,,\n",
+      "x.csv");
+  ASSERT_EQ(extra.size(), 2u);
+  EXPECT_EQ(extra[1].status, PoseStatus::lost);
+  EXPECT_EQ(extra[0].leds_used, 6);
+  auto err = [](const std::string& text) {
+    try {
+      parse_pose_csv(text, "bad.csv");
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(err("frame,t,x,y,z,qw,qx,qy,status\n").find("no column 'qz'"), std::string::npos);
+  EXPECT_NE(err("frame,t,x,y,z,qw,qx,qy,qz,status\n0,0,nan,0,0,1,0,0,0,ok\n").find("bad.csv:2"),
+            std::string::npos);
+  EXPECT_NE(err("frame,t,x,y,z,qw,qx,qy,qz,status\n0,0,1,0,0,2,0,0,0,ok\n").find("norm"),
+            std::string::npos);
+  EXPECT_NE(err("").find("empty"), std::string::npos);
+  EXPECT_NE(err("frame,t,x,y,z,qw,qx,qy,qz,status\n0,abc,1,0,0,1,0,0,0,ok\n").find("'abc'"),
+            std::string::npos);
+  const auto io = parse_io_csv("t,signal,value\n0.5,spray,1\n1.5,spray,0\n", "io.csv");
+  ASSERT_EQ(io.size(), 2u);
+  EXPECT_EQ(io[1].signal, "spray");
+  EXPECT_THROW(parse_io_csv("t,signal\n", "io.csv"), std::runtime_error);
+}
