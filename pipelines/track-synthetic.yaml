@@ -6,7 +6,9 @@
 #   build/bin/mimic run pipelines/track-synthetic.yaml --set out.path=poses.csv \
 #     --set out_thesis.path=poses-thesis.csv --set truth.path=truth.csv \
 #     [--set source.scenario=grid|orientations|spray] \
-#     [--set rig.calibration=rigs/demonstrator-4cam.yaml]
+#     [--set rig.calibration=pipelines/rigs/demonstrator-4cam.yaml]
+# (paths given with --set resolve against the current directory, those in this file against its
+# folder).
 version: 1
 description: synthetic rig -> LED blobs -> epipolar matching -> marker pose -> CSV (+ true poses)
 resources:

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "sinks/poses_csv/poses_csv_format.hpp"
+#include "poses_csv_format.hpp"
 
 namespace {
 

@@ -205,6 +205,18 @@ TEST(MarkerPose, CrosstalkGivesNoGrossErrors) {
   EXPECT_GE(refined.ok, 290) << "of 300";
 }
 
+TEST(MarkerPose, FourCameraGhostsAreResolvedAndDepthImproves) {
+  // Opposite cameras give many ghost matches; the exhaustive search hits its cap and the
+  // known-radius consensus must take over without a wrong pose.
+  Score t2, r2, t4, r4;
+  accuracy_run(kRig2, 0.15, 0.045, 150, &t2, &r2);
+  accuracy_run(kRig4, 0.15, 0.045, 150, &t4, &r4);
+  EXPECT_EQ(r4.gross, 0);
+  EXPECT_EQ(t4.gross, 0);
+  EXPECT_GE(r4.ok, 148) << "of 150";
+  EXPECT_LT(r4.sum_pos / r4.ok, r2.sum_pos / r2.ok);
+}
+
 // ---- bad input ----
 
 mimic::BlobSet blobs_of(const Chain& ch, std::mt19937& rng,

@@ -139,50 +139,110 @@ MarkerPose PoseEstimator::estimate(const CandidateSet& set, PoseDebug* debug) co
   const double R_known = marker_.radius_mm;
   uint64_t best_mask = 0;
   SphereFit best_fit;
-  double best_rms = std::numeric_limits<double>::infinity();
   bool capped = false;
-  long nodes = 0;
-  const long max_nodes = 40L * config_.max_fits;
   std::vector<Eigen::Vector3d> pts;
   pts.reserve(n);
-  for (int k = n; k >= min_leds && best_mask == 0 && !capped; --k) {
-    // Depth-first choice of k of the n candidates with no conflicting pair.
-    struct Frame {
-      int pos;
-      int count;
-      uint64_t mask;
-    };
-    std::vector<Frame> stack = {{0, 0, 0}};
-    while (!stack.empty() && !capped) {
-      const Frame f = stack.back();
-      stack.pop_back();
-      if (++nodes > max_nodes) {
-        capped = true;
-        break;
-      }
-      if (f.count == k) {
-        if (++dbg.fits > config_.max_fits) {
+  // `allowed`: the candidates (bits of idx) the search may use.
+  auto sphere_search = [&](uint64_t allowed) {
+    best_mask = 0;
+    capped = false;
+    double best_rms = std::numeric_limits<double>::infinity();
+    long nodes = 0;
+    int fits = 0;
+    const long max_nodes = 40L * config_.max_fits;
+    std::vector<int> pool;
+    for (int i = 0; i < n; ++i)
+      if (allowed >> i & 1) pool.push_back(i);
+    const int np = static_cast<int>(pool.size());
+    for (int k = np; k >= min_leds && best_mask == 0 && !capped; --k) {
+      // Depth-first choice of k of the pool with no conflicting pair.
+      struct Frame {
+        int pos;
+        int count;
+        uint64_t mask;
+      };
+      std::vector<Frame> stack = {{0, 0, 0}};
+      while (!stack.empty() && !capped) {
+        const Frame f = stack.back();
+        stack.pop_back();
+        if (++nodes > max_nodes) {
           capped = true;
           break;
         }
-        pts.clear();
-        for (int i = 0; i < n; ++i)
-          if (f.mask >> i & 1) pts.push_back(set.candidates[idx[i]].position_mm);
-        const SphereFit fit = fit_sphere_algebraic(pts);
-        if (fit.ok && std::abs(fit.radius_mm - R_known) <= config_.radius_tol_mm &&
-            fit.shell_max_mm <= config_.shell_tol_mm && fit.shell_rms_mm < best_rms) {
-          best_rms = fit.shell_rms_mm;
-          best_mask = f.mask;
-          best_fit = fit;
+        if (f.count == k) {
+          ++dbg.fits;
+          if (++fits > config_.max_fits) {
+            capped = true;
+            break;
+          }
+          pts.clear();
+          for (int i = 0; i < n; ++i)
+            if (f.mask >> i & 1) pts.push_back(set.candidates[idx[i]].position_mm);
+          const SphereFit fit = fit_sphere_algebraic(pts);
+          if (fit.ok && std::abs(fit.radius_mm - R_known) <= config_.radius_tol_mm &&
+              fit.shell_max_mm <= config_.shell_tol_mm && fit.shell_rms_mm < best_rms) {
+            best_rms = fit.shell_rms_mm;
+            best_mask = f.mask;
+            best_fit = fit;
+          }
+          continue;
         }
-        continue;
+        if (np - f.pos < k - f.count) continue;
+        const int c = pool[f.pos];
+        // Push "exclude" first so that "include" (lower residual candidates first) runs first.
+        if (np - f.pos - 1 >= k - f.count) stack.push_back({f.pos + 1, f.count, f.mask});
+        if (!(conflict[c] & f.mask))
+          stack.push_back({f.pos + 1, f.count + 1, f.mask | uint64_t{1} << c});
       }
-      if (n - f.pos < k - f.count) continue;
-      // Push "exclude" first so that "include" (lower residual candidates first) runs first.
-      if (n - f.pos - 1 >= k - f.count) stack.push_back({f.pos + 1, f.count, f.mask});
-      if (!(conflict[f.pos] & f.mask))
-        stack.push_back({f.pos + 1, f.count + 1, f.mask | uint64_t{1} << f.pos});
     }
+  };
+  const uint64_t all = n >= 64 ? ~uint64_t{0} : (uint64_t{1} << n) - 1;
+  sphere_search(all);
+  if (best_mask == 0 && capped) {
+    // Not in the thesis: many ghost candidates (4 cameras, noise) make the exhaustive search
+    // exponential. Consensus on the known radius first: every conflict-free triple within a
+    // diameter gives the two centres of radius R through it; the centre with the most candidates
+    // on its shell keeps those, and the thesis search runs again on them alone.
+    int best_count = 0;
+    uint64_t best_inliers = 0;
+    const double tol = config_.shell_tol_mm;
+    for (int a = 0; a < n; ++a) {
+      const Eigen::Vector3d& A = set.candidates[idx[a]].position_mm;
+      for (int b = a + 1; b < n; ++b) {
+        if (conflict[a] >> b & 1) continue;
+        const Eigen::Vector3d& B = set.candidates[idx[b]].position_mm;
+        if ((A - B).norm() > 2 * R_known + tol) continue;
+        for (int c = b + 1; c < n; ++c) {
+          if ((conflict[a] | conflict[b]) >> c & 1) continue;
+          const Eigen::Vector3d& Cc = set.candidates[idx[c]].position_mm;
+          if ((A - Cc).norm() > 2 * R_known + tol || (B - Cc).norm() > 2 * R_known + tol) continue;
+          // Circumcentre of the triangle and its radius.
+          const Eigen::Vector3d u = B - A, v = Cc - A, w = u.cross(v);
+          const double w2 = w.squaredNorm();
+          if (w2 < 1e-6) continue;
+          const Eigen::Vector3d cc =
+              A + (u.squaredNorm() * v.cross(w) + v.squaredNorm() * w.cross(u)) / (2 * w2);
+          const double rho2 = (cc - A).squaredNorm();
+          if (rho2 > R_known * R_known) continue;
+          const double h = std::sqrt(R_known * R_known - rho2);
+          for (double sgn : {-1.0, 1.0}) {
+            const Eigen::Vector3d centre = cc + sgn * h * w / std::sqrt(w2);
+            uint64_t in = 0;
+            int count = 0;
+            for (int i = 0; i < n; ++i)
+              if (std::abs((set.candidates[idx[i]].position_mm - centre).norm() - R_known) <= tol) {
+                in |= uint64_t{1} << i;
+                ++count;
+              }
+            if (count > best_count) {
+              best_count = count;
+              best_inliers = in;
+            }
+          }
+        }
+      }
+    }
+    if (best_count >= min_leds) sphere_search(best_inliers);
   }
   if (best_mask == 0) {
     if (capped) {

@@ -7,8 +7,12 @@
 //    `shell_tol_mm` of the shell. Sets are tried largest first; if none is good at size k,
 //    every set of size k-1 is tried (one more point dropped), down to `min_leds`. Cap: at most
 //    `max_candidates` candidates enter (lowest residuals) and at most `max_fits` sphere fits
-//    run per frame; beyond either the frame is lost with the reason, so a noise storm costs
-//    bounded time (max_fits x ~0.1 us).
+//    run per frame (and at most 40 x max_fits search nodes). When the cap is hit (many ghost
+//    candidates: four cameras, noise), a known-radius consensus runs (not in the thesis): each
+//    conflict-free triple gives the two centres of radius R through it, the centre with most
+//    candidates on its shell keeps those, and the search runs once more on them alone
+//    (O(n^4) distance checks, n <= max_candidates = 40 by default: ~1 ms worst case). If that
+//    fails too the frame is lost with the reason, so a noise storm costs bounded time.
 // 2. Neighbour matrix from the known LED spacing (the model's neighbour distance, within
 //    `spacing_tol_mm`). Seeds: a complete star (a point with three neighbours whose colours
 //    match a model star, §4.3.1.6), and, when `partial_stars`, a point with two neighbours (not
