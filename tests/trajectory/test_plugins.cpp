@@ -1,0 +1,213 @@
+// The trajectory plugins through their real .so (mimic::testing::StageHarness), the `robot`
+// resource, and the program-from-trajectory pipeline with the command shape of issue 5 point 10.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "mimic/harness.hpp"
+#include "mimic/packets/motion_plan.hpp"
+#include "mimic/packets/trajectory.hpp"
+#include "mimic/robot_cell.hpp"
+#include "mimic/trajectory_io.hpp"
+
+using mimic::testing::StageHarness;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("mimic_traj_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int run(const std::string& cmd, std::string* output = nullptr) {
+  const std::string full =
+      cmd + " > " + (fs::temp_directory_path() / "mimic_traj_cmd.txt").string() + " 2>&1";
+  const int rc = std::system(full.c_str());
+  if (output) *output = slurp(fs::temp_directory_path() / "mimic_traj_cmd.txt");
+  return rc;
+}
+
+mimic::MarkerPose pose(int64_t f, double t, double x) {
+  mimic::MarkerPose p;
+  p.frame = f;
+  p.t_s = t;
+  p.position_mm = {x, 0, 200};
+  p.status = mimic::PoseStatus::ok;
+  return p;
+}
+
+const std::string kData = std::string(MIMIC_SOURCE_DIR) + "/pipelines/data/";
+
+}  // namespace
+
+mimic::Trajectory line_trajectory(int n, double speed_mm_s) {
+  mimic::Trajectory t;
+  t.pieces.emplace_back();
+  for (int i = 0; i < n; ++i) {
+    mimic::TrajectorySample s;
+    s.frame = i;
+    s.t_s = i * 0.04;
+    s.position_mm = {800 + speed_mm_s * s.t_s, 0, 200};
+    t.pieces[0].push_back(s);
+  }
+  t.period_s = 0.04;
+  return t;
+}
+
+TEST(RobotResource, DemonstratorDefaultsAndFieldChecks) {
+  mimic::testing::StageHarness h("segmenter", "{}");
+  h.resource("robot", "robot", "{}");
+  // x = 800 .. 1760 mm at 1000 mm/s: the last sample is over 1700 + 50 mm.
+  try {
+    h.push("trajectory", mimic::Packet::make(line_trajectory(25, 1000)));
+    FAIL() << "default robot must fail outside its box";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("limit 1750.0 mm"), std::string::npos) << e.what();
+  }
+  // Clip policy, outputs and a custom box through the resource's fields.
+  mimic::testing::StageHarness c("segmenter", "{tolerance_mm: 0}");
+  c.resource("robot", "robot",
+             "{envelope: clip, workspace_max_mm: [1500, 500, 400], margin_mm: 0, "
+             "outputs: [spray=3], max_tcp_speed_mm_s: 800}");
+  c.push("trajectory", mimic::Packet::make(line_trajectory(25, 1000)));
+  const auto plans = c.outputs<mimic::MotionPlan>("plan");
+  ASSERT_EQ(plans.size(), 1u);
+  for (const auto& s : plans[0].steps)
+    if (s.kind == mimic::PlanStep::Kind::move) {
+      EXPECT_LE(s.move.position_mm.x(), 1500.0 + 1e-9);
+      EXPECT_LE(s.move.speed_mm_s, 800.0 + 1e-9);
+    }
+  EXPECT_FALSE(c.warnings().empty());  // the clipping is reported
+  // Malformed fields are errors naming the field.
+  mimic::testing::StageHarness bad("segmenter", "{}");
+  EXPECT_THROW(bad.resource("robot", "robot", "{outputs: [spray]}"), std::exception);
+  EXPECT_THROW(bad.resource("robot", "robot", "{workspace_min_mm: [1, 2]}"), std::exception);
+  EXPECT_THROW(bad.resource("robot", "robot", "{tool: [0, 0, 0, 2, 0, 0, 0]}"), std::exception);
+  EXPECT_THROW(bad.resource("robot", "robot", "{envelope: maybe}"), std::exception);
+}
+
+TEST(Plugins, AccumulatorGapFillerSmootherChain) {
+  StageHarness acc("trajectory_accumulator");
+  for (int i = 0; i < 50; ++i) {
+    auto p = pose(i, i * 0.04, 800 + 4.0 * i);
+    if (i >= 10 && i < 13) p.status = mimic::PoseStatus::lost;
+    acc.push("poses", mimic::Packet::make(p, p.frame, p.t_s));
+  }
+  acc.push("io", mimic::Packet::make(mimic::IoEvent{0.5, "spray", 1}));
+  EXPECT_TRUE(acc.packets("trajectory").empty());  // nothing before the end of stream
+  acc.end();
+  const auto tr = acc.outputs<mimic::Trajectory>("trajectory");
+  ASSERT_EQ(tr.size(), 1u);
+  EXPECT_EQ(tr[0].sample_count(), 47u);
+  EXPECT_EQ(tr[0].io.size(), 1u);
+
+  StageHarness gap("gap_filler", "{max_gap_s: 0.5}");
+  gap.push("trajectory", acc.packets("trajectory")[0]);
+  const auto filled = gap.outputs<mimic::Trajectory>("trajectory");
+  ASSERT_EQ(filled.size(), 1u);
+  EXPECT_EQ(filled[0].sample_count(), 50u);
+
+  StageHarness sm("smoother", "{method: thesis, oversample: 2}");
+  sm.push("trajectory", gap.packets("trajectory")[0]);
+  const auto s = sm.outputs<mimic::Trajectory>("trajectory");
+  EXPECT_EQ(s[0].sample_count(), 99u);
+  // A straight line at 100 mm/s stays that line.
+  for (const auto& x : s[0].pieces[0]) EXPECT_NEAR(x.position_mm.y(), 0.0, 1e-9);
+  EXPECT_THROW(StageHarness("smoother", "{method: magic}"), std::exception);
+}
+
+TEST(Plugins, AccumulatorEmptyStreamIsAClearError) {
+  StageHarness acc("trajectory_accumulator");
+  try {
+    acc.end();
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("empty"), std::string::npos);
+  }
+}
+
+TEST(Plugins, CsvSourcesAndSink) {
+  StageHarness src("pose_csv", "{path: " + kData + "spray_poses.csv}");
+  src.run_source();
+  const auto poses = src.outputs<mimic::MarkerPose>("poses");
+  EXPECT_EQ(poses.size(), 1913u);
+  StageHarness io("io_csv", "{path: " + kData + "spray_io.csv}");
+  io.run_source();
+  EXPECT_EQ(io.packets("events").size(), 14u);
+  // A missing file is an error naming it.
+  StageHarness missing("pose_csv", "{path: /nonexistent/poses.csv}");
+  try {
+    missing.run_source();
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/poses.csv"), std::string::npos);
+  }
+  const fs::path d = temp_dir("sink");
+  StageHarness sink("trajectory_csv", "{path: " + (d / "sub" / "t.csv").string() + "}");
+  sink.push("trajectory", mimic::Packet::make(line_trajectory(5, 100)));
+  const std::string text = slurp(d / "sub" / "t.csv");
+  EXPECT_EQ(text.substr(0, text.find('\n')), "frame,t,x,y,z,qw,qx,qy,qz,status,speed_mm_s,source");
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 6);
+  fs::remove_all(d);
+}
+
+TEST(Plugins, SyntheticSprayPathSource) {
+  StageHarness src("synthetic_spray_path", "{passes: 1, dropout: 0}");
+  src.run_source();
+  EXPECT_EQ(src.packets("poses").size(), size_t(std::floor((2 * 1.0 + 16.0) * 25)) + 1);
+  EXPECT_EQ(src.packets("io").size(), 2u);  // spray on, off
+}
+
+// The contract of issue 5 point 10, run as a user would.
+TEST(Pipeline, ProgramFromTrajectoryCommandShape) {
+  const fs::path out = temp_dir("pft");
+  const std::string cmd =
+      std::string(MIMIC_CLI) + " run " + MIMIC_SOURCE_DIR +
+      "/pipelines/program-from-trajectory.yaml --set source.path=" + kData +
+      "spray_poses.csv --set io.path=" + kData +
+      "spray_io.csv --set writer.plugin=motoman_inform --set out.dir=" + out.string();
+  std::string log;
+  ASSERT_EQ(run(cmd, &log), 0) << log;
+  EXPECT_TRUE(fs::exists(out / "filtered.csv")) << log;
+  EXPECT_TRUE(fs::exists(out / "MIMIC.JBI")) << log;
+  // The filtered trajectory: the pose CSV's columns plus speed, and readable as a pose CSV.
+  const auto filtered = mimic::read_pose_csv(out / "filtered.csv");
+  EXPECT_EQ(filtered.size(), (1913u - 1) * 4 + 1);
+  const std::string head = slurp(out / "filtered.csv").substr(0, 200);
+  EXPECT_NE(head.find("speed_mm_s"), std::string::npos);
+  // A path outside the envelope fails the run with the offending sample named.
+  const fs::path shifted = out / "shifted.csv";
+  {
+    auto poses = mimic::read_pose_csv(kData + "spray_poses.csv");
+    for (auto& p : poses)
+      if (p.status == mimic::PoseStatus::ok) p.position_mm.x() += 300;
+    mimic::write_text_file(shifted, mimic::format_pose_csv(poses));
+  }
+  const std::string bad =
+      std::string(MIMIC_CLI) + " run " + MIMIC_SOURCE_DIR +
+      "/pipelines/program-from-trajectory.yaml --set source.path=" + shifted.string() +
+      " --set io.path=" + kData + "spray_io.csv --set out.dir=" + (out / "bad").string();
+  EXPECT_NE(run(bad, &log), 0);
+  EXPECT_NE(log.find("leaves the robot envelope"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(out / "bad" / "MIMIC.JBI"));
+  // With the clip policy the same run writes a program and reports the count.
+  EXPECT_EQ(run(bad + " --set robot.envelope=clip", &log), 0) << log;
+  EXPECT_NE(log.find("clipped"), std::string::npos) << log;
+  fs::remove_all(out);
+}
