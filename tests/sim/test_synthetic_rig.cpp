@@ -263,6 +263,31 @@ TEST(SyntheticRig, MarkerBodyHidesWideConeLeds) {
   }
 }
 
+TEST(SyntheticRig, MarkerBehindOrBesideTheCameraIsNoCrash) {
+  const auto cal = rig();
+  const auto m = marker();
+  mimic::sim::Renderer r(cal, m, clean_rgb());
+  const auto& cam = cal.cameras[0];
+  // Behind the camera, in its focal plane (projections at huge pixels), and at its centre.
+  const Eigen::Vector3d c = cam.centre_world_mm();
+  const Eigen::Vector3d back = cam.R.transpose() * Eigen::Vector3d(0, 0, -500) + c;
+  const Eigen::Vector3d side = cam.R.transpose() * Eigen::Vector3d(300, 0, 0.5) + c;
+  for (const Eigen::Vector3d& at : {back, side, c}) {
+    Pose p;
+    p.position_mm = at;
+    mimic::FrameSet f;
+    mimic::LedTruth t;
+    r.render(0, 0.0, p, {}, -1, f, t);
+    for (const auto& l : t.cameras[0]) EXPECT_FALSE(l.visible && !l.in_image);
+  }
+  Pose p;
+  p.position_mm = back;
+  mimic::FrameSet f;
+  mimic::LedTruth t;
+  r.render(0, 0.0, p, {}, -1, f, t);
+  EXPECT_EQ(max_pixel(f.cameras[0].image), 0);
+}
+
 TEST(SyntheticRig, DeterministicForASeed) {
   const auto cal = rig();
   const auto m = marker();

@@ -160,6 +160,11 @@ Eigen::Vector3f Renderer::colour_response(int colour, bool crosstalk) const {
 
 void Renderer::add_spot(CameraState& cs, int cam, const Spot& s) {
   const int w = rig_.image_width, h = rig_.image_height;
+  // Far outside the image (a point grazing the camera plane projects anywhere): nothing to draw,
+  // and the integer window below must not overflow.
+  if (!(s.centre.x() > -100.0 && s.centre.y() > -100.0 && s.centre.x() < w + 100.0 &&
+        s.centre.y() < h + 100.0))
+    return;
   const double sigma = std::clamp(s.sigma, 0.3, 18.0);  // the window arrays hold 160 px
   const int half = static_cast<int>(std::ceil(4.0 * sigma)) + 1;
   const int cx = static_cast<int>(std::lround(s.centre.x())),
