@@ -110,6 +110,19 @@ TEST(AravisCamera, TwoCamerasEverySlotKeptAndEveryLossReported) {
   EXPECT_GT(both, 0);
 }
 
+TEST(AravisCamera, FasterCameraQueueIsBoundedAndReported) {
+  // The simulator fires at 200 Hz but sets are taken at 25 Hz: its queue must not grow forever.
+  StageHarness h("aravis_camera",
+                 "{cameras: [Fake_1], trigger: software, fake_trigger_hz: 200, width: 64, "
+                 "height: 48, buffer_count: 4, max_frames: 10}");
+  EXPECT_EQ(h.run_source(100), 11u);
+  EXPECT_EQ(h.packets("frames").size(), 10u);
+  int discarded = 0;
+  for (const auto& w : h.warnings())
+    discarded += w.find("oldest queued frame discarded") != std::string::npos;
+  EXPECT_GT(discarded, 0);
+}
+
 TEST(AravisCamera, HardwareTriggerFromTheSimulatedLine) {
   // The simulator's trigger line fires at fps (fake_trigger_hz defaults to it).
   StageHarness h("aravis_camera",

@@ -89,6 +89,10 @@ class FrameGrouper {
   // false: the frame is stale and was not queued.
   bool add(int camera, PendingFrame frame);
   bool has(int camera) const { return !queues_.at(camera).empty(); }
+  size_t queued(int camera) const { return queues_.at(camera).size(); }
+  void drop_oldest(int camera) {
+    if (!queues_.at(camera).empty()) queues_[camera].pop_front();
+  }
   bool any() const;
   bool all() const;
   // The next set; requires any().

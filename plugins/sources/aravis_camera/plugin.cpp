@@ -13,7 +13,11 @@
 //    (a dead trigger line or cable would otherwise produce empty sets forever).
 //  - Test/demo aid: Aravis's simulated camera. Device ids starting with "Fake" (Aravis's is
 //    "Fake_1") enable Aravis's Fake interface; `fake: true` with no `cameras` opens `camera_count`
-//    independent simulated cameras. Its simulated trigger line runs at `fake_trigger_hz`.
+//    independent simulated cameras. In trigger mode the simulator fires on its own at
+//    `fake_trigger_hz` (default fps); Aravis 0.8.26's simulator ignores software trigger
+//    commands, so with it the software mode exercises the pacing and grouping only.
+//  - A camera delivering more frames than the others (or than the trigger) has its queue
+//    bounded to buffer_count; the oldest frame is discarded, counted and warned.
 #include <arv.h>
 
 #include <algorithm>
@@ -144,8 +148,8 @@ class AravisCamera : public mimic::Source {
     s.optional("fake_trigger_hz", mimic::ParamType::real)
         .unit("1/s")
         .doc(
-            "test/demo aid: rate of a simulated camera's trigger line in hardware mode "
-            "(default: fps); its software-trigger polling rate in software mode (default 1000)");
+            "test/demo aid: rate of a simulated camera's trigger line (default: fps); Aravis "
+            "0.8's simulator ignores software trigger commands and fires at this rate instead");
     s.integer("width", 0).range(0, 100000).unit("px").doc("image width (0: the camera's current)");
     s.integer("height", 0)
         .range(0, 100000)
@@ -194,7 +198,8 @@ class AravisCamera : public mimic::Source {
         max_frames_(ctx.params.integer("max_frames")),
         max_consecutive_lost_(ctx.params.integer("max_consecutive_lost")),
         trigger_(ctx.params.string("trigger")),
-        trigger_source_(ctx.params.string("trigger_source")) {
+        trigger_source_(ctx.params.string("trigger_source")),
+        buffer_count_(ctx.params.integer("buffer_count")) {
     const auto& p = ctx.params;
     if (tolerance_s_ >= 0.5 / fps_) {
       std::ostringstream s;
@@ -415,12 +420,11 @@ class AravisCamera : public mimic::Source {
     arv_camera_set_trigger(c.camera, source.c_str(), &e);
     c.check(e, "cannot set trigger source " + source);
     if (fake) {
-      // The simulator's line fires at this rate (hardware); in software mode it polls the
-      // trigger register at this rate. Its stream thread sleeps a whole period, so the stream's
-      // release at the end waits up to one period.
-      const double hz = p.has("fake_trigger_hz") ? p.real("fake_trigger_hz")
-                        : trigger_ == "software" ? 1000.0
-                                                 : fps_;
+      // In trigger mode the simulator (Aravis 0.8.26) delivers a frame every 1/hz, aligned to
+      // the wall clock (so several simulators fire together, like cameras on one sync line),
+      // and ignores software trigger commands. Its stream thread sleeps a whole period, so
+      // releasing the stream at the end waits up to one period.
+      const double hz = p.has("fake_trigger_hz") ? p.real("fake_trigger_hz") : fps_;
       if (!(hz > 0.0)) throw std::runtime_error("aravis_camera: fake_trigger_hz must be > 0");
       arv_fake_camera_set_trigger_frequency(fake, hz);
     }
@@ -492,14 +496,29 @@ class AravisCamera : public mimic::Source {
       }
     }
     f.t_host_ns = c.clock.to_host_ns(device_ns, host_ns);
+    if (grouper_->queued(c.index) >= static_cast<size_t>(buffer_count_)) {
+      // A camera faster than the others (or than the trigger) would grow its queue forever.
+      grouper_->drop_oldest(c.index);
+      ++lost_;
+      out.warn("aravis_camera: " + c.name() +
+               ": more frames than the other cameras or the trigger rate; oldest queued frame "
+               "discarded (" +
+               std::to_string(lost_) + " lost so far)");
+    }
     if (!grouper_->add(c.index, std::move(f)))
       out.warn("aravis_camera: " + c.name() +
                ": a frame arrived after its set was emitted (reported lost there), discarded");
   }
 
+  // Takes what the streams hold without waiting, at most buffer_count per camera, so that a
+  // camera streaming faster than it is consumed cannot keep produce() busy forever.
   void drain(mimic::Emitter& out) {
     for (auto& c : cams_)
-      while (ArvBuffer* b = arv_stream_try_pop_buffer(c->stream)) take_buffer(*c, b, out);
+      for (int64_t i = 0; i < buffer_count_; ++i) {
+        ArvBuffer* b = arv_stream_try_pop_buffer(c->stream);
+        if (!b) break;
+        take_buffer(*c, b, out);
+      }
   }
 
   // Collects frames until every camera has one queued or the wait ends: timeout_s after the
@@ -611,6 +630,7 @@ class AravisCamera : public mimic::Source {
   double fps_, timeout_s_, tolerance_s_;
   int64_t max_frames_, max_consecutive_lost_;
   std::string trigger_, trigger_source_;
+  int64_t buffer_count_;
   std::vector<std::unique_ptr<Camera>> cams_;
   std::unique_ptr<FrameGrouper> grouper_;
   std::vector<int64_t> consecutive_lost_;
