@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "mimic/geometry/rotation.hpp"
+
 namespace mimic {
 
 std::string format_fixed(double value, int decimals) {
@@ -123,6 +125,14 @@ std::vector<std::pair<size_t, size_t>> split_steps(const MotionPlan& plan, size_
   for (const auto& st : plan.steps)
     costs.push_back(st.kind == PlanStep::Kind::move ? move_cost : other_cost);
   return split_by_cost(costs, budget);
+}
+
+std::string describe_frame(const Eigen::Isometry3d& f) {
+  const Eigen::Vector3d t = f.translation();
+  const Eigen::Vector3d e = euler_xyz_deg_from_matrix(f.rotation());
+  return "x " + format_fixed(t.x(), 3) + ", y " + format_fixed(t.y(), 3) + ", z " +
+         format_fixed(t.z(), 3) + " mm, Rx " + format_fixed(e.x(), 4) + ", Ry " +
+         format_fixed(e.y(), 4) + ", Rz " + format_fixed(e.z(), 4) + " deg (R = Rz Ry Rx)";
 }
 
 int decimal_digits(size_t n) {

@@ -298,6 +298,10 @@ inline ReadProgram read_abb(const RobotProgram& prog, size_t max_lines = 5000) {
     for (++i; i + 1 < lines.size(); ++i) {
       const std::string& l = lines[i];
       if (l.rfind("  !", 0) == 0) continue;
+      if (l.rfind("  PERS wobjdata ", 0) == 0) {
+        if (!proc.empty()) throw ReadError(at(i) + ": data inside a PROC");
+        continue;
+      }
       if (std::regex_match(l, m, rt_re)) {
         if (!proc.empty()) throw ReadError(at(i) + ": data inside a PROC");
         ReadStep s;

@@ -350,6 +350,45 @@ TEST(Ur, ScriptParsesBackAndMatchesThePlan) {
   EXPECT_GT(blended, 100u);
 }
 
+// --------------------------------------------------------------------------------- user frame
+
+TEST(Writers, UserFramePlans) {
+  MotionPlan plan = mimic::testing::sample_plan(2, 6);
+  plan.in_user_frame = true;
+  plan.base_from_user = Eigen::Translation3d(900, -100, 50) *
+                        Eigen::AngleAxisd(0.5, Eigen::Vector3d(0.2, 0.3, 1).normalized());
+  // ABB: a work object that is the user frame, used by every MoveL
+  const RobotProgram abb = mimic::abb::write(plan, {});
+  const std::string& t = abb.files[0].content;
+  const Eigen::Vector4d q =
+      mimic::abb_quaternion(Eigen::Quaterniond(plan.base_from_user.rotation()));
+  EXPECT_NE(t.find("PERS wobjdata wobjMimic:=[FALSE,TRUE,\"\",[[900.000,-100.000,50.000],[" +
+                   mimic::format_fixed(q[0], 8) + ","),
+            std::string::npos)
+      << t.substr(0, 600);
+  EXPECT_EQ(t.find("\\WObj:=wobj0;"), std::string::npos);
+  EXPECT_NO_THROW(mimic::testing::read_abb(abb));
+  // UR: movel poses are in the base frame
+  const RobotProgram ur = mimic::ur::write(plan, {});
+  const ReadProgram r = mimic::testing::read_urscript(ur);
+  MotionPlan in_base = plan;
+  for (auto& st : in_base.steps) {
+    if (st.kind != PlanStep::Kind::move) continue;
+    st.move.position_mm = plan.base_from_user * st.move.position_mm;
+    st.move.orientation = Eigen::Quaterniond(plan.base_from_user.rotation()) * st.move.orientation;
+  }
+  expect_matches_plan(in_base, r, {0.0006, 5e-6, 0.005 + 1e-9, 0.0005 + 1e-9});
+  // the others say which frame to teach
+  for (const auto& notes :
+       {mimic::motoman::write(plan, {}).notes, mimic::kuka::write(plan, {}).notes,
+        mimic::fanuc::write(plan, {}).notes}) {
+    bool found = false;
+    for (const auto& n : notes)
+      found = found || n.find("x 900.000, y -100.000, z 50.000") != std::string::npos;
+    EXPECT_TRUE(found);
+  }
+}
+
 // ---------------------------------------------------------------------------------- bad input
 
 TEST(Writers, BadPlansGiveClearErrors) {
@@ -388,6 +427,12 @@ TEST(Writers, BadPlansGiveClearErrors) {
   MotionPlan zero_out = mimic::testing::sample_plan(1, 4);
   zero_out.steps[1] = mimic::testing::output_step(0, true);
   EXPECT_THROW(mimic::motoman::write(zero_out, {}), std::runtime_error);  // OT# starts at 1
+  // more parts than a short name can number
+  mimic::motoman::Options tiny;
+  tiny.name_length = 4;
+  tiny.max_lines = 40;
+  EXPECT_THROW(mimic::motoman::write(mimic::testing::sample_plan(20, 60), tiny),
+               std::runtime_error);
 }
 
 TEST(Writers, NumbersIgnoreTheLocale) {

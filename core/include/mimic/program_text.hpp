@@ -49,6 +49,10 @@ std::vector<std::pair<size_t, size_t>> split_steps(const MotionPlan& plan, size_
 std::vector<std::pair<size_t, size_t>> split_by_cost(const std::vector<size_t>& costs,
                                                      size_t budget);
 
+// "x, y, z mm, rx, ry, rz deg" of a frame in the MOTOMAN/KUKA/Fanuc Euler convention, for notes
+// that tell the user which frame to teach on the controller.
+std::string describe_frame(const Eigen::Isometry3d& base_from_frame);
+
 // Number of decimal digits of n (>= 1).
 int decimal_digits(size_t n);
 

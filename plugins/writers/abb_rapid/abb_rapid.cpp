@@ -34,7 +34,19 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
   const std::string base =
       safe_identifier(o.name.empty() ? plan.name : o.name, kMaxIdentifier - 4, false);
   const std::string tool = safe_identifier(o.tool, kMaxIdentifier, false, "tool0");
-  const std::string wobj = safe_identifier(o.wobj, kMaxIdentifier, false, "wobj0");
+  std::string wobj = safe_identifier(o.wobj, kMaxIdentifier, false, "wobj0");
+  // Targets in the user frame need a work object that is that frame: with the default wobj0 (the
+  // base frame) the module declares one from the plan's base_from_user (uframe of wobjdata).
+  std::string wobj_decl;
+  if (plan.in_user_frame && wobj == "wobj0") {
+    wobj = "wobjMimic";
+    const Eigen::Vector3d t = plan.base_from_user.translation();
+    const Eigen::Vector4d q = abb_quaternion(Eigen::Quaterniond(plan.base_from_user.rotation()));
+    wobj_decl = "  PERS wobjdata " + wobj + ":=[FALSE,TRUE,\"\",[[" + format_fixed(t.x(), 3) + "," +
+                format_fixed(t.y(), 3) + "," + format_fixed(t.z(), 3) + "],[" +
+                format_fixed(q[0], 8) + "," + format_fixed(q[1], 8) + "," + format_fixed(q[2], 8) +
+                "," + format_fixed(q[3], 8) + "]],[[0,0,0],[1,0,0,0]]];";
+  }
   const auto lengths = neighbour_lengths(plan);
 
   RobotProgram prog;
@@ -129,6 +141,7 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
 
   std::vector<std::string> main;
   header(main, base);
+  if (!wobj_decl.empty()) main.push_back(wobj_decl);
   if (parts.size() == 1) {
     const auto data = data_for(0, plan.steps.size(), false);
     main.insert(main.end(), data.begin(), data.end());

@@ -95,6 +95,10 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
   const size_t budget = size_t(std::max(o.max_lines, 10)) - 2;
   const auto parts = split_steps(plan, budget, 1, 1);
   const int width = decimal_digits(parts.size());
+  if (parts.size() > 1 && L < size_t(width) + 2)
+    throw std::runtime_error(std::string(kWriter) + ": " + std::to_string(parts.size()) +
+                             " programs do not get distinct names of " + std::to_string(L) +
+                             " characters; raise name_length or max_lines");
   const std::string pb = base.substr(0, std::min(base.size(), L - size_t(width) - 1));
 
   for (size_t p = 0; p < parts.size(); ++p) {
@@ -156,6 +160,9 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
                          std::to_string(o.max_lines) + " lines, called in order by " + base);
   }
   prog.main_file = base + ".ls";
+  if (plan.in_user_frame)
+    prog.notes.push_back("positions are in UFRAME " + std::to_string(uf) +
+                         "; it must be taught as " + describe_frame(plan.base_from_user));
   if (raised) prog.notes.push_back(std::to_string(raised) + " speeds below 1 mm/sec raised to 1");
   if (capped_cnt) prog.notes.push_back(std::to_string(capped_cnt) + " blends capped at CNT100");
   return prog;

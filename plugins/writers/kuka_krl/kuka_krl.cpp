@@ -162,6 +162,9 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
     prog.notes.push_back(
         std::to_string(reduced) +
         " approximation distances reduced to half the distance to a neighbouring target");
+  if (plan.in_user_frame)
+    prog.notes.push_back("positions are in BASE_DATA[" + std::to_string(o.base) +
+                         "]; it must be taught as " + describe_frame(plan.base_from_user));
   if (raised) prog.notes.push_back(std::to_string(raised) + " speeds below 0.01 mm/s raised");
   return prog;
 }

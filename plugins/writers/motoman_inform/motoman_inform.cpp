@@ -119,6 +119,10 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
   const size_t budget = size_t(std::max(o.max_lines, 40)) - kHeaderLines;
   const auto parts = split_steps(plan, budget, 2, 1);  // a move: C record + MOVL
   const int width = std::max(2, decimal_digits(parts.size()));
+  if (parts.size() > 1 && L < size_t(width) + 2)
+    throw std::runtime_error(std::string(kWriter) + ": " + std::to_string(parts.size()) +
+                             " jobs do not get distinct names of " + std::to_string(L) +
+                             " characters; raise name_length or max_lines");
   std::string part_base = base.substr(0, std::min(base.size(), L - size_t(width) - 1));
 
   Eigen::Vector3d prev_euler(0, 0, 0);
@@ -189,6 +193,9 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
   } else {
     prog.main_file = prog.files.front().name;
   }
+  if (plan.in_user_frame)
+    prog.notes.push_back("positions are in user frame UF#(" + std::to_string(o.user_frame) +
+                         "); it must be taught as " + describe_frame(plan.base_from_user));
   if (raised)
     prog.notes.push_back(std::to_string(raised) + " speeds below 0.1 mm/s raised to V=0.1");
   if (timers_split)

@@ -45,8 +45,14 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
       const double r_mm = limited_blend_mm(plan, lengths, i, o.blend_fraction);
       if (r_mm < m.blend_mm - 1e-9 && lengths.after_mm[i] > 0) ++reduced;
       const double r_m = std::floor(r_mm * 100.0) / 1e5;  // never round past the limit
-      const Eigen::Vector3d rv = rotation_vector(m.orientation);
-      const Eigen::Vector3d p = m.position_mm / 1000.0;
+      // movel poses are in the base frame: a plan in the user frame is mapped back into it.
+      const Eigen::Vector3d p_mm =
+          plan.in_user_frame ? Eigen::Vector3d(plan.base_from_user * m.position_mm) : m.position_mm;
+      const Eigen::Quaterniond q =
+          plan.in_user_frame ? Eigen::Quaterniond(plan.base_from_user.rotation()) * m.orientation
+                             : m.orientation;
+      const Eigen::Vector3d rv = rotation_vector(q);
+      const Eigen::Vector3d p = p_mm / 1000.0;
       s += "  movel(p[" + format_fixed(p.x(), 6) + "," + format_fixed(p.y(), 6) + "," +
            format_fixed(p.z(), 6) + "," + format_fixed(rv.x(), 6) + "," + format_fixed(rv.y(), 6) +
            "," + format_fixed(rv.z(), 6) + "], a=" + format_fixed(o.accel_m_s2, 3) +
@@ -68,6 +74,8 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
   s += "end\n" + name + "()\n";
   prog.files.push_back({name + ".script", s});
   prog.main_file = name + ".script";
+  if (plan.in_user_frame)
+    prog.notes.push_back("the plan's user-frame targets were written in the base frame");
   if (reduced)
     prog.notes.push_back(std::to_string(reduced) + " blend radii reduced to " +
                          format_fixed(100 * o.blend_fraction, 0) +
