@@ -1,0 +1,55 @@
+// pipelines/track-cameras.yaml through the mimic command, with Aravis's simulated cameras in place
+// of the real ones: the pipeline validates, runs to max_frames and writes one pose row per frame
+// set (the simulator shows a ramp, not the marker, so every pose is lost; the rows still come).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+int run(const std::string& cmd, std::string& output) {
+  FILE* f = popen((cmd + " 2>&1").c_str(), "r");
+  if (!f) return -1;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, f)) output.append(buf, n);
+  const int status = pclose(f);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+const std::string kPipeline = std::string(MIMIC_SOURCE_DIR) + "/pipelines/track-cameras.yaml";
+
+TEST(TrackCamerasPipeline, Validates) {
+  std::string out;
+  EXPECT_EQ(run(std::string(MIMIC_CLI) + " validate " + kPipeline, out), 0) << out;
+}
+
+TEST(TrackCamerasPipeline, RunsWithSimulatedCameras) {
+  const auto dir = std::filesystem::temp_directory_path() / "mimic-aravis-pipeline";
+  std::filesystem::create_directories(dir);
+  const auto csv = dir / "poses.csv";
+  std::filesystem::remove(csv);
+  std::string out;
+  const int rc = run(std::string(MIMIC_CLI) + " run " + kPipeline +
+                         " --quiet --set cameras.fake=true --set cameras.trigger=software"
+                         " --set cameras.width=320 --set cameras.height=240"
+                         " --set cameras.sync_tolerance_s=0.019 --set cameras.max_frames=6"
+                         " --set poses.path=" +
+                         csv.string(),
+                     out);
+  ASSERT_EQ(rc, 0) << out;
+  std::ifstream in(csv);
+  ASSERT_TRUE(in) << "no " << csv;
+  std::string line;
+  std::vector<long> frames;
+  std::getline(in, line);  // header
+  while (std::getline(in, line))
+    if (!line.empty()) frames.push_back(std::stol(line.substr(0, line.find(','))));
+  ASSERT_EQ(frames.size(), 6u) << out;
+  for (size_t i = 1; i < frames.size(); ++i) EXPECT_GT(frames[i], frames[i - 1]);
+}
+
+}  // namespace
