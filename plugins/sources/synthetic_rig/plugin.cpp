@@ -61,6 +61,9 @@ class SyntheticRig : public mimic::Source {
         .doc(
             "marker build tolerance: each LED sits off its file position by a seeded offset "
             "(per axis, standard deviation); truth pixels follow the real LED");
+    s.real("camera_colour_spread", 0.05)
+        .range(0.0, 0.5)
+        .doc("per-camera channel gain spread: each camera sees slightly different hues (§5.2.2.1)");
     s.real("yellow_as_red_rate", 0.045)
         .range(0.0, 1.0)
         .doc("share of yellow clusters whose red chip dominates (thesis Table 5.3: 4.5 %)");
@@ -152,6 +155,7 @@ class SyntheticRig : public mimic::Source {
     c.noise = p.boolean("noise");
     c.led_spread = p.real("led_spread");
     c.led_position_error_mm = p.real("led_position_error_mm");
+    c.camera_colour_spread = p.real("camera_colour_spread");
     c.yellow_as_red_rate = p.real("yellow_as_red_rate");
     c.body_radius_ratio = p.real("body_radius_ratio");
     c.lamp_spots = static_cast<int>(p.integer("lamp_spots"));

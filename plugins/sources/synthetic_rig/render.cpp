@@ -144,6 +144,11 @@ Renderer::Renderer(const RigCalibration& rig, const MarkerModel& marker, const R
       l.phase = u(r);
       cs.lamps.push_back(l);
     }
+    // Each camera's own colour balance (sensor and white balance): the reason why the thesis
+    // calibrates the hue classes per camera (§4.3.1.3, §5.2.2.1).
+    for (int k = 0; k < 3; ++k)
+      cs.white_balance[k] =
+          static_cast<float>(1.0 + cfg_.camera_colour_spread * (2.0 * u(r) - 1.0));
     for (int k = 0; k < cfg_.hot_pixels; ++k)
       cs.hot.push_back({static_cast<int>(u(r) * w) % w, static_cast<int>(u(r) * h) % h});
   }
@@ -358,7 +363,8 @@ void Renderer::render(int64_t frame, double t_s, const Pose& mid, const std::vec
           static_cast<int>(led.colour) == yellow_ &&
           uniform_hash(0xC505, static_cast<uint64_t>(frame), c, i) < cfg_.yellow_as_red_rate;
       t.visible = t.lit && t.facing && !t.occluded && t.in_image && t.projected;
-      const Eigen::Vector3f rgb = colour_response(led.colour, t.crosstalk);
+      const Eigen::Vector3f rgb =
+          colour_response(led.colour, t.crosstalk).cwiseProduct(cs.white_balance);
       t.peak_dn = flux_ref * led_gain_[i] * pattern(angle) * rim * (kRefDistanceMm / dist) *
                   (kRefDistanceMm / dist) * rgb.maxCoeff() / (2.0 * kPi * t.sigma_px * t.sigma_px);
       t.nearest_px = std::numeric_limits<double>::infinity();

@@ -56,6 +56,8 @@ struct RenderConfig {
   bool noise = true;                   // false: noise-free (black level and rounding stay)
   double led_spread = 0.08;            // relative brightness spread between LEDs
   double led_position_error_mm = 0.0;  // build tolerance: seeded offset of each LED from the file
+  double camera_colour_spread =
+      0.05;  // per-camera, per-channel gain spread (hue differs by camera)
   double yellow_as_red_rate = 0.045;
   double body_radius_ratio = 0.8;
   int lamp_spots = 0;  // per camera
@@ -91,6 +93,7 @@ class Renderer {
     std::vector<std::array<int, 4>> touched;  // x0 y0 x1 y1 (exclusive) windows to finish
     std::vector<Lamp> lamps;
     std::vector<std::array<int, 2>> hot;
+    Eigen::Vector3f white_balance = Eigen::Vector3f::Ones();  // per-channel gain of this camera
   };
 
   void add_spot(CameraState& cs, int cam, const Spot& s);
