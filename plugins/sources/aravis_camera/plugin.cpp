@@ -324,8 +324,10 @@ class AravisCamera : public mimic::Source {
                                " has no exposure time feature (ExposureTime), which "
                                "exposure_s needs");
     }
-    if (arv_camera_is_exposure_auto_available(c.camera, &e))
-      arv_camera_set_exposure_time_auto(c.camera, ARV_AUTO_OFF, &e);
+    // A camera without ExposureAuto (or GainAuto) has nothing to switch off.
+    const bool exposure_auto = arv_camera_is_exposure_auto_available(c.camera, &e);
+    g_clear_error(&e);
+    if (exposure_auto) arv_camera_set_exposure_time_auto(c.camera, ARV_AUTO_OFF, &e);
     c.check(e, "cannot switch off automatic exposure");
     set_bounded(c, "exposure time", p.real("exposure_s") * 1e6, 1e-6, "s",
                 arv_camera_get_exposure_time_bounds, arv_camera_set_exposure_time);
@@ -335,8 +337,9 @@ class AravisCamera : public mimic::Source {
         g_clear_error(&e);
         throw std::runtime_error(c.name() + " has no gain feature (Gain), which gain_db needs");
       }
-      if (arv_camera_is_gain_auto_available(c.camera, &e))
-        arv_camera_set_gain_auto(c.camera, ARV_AUTO_OFF, &e);
+      const bool gain_auto = arv_camera_is_gain_auto_available(c.camera, &e);
+      g_clear_error(&e);
+      if (gain_auto) arv_camera_set_gain_auto(c.camera, ARV_AUTO_OFF, &e);
       c.check(e, "cannot switch off automatic gain");
       set_bounded(c, "gain", p.real("gain_db"), 1.0, "dB", arv_camera_get_gain_bounds,
                   arv_camera_set_gain);
@@ -488,7 +491,8 @@ class AravisCamera : public mimic::Source {
     } else {
       f.ok = false;
       f.status = c.name() +
-                 ": incomplete frame (Aravis buffer status: " + buffer_status_name(status) + ")";
+                 ": frame lost: incomplete (Aravis buffer status: " + buffer_status_name(status) +
+                 ")";
       if (device_ns == 0) {
         // Without a timestamp the frame cannot be placed; its set reports the slot as lost.
         out.warn("aravis_camera: " + f.status + " without timestamp, discarded");
