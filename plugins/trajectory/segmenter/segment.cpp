@@ -276,6 +276,7 @@ class Builder {
 
 // Inserts a node at every I/O event time (interpolated) and attaches the event to it.
 void attach_io(std::vector<Node>& nodes, std::vector<IoEvent> events) {
+  if (events.empty()) return;
   size_t i = 0;
   std::vector<Node> out;
   out.reserve(nodes.size() + events.size());
@@ -283,7 +284,7 @@ void attach_io(std::vector<Node>& nodes, std::vector<IoEvent> events) {
   for (i = 0; i < nodes.size(); ++i) {
     while (e < events.size() && events[e].t_s < nodes[i].t_s - 1e-6 && !out.empty()) {
       const Node& a = out.back();
-      const Node& b = nodes[i];
+      const Node& b = nodes[i];  // not moved from yet
       const double u = (events[e].t_s - a.t_s) / (b.t_s - a.t_s);
       Node n;
       n.t_s = events[e].t_s;
@@ -399,7 +400,7 @@ MotionPlan segment_trajectory(const Trajectory& tr, const RobotCell& robot,
 
   size_t total = 0;
   for (const auto& piece : pieces) total += piece.size();
-  plan.steps.reserve(2 * total + 2 * tr.io.size() + 8);
+  plan.steps.reserve(total + 2 * tr.io.size() + 8);  // compensation points are few
   Builder b(robot, opt, rep, plan);
   b.approach(pieces.front().front());
   b.add_io(pieces.front().front());
