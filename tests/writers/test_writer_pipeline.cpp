@@ -79,6 +79,7 @@ TEST(WriterPipeline, SprayDemonstrationInEveryLanguage) {
        [](const auto& p) { return mimic::testing::read_urscript(p); }},
   };
   size_t moves_first = 0;
+  double time_first = 0;
   for (const auto& c : cases) {
     SCOPED_TRACE(c.kind);
     const fs::path dir = base / c.kind;
@@ -103,6 +104,19 @@ TEST(WriterPipeline, SprayDemonstrationInEveryLanguage) {
         ++outputs;
       }
     }
+    // the robot's time at the programmed speeds: length / V per move, plus the waits; it must
+    // agree across languages up to each format's speed resolution (a unit slip would be 1000x)
+    double programmed_s = 0;
+    const Eigen::Vector3d* prev = nullptr;
+    for (const auto& s : r.steps) {
+      if (s.kind == mimic::testing::ReadStep::Kind::wait) programmed_s += s.wait_s;
+      if (s.kind != mimic::testing::ReadStep::Kind::move) continue;
+      if (prev) programmed_s += (s.position_mm - *prev).norm() / s.speed_mm_s;
+      prev = &s.position_mm;
+    }
+    if (time_first == 0) time_first = programmed_s;
+    EXPECT_NEAR(programmed_s / time_first, 1.0, 0.01);
+    std::cout << "  " << c.kind << ": programmed duration " << programmed_s << " s\n";
     for (const auto& [f, n] : r.lines) lines += n;
     for (const auto& [f, n] : r.positions) positions += n;
     EXPECT_GT(moves, 50u);
