@@ -2,7 +2,12 @@
 // the synthetic rig against its LED truth. Independent of the tests (no assertions): it prints.
 //
 //   led_blobs_figures [--frames N] [--format bayer_rggb8|rgb8] [--lamps N] [--hot N] [--seed S]
-//                     [--rig FILE] [--marker FILE]
+//                     [--rig FILE] [--marker FILE] [--threshold DN] [--window SIGMA_PX]
+//                     [--calibrate] [--verbose]
+//
+// --calibrate first runs the colour_calibration scenario through the detector and fits
+// per-camera classes (colour_calibration_algo), as thesis §5.2.2.1 does before Table 5.3; without
+// it the marker's default classes are used.
 //
 // For every camera image: the LEDs that are visible and not overlapping another (LedTruthPoint
 // visible && !overlapping) are matched to the nearest blob within 3 px. Reported: centroid error
@@ -18,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "calibration/colour_calibration/colour_calibration.hpp"
 #include "led_blobs.hpp"
 #include "mimic/marker_model.hpp"
 #include "mimic/rig_calibration.hpp"
@@ -32,7 +38,7 @@ using namespace mimic;
 
 int main(int argc, char** argv) {
   int frames = 1500, lamps = 0, hot = 0, shown = 0;
-  bool verbose = false;
+  bool verbose = false, calibrate = false;
   int threshold = -1;
   double window = -1;
   uint64_t seed = 1;
@@ -98,6 +104,33 @@ int main(int argc, char** argv) {
   for (size_t c = 0; c < rig.cameras.size(); ++c)
     classes.push_back(led_blobs::classes_for_camera(marker, &rig, static_cast<int>(c)));
   led_blobs::Workspace ws;
+  if (calibrate) {
+    const sim::Scenario cs = sim::make_scenario("colour_calibration", o);
+    std::vector<colour_calibration::HueSample> samples;
+    for (size_t i = 0; i < cs.frame_t_s.size(); ++i) {
+      const double t = cs.frame_t_s[i];
+      const int lit = cs.lit_colour(t + 0.5 * cfg.exposure_s);
+      if (lit < 0) continue;
+      FrameSet fs;
+      LedTruth truth;
+      renderer.render(cs.frame_index[i], t, cs.pose_at(t + 0.5 * cfg.exposure_s), {}, lit, fs,
+                      truth);
+      for (size_t c = 0; c < fs.cameras.size(); ++c)
+        for (const auto& b : led_blobs::detect(fs.cameras[c].image, p, {}, ws).blobs)
+          samples.push_back({static_cast<int>(c), lit, b.hue_deg});
+    }
+    const auto fit = colour_calibration::fit(samples, static_cast<int>(rig.cameras.size()), marker);
+    for (const auto& w : fit.warnings) std::printf("colour calibration: %s\n", w.c_str());
+    RigCalibration calibrated = rig;
+    calibrated.hue_classes = fit.classes;
+    classes.clear();
+    for (size_t c = 0; c < rig.cameras.size(); ++c) {
+      classes.push_back(led_blobs::classes_for_camera(marker, &calibrated, static_cast<int>(c)));
+      for (const auto& h : fit.classes[c])
+        std::printf("camera %zu %-7s [%6.1f, %6.1f] deg\n", c, h.colour.c_str(), h.hue_min_deg,
+                    h.hue_max_deg);
+    }
+  }
 
   const int nc = static_cast<int>(marker.colours.size());
   std::vector<std::vector<long>> confusion(nc,
