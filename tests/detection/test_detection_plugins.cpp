@@ -22,7 +22,7 @@ const std::string kRig = std::string(MIMIC_SOURCE_DIR) + "/pipelines/rigs/demons
 const std::string kMarker =
     std::string(MIMIC_SOURCE_DIR) + "/pipelines/markers/dodecahedron20.yaml";
 
-void add_resources(testing::StageHarness& h) {
+void add_resources(mimic::testing::StageHarness& h) {
   h.resource("rig", "rig_calibration", "calibration: " + kRig);
   h.resource("marker", "marker_model", "file: " + kMarker);
 }
@@ -35,7 +35,7 @@ Image spots_rgb() {
 }  // namespace
 
 TEST(LedBlobsPlugin, FindsSpotsAndGivesEveryBadCameraAStatus) {
-  testing::StageHarness h("led_blobs");
+  mimic::testing::StageHarness h("led_blobs");
   add_resources(h);
   FrameSet fs;
   fs.frame = 7;
@@ -82,12 +82,12 @@ TEST(LedBlobsPlugin, FindsSpotsAndGivesEveryBadCameraAStatus) {
   EXPECT_NE(b.cameras[5].status.find("max_clusters"), std::string::npos) << b.cameras[5].status;
   // Every bad camera was also reported as a warning naming camera and frame.
   int named = 0;
-  for (const auto& w : h.warnings()) named += w.find("frame 7") != std::string::npos;
+  for (const auto& w : h.warnings()) named += w.find(", frame 7: ") != std::string::npos;
   EXPECT_EQ(named, 5);
 }
 
 TEST(LedBlobsPlugin, RejectsInconsistentParameters) {
-  testing::StageHarness h("led_blobs", "{min_area_px: 50, max_area_px: 10}");
+  mimic::testing::StageHarness h("led_blobs", "{min_area_px: 50, max_area_px: 10}");
   add_resources(h);
   try {
     h.push("frames", Packet::make(FrameSet{}, 0, 0.0));
@@ -95,20 +95,20 @@ TEST(LedBlobsPlugin, RejectsInconsistentParameters) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("min_area_px"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(testing::StageHarness("led_blobs", "{threshold_r: 0}"), std::exception);
+  EXPECT_THROW(mimic::testing::StageHarness("led_blobs", "{threshold_r: 0}"), std::exception);
 }
 
 TEST(BlobsCsvPlugin, WritesTheTable) {
   const fs::path file = fs::temp_directory_path() / "mimic_blobs_csv_test.csv";
   {
-    testing::StageHarness det("led_blobs");
+    mimic::testing::StageHarness det("led_blobs");
     add_resources(det);
     FrameSet fs;
     fs.frame = 3;
     fs.cameras.resize(1);
     fs.cameras[0].image = spots_rgb();
     det.push("frames", Packet::make(fs, 3, 0.12));
-    testing::StageHarness h("blobs_csv", "{path: " + file.string() + "}");
+    mimic::testing::StageHarness h("blobs_csv", "{path: " + file.string() + "}");
     add_resources(h);
     h.push("blobs", det.packets("blobs").at(0));
     h.end();
@@ -126,7 +126,7 @@ TEST(BlobsCsvPlugin, WritesTheTable) {
   fs::remove(file);
   EXPECT_THROW(
       {
-        testing::StageHarness bad("blobs_csv", "{path: /nonexistent-dir/x.csv}");
+        mimic::testing::StageHarness bad("blobs_csv", "{path: /nonexistent-dir/x.csv}");
         add_resources(bad);
         bad.push("blobs", Packet::make(BlobSet{}, 0, 0.0));
       },
@@ -135,7 +135,7 @@ TEST(BlobsCsvPlugin, WritesTheTable) {
 
 TEST(ColourCalibrationPlugin, WritesClassesAndWarnsOnOverlap) {
   const fs::path out = fs::temp_directory_path() / "mimic_colour_cal_plugin.yaml";
-  testing::StageHarness h("colour_calibration", "{output: " + out.string() + ", min_samples: 5}");
+  mimic::testing::StageHarness h("colour_calibration", "{output: " + out.string() + ", min_samples: 5}");
   add_resources(h);
   // Blobs whose hue says what was lit: red 0 +- 5, yellow 60 +- 5 with two at 8 (red-looking).
   auto set_of = [](int frame, std::vector<double> hues) {
@@ -172,7 +172,7 @@ TEST(ColourCalibrationPlugin, WritesClassesAndWarnsOnOverlap) {
   EXPECT_LE(r.hue_classes[0][3].hue_min_deg, 3.0 + 1e-3);  // the red-looking yellow is inside
   fs::remove(out);
   // No lit_colour event: a clear error, not an empty calibration.
-  testing::StageHarness none("colour_calibration", "{output: " + out.string() + "}");
+  mimic::testing::StageHarness none("colour_calibration", "{output: " + out.string() + "}");
   add_resources(none);
   none.push("blobs", Packet::make(set_of(0, {1, 2}), 0, 0.0));
   try {

@@ -73,6 +73,8 @@ int main(int argc, char** argv) {
       scenario = next();
     else if (a == "--verbose")
       verbose = true;
+    else if (a == "--calibrate")
+      calibrate = true;
     else if (a == "--threshold")
       threshold = std::stoi(next());
     else if (a == "--window")
