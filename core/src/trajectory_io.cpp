@@ -1,8 +1,10 @@
 #include "mimic/trajectory_io.hpp"
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -166,13 +168,15 @@ void append_row(std::string& s, int64_t frame, double t, const Eigen::Vector3d& 
 }  // namespace
 
 std::string format_trajectory_csv(const Trajectory& tr) {
-  std::string s = "frame,t,x,y,z,qw,qx,qy,qz,status,speed_mm_s,source\n";
+  // The pose CSV's columns (so every pose CSV reader takes it), then the speed and where the
+  // sample came from; a filtered sample has no LED count or residual of its own.
+  std::string s = "frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s,source\n";
   s.reserve(s.size() + tr.sample_count() * 110);
   for (const auto& piece : tr.pieces)
     for (const auto& x : piece) {
       append_row(s, x.frame, x.t_s, x.position_mm, x.orientation, "ok");
       char buf[64];
-      std::snprintf(buf, sizeof buf, ",%.4f,%s\n", x.speed_mm_s,
+      std::snprintf(buf, sizeof buf, ",,,%.4f,%s\n", x.speed_mm_s,
                     x.source == SampleSource::tracked  ? "tracked"
                     : x.source == SampleSource::filled ? "filled"
                                                        : "smoothed");
@@ -202,12 +206,23 @@ std::string format_io_csv(const std::vector<IoEvent>& events) {
 }
 
 void write_text_file(const std::filesystem::path& file, const std::string& text) {
-  std::error_code ec;
-  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
+  namespace fs = std::filesystem;
+  if (file.has_parent_path()) {
+    std::error_code ec;
+    const fs::path dir = file.parent_path();
+    if (!fs::is_directory(dir, ec)) fs::create_directories(dir, ec);
+    if (!fs::is_directory(dir))
+      throw std::runtime_error("cannot create the output folder '" + dir.string() + "': " +
+                               (ec ? ec.message() : std::string("it exists and is not a folder")));
+  }
+  // Binary: the text is written byte for byte (robot programs keep their CRLF line endings).
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error("cannot write '" + file.string() + "'");
-  out << text;
-  if (!out.flush()) throw std::runtime_error("writing '" + file.string() + "' failed");
+  if (!out)
+    throw std::runtime_error("cannot write '" + file.string() + "': " + std::strerror(errno));
+  out.write(text.data(), std::streamsize(text.size()));
+  out.close();
+  if (!out)
+    throw std::runtime_error("writing '" + file.string() + "' failed: " + std::strerror(errno));
 }
 
 }  // namespace mimic

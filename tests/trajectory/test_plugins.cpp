@@ -162,7 +162,7 @@ TEST(Plugins, CsvSourcesAndSink) {
   StageHarness sink("trajectory_csv", "{path: " + (d / "sub" / "t.csv").string() + "}");
   sink.push("trajectory", mimic::Packet::make(line_trajectory(5, 100)));
   const std::string text = slurp(d / "sub" / "t.csv");
-  EXPECT_EQ(text.substr(0, text.find('\n')), "frame,t,x,y,z,qw,qx,qy,qz,status,speed_mm_s,source");
+  EXPECT_EQ(text.substr(0, text.find('\n')), "frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s,source");
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 6);
   fs::remove_all(d);
 }

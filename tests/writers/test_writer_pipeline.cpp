@@ -128,7 +128,7 @@ TEST(WriterPipeline, SprayDemonstrationInEveryLanguage) {
               << " files, " << lines << " lines, " << outputs << " spray switches, main "
               << prog.main_file << "\n";
     const std::string csv = slurp(dir / "filtered.csv");
-    EXPECT_EQ(csv.rfind("frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s\n", 0), 0u);
+    EXPECT_EQ(csv.rfind("frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s,source\n", 0), 0u);
   }
   fs::remove_all(base);
   for (const auto& c : cases) fs::remove(base.string() + "_" + c.kind + ".log");

@@ -129,7 +129,9 @@ TEST(ProgramFilesSink, WritesEveryFileByteForByteAndTheFilteredTrajectory) {
     traj.pieces[i < 3 ? 0 : 1].push_back(s);
   }
   h.push("trajectory", mimic::Packet::make(traj));
+  h.push("raw", mimic::Packet::make(traj));
   h.end();
+  EXPECT_EQ(slurp(dir / "raw.csv"), slurp(dir / "filtered.csv"));
   for (const auto& f : prog.files) {
     ASSERT_TRUE(fs::exists(dir / f.name)) << f.name;
     EXPECT_EQ(slurp(dir / f.name), f.content) << f.name;  // CRLF kept
@@ -138,11 +140,11 @@ TEST(ProgramFilesSink, WritesEveryFileByteForByteAndTheFilteredTrajectory) {
   std::istringstream in(csv);
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, "frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s");
+  EXPECT_EQ(line, "frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s,source");
   int rows = 0;
   while (std::getline(in, line)) {
     const auto f = mimic::testing::split(line, ',');
-    ASSERT_EQ(f.size(), 13u) << line;
+    ASSERT_EQ(f.size(), 14u) << line;
     EXPECT_EQ(std::stoi(f[0]), rows);
     EXPECT_NEAR(std::stod(f[1]), 0.04 * rows, 1e-9);
     EXPECT_NEAR(std::stod(f[2]), 1000.0 + rows, 1e-9);

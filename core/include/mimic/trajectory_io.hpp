@@ -4,8 +4,10 @@
 //
 // Pose CSV: a header line, then one pose per line. Columns are found by name, extra columns are
 // ignored:   frame,t,x,y,z,qw,qx,qy,qz,status,...     (t in s, x/y/z in mm, status ok|lost)
-// Trajectory CSV (written): frame,t,x,y,z,qw,qx,qy,qz,status,speed_mm_s,source
-//   status is `ok` for every written sample; `source` is tracked|filled|smoothed.
+// Trajectory CSV (written; also DIR/filtered.csv): the pose CSV's columns plus the speed,
+//   frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s,source
+//   status is `ok` for every written sample, leds and rms_px are empty, `source` is
+//   tracked|filled|smoothed.
 // I/O CSV: t,signal,value   (t in s, value a number; 0/1 for digital signals)
 #pragma once
 
@@ -30,7 +32,8 @@ std::vector<IoEvent> parse_io_csv(const std::string& text, const std::string& wh
 std::string format_trajectory_csv(const Trajectory& trajectory);
 std::string format_pose_csv(const std::vector<MarkerPose>& poses);
 std::string format_io_csv(const std::vector<IoEvent>& events);
-// Writes `text` to `file` (creating the parent folder); throws naming the file on failure.
+// Writes `text` to `file` byte for byte, creating the parent folder; throws naming the folder or
+// file and the system's reason on failure.
 void write_text_file(const std::filesystem::path& file, const std::string& text);
 
 }  // namespace mimic

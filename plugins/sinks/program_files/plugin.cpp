@@ -1,10 +1,12 @@
-// program_files: writes a RobotProgram's files into `dir`, and the filtered trajectory as
-// dir/filtered.csv when the optional `trajectory` input is connected (issue 5 points 9-10).
+// program_files: writes a RobotProgram's files into `dir`, and the filtered and raw trajectories
+// as dir/filtered.csv and dir/raw.csv when those optional inputs are connected (issue 5 points
+// 9-10), so that everything a run produces follows one `--set out.dir=DIR`.
 #include <cstdio>
 #include <mimic/packets/robot_program.hpp>
 #include <mimic/packets/trajectory.hpp>
 #include <mimic/plugin.hpp>
 #include <mimic/program_text.hpp>
+#include <mimic/trajectory_io.hpp>
 
 #include "program_files.hpp"
 
@@ -15,10 +17,11 @@ class ProgramFiles : public mimic::Stage {
   static void declare(mimic::StageSpec& s) {
     s.name("program_files")
         .doc(
-            "writes every file of a robot program into a folder (and the filtered trajectory "
-            "as filtered.csv when connected)");
+            "writes every file of a robot program into a folder (and the filtered and raw "
+            "trajectories as filtered.csv and raw.csv when connected)");
     s.input<mimic::RobotProgram>("program", "the program to write");
     s.optional_input<mimic::Trajectory>("trajectory", "written as <dir>/filtered.csv");
+    s.optional_input<mimic::Trajectory>("raw", "written as <dir>/raw.csv");
     s.path("dir", "out").doc("output folder, created when missing");
   }
   explicit ProgramFiles(const mimic::StageContext& ctx) : dir_(ctx.params.string("dir")) {}
@@ -35,9 +38,9 @@ class ProgramFiles : public mimic::Stage {
           prog.main_file.c_str());
       ++programs_;
     } else {
-      const auto& traj = in.packet.get<mimic::Trajectory>();
-      mimic::program_files::write_file(dir_ / "filtered.csv",
-                                       mimic::program_files::format_filtered_csv(traj));
+      const char* file = *in.port_name == "raw" ? "raw.csv" : "filtered.csv";
+      mimic::write_text_file(dir_ / file,
+                             mimic::format_trajectory_csv(in.packet.get<mimic::Trajectory>()));
     }
   }
   void finish(mimic::Emitter& out) override {

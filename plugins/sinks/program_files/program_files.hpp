@@ -17,11 +17,4 @@ namespace mimic::program_files {
 std::vector<std::filesystem::path> write_program(const RobotProgram& program,
                                                  const std::filesystem::path& dir);
 
-// frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s: every sample of every piece in
-// order, status `ok`; leds and rms_px are empty (a smoothed sample has no measurement of its own).
-std::string format_filtered_csv(const Trajectory& trajectory);
-
-// Writes one file (creating the folder); throws naming the file on failure.
-void write_file(const std::filesystem::path& file, const std::string& content);
-
 }  // namespace mimic::program_files

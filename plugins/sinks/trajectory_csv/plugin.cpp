@@ -9,7 +9,7 @@ class TrajectoryCsv : public mimic::Stage {
  public:
   static void declare(mimic::StageSpec& s) {
     s.name("trajectory_csv")
-        .doc("writes a trajectory: frame,t,x,y,z,qw,qx,qy,qz,status,speed_mm_s,source");
+        .doc("writes a trajectory: frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s,source");
     s.input<mimic::Trajectory>("trajectory");
     s.required("path", mimic::ParamType::path).doc("output file (its folder is created)");
   }

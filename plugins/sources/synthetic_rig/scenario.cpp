@@ -107,7 +107,9 @@ Scenario spray_scenario(const ScenarioOptions& o) {
     if (t < kApproach) {
       Pose start = pass_pose(0, 0.0);
       Pose from = start;
-      from.position_mm += Eigen::Vector3d(-150.0, 200.0, 180.0);
+      // The gun comes in from above the tray's near corner, inside the robot's workspace (the
+      // robot will repeat the approach, so it must be reachable).
+      from.position_mm += Eigen::Vector3d(-80.0, 30.0, 150.0);
       from.orientation = rpy(-30.0, 0.0, 0.0) * start.orientation;
       p = blend(from, start, smoothstep(t / kApproach));
     } else {

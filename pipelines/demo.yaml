@@ -1,0 +1,29 @@
+# The main job (README): a synthetic spray-painting demonstration, filmed by the virtual
+# two-camera demonstrator rig (thesis §5.1), tracked in 6 DoF, filtered, segmented and written as
+# MOTOMAN INFORM jobs, with the raw and the filtered trajectories, into out/:
+#   mimic run pipelines/demo.yaml [--set out.dir=DIR] [--set writer.plugin=abb_rapid]
+# Real cameras: replace `source` by an aravis_camera stage (see track-cameras.yaml).
+version: 1
+description: synthetic spray demonstration -> tracking -> filtering -> segmentation -> robot program
+resources:
+  rig: {kind: rig_calibration, calibration: rigs/demonstrator.yaml}
+  marker: {kind: marker_model, file: markers/dodecahedron20.yaml}
+  # The thesis demonstrator: x 700..1700, y -500..500, z 0..400 mm (+ 50 mm margin), 1500 mm/s;
+  # spray trigger -> output 1, turntable -> output 2.
+  robot: {kind: robot}
+stages:
+  source: {plugin: synthetic_rig, scenario: spray, policy: block}
+  detect: {plugin: led_blobs, inputs: {frames: source.frames}}
+  match: {plugin: epipolar_matcher, inputs: {blobs: detect.blobs}}
+  pose: {plugin: marker_pose, inputs: {candidates: match.candidates}}
+  collect: {plugin: trajectory_accumulator, inputs: {poses: pose.pose, io: source.io}}
+  fill: {plugin: gap_filler, inputs: {trajectory: collect.trajectory}, max_gap_s: 0.5}
+  # One move per tracked point (25 Hz, thesis free-hand mode); blending of 10 mm (MOTOMAN PL=2 on
+  # the demonstrator's table) so that the robot flows through the points instead of stopping.
+  smooth: {plugin: smoother, inputs: {trajectory: fill.trajectory}, oversample: 1}
+  segment: {plugin: segmenter, inputs: {trajectory: smooth.trajectory}, mode: free_hand, tolerance_mm: 10}
+  writer: {plugin: motoman_inform, inputs: {plan: segment.plan}}
+  out:
+    plugin: program_files
+    inputs: {program: writer.program, trajectory: smooth.trajectory, raw: collect.trajectory}
+    dir: ../out
