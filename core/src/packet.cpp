@@ -24,9 +24,19 @@ const char* to_string(PixelFormat f) {
     case PixelFormat::bayer_rggb8:
       return "bayer_rggb8";
   }
-  return "?";
+  return "unknown";
 }
 
-int channels(PixelFormat f) { return f == PixelFormat::rgb8 || f == PixelFormat::bgr8 ? 3 : 1; }
+int channels(PixelFormat f) {
+  switch (f) {
+    case PixelFormat::mono8:
+    case PixelFormat::bayer_rggb8:
+      return 1;
+    case PixelFormat::rgb8:
+    case PixelFormat::bgr8:
+      return 3;
+  }
+  return 0;  // not a format: a corrupt packet
+}
 
 }  // namespace mimic

@@ -22,34 +22,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-int bytes_per_pixel(PixelFormat f) {
-  switch (f) {
-    case PixelFormat::mono8:
-      return 1;
-    case PixelFormat::rgb8:
-      return 3;
-    case PixelFormat::bgr8:
-      return 3;
-    case PixelFormat::bayer_rggb8:
-      return 1;
-  }
-  return 0;
-}
-
-const char* format_name(PixelFormat f) {
-  switch (f) {
-    case PixelFormat::mono8:
-      return "mono8";
-    case PixelFormat::rgb8:
-      return "rgb8";
-    case PixelFormat::bgr8:
-      return "bgr8";
-    case PixelFormat::bayer_rggb8:
-      return "bayer_rggb8";
-  }
-  return "unknown";
-}
-
 // True when any of the n bytes is >= t (t in 1..255). SSE2 is part of x86-64, no dispatch needed.
 inline bool any_at_least(const uint8_t* p, int n, uint8_t t) {
   int i = 0;
@@ -346,7 +318,7 @@ bool is_impulse(const Image& img, int x, int y, int bpp, int offset, bool bayer,
 bool refine_centroid(const Image& img, const DetectorParams& p, const Workspace::Stats& s,
                      Blob& b) {
   const bool bayer = img.format == PixelFormat::bayer_rggb8;
-  const int bpp = bytes_per_pixel(img.format);
+  const int bpp = channels(img.format);
   int off[3] = {0, 1, 2};
   if (img.format == PixelFormat::bgr8) off[0] = 2, off[2] = 0;
   const int thr[3] = {p.threshold_r, p.threshold_g, p.threshold_b};
@@ -408,7 +380,7 @@ bool refine_centroid(const Image& img, const DetectorParams& p, const Workspace:
 // A single lit pixel: is it alone (hot pixel, speck), or the peak of a small spot?
 bool is_hot_pixel(const Image& img, const DetectorParams& p, const Workspace::Stats& s) {
   const bool bayer = img.format == PixelFormat::bayer_rggb8;
-  const int bpp = bytes_per_pixel(img.format);
+  const int bpp = channels(img.format);
   // Pass 1 weighs only lit pixels: its centroid is that pixel.
   const int x = static_cast<int>(std::lround(s.wx / s.w)),
             y = static_cast<int>(std::lround(s.wy / s.w));
@@ -527,7 +499,7 @@ CameraBlobs detect(const Image& img, const DetectorParams& p,
     out.status = std::move(why);
     return out;
   };
-  const int bpp = bytes_per_pixel(img.format);
+  const int bpp = channels(img.format);
   if (bpp == 0) return fail("unknown pixel format " + std::to_string(static_cast<int>(img.format)));
   if (img.width <= 0 || img.height <= 0)
     return fail("empty image (" + std::to_string(img.width) + "x" + std::to_string(img.height) +
@@ -538,13 +510,13 @@ CameraBlobs detect(const Image& img, const DetectorParams& p,
   if (static_cast<int64_t>(img.stride_bytes) < static_cast<int64_t>(img.width) * bpp)
     return fail("row stride of " + std::to_string(img.stride_bytes) + " bytes is less than width " +
                 std::to_string(img.width) + " x " + std::to_string(bpp) + " channel(s) of " +
-                format_name(img.format) + ": wrong channel count for the format");
+                to_string(img.format) + ": wrong channel count for the format");
   const int64_t needed =
       static_cast<int64_t>(img.stride_bytes) * (img.height - 1) + int64_t{img.width} * bpp;
   if (static_cast<int64_t>(img.pixels.size()) < needed)
     return fail("pixel buffer of " + std::to_string(img.pixels.size()) + " bytes is smaller than " +
                 std::to_string(needed) + " bytes needed for " + std::to_string(img.width) + "x" +
-                std::to_string(img.height) + " " + format_name(img.format) +
+                std::to_string(img.height) + " " + to_string(img.format) +
                 " (wrong channel count or truncated frame)");
   for (int t : {p.threshold_r, p.threshold_g, p.threshold_b})
     if (t < 1 || t > 255) return fail("threshold " + std::to_string(t) + " outside 1..255");

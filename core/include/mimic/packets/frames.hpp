@@ -17,7 +17,7 @@ enum class PixelFormat : uint8_t {
 };
 
 const char* to_string(PixelFormat f);
-int channels(PixelFormat f);  // bytes per pixel
+int channels(PixelFormat f);  // bytes per pixel; 0 for a value that is not a format
 
 struct Image {
   int width = 0;
