@@ -14,7 +14,7 @@ slightly different focal length, principal point and a small Brown distortion, a
 calibration would give. The script checks that the whole workspace, grown by the marker radius,
 projects inside every image.
 
-Usage: /usr/bin/python3 tools/sim/make_demonstrator_rig.py [output_dir]
+Usage: /usr/bin/python3 pipelines/rigs/make_demonstrator_rig.py [output_dir]
 """
 import os
 import sys
