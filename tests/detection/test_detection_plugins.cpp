@@ -157,7 +157,7 @@ TEST(ColourCalibrationPlugin, WritesClassesAndWarnsOnOverlap) {
     h.push("blobs", Packet::make(set_of(f, {355, 358, 0, 2, 5}), f, f * 0.04));
   h.push("io", Packet::make(IoEvent{0.2, "lit_colour", 3.0}, 5, 0.2));  // yellow (index 3)
   for (int f = 5; f < 10; ++f)
-    h.push("blobs", Packet::make(set_of(f, {55, 58, 60, 62, 65, f == 7 ? 3 : 57}), f, f * 0.04));
+    h.push("blobs", Packet::make(set_of(f, {55, 58, 60, 62, 65, f == 7 ? 3.0 : 57.0}), f, f * 0.04));
   h.end();
   bool overlap = false;
   for (const auto& w : h.warnings())

@@ -116,7 +116,9 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
       if (st.kind == PlanStep::Kind::move) {
         const auto& m = st.move;
         const Eigen::Vector4d q = abb_quaternion(m.orientation);
-        const std::string pn = "p" + std::to_string(++target);
+        // Appended, not `"p" + to_string()`: GCC 12 warns falsely (-Wrestrict, bug 105651) on that.
+        std::string pn = "p";
+        pn += std::to_string(++target);
         // cf1, cf4, cf6, cfx = 0 and ConfL \Off: the controller picks the configuration nearest
         // the current one along linear moves.
         decl.push_back(
