@@ -8,7 +8,13 @@ namespace mimic {
 
 std::string SourceLoc::str() const {
   std::string s = file.empty() ? "<input>" : file;
-  if (line > 0) s += ":" + std::to_string(line) + ":" + std::to_string(column);
+  if (line > 0) {
+    // Appended piece by piece: `":" + std::to_string()` trips GCC 12's false -Wrestrict (105651).
+    s += ':';
+    s += std::to_string(line);
+    s += ':';
+    s += std::to_string(column);
+  }
   return s;
 }
 
