@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "mimic/geometry/quaternion_interp.hpp"
 #include "mimic/geometry/rotation.hpp"
 
 namespace {
@@ -206,7 +207,7 @@ TEST(Rotation, QuaternionSignContinuity) {
     if (i % 3 == 1) q.coeffs() = -q.coeffs();
     qs.push_back(q);
   }
-  const auto flips = mimic::make_quaternion_signs_continuous(qs);
+  const auto flips = mimic::make_signs_consistent(qs);
   EXPECT_GT(flips, 10u);
   for (size_t i = 1; i < qs.size(); ++i) EXPECT_GT(qs[i].coeffs().dot(qs[i - 1].coeffs()), 0.0);
   // and every element still is the same orientation as before

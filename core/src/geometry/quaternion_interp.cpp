@@ -5,14 +5,21 @@
 
 namespace mimic {
 
-void make_signs_consistent(std::span<Eigen::Quaterniond> q) {
+size_t make_signs_consistent(std::span<Eigen::Quaterniond> q) {
+  size_t flips = 0;
   for (size_t i = 1; i < q.size(); ++i)
-    if (q[i - 1].dot(q[i]) < 0.0) q[i].coeffs() = -q[i].coeffs();
+    if (q[i - 1].dot(q[i]) < 0.0) {
+      q[i].coeffs() = -q[i].coeffs();
+      ++flips;
+    }
+  return flips;
 }
 
 double rotation_angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
-  const double d = std::min(1.0, std::abs(a.dot(b)));
-  return 2.0 * std::acos(d);
+  // 2 atan2(|v|, |w|) of the relative rotation: unlike 2 acos|a.b| it keeps full precision for
+  // small angles (acos loses about 1e-8 rad near 0).
+  const Eigen::Quaterniond d = a.conjugate() * b;
+  return 2.0 * std::atan2(d.vec().norm(), std::abs(d.w()));
 }
 
 Eigen::Vector3d quat_log(const Eigen::Quaterniond& q) {

@@ -126,15 +126,4 @@ Eigen::Quaterniond quaternion_near(const Eigen::Quaterniond& q,
   return q;
 }
 
-size_t make_quaternion_signs_continuous(std::vector<Eigen::Quaterniond>& qs) {
-  size_t flips = 0;
-  for (size_t i = 1; i < qs.size(); ++i) {
-    if (qs[i].coeffs().dot(qs[i - 1].coeffs()) < 0) {
-      qs[i].coeffs() = -qs[i].coeffs();
-      ++flips;
-    }
-  }
-  return flips;
-}
-
 }  // namespace mimic

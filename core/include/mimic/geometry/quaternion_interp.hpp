@@ -11,8 +11,9 @@
 namespace mimic {
 
 // Flips q_i to -q_i where q_{i-1} . q_i < 0, so that neighbours lie on the same hemisphere
-// (q and -q are the same orientation; the interpolations below need the short way).
-void make_signs_consistent(std::span<Eigen::Quaterniond> q);
+// (q and -q are the same orientation; the interpolations below need the short way). Returns the
+// number of flips.
+size_t make_signs_consistent(std::span<Eigen::Quaterniond> q);
 
 // Angle in radians between the orientations (0..pi), sign-independent.
 double rotation_angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);

@@ -67,8 +67,7 @@ Eigen::Vector4d abb_quaternion(const Eigen::Quaterniond& q);
 // q or -q, whichever is closer to `previous` (q and -q are the same orientation, item 7 of
 // §3.2.2); interpolation (Slerp, Squad) needs consecutive quaternions in one hemisphere.
 Eigen::Quaterniond quaternion_near(const Eigen::Quaterniond& q, const Eigen::Quaterniond& previous);
-// Flips signs along a sequence so that consecutive dot products are >= 0; returns the flip count.
-size_t make_quaternion_signs_continuous(std::vector<Eigen::Quaterniond>& qs);
+// Sign continuity along a sequence: make_signs_consistent() in quaternion_interp.hpp.
 
 // The angle between two orientations is rotation_angle_between() in quaternion_interp.hpp.
 
