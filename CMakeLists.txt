@@ -13,6 +13,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
+# ccache, when present, makes rebuilds of a clean clone or of a second work tree cheap.
+find_program(MIMIC_CCACHE ccache)
+if(MIMIC_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${MIMIC_CCACHE})
+endif()
+
 option(MIMIC_BUILD_TESTS "Build the tests" ON)
 option(MIMIC_BUILD_BENCH "Build the benchmarks (needs Google Benchmark)" ON)
 option(MIMIC_FUZZ "Build the libFuzzer targets (needs clang)" OFF)

@@ -33,13 +33,21 @@ endfunction()
 
 # mimic_add_algo_library(<name> SOURCES <files>... [LIBRARIES <targets>...])
 #
-# The plain functions behind a plugin, as a static PIC library that the plugin, its tests and the
-# benchmarks link (in the mimic tree, benchmarks link every such library).
+# The algorithm behind a stage kind, as a static PIC library that its plugin, its tests, the
+# benchmarks and the tools link. A stage module is laid out as OpenCV's modules are:
+#   plugins/<role>/<kind>/include/mimic/<kind>/*.hpp   the public header(s), on plain data
+#   plugins/<role>/<kind>/src/*.cpp                    the algorithm
+#   plugins/<role>/<kind>/plugin.cpp                   the thin stage adapter
+# and users include <mimic/<kind>/....hpp>; nothing has plugins/ on its include path.
 function(mimic_add_algo_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  else()
+    target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  endif()
   if(TARGET mimic)
     target_link_libraries(${name} PUBLIC mimic ${ARG_LIBRARIES})
   else()

@@ -59,7 +59,11 @@ class Registrar {
     T::declare(f.spec);
     if constexpr (std::is_base_of_v<Source, T>) f.spec.role = StageRole::source;
     f.create = [](const StageContext& ctx) -> std::unique_ptr<Stage> {
-      return std::make_unique<T>(ctx);
+      // A stage with an options struct (`using Options = ...;`) receives it filled.
+      if constexpr (requires { typename T::Options; })
+        return std::make_unique<T>(ctx, ctx.options<typename T::Options>());
+      else
+        return std::make_unique<T>(ctx);
     };
     add_stage(std::move(f));
   }

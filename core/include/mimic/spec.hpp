@@ -3,9 +3,14 @@
 // choices. Validation, `mimic describe` and error messages all read this declaration.
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <typeindex>
 #include <vector>
 
 #include "mimic/packet.hpp"
@@ -47,10 +52,82 @@ class ParamRef {
     p_->doc = std::move(d);
     return *this;
   }
+  // No default: the pipeline must give it.
+  ParamRef& required() {
+    p_->required = true;
+    p_->default_value = std::monostate{};
+    return *this;
+  }
 
  private:
   ParamSpec* p_;
 };
+
+// How a validated parameter reaches a member of a stage's options struct. The binding is the only
+// place that names the parameter; the struct's member initialiser is the only default.
+struct ParamBinding {
+  std::string name;
+  std::type_index options_type = typeid(void);
+  std::function<void(void* options, const Params& params)> assign;
+};
+
+namespace detail {
+template <typename T>
+struct is_optional : std::false_type {
+  using value_type = T;
+};
+template <typename T>
+struct is_optional<std::optional<T>> : std::true_type {
+  using value_type = T;
+};
+
+// The parameter type a C++ member type maps to; `path` and `choice` are asked for explicitly.
+template <typename M>
+constexpr ParamType param_type_of() {
+  if constexpr (std::is_same_v<M, bool>)
+    return ParamType::boolean;
+  else if constexpr (std::is_integral_v<M>)
+    return ParamType::integer;
+  else if constexpr (std::is_floating_point_v<M>)
+    return ParamType::real;
+  else if constexpr (std::is_same_v<M, std::string>)
+    return ParamType::string;
+  else if constexpr (std::is_same_v<M, std::vector<std::string>>)
+    return ParamType::string_list;
+  else if constexpr (std::is_same_v<M, std::vector<double>>)
+    return ParamType::real_list;
+  else
+    static_assert(sizeof(M) == 0, "mimic: no parameter type for this member type");
+}
+
+template <typename M>
+ParamValue to_param_value(const M& v) {
+  if constexpr (std::is_same_v<M, bool>)
+    return v;
+  else if constexpr (std::is_integral_v<M>)
+    return static_cast<int64_t>(v);
+  else if constexpr (std::is_floating_point_v<M>)
+    return static_cast<double>(v);
+  else
+    return v;
+}
+
+template <typename M>
+M from_params(const Params& params, const std::string& name) {
+  if constexpr (std::is_same_v<M, bool>)
+    return params.boolean(name);
+  else if constexpr (std::is_integral_v<M>)
+    return static_cast<M>(params.integer(name));
+  else if constexpr (std::is_floating_point_v<M>)
+    return static_cast<M>(params.real(name));
+  else if constexpr (std::is_same_v<M, std::string>)
+    return params.string(name);
+  else if constexpr (std::is_same_v<M, std::vector<std::string>>)
+    return params.strings(name);
+  else
+    return params.reals(name);
+}
+}  // namespace detail
 
 struct PortSpec {
   std::string name;
@@ -76,12 +153,74 @@ class ParamListSpec {
   // A reference to a shared resource; the default is the resource named like the parameter.
   ParamRef resource(std::string name, std::string kind);
 
+  // A parameter bound to a member of the options struct O: the type and the default come from the
+  // member (its initialiser in O{}), the binding adds unit, range and doc:
+  //   s.bind("radius_tol_mm", &PoseConfig::radius_tol_mm).unit("mm").range(0.01, 100).doc(...);
+  // A std::optional member is an optional parameter. The stage receives the filled struct.
+  template <typename O, typename M>
+  ParamRef bind(std::string name, M O::*member) {
+    return bind_as(std::move(name), member, ParamType::real, /*explicit_type=*/false);
+  }
+  // The same for a string member that holds a path (resolved like `path`) or one of `choices`.
+  template <typename O>
+  ParamRef bind_path(std::string name, std::string O::*member) {
+    return bind_as(std::move(name), member, ParamType::path, true);
+  }
+  template <typename O>
+  ParamRef bind_paths(std::string name, std::vector<std::string> O::*member) {
+    return bind_as(std::move(name), member, ParamType::path_list, true);
+  }
+  template <typename O>
+  ParamRef bind_choice(std::string name, std::string O::*member, std::vector<std::string> choices) {
+    ParamRef r = bind_as(std::move(name), member, ParamType::choice, true);
+    params_.back().choices = std::move(choices);
+    return r;
+  }
+
   const std::vector<ParamSpec>& params() const { return params_; }
   const ParamSpec* find_param(const std::string& name) const;
+  const std::vector<ParamBinding>& bindings() const { return bindings_; }
+
+  // O{} with every bound member set from validated parameters. Throws std::logic_error when a
+  // binding belongs to another options type (a plugin bug).
+  template <typename O>
+  O fill(const Params& params) const {
+    O options{};
+    for (const auto& b : bindings_) {
+      if (b.options_type != std::type_index(typeid(O)))
+        throw std::logic_error("parameter '" + b.name + "' is bound to another options type");
+      b.assign(&options, params);
+    }
+    return options;
+  }
 
  private:
+  template <typename O, typename M>
+  ParamRef bind_as(std::string name, M O::*member, ParamType type, bool explicit_type) {
+    using V = typename detail::is_optional<M>::value_type;
+    ParamSpec p;
+    p.name = name;
+    p.type = explicit_type ? type : detail::param_type_of<V>();
+    if constexpr (!detail::is_optional<M>::value)
+      p.default_value = detail::to_param_value(O{}.*member);
+    ParamBinding b;
+    b.name = name;
+    b.options_type = typeid(O);
+    b.assign = [member, name](void* options, const Params& params) {
+      auto& target = static_cast<O*>(options)->*member;
+      if constexpr (detail::is_optional<M>::value) {
+        if (params.has(name)) target = detail::from_params<V>(params, name);
+      } else {
+        target = detail::from_params<V>(params, name);
+      }
+    };
+    bindings_.push_back(std::move(b));
+    return add(std::move(p));
+  }
+
   ParamRef add(ParamSpec p);
   std::vector<ParamSpec> params_;
+  std::vector<ParamBinding> bindings_;
 };
 
 enum class StageRole : uint8_t {

@@ -65,6 +65,11 @@ struct StageContext {
     return resources->get<T>(params.string(param));
   }
   bool stopping() const { return stop_requested && stop_requested->load(); }
+  // The stage's options struct, filled from its bound parameters (StageSpec::bind).
+  template <typename O>
+  O options() const {
+    return spec->fill<O>(params);
+  }
 };
 
 class Stage {

@@ -5,17 +5,26 @@
 
 namespace {
 
+// The stage's parameters: the struct is their one declaration (the member initialisers are the
+// defaults); declare() binds each to a name with its unit and doc.
+struct PoseOffsetOptions {
+  std::vector<double> offset_mm{0, 0, 0};
+};
+
 class PoseOffset : public mimic::Stage {
  public:
+  using Options = PoseOffsetOptions;
   static void declare(mimic::StageSpec& s) {
     s.name("pose_offset").doc("moves each pose by a fixed offset given in the marker frame");
     s.input<mimic::MarkerPose>("poses");
     s.output<mimic::MarkerPose>("poses");
-    s.reals("offset_mm", {0, 0, 0}).unit("mm").doc("x y z of the new point in the marker frame");
+    s.bind("offset_mm", &Options::offset_mm)
+        .unit("mm")
+        .doc("x y z of the new point in the marker frame");
   }
 
-  explicit PoseOffset(const mimic::StageContext& ctx) {
-    const auto& v = ctx.params.reals("offset_mm");
+  PoseOffset(const mimic::StageContext&, const Options& options) {
+    const auto& v = options.offset_mm;
     if (v.size() != 3)
       throw std::runtime_error("offset_mm needs 3 values (x y z), got " + std::to_string(v.size()));
     offset_mm_ = Eigen::Vector3d(v[0], v[1], v[2]);
