@@ -50,10 +50,6 @@ double number(const std::string& s, const std::string& where, int line, const st
   return v;
 }
 
-struct Table {
-  std::map<std::string, size_t> col;
-  std::vector<std::pair<int, std::vector<std::string>>> rows;  // line number, fields
-};
 
 Table parse_table(const std::string& text, const std::string& where,
                   const std::vector<std::string>& required) {

@@ -24,7 +24,9 @@ TEST(CalibrationGrid, DefaultWorkspaceAt100mmHas605Nodes) {
     EXPECT_LE(p.z(), 400 + 1e-9);
     seen.insert({std::lround(p.x()), std::lround(p.y()), std::lround(p.z())});
     // Serpentine: every move between consecutive nodes is one spacing along one axis.
-    if (i > 0) EXPECT_NEAR((p - nodes[i - 1].position_mm).norm(), 100.0, 1e-9) << i;
+    if (i > 0) {
+      EXPECT_NEAR((p - nodes[i - 1].position_mm).norm(), 100.0, 1e-9) << i;
+    }
   }
   EXPECT_EQ(seen.size(), 605u);
 }
