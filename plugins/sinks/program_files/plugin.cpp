@@ -1,12 +1,16 @@
 // program_files: writes a RobotProgram's files into `dir`, and the filtered and raw trajectories
 // as dir/filtered.csv and dir/raw.csv when those optional inputs are connected (issue 5 points
-// 9-10), so that everything a run produces follows one `--set out.dir=DIR`.
+// 9-10), and the calibration grid as dir/grid.csv, so that everything a run produces follows one
+// `--set out.dir=DIR`.
 #include <cstdio>
+#include <mimic/calibration_grid.hpp>
+#include <mimic/packets/calibration_grid.hpp>
 #include <mimic/packets/robot_program.hpp>
 #include <mimic/packets/trajectory.hpp>
 #include <mimic/plugin.hpp>
 #include <mimic/program_text.hpp>
 #include <mimic/trajectory_io.hpp>
+#include <optional>
 
 #include "program_files.hpp"
 
@@ -18,10 +22,13 @@ class ProgramFiles : public mimic::Stage {
     s.name("program_files")
         .doc(
             "writes every file of a robot program into a folder (and the filtered and raw "
-            "trajectories as filtered.csv and raw.csv when connected)");
+            "trajectories as filtered.csv and raw.csv, the calibration grid as grid.csv, when "
+            "connected)");
     s.input<mimic::RobotProgram>("program", "the program to write");
     s.optional_input<mimic::Trajectory>("trajectory", "written as <dir>/filtered.csv");
     s.optional_input<mimic::Trajectory>("raw", "written as <dir>/raw.csv");
+    s.optional_input<mimic::CalibrationGrid>(
+        "grid", "the nodes a grid program visits, written as <dir>/grid.csv after the program");
     s.path("dir", "out").doc("output folder, created when missing");
   }
   explicit ProgramFiles(const mimic::StageContext& ctx) : dir_(ctx.params.string("dir")) {}
@@ -37,6 +44,9 @@ class ProgramFiles : public mimic::Stage {
           prog.language.c_str(), prog.positions, files.size(), lines, dir_.string().c_str(),
           prog.main_file.c_str());
       ++programs_;
+    } else if (in.packet.holds<mimic::CalibrationGrid>()) {
+      // Kept until the end: grid.csv is written only beside a program that was written.
+      grid_ = in.packet.get<mimic::CalibrationGrid>();
     } else {
       const char* file = *in.port_name == "raw" ? "raw.csv" : "filtered.csv";
       mimic::write_text_file(dir_ / file,
@@ -44,13 +54,21 @@ class ProgramFiles : public mimic::Stage {
     }
   }
   void finish(mimic::Emitter& out) override {
-    if (programs_ == 0)
+    if (programs_ == 0) {
       out.warn("program_files: no program arrived; nothing written to " + dir_.string());
+      return;
+    }
+    if (grid_) {
+      mimic::write_text_file(dir_ / "grid.csv", mimic::format_grid_csv(grid_->nodes));
+      std::fprintf(stderr, "program_files: %zu grid nodes written to %s\n", grid_->nodes.size(),
+                   (dir_ / "grid.csv").string().c_str());
+    }
   }
 
  private:
   std::filesystem::path dir_;
   size_t programs_ = 0;
+  std::optional<mimic::CalibrationGrid> grid_;
 };
 
 }  // namespace
