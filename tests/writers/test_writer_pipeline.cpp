@@ -10,45 +10,14 @@
 #include <iostream>
 #include <sstream>
 
+#include "writers/program_dir.hpp"
 #include "writers/readers.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// The program as found on disk; the main file is the one no other file calls.
-mimic::RobotProgram read_dir(const fs::path& dir, const std::string& language,
-                             const std::vector<std::string>& exts, const std::string& main_ext) {
-  mimic::RobotProgram p;
-  p.language = language;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string ext = e.path().extension().string();
-    if (std::find(exts.begin(), exts.end(), ext) == exts.end()) continue;
-    p.files.push_back({e.path().filename().string(), slurp(e.path())});
-  }
-  std::sort(p.files.begin(), p.files.end(),
-            [](const auto& a, const auto& b) { return a.name < b.name; });
-  for (const auto& f : p.files) {
-    if (fs::path(f.name).extension() != main_ext) continue;
-    const std::string stem = fs::path(f.name).stem().string();
-    bool called = false;
-    for (const auto& g : p.files) {
-      if (g.name == f.name || fs::path(g.name).stem() == stem) continue;
-      for (const std::string& pat :
-           {"CALL JOB:" + stem + "\r", "CALL " + stem + " ;", "    " + stem + ";", stem + "( )\r"})
-        called = called || g.content.find(pat) != std::string::npos;
-    }
-    if (!called) p.main_file = f.name;
-  }
-  return p;
-}
+using mimic::testing::slurp;
 
 TEST(WriterPipeline, SprayDemonstrationInEveryLanguage) {
   const fs::path base =
@@ -89,7 +58,7 @@ TEST(WriterPipeline, SprayDemonstrationInEveryLanguage) {
     fs::create_directories(base);
     const int rc = std::system(cmd.c_str());
     ASSERT_EQ(rc, 0) << cmd << "\n" << slurp(base.string() + "_" + c.kind + ".log");
-    const auto prog = read_dir(dir, c.kind, c.exts, c.main_ext);
+    const auto prog = mimic::testing::read_program_dir(dir, c.kind, c.exts, c.main_ext);
     ASSERT_FALSE(prog.files.empty());
     ASSERT_FALSE(prog.main_file.empty());
     mimic::testing::ReadProgram r;
