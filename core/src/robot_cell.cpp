@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "builtin_resources.hpp"
+#include "mimic/tool_calibration.hpp"
 
 namespace mimic {
 
@@ -47,6 +48,26 @@ Eigen::Isometry3d frame7(const std::vector<double>& v, const std::string& name) 
   return t;
 }
 
+// The tool: the `tool` list, or the tip of a pivot calibration file (its translation, with the
+// marker's axes); identity when neither is given.
+Eigen::Isometry3d tool_frame(const Params& p) {
+  const bool listed = p.has("tool"), filed = p.has("tool_file");
+  if (listed && filed)
+    throw std::runtime_error(
+        "robot resource: give either 'tool' or 'tool_file', not both (tool_file " +
+        p.string("tool_file") + ")");
+  if (listed) return frame7(p.reals("tool"), "tool");
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  if (filed) {
+    try {
+      t.translation() = read_tool_yaml(p.string("tool_file")).tip_mm;
+    } catch (const std::exception& e) {
+      throw std::runtime_error("robot resource: tool_file: " + std::string(e.what()));
+    }
+  }
+  return t;
+}
+
 }  // namespace
 
 RobotCell robot_cell_from_params(const Params& p) {
@@ -63,7 +84,7 @@ RobotCell robot_cell_from_params(const Params& p) {
   c.margin_mm = p.real("margin_mm");
   c.max_tcp_speed_mm_s = p.real("max_tcp_speed_mm_s");
   c.envelope_policy = p.string("envelope") == "clip" ? EnvelopePolicy::clip : EnvelopePolicy::fail;
-  c.marker_from_tcp = frame7(p.reals("tool"), "tool");
+  c.marker_from_tcp = tool_frame(p);
   const auto& uf = p.reals("user_frame");
   c.has_user_frame = !uf.empty();
   if (c.has_user_frame) c.base_from_user = frame7(uf, "user_frame");
@@ -123,9 +144,15 @@ void register_robot_cell_resource(Registrar& registrar) {
       .doc(
           "a sample outside the envelope or over the speed limit: fail naming it, or clip every "
           "such sample to the limit and report the count");
-  f.spec.reals("tool", {0, 0, 0, 1, 0, 0, 0})
+  f.spec.optional("tool", ParamType::real_list)
       .unit("mm")
-      .doc("TCP in the marker frame [x, y, z, qw, qx, qy, qz] (mm, unit quaternion)");
+      .doc(
+          "TCP in the marker frame [x, y, z, qw, qx, qy, qz] (mm, unit quaternion); unset: "
+          "tool_file, else [0, 0, 0, 1, 0, 0, 0]");
+  f.spec.optional("tool_file", ParamType::path)
+      .doc(
+          "TOOL.yaml of a pivot calibration (pipelines/calibrate-tool.yaml): its tip_mm is the "
+          "TCP in the marker frame, with the marker's axes; not together with tool");
   f.spec.reals("user_frame", {})
       .unit("mm")
       .doc(
