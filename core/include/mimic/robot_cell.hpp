@@ -1,5 +1,5 @@
-// The robot the program is for: safety envelope, speed limit, tool, user frame and I/O mapping
-// (issue 5, point 8). A shared resource of kind `robot`.
+// The robot the program is for: safety envelope, speed limit, tool, user frame and I/O mapping.
+// A shared resource of kind `robot`; the tool is a list or a pivot calibration's TOOL.yaml.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,7 +1,6 @@
 // program_files: writes a RobotProgram's files into `dir`, and the filtered and raw trajectories
-// as dir/filtered.csv and dir/raw.csv when those optional inputs are connected (issue 5 points
-// 9-10), and the calibration grid as dir/grid.csv, so that everything a run produces follows one
-// `--set out.dir=DIR`.
+// as dir/filtered.csv and dir/raw.csv and the calibration grid as dir/grid.csv when those optional
+// inputs are connected, so that everything a run produces follows one `--set out.dir=DIR`.
 #include <cstdio>
 #include <mimic/calibration_grid.hpp>
 #include <mimic/packets/calibration_grid.hpp>
