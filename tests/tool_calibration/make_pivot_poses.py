@@ -6,7 +6,7 @@ matching orientation noise (sigma / marker radius, rad, about a random axis). Wr
 tracker's pose CSV (frame,t,x,y,z,qw,qx,qy,qz,status). Rotations from scipy.spatial.transform.
 
 usage: make_pivot_poses.py OUT.csv TRUTH.txt [--mode M] [--poses N] [--seed S] [--noise-mm X]
-       [--tilt-deg A] [--tip X,Y,Z] [--pivot X,Y,Z]
+       [--tilt-deg A] [--no-spin] [--tip X,Y,Z] [--pivot X,Y,Z]
 modes: pivot (tilt in every direction up to A deg, free spin about the tool axis),
        outliers (pivot, 8 % of the poses displaced by 5-20 mm: the tip slipped),
        one_axis (tilt about a single axis only: degenerate), small (tilt up to 1 deg, no spin:
@@ -36,6 +36,7 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--noise-mm", type=float, default=0.1)
     ap.add_argument("--tilt-deg", type=float, default=30.0)
+    ap.add_argument("--no-spin", action="store_true", help="no turning about the tool axis")
     ap.add_argument("--tip", type=vec, default=vec("8.5,-12.0,-165.0"))
     ap.add_argument("--pivot", type=vec, default=vec("1150.0,80.0,120.0"))
     a = ap.parse_args()
@@ -56,7 +57,7 @@ def main():
             axis = np.array([np.cos(phi), np.sin(phi), 0.0])
             # uniform over the spherical cap of half-angle tilt_max
             angle = np.arccos(1 - rng.uniform() * (1 - np.cos(tilt_max)))
-            spin = 0.0 if a.mode == "small" else rng.uniform(-np.pi, np.pi)
+            spin = 0.0 if a.mode == "small" or a.no_spin else rng.uniform(-np.pi, np.pi)
         r = Rot.from_rotvec(axis * angle) * upright * Rot.from_rotvec([0.0, 0.0, spin])
         t = a.pivot - r.apply(a.tip)
         if a.mode == "outliers" and rng.uniform() < 0.08:

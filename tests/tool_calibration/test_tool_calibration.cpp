@@ -122,6 +122,8 @@ TEST(ToolCalibration, SyntheticPivotsGiveTheTipWithin0_3mm) {
       {"pivot_b", "--seed 12 --poses 120 --tip=25,40,-210 --pivot=900,-300,40"},
       {"pivot_c", "--seed 13 --poses 600 --tip=-3,2,-95 --pivot=1600,420,350 --tilt-deg 20"},
       {"pivot_d", "--seed 14 --tip=60,-15,-140 --pivot=1000,0,0"},
+      // tilting only, never turning the tool about its own axis
+      {"pivot_e", "--seed 15 --no-spin --poses 200"},
   };
   double worst = 0;
   for (const auto& c : cases) {
