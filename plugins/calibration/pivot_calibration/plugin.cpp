@@ -9,11 +9,14 @@
 
 namespace {
 
+namespace pc = mimic::pivot_calibration;
+
+// The fit's defaults are PivotSettings' own.
 struct PivotOptions {
   std::string path;
-  int min_poses = 20;
-  double min_conditioning = 0.05;
-  double reject_factor = 4.0;
+  int min_poses = pc::PivotSettings{}.min_poses;
+  double min_conditioning = pc::PivotSettings{}.min_conditioning;
+  double reject_factor = pc::PivotSettings{}.reject_factor;
 };
 
 class PivotCalibration : public mimic::Stage {
@@ -53,7 +56,6 @@ class PivotCalibration : public mimic::Stage {
       throw std::runtime_error(
           "pivot_calibration: no tracked pose (status ok) among " + std::to_string(rows_) +
           " rows; the marker was lost throughout, nothing written to " + o_.path);
-    namespace pc = mimic::pivot_calibration;
     pc::PivotSettings s;
     s.min_poses = o_.min_poses;
     s.min_conditioning = o_.min_conditioning;
@@ -93,7 +95,7 @@ class PivotCalibration : public mimic::Stage {
 
  private:
   Options o_;
-  std::vector<mimic::pivot_calibration::PivotPose> poses_;
+  std::vector<pc::PivotPose> poses_;
   size_t rows_ = 0;
 };
 

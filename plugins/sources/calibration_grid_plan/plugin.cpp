@@ -1,5 +1,6 @@
 // calibration_grid_plan: the calibration grid program as a motion plan for any robot writer, and
 // the grid it visits (written beside the program as grid.csv by program_files).
+#include <cstdio>
 #include <mimic/calibration_grid_plan/grid_plan.hpp>
 #include <mimic/packets/calibration_grid.hpp>
 #include <mimic/packets/motion_plan.hpp>
@@ -9,30 +10,9 @@
 
 namespace {
 
-struct GridPlanOptions {
-  double spacing_mm = 100.0;
-  std::optional<std::vector<double>> box_min_mm, box_max_mm;
-  std::optional<int> led_output;
-  std::string led_signal = "led";
-  double speed_mm_s = 250.0;
-  double dwell_s = 0.5;
-  double pulse_s = 0.2;
-  std::vector<double> orientation_wxyz{0, 1, 0, 0};
-  std::string name = "GRIDCAL";
-};
-
-Eigen::Vector3d corner(const std::optional<std::vector<double>>& v, const Eigen::Vector3d& def,
-                       const char* name) {
-  if (!v) return def;
-  if (v->size() != 3)
-    throw std::runtime_error(std::string("calibration_grid_plan: ") + name +
-                             " needs 3 numbers [x, y, z] in mm, got " + std::to_string(v->size()));
-  return {(*v)[0], (*v)[1], (*v)[2]};
-}
-
 class CalibrationGridPlan : public mimic::Source {
  public:
-  using Options = GridPlanOptions;
+  using Options = mimic::calibration_grid_plan::GridProgramOptions;
   static void declare(mimic::StageSpec& s) {
     s.name("calibration_grid_plan")
         .doc(
@@ -75,32 +55,8 @@ class CalibrationGridPlan : public mimic::Source {
 
   CalibrationGridPlan(const mimic::StageContext& ctx, const Options& o) {
     const auto robot = ctx.resource<mimic::RobotCell>("robot");
-    namespace cgp = mimic::calibration_grid_plan;
-    cgp::GridProgramSettings s;
-    s.led_signal = o.led_signal;
-    if (o.led_output) {
-      s.led_output = *o.led_output;
-    } else {
-      s.led_output = robot->output_for(o.led_signal);
-      if (s.led_output < 0)
-        throw std::runtime_error("calibration_grid_plan: robot '" + robot->name +
-                                 "' maps no output to signal '" + o.led_signal + "'; add '" +
-                                 o.led_signal + "=N' to its outputs or set led_output");
-    }
-    s.speed_mm_s = o.speed_mm_s;
-    s.dwell_s = o.dwell_s;
-    s.pulse_s = o.pulse_s;
-    s.name = o.name;
-    if (o.orientation_wxyz.size() != 4)
-      throw std::runtime_error(
-          "calibration_grid_plan: orientation_wxyz needs 4 numbers [w, x, y, z], got " +
-          std::to_string(o.orientation_wxyz.size()));
-    const auto& q = o.orientation_wxyz;
-    s.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
-    const Eigen::Vector3d lo = corner(o.box_min_mm, robot->workspace_min_mm, "box_min_mm");
-    const Eigen::Vector3d hi = corner(o.box_max_mm, robot->workspace_max_mm, "box_max_mm");
-    grid_.nodes = mimic::grid_nodes(lo, hi, o.spacing_mm);
-    plan_ = cgp::grid_program(grid_.nodes, s, *robot);
+    grid_.nodes = mimic::calibration_grid_plan::program_nodes(o, *robot);
+    plan_ = mimic::calibration_grid_plan::grid_program(grid_.nodes, o, *robot);
   }
 
   bool produce(mimic::Emitter& out) override {

@@ -9,21 +9,46 @@
 namespace mimic::calibration_grid_plan {
 namespace {
 
-void check_settings(const GridProgramSettings& s, const RobotCell& robot) {
-  auto fail = [](const std::string& what) {
-    throw std::runtime_error("calibration grid program: " + what);
-  };
-  if (!(s.speed_mm_s > 0) || !std::isfinite(s.speed_mm_s)) fail("speed_mm_s must be > 0");
-  if (s.speed_mm_s > robot.max_tcp_speed_mm_s)
-    fail("speed " + format_fixed(s.speed_mm_s, 1) + " mm/s exceeds the robot's limit of " +
+[[noreturn]] void fail(const std::string& what) {
+  throw std::runtime_error("calibration grid program: " + what);
+}
+
+void check_timing(const GridProgramOptions& o, const RobotCell& robot) {
+  if (!(o.speed_mm_s > 0) || !std::isfinite(o.speed_mm_s)) fail("speed_mm_s must be > 0");
+  if (o.speed_mm_s > robot.max_tcp_speed_mm_s)
+    fail("speed " + format_fixed(o.speed_mm_s, 1) + " mm/s exceeds the robot's limit of " +
          format_fixed(robot.max_tcp_speed_mm_s, 1) + " mm/s");
-  if (!(s.dwell_s >= 0) || !std::isfinite(s.dwell_s)) fail("dwell_s must be >= 0");
+  if (!(o.dwell_s >= 0) || !std::isfinite(o.dwell_s)) fail("dwell_s must be >= 0");
   // A pulse of zero length would never be seen by a camera.
-  if (!(s.pulse_s > 0) || !std::isfinite(s.pulse_s)) fail("pulse_s must be > 0");
-  if (s.led_output < 0) fail("the LED output number must not be negative");
-  const double n = s.orientation.norm();
+  if (!(o.pulse_s > 0) || !std::isfinite(o.pulse_s)) fail("pulse_s must be > 0");
+}
+
+int led_output(const GridProgramOptions& o, const RobotCell& robot) {
+  const int out = o.led_output ? *o.led_output : robot.output_for(o.led_signal);
+  if (!o.led_output && out < 0)
+    fail("robot '" + robot.name + "' maps no output to signal '" + o.led_signal + "'; add '" +
+         o.led_signal + "=N' to its outputs or set led_output");
+  if (out < 0) fail("the LED output number must not be negative");
+  return out;
+}
+
+Eigen::Quaterniond orientation(const GridProgramOptions& o) {
+  const auto& v = o.orientation_wxyz;
+  if (v.size() != 4)
+    fail("orientation_wxyz needs 4 numbers [w, x, y, z], got " + std::to_string(v.size()));
+  const Eigen::Quaterniond q(v[0], v[1], v[2], v[3]);
+  const double n = q.norm();
   if (!std::isfinite(n) || std::abs(n - 1.0) > 1e-3)
     fail("the orientation quaternion has norm " + std::to_string(n) + ", not 1");
+  return q.normalized();
+}
+
+Eigen::Vector3d corner(const std::optional<std::vector<double>>& v, const Eigen::Vector3d& def,
+                       const char* name) {
+  if (!v) return def;
+  if (v->size() != 3)
+    fail(std::string(name) + " needs 3 numbers [x, y, z] in mm, got " + std::to_string(v->size()));
+  return {(*v)[0], (*v)[1], (*v)[2]};
 }
 
 PlanStep move_to(const GridNode& node, const Eigen::Quaterniond& q, double speed_mm_s) {
@@ -36,12 +61,12 @@ PlanStep move_to(const GridNode& node, const Eigen::Quaterniond& q, double speed
   return st;
 }
 
-PlanStep set_led(const GridProgramSettings& s, bool on) {
+PlanStep set_led(int output, const std::string& signal, bool on) {
   PlanStep st;
   st.kind = PlanStep::Kind::set_output;
-  st.set_output.output = s.led_output;
+  st.set_output.output = output;
   st.set_output.on = on;
-  st.set_output.signal = s.led_signal;
+  st.set_output.signal = signal;
   return st;
 }
 
@@ -54,13 +79,19 @@ PlanStep wait_for(double duration_s) {
 
 }  // namespace
 
-MotionPlan grid_program(const std::vector<GridNode>& nodes, const GridProgramSettings& s,
+std::vector<GridNode> program_nodes(const GridProgramOptions& o, const RobotCell& robot) {
+  return grid_nodes(corner(o.box_min_mm, robot.workspace_min_mm, "box_min_mm"),
+                    corner(o.box_max_mm, robot.workspace_max_mm, "box_max_mm"), o.spacing_mm);
+}
+
+MotionPlan grid_program(const std::vector<GridNode>& nodes, const GridProgramOptions& o,
                         const RobotCell& robot) {
-  check_settings(s, robot);
-  if (nodes.empty()) throw std::runtime_error("calibration grid program: the grid has no node");
-  const Eigen::Quaterniond q = s.orientation.normalized();
+  check_timing(o, robot);
+  const int led = led_output(o, robot);
+  const Eigen::Quaterniond q = orientation(o);
+  if (nodes.empty()) fail("the grid has no node");
   MotionPlan plan;
-  plan.name = s.name;
+  plan.name = o.name;
   plan.max_tcp_speed_mm_s = robot.max_tcp_speed_mm_s;
   plan.pl_mm = robot.pl_mm;
   plan.steps.reserve(nodes.size() * 5);
@@ -68,17 +99,16 @@ MotionPlan grid_program(const std::vector<GridNode>& nodes, const GridProgramSet
   for (size_t i = 0; i < nodes.size(); ++i) {
     const GridNode& node = nodes[i];
     if (!robot.inside(node.position_mm))
-      throw std::runtime_error("calibration grid program: node " + std::to_string(node.frame) +
-                               " at (" + format_fixed(node.position_mm.x(), 1) + ", " +
-                               format_fixed(node.position_mm.y(), 1) + ", " +
-                               format_fixed(node.position_mm.z(), 1) +
-                               ") mm is outside the envelope of robot '" + robot.name + "'");
+      fail("node " + std::to_string(node.frame) + " at (" + format_fixed(node.position_mm.x(), 1) +
+           ", " + format_fixed(node.position_mm.y(), 1) + ", " +
+           format_fixed(node.position_mm.z(), 1) + ") mm is outside the envelope of robot '" +
+           robot.name + "'");
     if (i > 0) length_mm += (node.position_mm - nodes[i - 1].position_mm).norm();
-    plan.steps.push_back(move_to(node, q, s.speed_mm_s));
-    if (s.dwell_s > 0) plan.steps.push_back(wait_for(s.dwell_s));
-    plan.steps.push_back(set_led(s, true));
-    plan.steps.push_back(wait_for(s.pulse_s));
-    plan.steps.push_back(set_led(s, false));
+    plan.steps.push_back(move_to(node, q, o.speed_mm_s));
+    if (o.dwell_s > 0) plan.steps.push_back(wait_for(o.dwell_s));
+    plan.steps.push_back(set_led(led, o.led_signal, true));
+    plan.steps.push_back(wait_for(o.pulse_s));
+    plan.steps.push_back(set_led(led, o.led_signal, false));
   }
   // One stop segment: the whole program is stop-and-go, for the timing report.
   PlanSegment seg;
@@ -87,11 +117,11 @@ MotionPlan grid_program(const std::vector<GridNode>& nodes, const GridProgramSet
   seg.end_step = int(plan.steps.size());
   seg.length_mm = length_mm;
   seg.programmed_duration_s =
-      length_mm / s.speed_mm_s + double(nodes.size()) * (s.dwell_s + s.pulse_s);
+      length_mm / o.speed_mm_s + double(nodes.size()) * (o.dwell_s + o.pulse_s);
   plan.segments.push_back(seg);
   plan.notes.push_back("calibration grid: " + std::to_string(nodes.size()) +
-                       " nodes, LED on output " + std::to_string(s.led_output) + " for " +
-                       format_fixed(s.pulse_s, 2) + " s at each");
+                       " nodes, LED on output " + std::to_string(led) + " for " +
+                       format_fixed(o.pulse_s, 2) + " s at each");
   return plan;
 }
 

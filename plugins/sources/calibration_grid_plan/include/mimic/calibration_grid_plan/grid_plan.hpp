@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "mimic/calibration_grid.hpp"
@@ -15,22 +17,30 @@
 
 namespace mimic::calibration_grid_plan {
 
-struct GridProgramSettings {
-  int led_output = 1;              // robot digital output that lights the LED
-  std::string led_signal = "led";  // its name, for comments
-  double speed_mm_s = 250.0;       // TCP speed between nodes
-  double dwell_s = 0.5;            // wait at each node before the pulse: the arm settles
-  double pulse_s = 0.2;            // LED on time: the cameras expose while it is lit
-  // TCP orientation at every node, base frame; the default points the tool down (180 deg about x)
-  Eigen::Quaterniond orientation{0, 1, 0, 0};
-  std::string name = "GRIDCAL";
+// The program's parameters (the `calibration_grid_plan` stage binds its parameters to these
+// members; the initialisers are the defaults).
+struct GridProgramOptions {
+  double spacing_mm = 100.0;                         // between neighbouring nodes
+  std::optional<std::vector<double>> box_min_mm;     // grid box corner [x, y, z]; unset: the
+  std::optional<std::vector<double>> box_max_mm;     // robot's workspace corner
+  std::optional<int> led_output;                     // unset: the robot's output for led_signal
+  std::string led_signal = "led";                    // the LED's signal in the robot's outputs
+  double speed_mm_s = 250.0;                         // TCP speed between nodes
+  double dwell_s = 0.5;                              // wait at each node before the pulse
+  double pulse_s = 0.2;                              // LED on time: the cameras expose meanwhile
+  std::vector<double> orientation_wxyz{0, 1, 0, 0};  // TCP at every node: the tool points down
+  std::string name = "GRIDCAL";                      // program name
 };
 
+// The nodes of the grid box (the robot's workspace unless box_min_mm/box_max_mm say otherwise)
+// at spacing_mm, in visiting order (mimic::grid_nodes). Throws on a malformed corner.
+std::vector<GridNode> program_nodes(const GridProgramOptions& options, const RobotCell& robot);
+
 // Per node, in the order given: a linear move with blend 0 (a fine/stop point), a wait of
-// dwell_s, LED on, a wait of pulse_s, LED off. Throws std::runtime_error when there are no
-// nodes, a node lies outside the robot's envelope (naming the node), the speed exceeds the
-// robot's limit, or a time or the orientation is not valid.
-MotionPlan grid_program(const std::vector<GridNode>& nodes, const GridProgramSettings& settings,
+// dwell_s (none when 0), LED on, a wait of pulse_s, LED off. Throws std::runtime_error when there
+// are no nodes, a node lies outside the robot's envelope (naming the node), the speed exceeds
+// the robot's limit, the LED signal is not mapped, or a time or the orientation is not valid.
+MotionPlan grid_program(const std::vector<GridNode>& nodes, const GridProgramOptions& options,
                         const RobotCell& robot);
 
 }  // namespace mimic::calibration_grid_plan
