@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "mimic/pivot_calibration/pivot_fit.hpp"
+#include "mimic/tool_calibration.hpp"
 
 namespace {
 
@@ -176,6 +177,35 @@ TEST(PivotFit, ExactPosesGiveTheExactTip) {
   EXPECT_LT((f.pivot_mm - pivot).norm(), 1e-6);
   EXPECT_TRUE(f.rejected_frames.empty());
   EXPECT_EQ(f.poses_used, 40u);
+}
+
+// TOOL.yaml: what is written reads back (to its 4 decimals), and a broken file names its line.
+TEST(ToolFile, WrittenFileReadsBackAndBrokenFilesNameTheLine) {
+  mimic::ToolCalibration t;
+  t.tip_mm = {1.23456, -0.5, 170.0};
+  t.pivot_mm = {1000, 2000.25, -3};
+  t.rms_mm = 0.12345;
+  t.poses_used = 77;
+  t.poses_rejected = 3;
+  const mimic::ToolCalibration r = mimic::parse_tool_yaml(mimic::format_tool_yaml(t), "T.yaml");
+  EXPECT_LT((r.tip_mm - t.tip_mm).norm(), 1e-4);
+  EXPECT_LT((r.pivot_mm - t.pivot_mm).norm(), 1e-4);
+  EXPECT_NEAR(r.rms_mm, t.rms_mm, 1e-4);
+  EXPECT_EQ(r.poses_used, 77);
+  EXPECT_EQ(r.poses_rejected, 3);
+  auto message = [](const std::string& text) {
+    try {
+      mimic::parse_tool_yaml(text, "T.yaml");
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("tip_mm: [1, 2, 3\n").find("T.yaml:"), std::string::npos);
+  EXPECT_NE(message("# c\ntip_mm: [1, .nan, 3]\n").find("T.yaml:2: 'tip_mm' element 1"),
+            std::string::npos);
+  EXPECT_NE(message("rms_mm: 1\n").find("no 'tip_mm'"), std::string::npos);
+  EXPECT_NE(message("- 1\n").find("not a tool calibration"), std::string::npos);
 }
 
 void expect_failure(const CommandRun& run, const std::string& says) {
