@@ -4,8 +4,9 @@
 #     --set rig.calibration=CALIB.yaml --set out.path=POSES.csv [--set marker.file=MARKER.yaml]
 #
 # One glob per camera, in the order of the calibration's cameras (the camera count follows the
-# number of globs and must equal the calibration's camera_count). Images are raw Bayer RGGB by
-# default (`--set source.pixel_format=rgb8` for colour files).
+# number of globs and must equal the calibration's camera_count). Images are
+# read as the files say: colour files as RGB, single-channel files as raw Bayer (RGGB unless
+# `--set source.bayer_pattern=bggr`, grbg or gbrg).
 version: 1
 description: image files + calibration -> LED blobs -> epipolar matching -> marker pose -> CSV
 resources:

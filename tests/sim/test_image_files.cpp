@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <mimic/image_files/image_io.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "mimic/harness.hpp"
@@ -13,7 +14,6 @@
 #include "mimic/packets/led_truth.hpp"
 #include "mimic/packets/pose.hpp"
 #include "mimic/rig_calibration.hpp"
-#include "sources/image_files/image_io.hpp"
 
 namespace fs = std::filesystem;
 using mimic::testing::StageHarness;
@@ -287,4 +287,77 @@ TEST(SyntheticRigPlugin, EmitsFramesTruthAndEvents) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("poses"), std::string::npos) << e.what();
   }
+}
+
+// The files say what they hold: colour files come out as rgb8, 1-channel files as raw Bayer in
+// the pattern parameter, without a pixel_format; a parameter contradicting a file names it.
+TEST(ImageFiles, FormatFromTheFile) {
+  const fs::path d = fresh_dir("auto");
+  fs::create_directories(d / "colour");
+  fs::create_directories(d / "raw");
+  cv::Mat bgr(6, 8, CV_8UC3, cv::Scalar(10, 20, 30));  // OpenCV's B, G, R
+  cv::imwrite((d / "colour/0.png").string(), bgr);
+  // An RGGB mosaic of the colour (R 200, G 100, B 30): R at even rows and columns.
+  cv::Mat raw(6, 8, CV_8UC1);
+  for (int y = 0; y < 6; ++y)
+    for (int x = 0; x < 8; ++x)
+      raw.at<uint8_t>(y, x) = (y % 2 == 0 && x % 2 == 0)   ? 200
+                              : (y % 2 == 1 && x % 2 == 1) ? 30
+                                                           : 100;
+  cv::imwrite((d / "raw/0.png").string(), raw);
+  {
+    StageHarness h("image_files", "{paths: [" + (d / "colour/*.png").string() + ", " +
+                                      (d / "raw/*.png").string() + "]}");
+    h.run_source();
+    const auto frames = h.outputs<mimic::FrameSet>("frames");
+    ASSERT_EQ(frames.size(), 1u);
+    const auto& c = frames[0].cameras[0].image;
+    EXPECT_EQ(c.format, mimic::PixelFormat::rgb8);
+    EXPECT_EQ(c.row(2)[3 * 5 + 0], 30);  // R
+    EXPECT_EQ(c.row(2)[3 * 5 + 2], 10);  // B
+    const auto& b = frames[0].cameras[1].image;
+    EXPECT_EQ(b.format, mimic::PixelFormat::bayer_rggb8);
+    EXPECT_EQ(b.row(2)[4], 200);
+    EXPECT_EQ(b.row(3)[5], 30);
+  }
+  {
+    // The same mosaic declared BGGR: demosaiced to rgb8, red and blue swapped against RGGB.
+    StageHarness h("image_files",
+                   "{paths: [" + (d / "raw/*.png").string() + "], bayer_pattern: bggr}");
+    h.run_source();
+    const auto frames = h.outputs<mimic::FrameSet>("frames");
+    ASSERT_EQ(frames.size(), 1u);
+    const auto& im = frames[0].cameras[0].image;
+    EXPECT_EQ(im.format, mimic::PixelFormat::rgb8);
+    EXPECT_EQ(im.row(3)[3 * 4 + 0], 30);  // what RGGB calls blue is red in BGGR
+    EXPECT_EQ(im.row(3)[3 * 4 + 2], 200);
+    EXPECT_EQ(im.row(3)[3 * 4 + 1], 100);
+  }
+  // rgb8 on a 1-channel file and bayer_rggb8 on a colour file are errors naming the file, also
+  // with on_bad_frame: skip (a wrong parameter, not a bad frame).
+  for (const std::string& p : {std::string("{paths: [") + (d / "raw/*.png").string() +
+                                   "], pixel_format: rgb8, on_bad_frame: skip}",
+                               std::string("{paths: [") + (d / "colour/*.png").string() +
+                                   "], pixel_format: bayer_rggb8, on_bad_frame: skip}"}) {
+    StageHarness h("image_files", p);
+    const std::string msg = run_error(h);
+    EXPECT_NE(msg.find("0.png"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("channel"), std::string::npos) << msg;
+  }
+  // Contradicting parameters are refused before a file is read.
+  try {
+    StageHarness h("image_files", "{paths: [" + (d / "raw/*.png").string() +
+                                      "], pixel_format: bayer_rggb8, bayer_pattern: grbg}");
+    h.run_source();
+    ADD_FAILURE() << "bayer_rggb8 with grbg accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("contradicts"), std::string::npos) << e.what();
+  }
+  // Cameras of different image sizes: one rig calibration has one size.
+  fs::create_directories(d / "small");
+  cv::imwrite((d / "small/0.png").string(), cv::Mat(4, 4, CV_8UC3, cv::Scalar(1, 2, 3)));
+  StageHarness h("image_files", "{paths: [" + (d / "colour/*.png").string() + ", " +
+                                    (d / "small/*.png").string() + "]}");
+  const std::string msg = run_error(h);
+  EXPECT_NE(msg.find("small/0.png is 4x4, expected 8x6"), std::string::npos) << msg;
 }

@@ -1,52 +1,76 @@
-// image_files: a source reading one image sequence per camera (issue 3 point 4). Frame i is the
-// i-th file of every camera's glob (sorted by name).
+// image_files: a source reading one image sequence per camera. Frame i is the i-th file of every
+// camera's glob (sorted by name). The files say what they hold: 3- or 4-channel files are colour
+// (rgb8), 1-channel files raw Bayer mosaics in `bayer_pattern`.
 #include <array>
 #include <map>
+#include <mimic/image_files/image_io.hpp>
 #include <mimic/packets/frames.hpp>
 #include <mimic/plugin.hpp>
-
-#include "image_io.hpp"
+#include <optional>
 
 namespace {
 
 namespace io = mimic::image_files;
 
+struct ImageFilesOptions {
+  std::vector<std::string> paths;
+  std::string pixel_format = "auto";
+  std::string bayer_pattern = "rggb";
+  std::optional<std::string> timestamps;
+  double fps = 25.0;
+  std::string on_bad_frame = "fail";
+  int width = 0;
+  int height = 0;
+};
+
 class ImageFiles : public mimic::Source {
  public:
+  using Options = ImageFilesOptions;
   static void declare(mimic::StageSpec& s) {
     s.name("image_files")
         .doc("per-camera image sequences (PNG, ...) from disk, one glob per camera");
     s.output<mimic::FrameSet>("frames", "one frame per file index, every camera");
-    s.required("paths", mimic::ParamType::path_list)
+    s.bind_paths("paths", &Options::paths)
+        .required()
         .doc("one glob per camera (e.g. rec/cam0/*.png), files sorted by name");
-    s.choice("pixel_format", "bayer_rggb8", {"rgb8", "bgr8", "bayer_rggb8", "mono8"})
-        .doc("what the files hold: colour files for rgb8/bgr8, single-channel for bayer/mono");
-    s.optional("timestamps", mimic::ParamType::path).doc("CSV frame,t_s (s); else frame / fps");
-    s.real("fps", 25.0)
+    s.bind_choice("pixel_format", &Options::pixel_format,
+                  {"auto", "rgb8", "bgr8", "bayer_rggb8", "mono8"})
+        .doc(
+            "auto: the file says (3 or 4 channels: rgb8, 1 channel: raw Bayer in bayer_pattern); "
+            "a named format must match every file's channel count, else an error naming the file");
+    s.bind_choice("bayer_pattern", &Options::bayer_pattern, {"rggb", "bggr", "grbg", "gbrg"})
+        .doc(
+            "colour filter layout of 1-channel files (top-left 2x2 cell); rggb is passed on raw "
+            "(bayer_rggb8), the others are demosaiced to rgb8");
+    s.bind_path("timestamps", &Options::timestamps).doc("CSV frame,t_s (s); else frame / fps");
+    s.bind("fps", &Options::fps)
         .range(0.1, 10000.0)
         .unit("1/s")
         .doc("frame rate when there are no timestamps");
-    s.choice("on_bad_frame", "fail", {"fail", "skip"})
+    s.bind_choice("on_bad_frame", &Options::on_bad_frame, {"fail", "skip"})
         .doc(
             "a missing, unreadable or wrongly sized file: stop with an error, or keep the slot "
             "with ok = false, warn and count");
-    s.integer("width", 0)
+    s.bind("width", &Options::width)
         .at_least(0)
         .unit("px")
         .doc("expected width (0: that of the first good file)");
-    s.integer("height", 0)
+    s.bind("height", &Options::height)
         .at_least(0)
         .unit("px")
         .doc("expected height (0: that of the first good file)");
   }
 
-  explicit ImageFiles(const mimic::StageContext& ctx)
-      : format_(io::parse_pixel_format(ctx.params.string("pixel_format"))),
-        skip_(ctx.params.string("on_bad_frame") == "skip"),
-        fps_(ctx.params.real("fps")),
-        width_(static_cast<int>(ctx.params.integer("width"))),
-        height_(static_cast<int>(ctx.params.integer("height"))) {
-    const auto& globs = ctx.params.strings("paths");
+  ImageFiles(const mimic::StageContext&, const Options& o)
+      : skip_(o.on_bad_frame == "skip"), fps_(o.fps), width_(o.width), height_(o.height) {
+    format_.pattern = io::parse_bayer_pattern(o.bayer_pattern);
+    if (o.pixel_format != "auto") format_.format = io::parse_pixel_format(o.pixel_format);
+    if (format_.format == mimic::PixelFormat::bayer_rggb8 &&
+        format_.pattern != io::BayerPattern::rggb)
+      throw std::runtime_error("image_files: pixel_format bayer_rggb8 contradicts bayer_pattern " +
+                               o.bayer_pattern +
+                               " (leave pixel_format at auto to read other patterns)");
+    const auto& globs = o.paths;
     if (globs.empty())
       throw std::runtime_error("image_files: 'paths' is empty (one glob per camera)");
     for (const auto& g : globs) {
@@ -61,14 +85,15 @@ class ImageFiles : public mimic::Source {
                                  "') has " + std::to_string(files_[c].size()) +
                                  " files, other cameras " + std::to_string(count_) +
                                  " (set on_bad_frame: skip to keep going)");
-    if (ctx.params.has("timestamps")) {
-      times_ = io::read_timestamps(ctx.params.string("timestamps"));
+    if (o.timestamps) {
+      times_ = io::read_timestamps(*o.timestamps);
       if (times_.size() < count_)
-        throw std::runtime_error("image_files: timestamps " + ctx.params.string("timestamps") +
-                                 " has " + std::to_string(times_.size()) + " rows for " +
+        throw std::runtime_error("image_files: timestamps " + *o.timestamps + " has " +
+                                 std::to_string(times_.size()) + " rows for " +
                                  std::to_string(count_) + " frames");
     }
-    sizes_.assign(files_.size(), {width_, height_});
+    formats_.resize(files_.size());
+    first_file_.resize(files_.size());
   }
 
   bool produce(mimic::Emitter& out) override {
@@ -95,13 +120,28 @@ class ImageFiles : public mimic::Source {
             "camera " + std::to_string(c) + " has no file for frame " + std::to_string(next_));
         continue;
       }
-      auto loaded = io::load_image(files_[c][next_], format_, sizes_[c][0], sizes_[c][1]);
+      const auto& file = files_[c][next_];
+      auto loaded = io::load_image(file, format_, width_, height_);
+      if (loaded.contradiction) throw std::runtime_error("image_files: " + loaded.status);
       if (!loaded.ok) {
         bad(out, c, cf, loaded.status);
         continue;
       }
-      // The first good file fixes the size every later file of this camera must have.
-      if (sizes_[c][0] <= 0) sizes_[c] = {loaded.image.width, loaded.image.height};
+      // A camera's files all hold one kind of image: a colour file amid mosaics is refused.
+      if (formats_[c] && *formats_[c] != loaded.image.format)
+        throw std::runtime_error(
+            "image_files: file " + file.string() + " holds " + to_string(loaded.image.format) +
+            ", but " + first_file_[c].string() + " of the same camera " + to_string(*formats_[c]));
+      if (!formats_[c]) {
+        formats_[c] = loaded.image.format;
+        first_file_[c] = file;
+      }
+      // The first good file fixes the size every later file of every camera must have: one rig
+      // calibration has one image size.
+      if (width_ <= 0) {
+        width_ = loaded.image.width;
+        height_ = loaded.image.height;
+      }
       cf.image = std::move(loaded.image);
     }
     const int64_t frame = fs.frame;
@@ -121,12 +161,13 @@ class ImageFiles : public mimic::Source {
     out.warn("image_files: frame " + std::to_string(next_) + " skipped: " + status);
   }
 
-  mimic::PixelFormat format_;
+  io::ReadFormat format_;
   bool skip_;
   double fps_;
   int width_, height_;
   std::vector<std::vector<std::filesystem::path>> files_;
-  std::vector<std::array<int, 2>> sizes_;
+  std::vector<std::optional<mimic::PixelFormat>> formats_;
+  std::vector<std::filesystem::path> first_file_;
   std::vector<double> times_;
   size_t count_ = 0, next_ = 0, bad_ = 0;
   std::map<size_t, size_t> bad_per_camera_;
@@ -135,6 +176,6 @@ class ImageFiles : public mimic::Source {
 
 }  // namespace
 
-MIMIC_PLUGIN("image_files", "per-camera image sequences from disk (issue 3)") {
+MIMIC_PLUGIN("image_files", "per-camera image sequences from disk") {
   registrar.add_stage<ImageFiles>();
 }

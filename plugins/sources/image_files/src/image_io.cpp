@@ -1,5 +1,5 @@
 // Image sequence reading. See image_io.hpp.
-#include "image_io.hpp"
+#include "mimic/image_files/image_io.hpp"
 
 #include <fnmatch.h>
 
@@ -76,7 +76,40 @@ PixelFormat parse_pixel_format(const std::string& name) {
   throw std::runtime_error("unknown pixel format '" + name + "' (rgb8, bgr8, bayer_rggb8, mono8)");
 }
 
+BayerPattern parse_bayer_pattern(const std::string& name) {
+  if (name == "rggb") return BayerPattern::rggb;
+  if (name == "bggr") return BayerPattern::bggr;
+  if (name == "grbg") return BayerPattern::grbg;
+  if (name == "gbrg") return BayerPattern::gbrg;
+  throw std::runtime_error("unknown Bayer pattern '" + name + "' (rggb, bggr, grbg, gbrg)");
+}
+
+namespace {
+
+// OpenCV names a mosaic after the second row's second and third pixels: an RGGB sensor is
+// COLOR_BayerBG (checked against a synthetic mosaic in the tests).
+int demosaic_code(BayerPattern p) {
+  switch (p) {
+    case BayerPattern::rggb:
+      return cv::COLOR_BayerBG2RGB;
+    case BayerPattern::bggr:
+      return cv::COLOR_BayerRG2RGB;
+    case BayerPattern::grbg:
+      return cv::COLOR_BayerGB2RGB;
+    case BayerPattern::gbrg:
+      return cv::COLOR_BayerGR2RGB;
+  }
+  return cv::COLOR_BayerBG2RGB;
+}
+
+}  // namespace
+
 LoadedImage load_image(const fs::path& file, PixelFormat format, int expect_width,
+                       int expect_height) {
+  return load_image(file, ReadFormat{format, BayerPattern::rggb}, expect_width, expect_height);
+}
+
+LoadedImage load_image(const fs::path& file, const ReadFormat& request, int expect_width,
                        int expect_height) {
   LoadedImage r;
   const std::string name = file.string();
@@ -106,24 +139,41 @@ LoadedImage load_image(const fs::path& file, PixelFormat format, int expect_widt
                ", expected " + std::to_string(expect_width) + "x" + std::to_string(expect_height);
     return r;
   }
-  cv::Mat out;
   const int ch = m.channels();
+  if (ch != 1 && ch != 3 && ch != 4) {
+    r.status = "file " + name + " has " + std::to_string(ch) + " channels (1, 3 or 4 are read)";
+    return r;
+  }
+  PixelFormat format;
+  if (request.format) {
+    format = *request.format;
+  } else if (ch == 1) {
+    format = request.pattern == BayerPattern::rggb ? PixelFormat::bayer_rggb8 : PixelFormat::rgb8;
+  } else {
+    format = PixelFormat::rgb8;
+  }
   const bool colour = format == PixelFormat::rgb8 || format == PixelFormat::bgr8;
-  if (colour) {
-    if (ch == 3)
-      out = m;
-    else if (ch == 4)
-      cv::cvtColor(m, out, cv::COLOR_BGRA2BGR);
-    else {
-      r.status = "file " + name + " has " + std::to_string(ch) +
-                 " channel(s), expected a colour image for " + to_string(format);
+  cv::Mat out;
+  if (!request.format && ch == 1 && colour) {
+    cv::cvtColor(m, out, demosaic_code(request.pattern));
+  } else if (colour) {
+    if (ch == 1) {
+      r.status = "file " + name +
+                 " has 1 channel (a raw mosaic or grey), expected a colour image for " +
+                 to_string(format);
+      r.contradiction = true;
       return r;
     }
+    if (ch == 4)
+      cv::cvtColor(m, out, cv::COLOR_BGRA2BGR);
+    else
+      out = m;
     if (format == PixelFormat::rgb8) cv::cvtColor(out, out, cv::COLOR_BGR2RGB);
   } else {
     if (ch != 1) {
       r.status = "file " + name + " has " + std::to_string(ch) + " channels, expected 1 for " +
                  to_string(format);
+      r.contradiction = true;
       return r;
     }
     out = m;
