@@ -20,7 +20,10 @@ std::string format_ranges(std::vector<int> v) {
     while (j + 1 < v.size() && v[j + 1] == v[j] + 1) ++j;
     if (!out.empty()) out += ", ";
     out += std::to_string(v[i]);
-    if (j > i) out += "-" + std::to_string(v[j]);
+    if (j > i) {  // piece by piece: `"-" + std::to_string()` trips GCC 12's false -Wrestrict
+      out += '-';
+      out += std::to_string(v[j]);
+    }
     i = j + 1;
   }
   return out;

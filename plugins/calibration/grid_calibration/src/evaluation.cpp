@@ -87,6 +87,30 @@ ErrorStats holdout_error(std::span<const CameraModel> cameras,
   return error_stats(truth, t.points_mm);
 }
 
+ErrorStats calibration_error(std::span<const CameraModel> truth,
+                             std::span<const CameraModel> estimate,
+                             std::span<const Eigen::Vector3d> points_mm) {
+  std::vector<Eigen::Vector3d> kept, estimated;
+  for (const auto& X : points_mm) {
+    std::vector<const CameraModel*> cams;
+    std::vector<Eigen::Vector2d> px;
+    for (size_t c = 0; c < truth.size() && c < estimate.size(); ++c) {
+      const auto p = project(truth[c], X);
+      if (!p || (*p)(0) < -0.5 || (*p)(1) < -0.5 || (*p)(0) > truth[c].width - 0.5 ||
+          (*p)(1) > truth[c].height - 0.5)
+        continue;
+      cams.push_back(&estimate[c]);
+      px.push_back(*p);
+    }
+    if (cams.size() < 2) continue;
+    const Triangulation t = triangulate(cams, px);
+    if (!t.ok) continue;
+    kept.push_back(X);
+    estimated.push_back(t.point);
+  }
+  return error_stats(kept, estimated);
+}
+
 std::vector<EpipolarStats> epipolar_residuals(std::span<const CameraModel> cameras,
                                               std::span<const Observation> observations,
                                               std::span<const int> nodes) {

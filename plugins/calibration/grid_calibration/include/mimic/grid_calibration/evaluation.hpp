@@ -44,6 +44,13 @@ ErrorStats holdout_error(std::span<const CameraModel> cameras,
                          std::span<const Eigen::Vector3d> reported_mm,
                          std::span<const Observation> observations, std::span<const int> nodes);
 
+// The error of the calibration alone, without detection or robot noise: each point is projected
+// exactly by the true cameras (distortion applied; kept where it falls inside the image of two or
+// more of them) and triangulated with the estimated cameras.
+ErrorStats calibration_error(std::span<const CameraModel> truth,
+                             std::span<const CameraModel> estimate,
+                             std::span<const Eigen::Vector3d> points_mm);
+
 struct EpipolarStats {
   int camera_a = 0, camera_b = 0;
   size_t count = 0;
