@@ -159,11 +159,12 @@ std::string make_report(const GridCapture& cap, const CalibrationOptions& o,
   r += "\nHeld-out nodes triangulated (thesis Tables 5.1/5.2; E = P - P~, P as the robot "
        "reported it):\n";
   for (const auto& e : g.evaluations) {
+    r += '\n';
     if (!e.ok) {
-      r += "\n" + e.name + ": failed\n";
+      r += e.name + ": failed\n";
       continue;
     }
-    r += "\n" + format_error_table(e.name, e.holdout);
+    r += format_error_table(e.name, e.holdout);
     for (size_t c = 0; c < e.fit.size(); ++c) {
       std::snprintf(buf, sizeof buf, "  camera %zu fit: RMS %.4f px, max %.4f px\n", c,
                     e.fit[c].rms_px, e.fit[c].max_px);
