@@ -132,23 +132,26 @@ BENCHMARK(BM_NormalisedDlt)->Unit(benchmark::kMillisecond);
 
 void BM_BundleAdjustment(benchmark::State& state) {
   const Capture& c = capture();
+  int iterations = 0;
   timed(state, [&] {
     const auto r = gc::bundle_adjust(c.start, c.nodes, c.grid.observations, {});
+    iterations = r.iterations;
     benchmark::DoNotOptimize(r.cameras[0].K(0, 0));
   });
+  state.counters["solver_iterations"] = iterations;
 }
 BENCHMARK(BM_BundleAdjustment)->Unit(benchmark::kMillisecond);
 
-void BM_BundleAdjustment_NodesFree(benchmark::State& state) {
+void BM_BundleAdjustment_NodesFixed(benchmark::State& state) {
   const Capture& c = capture();
   gc::BundleOptions o;
-  o.node_sigma_mm = 0.1;
+  o.node_sigma_mm = 0.0;
   timed(state, [&] {
     const auto r = gc::bundle_adjust(c.start, c.nodes, c.grid.observations, o);
     benchmark::DoNotOptimize(r.cameras[0].K(0, 0));
   });
 }
-BENCHMARK(BM_BundleAdjustment_NodesFree)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BundleAdjustment_NodesFixed)->Unit(benchmark::kMillisecond);
 
 void BM_WholeCalibration(benchmark::State& state) {
   gc::CalibrationOptions o;

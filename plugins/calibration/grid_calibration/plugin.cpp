@@ -21,7 +21,7 @@ struct GridCalibrationOptions {
   int holdout_every = 5;
   int min_nodes = 12;
   bool compare_opencv = true;
-  double node_sigma_mm = 0.0;
+  double node_sigma_mm = 0.1;
   double pixel_sigma_px = 0.2;
   double loss_scale_px = 1.0;
   double outlier_px = 2.0;

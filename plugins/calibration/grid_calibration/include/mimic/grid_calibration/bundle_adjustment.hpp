@@ -30,7 +30,7 @@ struct BundleOptions {
   int rejection_rounds = 3;
   // Errors in variables: the nodes are free but tied to the reported positions with this
   // standard deviation (the robot's repeatability); 0 keeps them fixed at the reported positions.
-  double node_sigma_mm = 0.0;
+  double node_sigma_mm = 0.1;
   double pixel_sigma_px = 0.2;  // the detections' standard deviation, weighs the node prior
   bool distortion = true;       // false: a pinhole model (distortion stays zero)
   int max_iterations = 200;
