@@ -67,8 +67,10 @@ CliRun mimic_run(const std::string& args) {
 
 std::string globs(const fs::path& d, int cameras, const std::string& pattern = "*.png") {
   std::string s = "--set source.paths=";
-  for (int c = 0; c < cameras; ++c)
-    s += (c ? "," : "") + (d / ("cam" + std::to_string(c)) / pattern).string();
+  for (int c = 0; c < cameras; ++c) {
+    if (c) s += ',';
+    s += (d / ("cam" + std::to_string(c)) / pattern).string();
+  }
   return s;
 }
 

@@ -126,16 +126,29 @@ std::string frames_of(const GridCapture& cap, const std::vector<int>& nodes) {
   return format_ranges(f);
 }
 
+// "4, 9, 14, ..., 604": the first three and the last held-out frames.
+std::string held_summary(const GridCapture& cap, const std::vector<int>& nodes) {
+  if (nodes.size() <= 4) return frames_of(cap, nodes);
+  std::string s;
+  for (int i = 0; i < 3; ++i) {
+    s += std::to_string(cap.nodes[nodes[i]].frame);
+    s += ", ";
+  }
+  s += "..., ";
+  s += std::to_string(cap.nodes[nodes.back()].frame);
+  return s;
+}
+
 std::string make_report(const GridCapture& cap, const CalibrationOptions& o,
                         const GridCalibration& g) {
   std::string r;
   char buf[512];
   std::snprintf(buf, sizeof buf,
-                "Grid calibration of %d camera(s) from %s: %zu nodes, %dx%d px images, model %s, "
-                "every %d-th node held out (%zu nodes, frames %s).\n",
+                "Grid calibration of %d camera(s) from %s: %zu nodes, %dx%d px images, model %s; "
+                "held out: every %d-th node in the file's order, %zu nodes (frames %s).\n",
                 cap.camera_count, cap.grid_file.c_str(), cap.nodes.size(), cap.image_width,
                 cap.image_height, o.model.c_str(), o.holdout_every, g.holdout_nodes.size(),
-                frames_of(cap, g.holdout_nodes).c_str());
+                held_summary(cap, g.holdout_nodes).c_str());
   r += buf;
   r += "\nNodes per camera (frame numbers of grid.csv):\n";
   for (int c = 0; c < cap.camera_count; ++c) {
