@@ -265,15 +265,30 @@ TEST_F(CalibrateGridBadInput, DuplicateAndNonFiniteNodes) {
           text.substr(text.find("\n3,") + 3,
                       text.find('\n', text.find("\n3,") + 1) - text.find("\n3,") - 3) +
           "\n";
-  expect_failed(run(write_grid(text), globs(d_, 2)), {"grid.csv:110"});
+  expect_failed(run(write_grid(text), globs(d_, 2)), {"grid.csv", "frames 108 and 3"});
   text = rows(0, nodes_.size());
   text.replace(text.find("\n7,") + 3, 1, "nan,");
   expect_failed(run(write_grid(text), globs(d_, 2)), {"grid.csv:9"});
 }
 
 TEST_F(CalibrateGridBadInput, TooFewNodesAndCoplanarNodes) {
-  // 10 images: fewer than 12 usable nodes in each camera.
-  expect_failed(run(write_grid(rows(0, 10)), globs(d_, 2, "000[0-9].png")),
+  // 10 nodes over three layers (links to their images, renumbered 0-9): fewer than 12 usable.
+  std::vector<mimic::GridNode> few;
+  for (int k : {0, 8, 17, 27, 38, 45, 53, 64, 75, 89}) {
+    for (int c = 0; c < 2; ++c) {
+      char src[16], dst[16];
+      std::snprintf(src, sizeof src, "%04d.png", k);
+      std::snprintf(dst, sizeof dst, "%04zu.png", few.size());
+      const fs::path dir = out_ / ("few" + std::to_string(c));
+      fs::create_directories(dir);
+      fs::create_symlink(d_ / ("cam" + std::to_string(c)) / src, dir / dst);
+    }
+    few.push_back(nodes_[k]);
+    few.back().frame = static_cast<int>(few.size()) - 1;
+  }
+  expect_failed(run(write_grid(mimic::format_grid_csv(few)),
+                    "--set source.paths=" + (out_ / "few0/*.png").string() + "," +
+                        (out_ / "few1/*.png").string()),
                 {"camera 0", "usable nodes", "at least 12"});
   // The first 30 nodes all lie in the layer z = 0.
   expect_failed(run(write_grid(rows(0, 30)), globs(d_, 2, "00[0-2][0-9].png")),
