@@ -3,18 +3,18 @@
 // normalised DLT of both cameras, the joint bundle adjustment alone, and the whole solve of the
 // calibrate-grid pipeline (thesis DLT, normalised DLT, adjustment, hold-out evaluation). Baseline
 // in the same run: OpenCV's calibrateCamera on both cameras from the same DLT seed; each
-// benchmark's `vs_opencv` counter is its time over the baseline's.
+// benchmark's `vs_opencv` counter is its CPU time over the baseline's.
 //
 //   build/bin/bench_calibration --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
-#include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <mimic/grid_calibration/bundle_adjustment.hpp>
 #include <mimic/grid_calibration/calibrate.hpp>
 #include <mimic/grid_calibration/dlt.hpp>
 #include <mimic/grid_calibration/opencv_peer.hpp>
+#include <opencv2/core/utility.hpp>
 #include <random>
 
 namespace gc = mimic::grid_calibration;
@@ -82,6 +82,14 @@ const Capture& capture() {
   return cap;
 }
 
+// CPU time of the process: ratios stay meaningful on a shared, loaded machine. Both solvers run
+// on one thread (Ceres: num_threads 1; OpenCV: setNumThreads(1) in main).
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 void opencv_both() {
   const Capture& c = capture();
   for (int k = 0; k < 2; ++k) {
@@ -90,29 +98,21 @@ void opencv_both() {
   }
 }
 
-// Seconds per call of the baseline, measured once (median of 5).
-double opencv_seconds() {
-  static const double s = [] {
-    std::vector<double> t;
-    for (int i = 0; i < 5; ++i) {
-      const auto a = std::chrono::steady_clock::now();
-      opencv_both();
-      t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
-    }
-    std::sort(t.begin(), t.end());
-    return t[2];
-  }();
-  return s;
-}
-
+// The ratio against the baseline from alternating calls (f, baseline, f, baseline, ...) after the
+// timed loop, so that a change of machine load affects both alike.
 template <typename F>
 void timed(benchmark::State& state, F&& f) {
-  const double base = opencv_seconds();
-  const auto a = std::chrono::steady_clock::now();
   for (auto _ : state) f();
-  const double per = std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count() /
-                     static_cast<double>(state.iterations());
-  state.counters["vs_opencv"] = per / base;
+  double mine = 0.0, base = 0.0;
+  for (int i = 0; i < 8; ++i) {
+    double t = cpu_seconds();
+    f();
+    mine += cpu_seconds() - t;
+    t = cpu_seconds();
+    opencv_both();
+    base += cpu_seconds() - t;
+  }
+  state.counters["vs_opencv"] = mine / base;
   state.counters["observations"] = static_cast<double>(capture().grid.observations.size());
 }
 
@@ -165,4 +165,11 @@ BENCHMARK(BM_WholeCalibration)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  cv::setNumThreads(1);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
