@@ -2,7 +2,7 @@
 # and the calibrate-grid pipeline through the mimic command on captures rendered by an
 # independent Python renderer (render_grid.py: numpy + cv2.projectPoints).
 mimic_add_test(calibration_grid_math SOURCES test_grid_math.cpp
-  LIBRARIES grid_calibration_algo ${OpenCV_LIBS})
+  LIBRARIES grid_calibration_algo calibration_file_algo ${OpenCV_LIBS})
 mimic_add_test(calibration_grid_pipeline SOURCES test_calibrate_grid.cpp
   LIBRARIES grid_calibration_algo ${OpenCV_LIBS})
 add_dependencies(calibration_grid_pipeline mimic_cli image_files grid_calibration calibration_file)

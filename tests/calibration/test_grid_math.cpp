@@ -1,16 +1,22 @@
 // The calibration's math on exact data, against truth: projections made by OpenCV
 // (cv::projectPoints) of known cameras unlike the demonstrator rig. The DLT (thesis eq. 4.1)
 // recovers a pinhole camera exactly; the bundle adjustment recovers a strongly distorted one from
-// the DLT's start; the error statistics of Tables 5.1/5.2 match a hand computation.
+// the DLT's start; the error statistics of Tables 5.1/5.2 match a hand computation; the
+// calibration file is written whole or not at all.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <mimic/calibration_file/calibration_file.hpp>
 #include <mimic/grid_calibration/bundle_adjustment.hpp>
 #include <mimic/grid_calibration/calibrate.hpp>
 #include <mimic/grid_calibration/dlt.hpp>
 #include <mimic/grid_calibration/evaluation.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
+#include <opencv2/core/persistence.hpp>
 #include <random>
 
 namespace gc = mimic::grid_calibration;
@@ -185,4 +191,37 @@ TEST(GridEvaluation, StatisticsOfTables51And52) {
   EXPECT_NEAR(s.distance_max_mm, 3.0, 1e-12);
   EXPECT_NEAR(s.distance_std_mm, std::sqrt((0.25 + 0.25 + 2.25 + 2.25) / 3.0), 1e-12);
   EXPECT_EQ(gc::format_ranges({7, 3, 4, 5, 9, 10, 12}), "3-5, 7, 9-10, 12");
+}
+
+// The calibration file: written whole with its fit figures, read back by the rig reader; an
+// invalid result is refused and leaves the good file in place.
+TEST(CalibrationFile, AtomicWithFitFigures) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("mimic_calib_file_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  mimic::RigCalibrationResult r;
+  r.model = "bundle";
+  r.rig.image_width = 960;
+  r.rig.image_height = 720;
+  r.rig.cameras = {make_camera({300, -1120, 800}, {0, 0, 200}, 790, 786, 489, 352, kStrong)};
+  r.fit = {{.nodes_used = 480, .nodes_skipped = 3, .rms_px = 0.09, .max_px = 0.27}};
+  r.report = "the report\n";
+  const auto file = dir / "calib.yaml";
+  mimic::calibration_file::write_calibration_result(r, file);
+  const auto back = mimic::read_rig_calibration(file);
+  EXPECT_LT((back.cameras[0].K - r.rig.cameras[0].K).cwiseAbs().maxCoeff(), 1e-9);
+  cv::FileStorage fs(file.string(), cv::FileStorage::READ);
+  EXPECT_EQ(static_cast<int>(fs["camera_0_nodes_used"]), 480);
+  EXPECT_NEAR(static_cast<double>(fs["camera_0_max_px"]), 0.27, 1e-12);
+  EXPECT_EQ(static_cast<std::string>(fs["calibration_model"]), "bundle");
+  std::ifstream rep(dir / "calib.report.txt");
+  std::string line;
+  std::getline(rep, line);
+  EXPECT_EQ(line, "the report");
+  const auto before = std::filesystem::file_size(file);
+  r.rig.cameras[0].K(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(mimic::calibration_file::write_calibration_result(r, file), std::runtime_error);
+  EXPECT_EQ(std::filesystem::file_size(file), before);
+  EXPECT_FALSE(std::filesystem::exists(dir.string() + "/calib.yaml.part"));
+  std::filesystem::remove_all(dir);
 }
