@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "mimic/registry.hpp"
+#include "mimic/text_format.hpp"
 
 namespace mimic::detail {
 
@@ -32,12 +33,6 @@ std::string quoted(const YAML::Node& n) {
   if (n.IsSequence()) return "a list";
   if (n.IsMap()) return "a mapping";
   return "nothing";
-}
-
-std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
-  std::string s;
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
 }
 
 bool parse_int(const std::string& s, int64_t& out) {

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "mimic/text_format.hpp"
 #include "param_convert.hpp"
 
 namespace fs = std::filesystem;
@@ -44,12 +45,6 @@ namespace {
 const std::vector<std::string> kTopKeys = {"version", "description", "resources", "stages"};
 const std::vector<std::string> kStageKeys = {"plugin", "inputs", "policy", "queue"};
 const std::vector<std::string> kResourceKeys = {"kind"};
-
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
-  return s;
-}
 
 std::string did_you_mean(const std::string& wanted, const std::vector<std::string>& known) {
   auto close = closest_names(wanted, known);
