@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "detectors/led_blobs/led_blobs.hpp"
+#include "mimic/led_blobs/led_blobs.hpp"
 #include "mimic/marker_model.hpp"
 #include "mimic/rig_calibration.hpp"
 #include "sources/synthetic_rig/render.hpp"

@@ -26,15 +26,6 @@ int MarkerModel::colour_index(const std::string& n) const {
   return -1;
 }
 
-bool hue_in_interval(double hue_deg, double min_deg, double max_deg) {
-  auto wrap = [](double a) {
-    a = std::fmod(a, 360.0);
-    return a < 0.0 ? a + 360.0 : a;
-  };
-  const double h = wrap(hue_deg), lo = wrap(min_deg), hi = wrap(max_deg);
-  return lo <= hi ? (h >= lo && h <= hi) : (h >= lo || h <= hi);
-}
-
 void validate_marker_model(const MarkerModel& m, const std::string& where) {
   auto bad = [&](const std::string& what) { throw std::runtime_error(where + ": " + what); };
   if (!(m.radius_mm > 0.0) || !std::isfinite(m.radius_mm))

@@ -1,4 +1,4 @@
-// colour_calibration_algo: circular arcs against closed forms; fitted classes against the colours
+// colour_calibration_algo: samples labelled by the lit colour; fitted classes against the colours
 // that were really lit (synthetic samples, and the synthetic rig's colour_calibration scenario
 // rendered and detected).
 #include <gtest/gtest.h>
@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <random>
 
-#include "calibration/colour_calibration/colour_calibration.hpp"
-#include "detectors/led_blobs/led_blobs.hpp"
+#include "mimic/colour_calibration/colour_calibration.hpp"
+#include "mimic/led_blobs/led_blobs.hpp"
 #include "sources/synthetic_rig/render.hpp"
 #include "sources/synthetic_rig/scenario.hpp"
 
@@ -28,17 +28,29 @@ MarkerModel five_colours() {
 }
 }  // namespace
 
-TEST(ColourCalibration, ArcsClosedForms) {
-  EXPECT_DOUBLE_EQ(cc::arc_overlap(0, 10, 5, 10), 5);
-  EXPECT_DOUBLE_EQ(cc::arc_overlap(350, 20, 0, 5), 5);  // a wraps through 0
-  EXPECT_DOUBLE_EQ(cc::arc_overlap(0, 5, 350, 20), 5);  // b wraps through 0
-  EXPECT_DOUBLE_EQ(cc::arc_overlap(10, 10, 30, 10), 0);
-  EXPECT_DOUBLE_EQ(cc::arc_overlap(340, 30, 5, 40), 5);
-  EXPECT_TRUE(cc::in_arc(355, 340, 30));
-  EXPECT_TRUE(cc::in_arc(5, 340, 30));
-  EXPECT_FALSE(cc::in_arc(15, 340, 30));
-  EXPECT_DOUBLE_EQ(cc::signed_diff(5, 355), 10);
-  EXPECT_DOUBLE_EQ(cc::signed_diff(355, 5), -10);
+TEST(ColourCalibration, SamplesTakeTheColourLitAtTheirTime) {
+  // Events out of order on purpose; -1 means "all lit" and 7 is no colour of a 5-colour marker.
+  std::vector<IoEvent> events(4);
+  events[0].t_s = 2.0, events[0].value = 1;
+  events[1].t_s = 1.0, events[1].value = 0;
+  events[2].t_s = 3.0, events[2].value = -1;
+  events[3].t_s = 4.0, events[3].value = 7;
+  const std::vector<cc::TimedHue> hues = {{0.5, 0, 10.0},  {1.0, 0, 11.0},  {1.5, 1, 12.0},
+                                          {2.0, 1, 120.0}, {2.9, 0, 121.0}, {3.5, 0, 1.0},
+                                          {4.5, 1, 2.0}};
+  const cc::LabelledSamples l = cc::label_samples(hues, events, 5);
+  ASSERT_EQ(l.samples.size(), 4u);  // before the first event, all lit and colour 7 are left out
+  const int colour[] = {0, 0, 1, 1};
+  const double t[] = {1.0, 1.5, 2.0, 2.9};
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(l.samples[i].colour, colour[i]) << i;
+    EXPECT_EQ(l.t_s[i], t[i]) << i;
+  }
+  EXPECT_EQ(l.samples[2].camera, 1);
+  EXPECT_EQ(l.samples[2].hue_deg, 120.0);
+  EXPECT_EQ(cc::samples_csv(l, five_colours()),
+            "camera,colour,hue_deg,t_s\n0,red,11.000,1.0000\n1,red,12.000,1.5000\n"
+            "1,green,120.000,2.0000\n0,green,121.000,2.9000\n");
 }
 
 TEST(ColourCalibration, FitsArcsAndReportsTheYellowRedOverlap) {
@@ -47,7 +59,7 @@ TEST(ColourCalibration, FitsArcsAndReportsTheYellowRedOverlap) {
   std::vector<cc::HueSample> s;
   auto add = [&](int cam, int colour, double centre, double half, int n) {
     std::uniform_real_distribution<double> u(-half, half);
-    for (int i = 0; i < n; ++i) s.push_back({cam, colour, cc::wrap360(centre + u(rng))});
+    for (int i = 0; i < n; ++i) s.push_back({cam, colour, wrap360_deg(centre + u(rng))});
   };
   for (int cam = 0; cam < 2; ++cam) {
     add(cam, 0, 2, 6, 400);  // red around 2 deg: wraps through 0
@@ -74,16 +86,16 @@ TEST(ColourCalibration, FitsArcsAndReportsTheYellowRedOverlap) {
   // Every sample lies in its own class; classes that do not overlap stay disjoint after the margin.
   for (const auto& x : s) {
     const auto& hc = r.classes[x.camera][x.colour];
-    EXPECT_TRUE(led_blobs::hue_in_interval(x.hue_deg, hc.hue_min_deg, hc.hue_max_deg)) << x.hue_deg;
+    EXPECT_TRUE(hue_in_interval(x.hue_deg, hc.hue_min_deg, hc.hue_max_deg)) << x.hue_deg;
   }
   const auto& c0 = r.classes[0];
-  EXPECT_FALSE(led_blobs::hue_in_interval(180, c0[1].hue_min_deg, c0[1].hue_max_deg));  // grey zone
+  EXPECT_FALSE(hue_in_interval(180, c0[1].hue_min_deg, c0[1].hue_max_deg));  // grey zone
   for (int a = 0; a < 5; ++a)
     for (int b = a + 1; b < 5; ++b) {
       if (a == 0 && b == 3) continue;
-      const double span_a = cc::wrap360(c0[a].hue_max_deg - c0[a].hue_min_deg);
-      const double span_b = cc::wrap360(c0[b].hue_max_deg - c0[b].hue_min_deg);
-      EXPECT_EQ(cc::arc_overlap(c0[a].hue_min_deg, span_a, c0[b].hue_min_deg, span_b), 0)
+      const double span_a = wrap360_deg(c0[a].hue_max_deg - c0[a].hue_min_deg);
+      const double span_b = wrap360_deg(c0[b].hue_max_deg - c0[b].hue_min_deg);
+      EXPECT_EQ(hue_arc_overlap_deg(c0[a].hue_min_deg, span_a, c0[b].hue_min_deg, span_b), 0)
           << a << " " << b;
     }
   // Red's interval wraps through 0: its min is above 300, its max below 20.

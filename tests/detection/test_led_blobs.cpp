@@ -8,7 +8,7 @@
 #include <random>
 
 #include "detection/spot_images.hpp"
-#include "detectors/led_blobs/led_blobs.hpp"
+#include "mimic/led_blobs/led_blobs.hpp"
 
 using namespace mimic;
 using namespace mimic::led_blobs;

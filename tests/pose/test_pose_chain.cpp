@@ -10,7 +10,7 @@
 #include <random>
 #include <string>
 
-#include "matchers/epipolar_matcher/epipolar_matching.hpp"
+#include "mimic/epipolar_matcher/epipolar_matching.hpp"
 #include "mimic/harness.hpp"
 #include "mimic/marker_model.hpp"
 #include "mimic/packets/pose.hpp"

@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "mimic/hue.hpp"  // the colour classes are hue intervals
+
 namespace mimic {
 
 struct MarkerLed {
@@ -58,9 +60,6 @@ MarkerModel read_marker_model(const std::filesystem::path& file);
 
 // The checks of read_marker_model on a model in memory; `where` prefixes every message.
 void validate_marker_model(const MarkerModel& model, const std::string& where);
-
-// True when `hue_deg` lies in [min, max], where the interval may wrap through 0 (min > max).
-bool hue_in_interval(double hue_deg, double min_deg, double max_deg);
 
 // The resource kind `marker_model` (field `file`) loads a std::shared_ptr<const MarkerModel>; it is
 // registered by core (builtin_resources.hpp).

@@ -167,6 +167,10 @@ class ParamListSpec {
     return bind_as(std::move(name), member, ParamType::path, true);
   }
   template <typename O>
+  ParamRef bind_path(std::string name, std::optional<std::string> O::*member) {
+    return bind_as(std::move(name), member, ParamType::path, true);
+  }
+  template <typename O>
   ParamRef bind_paths(std::string name, std::vector<std::string> O::*member) {
     return bind_as(std::move(name), member, ParamType::path_list, true);
   }

@@ -4,22 +4,33 @@
 // writes a copy of the rig calibration with them (camera_<i>_hue_classes).
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
+#include <mimic/colour_calibration/colour_calibration.hpp>
 #include <mimic/marker_model.hpp>
 #include <mimic/packets/blobs.hpp>
 #include <mimic/packets/io_event.hpp>
 #include <mimic/plugin.hpp>
 #include <mimic/rig_calibration.hpp>
-
-#include "colour_calibration.hpp"
+#include <mimic/trajectory_io.hpp>
+#include <optional>
 
 namespace {
 
 using namespace mimic;
 namespace cc = mimic::colour_calibration;
 
+struct ColourCalibrationOptions {
+  std::string output;
+  std::optional<std::string> samples_csv;
+  std::string signal = "lit_colour";
+  double margin_deg = cc::FitOptions{}.margin_deg;
+  double outlier_deg = cc::FitOptions{}.outlier_deg;
+  int min_samples = cc::FitOptions{}.min_samples;
+  int min_area_px = 0;
+};
+
 class ColourCalibration : public Stage {
  public:
+  using Options = ColourCalibrationOptions;
   static void declare(StageSpec& s) {
     s.name("colour_calibration")
         .doc(
@@ -28,25 +39,27 @@ class ColourCalibration : public Stage {
             "of the rig calibration; overlapping classes are reported as warnings");
     s.input<BlobSet>("blobs", "blobs of the calibration run (their hue_deg is sampled)");
     s.input<IoEvent>("io", "I/O events; 'lit_colour' (value: colour index) says what is lit");
-    s.required("output", ParamType::path)
+    s.bind_path("output", &Options::output)
+        .required()
         .doc("the calibrated copy of the rig calibration (OpenCV YAML)");
-    s.optional("samples_csv", ParamType::path)
+    s.bind_path("samples_csv", &Options::samples_csv)
         .doc("also write every sample: camera,colour,hue_deg,t_s");
-    s.string("signal", "lit_colour").doc("name of the io_event that carries the lit colour index");
-    s.real("margin_deg", 10.0)
+    s.bind("signal", &Options::signal)
+        .doc("name of the io_event that carries the lit colour index");
+    s.bind("margin_deg", &Options::margin_deg)
         .range(0, 60)
         .unit("deg")
         .doc("grown on each side of a class's sample range, at most half-way to the next class");
-    s.real("outlier_deg", 90.0)
+    s.bind("outlier_deg", &Options::outlier_deg)
         .range(1, 180)
         .unit("deg")
         .doc("samples farther from their class's circular mean are left out (and counted)");
-    s.integer("min_samples", 20)
+    s.bind("min_samples", &Options::min_samples)
         .range(1, 1000000)
         .doc(
             "a colour with fewer samples in a camera keeps the marker's default interval "
             "(warning)");
-    s.integer("min_area_px", 0)
+    s.bind("min_area_px", &Options::min_area_px)
         .range(0, 1000000)
         .unit("px")
         .doc("only blobs at least this large are sampled (0: all)");
@@ -54,76 +67,56 @@ class ColourCalibration : public Stage {
     s.resource("marker", "marker_model").doc("the colour set");
   }
 
-  explicit ColourCalibration(const StageContext& ctx)
+  ColourCalibration(const StageContext& ctx, const Options& options)
       : rig_(ctx.resource<RigCalibration>("rig")),
         marker_(ctx.resource<MarkerModel>("marker")),
-        output_(ctx.params.string("output")),
-        signal_(ctx.params.string("signal")),
-        min_area_(static_cast<int>(ctx.params.integer("min_area_px"))) {
-    if (ctx.params.has("samples_csv")) samples_csv_ = ctx.params.string("samples_csv");
-    opt_.margin_deg = ctx.params.real("margin_deg");
-    opt_.outlier_deg = ctx.params.real("outlier_deg");
-    opt_.min_samples = static_cast<int>(ctx.params.integer("min_samples"));
+        options_(options) {
+    fit_.margin_deg = options.margin_deg;
+    fit_.outlier_deg = options.outlier_deg;
+    fit_.min_samples = options.min_samples;
   }
 
   void process(const Input& in, Emitter&) override {
     if (in.packet.holds<IoEvent>()) {
       const auto& e = in.packet.get<IoEvent>();
-      if (e.signal == signal_) events_.push_back(e);
+      if (e.signal == options_.signal) events_.push_back(e);
       return;
     }
     const auto& set = in.packet.get<BlobSet>();
     for (size_t c = 0; c < set.cameras.size(); ++c) {
       if (!set.cameras[c].ok) continue;
       for (const auto& b : set.cameras[c].blobs)
-        if (b.area_px >= min_area_) raw_.push_back({set.t_s, static_cast<int>(c), b.hue_deg});
+        if (b.area_px >= options_.min_area_px)
+          hues_.push_back({set.t_s, static_cast<int>(c), b.hue_deg});
     }
     cameras_ = std::max(cameras_, static_cast<int>(set.cameras.size()));
   }
 
   void finish(Emitter& out) override {
-    // Label each sample with the colour lit at its time (the two inputs arrive independently, so
-    // this happens once both have ended).
-    std::sort(events_.begin(), events_.end(),
-              [](const IoEvent& a, const IoEvent& b) { return a.t_s < b.t_s; });
-    const int nc = static_cast<int>(marker_->colours.size());
-    std::vector<cc::HueSample> samples;
-    std::vector<double> times;
-    for (const auto& r : raw_) {
-      auto it = std::upper_bound(events_.begin(), events_.end(), r.t_s + 1e-9,
-                                 [](double t, const IoEvent& e) { return t < e.t_s; });
-      if (it == events_.begin()) continue;  // nothing said yet
-      const int colour = static_cast<int>(std::lround(std::prev(it)->value));
-      if (colour < 0 || colour >= nc) continue;  // all lit, or unknown
-      samples.push_back({r.camera, colour, r.hue_deg});
-      times.push_back(r.t_s);
-    }
     if (events_.empty())
-      throw std::runtime_error("colour_calibration: no '" + signal_ +
+      throw std::runtime_error("colour_calibration: no '" + options_.signal +
                                "' event arrived on input 'io', so no blob can be given a colour; "
                                "run the synthetic rig's colour_calibration scenario or send the "
                                "lit colour index as that event");
+    // The two inputs arrive independently, so samples are labelled once both have ended.
+    const cc::LabelledSamples labelled =
+        cc::label_samples(hues_, events_, static_cast<int>(marker_->colours.size()));
     const int cams = std::max(cameras_, static_cast<int>(rig_->cameras.size()));
-    const cc::Result res = cc::fit(samples, cams, *marker_, opt_);
+    const cc::Result res = cc::fit(labelled.samples, cams, *marker_, fit_);
     for (const auto& w : res.warnings) out.warn(w);
     RigCalibration copy = *rig_;
     copy.hue_classes = res.classes;
     copy.hue_classes.resize(copy.cameras.size());
-    write_rig_calibration(copy, output_);
-    if (!samples_csv_.empty()) {
-      std::ofstream f(samples_csv_);
-      if (!f) throw std::runtime_error("colour_calibration: cannot write '" + samples_csv_ + "'");
-      f << "camera,colour,hue_deg,t_s\n";
-      char line[128];
-      for (size_t i = 0; i < samples.size(); ++i) {
-        std::snprintf(line, sizeof line, "%d,%s,%.3f,%.4f\n", samples[i].camera,
-                      marker_->colours[samples[i].colour].name.c_str(), samples[i].hue_deg,
-                      times[i]);
-        f << line;
-      }
-    }
+    write_rig_calibration(copy, options_.output);
+    if (options_.samples_csv)
+      write_text_file(*options_.samples_csv, cc::samples_csv(labelled, *marker_));
+    report(labelled, res);
+  }
+
+ private:
+  void report(const cc::LabelledSamples& labelled, const cc::Result& res) const {
     std::fprintf(stderr, "colour_calibration: %zu samples, %zu overlapping class pairs; wrote %s\n",
-                 samples.size(), res.overlaps.size(), output_.c_str());
+                 labelled.samples.size(), res.overlaps.size(), options_.output.c_str());
     for (size_t c = 0; c < res.classes.size(); ++c)
       for (size_t k = 0; k < res.classes[c].size(); ++k)
         std::fprintf(stderr, "  camera %zu %-7s [%6.1f, %6.1f] deg  (%d samples)\n", c,
@@ -131,18 +124,12 @@ class ColourCalibration : public Stage {
                      res.classes[c][k].hue_max_deg, res.fits[c][k].samples);
   }
 
- private:
-  struct Raw {
-    double t_s;
-    int camera;
-    double hue_deg;
-  };
   std::shared_ptr<const RigCalibration> rig_;
   std::shared_ptr<const MarkerModel> marker_;
-  std::string output_, samples_csv_, signal_;
-  int min_area_ = 0, cameras_ = 0;
-  cc::FitOptions opt_;
-  std::vector<Raw> raw_;
+  Options options_;
+  cc::FitOptions fit_;
+  int cameras_ = 0;
+  std::vector<cc::TimedHue> hues_;
   std::vector<IoEvent> events_;
 };
 

@@ -1,12 +1,11 @@
-// led_blobs stage: a thin adapter from ports and parameters onto led_blobs::detect (led_blobs.hpp).
+// led_blobs stage: ports, parameters and per-camera warnings around led_blobs::detect.
 #include <map>
+#include <mimic/led_blobs/led_blobs.hpp>
 #include <mimic/marker_model.hpp>
 #include <mimic/packets/blobs.hpp>
 #include <mimic/packets/frames.hpp>
 #include <mimic/plugin.hpp>
 #include <mimic/rig_calibration.hpp>
-
-#include "led_blobs.hpp"
 
 namespace {
 
@@ -14,6 +13,7 @@ using namespace mimic;
 
 class LedBlobs : public Stage {
  public:
+  using Options = led_blobs::DetectorParams;
   static void declare(StageSpec& s) {
     s.name("led_blobs")
         .doc(
@@ -21,70 +21,69 @@ class LedBlobs : public Stage {
             "(thesis §4.3.1.3); works on the Bayer RGGB mosaic without debayering, and on RGB");
     s.input<FrameSet>("frames", "synchronised frames (rgb8, bgr8, bayer_rggb8 or mono8)");
     s.output<BlobSet>("blobs", "per camera: blobs, or ok = false with a status");
-    s.integer("threshold_r", 12).range(1, 255).unit("DN").doc("red channel threshold");
-    s.integer("threshold_g", 12).range(1, 255).unit("DN").doc("green channel threshold");
-    s.integer("threshold_b", 12).range(1, 255).unit("DN").doc("blue channel threshold");
-    s.integer("min_area_px", 4)
+    s.bind("threshold_r", &Options::threshold_r)
+        .range(1, 255)
+        .unit("DN")
+        .doc("red channel threshold");
+    s.bind("threshold_g", &Options::threshold_g)
+        .range(1, 255)
+        .unit("DN")
+        .doc("green channel threshold");
+    s.bind("threshold_b", &Options::threshold_b)
+        .range(1, 255)
+        .unit("DN")
+        .doc("blue channel threshold");
+    s.bind("min_area_px", &Options::min_area_px)
         .range(1, 1000000)
         .unit("px")
         .doc("smaller cluster footprints are dropped (a Bayer 2x2 cell counts 4 px)");
-    s.real("hot_pixel_ratio", 0.08)
+    s.bind("hot_pixel_ratio", &Options::hot_pixel_ratio)
         .range(0, 1)
         .doc(
             "a cluster of one lit pixel is a hot pixel unless its same-channel neighbours hold "
             "this "
             "share of its value on average (a small real spot spreads light onto them)");
-    s.integer("max_area_px", 2500)
+    s.bind("max_area_px", &Options::max_area_px)
         .range(1, 100000000)
         .unit("px")
         .doc("larger clusters are not LED spots (lamps, reflections)");
-    s.real("max_elongation", 3.0)
+    s.bind("max_elongation", &Options::max_elongation)
         .range(0, 1000)
         .doc(
             "bounding-box length over width (+1 each) above which a cluster is not an LED spot; 0 "
             "= off");
-    s.real("min_fill", 0.4)
+    s.bind("min_fill", &Options::min_fill)
         .range(0, 1)
         .doc(
             "clusters filling less of their bounding box are not spots (diagonal lamp streaks); 0 "
             "= off");
-    s.real("window_sigma_px", 2.0)
+    s.bind("window_sigma_px", &Options::window_sigma_px)
         .range(0, 10)
         .unit("px")
         .doc(
             "Gaussian window of the sub-pixel refinement (iterated windowed centroid); 0 = the "
             "thresholded centroid only");
-    s.integer("max_clusters", 4096)
+    s.bind("max_clusters", &Options::max_clusters)
         .range(1, 10000000)
         .doc(
             "cap on clusters per image: when more start, the image is abandoned with ok = false "
             "and a "
             "status (bounds time and memory on speckle frames)");
-    s.real("max_bright_fraction", 0.05)
+    s.bind("max_bright_fraction", &Options::max_bright_fraction)
         .range(0, 1)
         .doc(
             "share of pixels above threshold beyond which the frame is reported saturated/flooded");
-    s.real("min_saturation", 0.15)
+    s.bind("min_saturation", &Options::min_saturation)
         .range(0, 1)
         .doc("clusters less saturated than this are white light: colour unknown");
     s.resource("rig", "rig_calibration").doc("per-camera hue classes (hue_classes), if calibrated");
     s.resource("marker", "marker_model").doc("colour set and default hue classes");
   }
 
-  explicit LedBlobs(const StageContext& ctx)
-      : rig_(ctx.resource<RigCalibration>("rig")), marker_(ctx.resource<MarkerModel>("marker")) {
-    p_.threshold_r = static_cast<int>(ctx.params.integer("threshold_r"));
-    p_.threshold_g = static_cast<int>(ctx.params.integer("threshold_g"));
-    p_.threshold_b = static_cast<int>(ctx.params.integer("threshold_b"));
-    p_.min_area_px = static_cast<int>(ctx.params.integer("min_area_px"));
-    p_.max_area_px = static_cast<int>(ctx.params.integer("max_area_px"));
-    p_.hot_pixel_ratio = ctx.params.real("hot_pixel_ratio");
-    p_.max_elongation = ctx.params.real("max_elongation");
-    p_.max_clusters = static_cast<int>(ctx.params.integer("max_clusters"));
-    p_.min_fill = ctx.params.real("min_fill");
-    p_.window_sigma_px = ctx.params.real("window_sigma_px");
-    p_.max_bright_fraction = ctx.params.real("max_bright_fraction");
-    p_.min_saturation = ctx.params.real("min_saturation");
+  LedBlobs(const StageContext& ctx, const Options& options)
+      : rig_(ctx.resource<RigCalibration>("rig")),
+        marker_(ctx.resource<MarkerModel>("marker")),
+        p_(options) {
     if (p_.min_area_px > p_.max_area_px)
       throw std::runtime_error("led_blobs: min_area_px (" + std::to_string(p_.min_area_px) +
                                ") is larger than max_area_px (" + std::to_string(p_.max_area_px) +

@@ -1,7 +1,8 @@
 // LED cluster detection on one image (thesis §4.3.1.2–4.3.1.3): per-channel thresholds, brightness
 // from the active channels, single-pass run-length clustering (union-find over runs) with area
 // limits, intensity-weighted sub-pixel centroid, mean hue by eq. 4.4 and classification into the
-// marker's colour classes. Plain data in, plain data out; the led_blobs plugin is a thin adapter.
+// marker's colour classes. Plain data in, plain data out. The hue-interval arithmetic is core's
+// (mimic/hue.hpp).
 //
 // Pixel formats:
 //  - rgb8 / bgr8: one pixel = one RGB sample.
@@ -17,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "mimic/hue.hpp"
 #include "mimic/marker_model.hpp"
 #include "mimic/packets/blobs.hpp"
 #include "mimic/packets/frames.hpp"
@@ -75,12 +77,8 @@ struct HueInterval {
 // colour calibration, thesis Fig. 5.9) the one whose centre is nearest. kUnknownColour when none
 // contains it (the grey zones of thesis Fig. 4.9).
 int classify_hue(double hue_deg, const std::vector<HueInterval>& classes);
-bool hue_in_interval(double hue_deg, double min_deg, double max_deg);
-double hue_interval_centre_deg(double min_deg, double max_deg);
 // Saturation of a summed RGB sample: sqrt(alpha^2 + beta^2) / max(R, G, B), in [0, 1].
 double saturation(double r, double g, double b);
-// Smallest absolute angle between two hues, in [0, 180].
-double hue_distance_deg(double a_deg, double b_deg);
 
 // The colour classes of camera `camera`: the rig calibration's hue_classes for it when present
 // (thesis §5.2.2.1: per-camera intervals from the colour calibration), else the marker's default

@@ -1,4 +1,4 @@
-// led_blobs_figures: the detection figures of issue 3 (thesis §5.2.2.2, Table 5.3), measured on
+// led_blobs_figures: the detection figures (thesis §5.2.2.2, Table 5.3), measured on
 // the synthetic rig against its LED truth. Independent of the tests (no assertions): it prints.
 //
 //   led_blobs_figures [--frames N] [--format bayer_rggb8|rgb8] [--lamps N] [--hot N] [--seed S]
@@ -23,8 +23,8 @@
 #include <string>
 #include <vector>
 
-#include "calibration/colour_calibration/colour_calibration.hpp"
-#include "led_blobs.hpp"
+#include "mimic/colour_calibration/colour_calibration.hpp"
+#include "mimic/led_blobs/led_blobs.hpp"
 #include "mimic/marker_model.hpp"
 #include "mimic/rig_calibration.hpp"
 #include "sources/synthetic_rig/render.hpp"

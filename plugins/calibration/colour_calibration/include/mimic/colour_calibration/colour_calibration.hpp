@@ -3,13 +3,15 @@
 // span (plus a margin that never reaches into another class's samples). Classes whose sample
 // ranges intersect (yellow and red: a yellow LED's red chip dominates in some poses) are reported
 // as overlaps, with how many samples fall into the other class, and written as fitted: the
-// classifier then picks the class with the nearest centre (led_blobs::classify_hue).
+// classifier then picks the class with the nearest centre (led_blobs::classify_hue). The circular
+// arithmetic is core's (mimic/hue.hpp).
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "mimic/marker_model.hpp"
+#include "mimic/packets/io_event.hpp"
 #include "mimic/rig_calibration.hpp"
 
 namespace mimic::colour_calibration {
@@ -52,11 +54,27 @@ struct Result {
 Result fit(const std::vector<HueSample>& samples, int camera_count, const MarkerModel& marker,
            const FitOptions& options = {});
 
-// Circular helpers (degrees): x mod 360 in [0, 360); signed difference a - b in (-180, 180].
-double wrap360(double x);
-double signed_diff(double a, double b);
-// Length of the intersection of arcs [a_lo, a_lo + a_span] and [b_lo, b_lo + b_span].
-double arc_overlap(double a_lo, double a_span, double b_lo, double b_span);
-bool in_arc(double x, double lo, double span);
+// A blob's hue as collected, before it is known which colour was lit.
+struct TimedHue {
+  double t_s = 0.0;
+  int camera = 0;
+  double hue_deg = 0.0;
+};
+
+// The samples that could be given a colour, with their times (same order).
+struct LabelledSamples {
+  std::vector<HueSample> samples;
+  std::vector<double> t_s;
+};
+
+// Gives each hue the colour lit at its time: the value of the last `events` entry at or before it
+// (1e-9 s tolerance), rounded to a colour index. Hues before the first event, and those lit with
+// a value outside [0, colour_count) ("all lit", unknown), are left out. `events` need not be
+// sorted.
+LabelledSamples label_samples(const std::vector<TimedHue>& hues, std::vector<IoEvent> events,
+                              int colour_count);
+
+// The samples as CSV: header `camera,colour,hue_deg,t_s`, colour by name, hue to 0.001 deg.
+std::string samples_csv(const LabelledSamples& labelled, const MarkerModel& marker);
 
 }  // namespace mimic::colour_calibration

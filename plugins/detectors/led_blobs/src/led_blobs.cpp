@@ -1,4 +1,4 @@
-// LED cluster detection, thesis §4.3.1.3. See led_blobs.hpp for the contract.
+// LED cluster detection, thesis §4.3.1.3. See mimic/led_blobs/led_blobs.hpp for the contract.
 //
 // Speed: the sincrovision frame is almost entirely dark (thesis §3.3.4), so the pass is built
 // around skipping darkness: a whole row is first tested 64 bytes at a time with SSE2 (max of the
@@ -6,7 +6,7 @@
 // of 16 samples tested at once, and only bright blocks reach the scalar per-sample code. Runs are
 // linked to the row above as they close (single pass, union-find over runs), and every cluster's
 // sums are accumulated in integers while its run is open.
-#include "led_blobs.hpp"
+#include "mimic/led_blobs/led_blobs.hpp"
 
 #include <emmintrin.h>
 
@@ -16,11 +16,11 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "mimic/text_format.hpp"
+
 namespace mimic::led_blobs {
 
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 // True when any of the n bytes is >= t (t in 1..255). SSE2 is part of x86-64, no dispatch needed.
 inline bool any_at_least(const uint8_t* p, int n, uint8_t t) {
@@ -402,19 +402,13 @@ bool is_hot_pixel(const Image& img, const DetectorParams& p, const Workspace::St
   return n == 0 || sum < p.hot_pixel_ratio * value * n;
 }
 
-std::string fmt(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
 }  // namespace
 
 double hue_deg(double r, double g, double b) {
   const double alpha = 0.5 * (2.0 * r - g - b);  // eq. 4.4
   const double beta = 0.5 * std::sqrt(3.0) * (g - b);
   if (alpha == 0.0 && beta == 0.0) return 0.0;
-  double h = std::atan2(beta, alpha) * 180.0 / kPi;
+  double h = std::atan2(beta, alpha) * 180.0 / std::numbers::pi;
   if (h < 0.0) h += 360.0;
   if (h >= 360.0) h -= 360.0;
   return h;
@@ -425,30 +419,6 @@ double saturation(double r, double g, double b) {
   if (m <= 0.0) return 0.0;
   const double alpha = 0.5 * (2.0 * r - g - b), beta = 0.5 * std::sqrt(3.0) * (g - b);
   return std::sqrt(alpha * alpha + beta * beta) / m;
-}
-
-double hue_distance_deg(double a_deg, double b_deg) {
-  double d = std::fmod(std::fabs(a_deg - b_deg), 360.0);
-  return d > 180.0 ? 360.0 - d : d;
-}
-
-bool hue_in_interval(double h, double lo, double hi) {
-  auto wrap = [](double x) {
-    x = std::fmod(x, 360.0);
-    return x < 0 ? x + 360.0 : x;
-  };
-  h = wrap(h);
-  lo = wrap(lo);
-  hi = wrap(hi);
-  if (lo <= hi) return h >= lo && h <= hi;
-  return h >= lo || h <= hi;  // wraps through 0
-}
-
-double hue_interval_centre_deg(double lo, double hi) {
-  double span = std::fmod(hi - lo, 360.0);
-  if (span < 0) span += 360.0;
-  double c = std::fmod(lo + 0.5 * span, 360.0);
-  return c < 0 ? c + 360.0 : c;
 }
 
 int classify_hue(double h, const std::vector<HueInterval>& classes) {
@@ -475,11 +445,11 @@ std::vector<HueInterval> classes_for_camera(const MarkerModel& marker, const Rig
       for (size_t i = 0; i < marker.colours.size(); ++i)
         if (marker.colours[i].name == hc.colour) idx = static_cast<int>(i);
       if (idx == kUnknownColour) {
-        std::string names;
-        for (const auto& c : marker.colours) names += (names.empty() ? "" : ", ") + c.name;
+        std::vector<std::string> names;
+        for (const auto& c : marker.colours) names.push_back(c.name);
         throw std::runtime_error("rig calibration, camera " + std::to_string(camera) +
                                  ": hue class '" + hc.colour + "' is not a colour of marker '" +
-                                 marker.name + "' (" + names + ")");
+                                 marker.name + "' (" + join(names) + ")");
       }
       out.push_back({idx, hc.hue_min_deg, hc.hue_max_deg});
     }
@@ -538,7 +508,7 @@ CameraBlobs detect(const Image& img, const DetectorParams& p,
     done = scan_interleaved(img, 1, 0, 0, 0, p, c);
 
   if (!done && c.flooded())
-    return fail("more than " + fmt(100.0 * p.max_bright_fraction, 1) +
+    return fail("more than " + fixed(100.0 * p.max_bright_fraction, 1) +
                 " % of the image is above threshold (saturated or flooded frame): no blobs");
   if (!done && c.capped())
     return fail("more than " + std::to_string(p.max_clusters) +
