@@ -1,13 +1,22 @@
-# mimic_add_plugin(<name> SOURCES <files>... [LIBRARIES <targets>...] [NO_INSTALL])
+# mimic_add_plugin(<name> SOURCES <files>... [LIBRARIES <targets>...] [ROLE <role>] [NO_INSTALL])
 #
 # Builds <name>.so, a MODULE library that the mimic loader can dlopen, against mimic::mimic. The
 # file name is the plugin name (no "lib" prefix): the loader looks for "<stage kind>.so" first, so
 # name a plugin after the stage kind it provides. In the mimic tree it lands in the build tree's
 # plugin folder; out of tree it lands in the caller's build folder and installs to
-# <prefix>/lib/mimic/plugins.
+# <prefix>/lib/mimic/plugins. ROLE ("sources", "detectors", "writers", ...) groups the plugin in
+# `mimic plugins`; in the mimic tree it defaults to the plugins/<role>/ folder.
 function(mimic_add_plugin name)
-  cmake_parse_arguments(ARG "NO_INSTALL" "" "SOURCES;LIBRARIES" ${ARGN})
+  cmake_parse_arguments(ARG "NO_INSTALL" "ROLE" "SOURCES;LIBRARIES" ${ARGN})
   add_library(${name} MODULE ${ARG_SOURCES})
+  get_filename_component(role_dir ${CMAKE_CURRENT_SOURCE_DIR} DIRECTORY)
+  get_filename_component(plugins_dir ${role_dir} DIRECTORY)
+  if(NOT ARG_ROLE AND DEFINED MIMIC_PLUGIN_OUTPUT_DIR AND plugins_dir MATCHES "/plugins$")
+    get_filename_component(ARG_ROLE ${role_dir} NAME)
+  endif()
+  if(ARG_ROLE)
+    target_compile_definitions(${name} PRIVATE MIMIC_PLUGIN_ROLE="${ARG_ROLE}")
+  endif()
   if(TARGET mimic)
     target_link_libraries(${name} PRIVATE mimic ${ARG_LIBRARIES})
   else()

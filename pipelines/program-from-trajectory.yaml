@@ -1,4 +1,4 @@
-# Pose CSV + I/O CSV -> robot program (issue 5 point 10). The command shape is a contract:
+# Pose CSV + I/O CSV -> robot program. The command shape is a contract:
 #   mimic run pipelines/program-from-trajectory.yaml --set source.path=POSES.csv \
 #     --set io.path=IO.csv --set writer.plugin=motoman_inform --set out.dir=DIR
 # writes the program files into DIR and the filtered trajectory as DIR/filtered.csv (the

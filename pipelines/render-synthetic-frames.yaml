@@ -1,4 +1,4 @@
-# Renders a synthetic demonstration to disk (issue 3): per-camera PNG sequences (raw Bayer RGGB by
+# Renders a synthetic demonstration to disk: per-camera PNG sequences (raw Bayer RGGB by
 # default), the true calibration and the true poses, i.e. a recording that track-files.yaml reads
 # back like one from real cameras:
 #

@@ -1,4 +1,4 @@
-# Tracking from recorded image files (issue 4 point 6). This command shape is a contract:
+# Tracking from recorded image files. This command shape is a contract:
 #
 #   mimic run pipelines/track-files.yaml --set source.paths=CAM0_GLOB,CAM1_GLOB \
 #     --set rig.calibration=CALIB.yaml --set out.path=POSES.csv [--set marker.file=MARKER.yaml]

@@ -8,7 +8,8 @@
 //    of x, y, z (mm) and Rx, Ry, Rz (deg: the components of the rotation vector of
 //    q_est * q_true^-1, the orientation error expressed in the world frame);
 //  - Table 5.6: Euclidean position error E = |M - M~| and shortest angle
-//    theta = 2 acos |<q_M, q_M~>| (deg): mean, max, standard deviation.
+//    theta = 2 acos |<q_M, q_M~>| (deg; computed as core's rotation_angle_between, which keeps
+//    small angles exact): mean, max, standard deviation.
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -16,9 +17,12 @@
 #include <cstring>
 #include <exception>
 #include <map>
+#include <numbers>
 #include <string>
 #include <vector>
 
+#include "mimic/geometry/quaternion_interp.hpp"
+#include "mimic/geometry/rotation.hpp"
 #include "poses_csv_format.hpp"
 
 namespace {
@@ -56,6 +60,86 @@ int usage() {
   return 2;
 }
 
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+
+struct Accuracy {
+  size_t true_frames = 0;
+  int matched = 0, ok = 0, gross = 0;
+  std::map<std::string, int> reasons;  // lost frames by the wording of their reason
+  Stats ax[6];                         // x, y, z (mm), Rx, Ry, Rz (deg)
+  Stats E, theta;                      // mm, deg
+};
+
+// Groups a lost reason by its wording, not its numbers.
+std::string reason_wording(std::string r) {
+  for (char& c : r)
+    if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') c = '#';
+  return r;
+}
+
+Accuracy compare(const std::vector<mimic::MarkerPose>& truth,
+                 const std::vector<mimic::MarkerPose>& poses, double gross_mm, double gross_deg) {
+  Accuracy acc;
+  acc.true_frames = truth.size();
+  std::map<int64_t, const mimic::MarkerPose*> by_frame;
+  for (const auto& t : truth) by_frame[t.frame] = &t;
+  for (const auto& p : poses) {
+    const auto it = by_frame.find(p.frame);
+    if (it == by_frame.end()) continue;
+    ++acc.matched;
+    if (p.status != mimic::PoseStatus::ok) {
+      ++acc.reasons[reason_wording(p.lost_reason)];
+      continue;
+    }
+    ++acc.ok;
+    const auto& t = *it->second;
+    const Eigen::Vector3d d = p.position_mm - t.position_mm;
+    // The orientation error in the world frame, q_est * q_true^-1, as a rotation vector.
+    const Eigen::Quaterniond qe = p.orientation.normalized() * t.orientation.normalized().inverse();
+    const Eigen::Vector3d rv = mimic::rotation_vector(qe) * kDegPerRad;
+    for (int k = 0; k < 3; ++k) {
+      acc.ax[k].v.push_back(d(k));
+      acc.ax[3 + k].v.push_back(rv(k));
+    }
+    const double e = d.norm();
+    const double a =
+        mimic::rotation_angle_between(p.orientation.normalized(), t.orientation.normalized()) *
+        kDegPerRad;
+    acc.E.v.push_back(e);
+    acc.theta.v.push_back(a);
+    if (e > gross_mm || a > gross_deg) ++acc.gross;
+  }
+  return acc;
+}
+
+void print_tables(Accuracy& acc, double gross_mm, double gross_deg) {
+  const int matched = acc.matched, ok = acc.ok;
+  std::printf("Pose estimation (thesis Table 5.4 form): %zu true frames, %d with a pose row\n",
+              acc.true_frames, matched);
+  std::printf("  complete pose: success %d (%.3f %%), failure (lost) %d (%.3f %%)\n", ok,
+              matched ? 100.0 * ok / matched : 0.0, matched - ok,
+              matched ? 100.0 * (matched - ok) / matched : 0.0);
+  std::printf("  gross errors (status ok, > %.0f mm or > %.0f deg): %d\n", gross_mm, gross_deg,
+              acc.gross);
+  for (const auto& [r, n] : acc.reasons) std::printf("  lost %5d  %s\n", n, r.c_str());
+  std::printf("\nMarker pose error (thesis Table 5.5 form; mm, deg)\n");
+  std::printf("  %-22s %8s %8s %8s %8s %8s %8s\n", "", "x", "y", "z", "Rx", "Ry", "Rz");
+  auto row = [&](const char* name, double (Stats::*f)() const) {
+    std::printf("  %-22s", name);
+    for (auto& s : acc.ax) std::printf(" %8.3f", (s.*f)());
+    std::printf("\n");
+  };
+  row("Mean Error", &Stats::mean);
+  row("Mean Absolute Error", &Stats::mae);
+  row("Max. Absolute Error", &Stats::max_abs);
+  row("Standard Deviation", &Stats::std);
+  std::printf("\nEuclidean position error E and shortest angle theta (thesis Table 5.6 form)\n");
+  std::printf("  %-22s %8s %8s\n", "", "E (mm)", "th (deg)");
+  std::printf("  %-22s %8.3f %8.3f\n", "Mean Error", acc.E.mean(), acc.theta.mean());
+  std::printf("  %-22s %8.3f %8.3f\n", "Max Error", acc.E.max(), acc.theta.max());
+  std::printf("  %-22s %8.3f %8.3f\n", "Std. Deviation", acc.E.std(), acc.theta.std());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -72,71 +156,8 @@ int main(int argc, char** argv) {
   try {
     const auto truth = mimic::poses_csv::read_poses_csv(argv[1]);
     const auto poses = mimic::poses_csv::read_poses_csv(argv[2]);
-    std::map<int64_t, const mimic::MarkerPose*> by_frame;
-    for (const auto& t : truth) by_frame[t.frame] = &t;
-    Stats ax[6], E, theta;
-    int matched = 0, ok = 0, gross = 0;
-    std::map<std::string, int> reasons;
-    double worst_e = 0, worst_a = 0;
-    for (const auto& p : poses) {
-      const auto it = by_frame.find(p.frame);
-      if (it == by_frame.end()) continue;
-      ++matched;
-      if (p.status != mimic::PoseStatus::ok) {
-        std::string r = p.lost_reason;
-        // Group by the reason's wording, not its numbers.
-        for (char& c : r)
-          if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') c = '#';
-        ++reasons[r];
-        continue;
-      }
-      ++ok;
-      const auto& t = *it->second;
-      const Eigen::Vector3d d = p.position_mm - t.position_mm;
-      Eigen::Quaterniond qe = p.orientation.normalized() * t.orientation.normalized().inverse();
-      if (qe.w() < 0) qe.coeffs() *= -1;
-      const Eigen::AngleAxisd aa(qe);
-      const Eigen::Vector3d rv = aa.axis() * aa.angle() * 180.0 / M_PI;
-      for (int k = 0; k < 3; ++k) {
-        ax[k].v.push_back(d(k));
-        ax[3 + k].v.push_back(rv(k));
-      }
-      const double e = d.norm();
-      const double a =
-          2.0 *
-          std::acos(
-              std::min(1.0, std::abs(p.orientation.normalized().dot(t.orientation.normalized())))) *
-          180.0 / M_PI;
-      E.v.push_back(e);
-      theta.v.push_back(a);
-      worst_e = std::max(worst_e, e);
-      worst_a = std::max(worst_a, a);
-      if (e > gross_mm || a > gross_deg) ++gross;
-    }
-    std::printf("Pose estimation (thesis Table 5.4 form): %zu true frames, %d with a pose row\n",
-                truth.size(), matched);
-    std::printf("  complete pose: success %d (%.3f %%), failure (lost) %d (%.3f %%)\n", ok,
-                matched ? 100.0 * ok / matched : 0.0, matched - ok,
-                matched ? 100.0 * (matched - ok) / matched : 0.0);
-    std::printf("  gross errors (status ok, > %.0f mm or > %.0f deg): %d\n", gross_mm, gross_deg,
-                gross);
-    for (const auto& [r, n] : reasons) std::printf("  lost %5d  %s\n", n, r.c_str());
-    std::printf("\nMarker pose error (thesis Table 5.5 form; mm, deg)\n");
-    std::printf("  %-22s %8s %8s %8s %8s %8s %8s\n", "", "x", "y", "z", "Rx", "Ry", "Rz");
-    auto row = [&](const char* name, double (Stats::*f)() const) {
-      std::printf("  %-22s", name);
-      for (auto& s : ax) std::printf(" %8.3f", (s.*f)());
-      std::printf("\n");
-    };
-    row("Mean Error", &Stats::mean);
-    row("Mean Absolute Error", &Stats::mae);
-    row("Max. Absolute Error", &Stats::max_abs);
-    row("Standard Deviation", &Stats::std);
-    std::printf("\nEuclidean position error E and shortest angle theta (thesis Table 5.6 form)\n");
-    std::printf("  %-22s %8s %8s\n", "", "E (mm)", "th (deg)");
-    std::printf("  %-22s %8.3f %8.3f\n", "Mean Error", E.mean(), theta.mean());
-    std::printf("  %-22s %8.3f %8.3f\n", "Max Error", E.max(), theta.max());
-    std::printf("  %-22s %8.3f %8.3f\n", "Std. Deviation", E.std(), theta.std());
+    Accuracy acc = compare(truth, poses, gross_mm, gross_deg);
+    print_tables(acc, gross_mm, gross_deg);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mimic-accuracy: %s\n", e.what());

@@ -1,8 +1,10 @@
 // The `mimic` command: run, validate, plugins, describe.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <mimic/pipeline.hpp>
 #include <mimic/plugin.hpp>
 #include <mimic/registry.hpp>
@@ -137,6 +139,24 @@ int cmd_describe(const Args& a) {
   return kExitInvalid;
 }
 
+// The plugins grouped by role, in the order a pipeline runs through them; roles not in that list
+// follow in alphabetical order.
+std::vector<std::pair<std::string, std::vector<const mimic::LoadedPlugin*>>> plugins_by_role(
+    const std::vector<mimic::LoadedPlugin>& loaded) {
+  static const std::vector<std::string> kOrder = {"sources", "detectors",   "matchers",
+                                                  "pose",    "trajectory",  "writers",
+                                                  "sinks",   "calibration", "examples"};
+  auto rank = [](const std::string& role) {
+    auto it = std::find(kOrder.begin(), kOrder.end(), role);
+    return static_cast<size_t>(it - kOrder.begin());
+  };
+  std::map<std::pair<size_t, std::string>, std::vector<const mimic::LoadedPlugin*>> groups;
+  for (const auto& p : loaded) groups[{rank(p.role), p.role}].push_back(&p);
+  std::vector<std::pair<std::string, std::vector<const mimic::LoadedPlugin*>>> out;
+  for (auto& [key, plugins] : groups) out.emplace_back(key.second, std::move(plugins));
+  return out;
+}
+
 int cmd_plugins(const Args& a) {
   mimic::Registry registry(a.plugin_dirs);
   registry.load_all();
@@ -147,16 +167,20 @@ int cmd_plugins(const Args& a) {
   }
   std::cout << "search path:";
   for (const auto& d : registry.search_path()) std::cout << " " << d.string();
-  std::cout << "\n\n";
-  for (const auto& p : registry.loaded()) {
-    std::cout << p.name << " — " << p.doc << "\n  " << p.file << "\n";
-    for (const auto& s : p.stages)
-      std::cout << "    " << std::left << std::setw(24) << s << registry.find_stage(s)->spec.doc()
-                << "\n";
-    for (const auto& r : p.resources)
-      std::cout << "    " << std::left << std::setw(24) << r << "(resource) "
-                << registry.find_resource(r)->spec.doc() << "\n";
+  std::cout << "\n";
+  for (const auto& [role, plugins] : plugins_by_role(registry.loaded())) {
+    std::cout << "\n" << role << "\n";
+    for (const auto* p : plugins) {
+      std::cout << "  " << p->name << " — " << p->doc << "\n    " << p->file << "\n";
+      for (const auto& s : p->stages)
+        std::cout << "      " << std::left << std::setw(24) << s
+                  << registry.find_stage(s)->spec.doc() << "\n";
+      for (const auto& r : p->resources)
+        std::cout << "      " << std::left << std::setw(24) << r << "(resource) "
+                  << registry.find_resource(r)->spec.doc() << "\n";
+    }
   }
+  std::cout << "\n";
   std::cout << "built in: resource kinds";
   for (const auto& r : registry.resource_names())
     if (registry.find_resource(r)->plugin_file.rfind("libmimic", 0) == 0) std::cout << " " << r;

@@ -87,11 +87,16 @@ void StageHarness::resource(const std::string& name, const std::string& kind,
   Params fields = detail::convert_params(f->spec, raw, {"<harness>", 0, 0},
                                          "resource '" + name + "'", {}, {}, d);
   if (!d.ok()) throw ValidationError(d);
-  resources_.add(name, f->load(fields));
+  resources_.add(name, kind, f->load(fields));
 }
 
 void StageHarness::resource(const std::string& name, std::shared_ptr<const void> value) {
-  resources_.add(name, std::move(value));
+  resources_.add(name, std::string(), std::move(value));
+}
+
+void StageHarness::resource_of_kind(const std::string& name, const std::string& kind,
+                                    std::shared_ptr<const void> value) {
+  resources_.add(name, kind, std::move(value));
 }
 
 Stage& StageHarness::stage() {

@@ -1,4 +1,4 @@
-// Marker model file (issue 3 point 1; thesis §4.3.1.1 and Table 4.3). See marker_model.hpp.
+// Marker model file (thesis §4.3.1.1 and Table 4.3). See marker_model.hpp.
 #include "mimic/marker_model.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -187,7 +187,7 @@ MarkerModel read_marker_model(const std::filesystem::path& file) {
 
 void register_marker_model_resource(Registrar& registrar) {
   ResourceFactory f;
-  f.spec.kind("marker_model")
+  f.spec.kind(std::string(ResourceTraits<MarkerModel>::kind))
       .doc("luminous marker: LED positions, colours, neighbours and colour set (thesis §4.3.1.1)");
   f.spec.required("file", ParamType::path).doc("the marker YAML file (pipelines/markers/)");
   f.load = [](const Params& p) -> std::shared_ptr<const void> {

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <sstream>
 
 #include "mimic/registry.hpp"
@@ -87,199 +88,215 @@ std::string resolve(const std::string& value, const fs::path& base) {
   return (base / p).lexically_normal().string();
 }
 
+using ResourceKinds = std::map<std::string, std::string>;
+
+void report_unknown_keys(const ParamListSpec& spec, const RawValues& given,
+                         const std::string& owner, const std::vector<std::string>& reserved,
+                         Diagnostics& diag) {
+  std::vector<std::string> names;
+  for (const auto& p : spec.params()) names.push_back(p.name);
+  for (const auto& [key, raw] : given) {
+    if (spec.find_param(key)) continue;
+    auto& d = diag.error(raw.key_loc, "unknown parameter '" + key + "' for " + owner);
+    auto close = closest_names(key, names);
+    if (!close.empty()) d.message += "; did you mean '" + close.front() + "'?";
+    std::vector<std::string> all = reserved;
+    all.insert(all.end(), names.begin(), names.end());
+    d.notes.push_back("expected one of: " + (all.empty() ? std::string("(none)") : join(all)));
+  }
+}
+
+// A parameter that was not given: its default, or an error when it is required. A resource
+// reference defaults to the resource named like the parameter; say so if that is absent.
+std::optional<ParamValue> default_of(const ParamSpec& p, const SourceLoc& owner_loc,
+                                     const std::string& owner, const ResourceKinds& kinds,
+                                     Diagnostics& diag) {
+  if (p.required) {
+    diag.error(owner_loc, owner + " needs parameter '" + p.name + "' (" + to_string(p.type) +
+                              (p.unit.empty() ? "" : ", " + p.unit) + ")")
+        .notes.push_back(p.doc.empty() ? "it has no default" : p.name + ": " + p.doc);
+    return std::nullopt;
+  }
+  if (p.type == ParamType::resource) {
+    const std::string& name = std::get<std::string>(p.default_value);
+    auto it = kinds.find(name);
+    if (it == kinds.end()) {
+      diag.error(owner_loc, owner + " needs a resource of kind '" + p.resource_kind +
+                                "' (parameter '" + p.name + "', default '" + name +
+                                "'), but the pipeline declares no resource '" + name + "'")
+          .notes.push_back("declare it under 'resources:', e.g. " + name +
+                           ": {kind: " + p.resource_kind + ", ...}");
+    } else if (it->second != p.resource_kind) {
+      diag.error(owner_loc, owner + ": parameter '" + p.name + "' defaults to resource '" + name +
+                                "', which is a '" + it->second + "', not a '" + p.resource_kind +
+                                "'");
+    }
+  }
+  return p.default_value;
+}
+
+// One given value converted to its declared type; nullopt (with an error in `diag`) when it does
+// not convert or is out of range.
+class ValueConverter {
+ public:
+  ValueConverter(const ParamSpec& p, const RawValue& raw, const std::string& owner,
+                 const ResourceKinds& kinds, Diagnostics& diag)
+      : p_(p), raw_(raw), n_(raw.node), owner_(owner), kinds_(kinds), diag_(diag) {}
+
+  std::optional<ParamValue> convert() {
+    switch (p_.type) {
+      case ParamType::boolean:
+        return boolean();
+      case ParamType::integer:
+        return integer();
+      case ParamType::real:
+        return real();
+      case ParamType::string:
+      case ParamType::path:
+        return text();
+      case ParamType::choice:
+        return choice();
+      case ParamType::string_list:
+      case ParamType::path_list:
+        return texts();
+      case ParamType::real_list:
+        return reals();
+      case ParamType::resource:
+        return resource();
+    }
+    return std::nullopt;
+  }
+
+ private:
+  std::string param() const { return "parameter '" + p_.name + "' of " + owner_; }
+  std::nullopt_t bad(const std::string& expected) {
+    diag_.error(raw_.loc, param() + ": expected " + expected + ", got " + quoted(n_));
+    return std::nullopt;
+  }
+  std::string with_unit(const std::string& what) const {
+    return what + (p_.unit.empty() ? std::string() : " (" + p_.unit + ")");
+  }
+  std::nullopt_t out_of_range() {
+    diag_.error(raw_.loc, param() + " must be " + range_text(p_) + ", got " + n_.Scalar());
+    return std::nullopt;
+  }
+
+  std::optional<ParamValue> boolean() {
+    bool b = false;
+    if (!n_.IsScalar() || !YAML::convert<bool>::decode(n_, b)) return bad("true or false");
+    return b;
+  }
+  std::optional<ParamValue> integer() {
+    int64_t i = 0;
+    if (!n_.IsScalar() || !parse_int(n_.Scalar(), i)) return bad(with_unit("an integer"));
+    if (!in_range(p_, double(i))) return out_of_range();
+    return i;
+  }
+  std::optional<ParamValue> real() {
+    double d = 0;
+    if (!n_.IsScalar() || !parse_real(n_.Scalar(), d))
+      return bad(with_unit("a finite real number"));
+    if (!in_range(p_, d)) return out_of_range();
+    return d;
+  }
+  std::optional<ParamValue> text() {
+    const bool path = p_.type == ParamType::path;
+    if (!n_.IsScalar()) return bad(path ? "a path" : "a string");
+    return path ? resolve(n_.Scalar(), raw_.base_dir) : n_.Scalar();
+  }
+  std::optional<ParamValue> choice() {
+    if (n_.IsScalar() &&
+        std::find(p_.choices.begin(), p_.choices.end(), n_.Scalar()) != p_.choices.end())
+      return n_.Scalar();
+    auto& d = diag_.error(
+        raw_.loc, param() + ": expected one of " + join(p_.choices, " | ") + ", got " + quoted(n_));
+    if (n_.IsScalar()) {
+      auto close = closest_names(n_.Scalar(), p_.choices, 1);
+      if (!close.empty()) d.notes.push_back("did you mean '" + close.front() + "'?");
+    }
+    return std::nullopt;
+  }
+  std::optional<ParamValue> texts() {
+    const bool paths = p_.type == ParamType::path_list;
+    if (!n_.IsSequence() && !n_.IsScalar())
+      return bad("a list of " + std::string(paths ? "paths" : "strings"));
+    std::vector<std::string> v;
+    bool ok = true;
+    for (const auto& item : list_items(n_)) {
+      if (!item.IsScalar()) {
+        diag_.error(loc_of(item, raw_.loc.file), param() + ": every element must be a plain value");
+        ok = false;
+        continue;
+      }
+      v.push_back(paths ? resolve(item.Scalar(), raw_.base_dir) : item.Scalar());
+    }
+    if (!ok) return std::nullopt;
+    return v;
+  }
+  std::optional<ParamValue> reals() {
+    if (!n_.IsSequence() && !n_.IsScalar()) return bad("a list of real numbers");
+    std::vector<double> v;
+    bool ok = true;
+    for (const auto& item : list_items(n_)) {
+      double d = 0;
+      SourceLoc at = item.Mark().is_null() ? raw_.loc : loc_of(item, raw_.loc.file);
+      if (!item.IsScalar() || !parse_real(item.Scalar(), d)) {
+        diag_.error(at, param() + ": expected a real number in the list, got " + quoted(item));
+        ok = false;
+      } else if (!in_range(p_, d)) {
+        diag_.error(
+            at, param() + ": every element must be " + range_text(p_) + ", got " + item.Scalar());
+        ok = false;
+      }
+      v.push_back(d);
+    }
+    if (!ok) return std::nullopt;
+    return v;
+  }
+  std::optional<ParamValue> resource() {
+    if (!n_.IsScalar()) return bad("the name of a resource");
+    auto it = kinds_.find(n_.Scalar());
+    if (it == kinds_.end()) {
+      std::vector<std::string> known;
+      for (const auto& [name, kind] : kinds_)
+        if (kind == p_.resource_kind) known.push_back(name);
+      auto& d = diag_.error(raw_.loc, param() + ": unknown resource '" + n_.Scalar() + "'");
+      d.notes.push_back(known.empty()
+                            ? "the pipeline declares no resource of kind '" + p_.resource_kind + "'"
+                            : "resources of kind '" + p_.resource_kind + "': " + join(known));
+      return std::nullopt;
+    }
+    if (it->second != p_.resource_kind) {
+      diag_.error(raw_.loc, param() + ": resource '" + n_.Scalar() + "' is a '" + it->second +
+                                "', expected a '" + p_.resource_kind + "'");
+      return std::nullopt;
+    }
+    return n_.Scalar();
+  }
+
+  const ParamSpec& p_;
+  const RawValue& raw_;
+  const YAML::Node& n_;
+  const std::string& owner_;
+  const ResourceKinds& kinds_;
+  Diagnostics& diag_;
+};
+
 }  // namespace
 
 Params convert_params(const ParamListSpec& spec, const RawValues& given, const SourceLoc& owner_loc,
-                      const std::string& owner,
-                      const std::map<std::string, std::string>& resource_kinds,
+                      const std::string& owner, const ResourceKinds& resource_kinds,
                       const std::vector<std::string>& reserved, Diagnostics& diag) {
+  report_unknown_keys(spec, given, owner, reserved, diag);
   Params out;
-  std::vector<std::string> names;
-  for (const auto& p : spec.params()) names.push_back(p.name);
-
-  for (const auto& [key, raw] : given) {
-    if (!spec.find_param(key)) {
-      auto& d = diag.error(raw.key_loc, "unknown parameter '" + key + "' for " + owner);
-      auto close = closest_names(key, names);
-      if (!close.empty()) d.message += "; did you mean '" + close.front() + "'?";
-      std::vector<std::string> all = reserved;
-      all.insert(all.end(), names.begin(), names.end());
-      d.notes.push_back("expected one of: " + (all.empty() ? std::string("(none)") : join(all)));
-    }
-  }
-
   for (const auto& p : spec.params()) {
     const RawValue* raw = nullptr;
     for (const auto& [key, value] : given)
       if (key == p.name) raw = &value;  // a later entry (an override) wins
-    if (!raw) {
-      if (p.required) {
-        diag.error(owner_loc, owner + " needs parameter '" + p.name + "' (" + to_string(p.type) +
-                                  (p.unit.empty() ? "" : ", " + p.unit) + ")")
-            .notes.push_back(p.doc.empty() ? "it has no default" : p.name + ": " + p.doc);
-        continue;
-      }
-      ParamValue v = p.default_value;
-      // A resource reference defaults to the resource named like the parameter; say so if absent.
-      if (p.type == ParamType::resource) {
-        const std::string& name = std::get<std::string>(v);
-        auto it = resource_kinds.find(name);
-        if (it == resource_kinds.end()) {
-          diag.error(owner_loc, owner + " needs a resource of kind '" + p.resource_kind +
-                                    "' (parameter '" + p.name + "', default '" + name +
-                                    "'), but the pipeline declares no resource '" + name + "'")
-              .notes.push_back("declare it under 'resources:', e.g. " + name +
-                               ": {kind: " + p.resource_kind + ", ...}");
-        } else if (it->second != p.resource_kind) {
-          diag.error(owner_loc, owner + ": parameter '" + p.name + "' defaults to resource '" +
-                                    name + "', which is a '" + it->second + "', not a '" +
-                                    p.resource_kind + "'");
-        }
-      }
-      out.set(p.name, std::move(v));
-      continue;
-    }
-
-    const YAML::Node& n = raw->node;
-    auto bad = [&](const std::string& expected) {
-      diag.error(raw->loc, "parameter '" + p.name + "' of " + owner + ": expected " + expected +
-                               ", got " + quoted(n));
-    };
-    switch (p.type) {
-      case ParamType::boolean: {
-        bool b = false;
-        if (!n.IsScalar() || !YAML::convert<bool>::decode(n, b)) {
-          bad("true or false");
-          break;
-        }
-        out.set(p.name, b);
-        break;
-      }
-      case ParamType::integer: {
-        int64_t i = 0;
-        if (!n.IsScalar() || !parse_int(n.Scalar(), i)) {
-          bad("an integer" + (p.unit.empty() ? std::string() : " (" + p.unit + ")"));
-          break;
-        }
-        if (!in_range(p, double(i))) {
-          diag.error(raw->loc, "parameter '" + p.name + "' of " + owner + " must be " +
-                                   range_text(p) + ", got " + n.Scalar());
-          break;
-        }
-        out.set(p.name, i);
-        break;
-      }
-      case ParamType::real: {
-        double d = 0;
-        if (!n.IsScalar() || !parse_real(n.Scalar(), d)) {
-          bad("a finite real number" + (p.unit.empty() ? std::string() : " (" + p.unit + ")"));
-          break;
-        }
-        if (!in_range(p, d)) {
-          diag.error(raw->loc, "parameter '" + p.name + "' of " + owner + " must be " +
-                                   range_text(p) + ", got " + n.Scalar());
-          break;
-        }
-        out.set(p.name, d);
-        break;
-      }
-      case ParamType::string:
-      case ParamType::path: {
-        if (!n.IsScalar()) {
-          bad(p.type == ParamType::path ? "a path" : "a string");
-          break;
-        }
-        out.set(p.name,
-                p.type == ParamType::path ? resolve(n.Scalar(), raw->base_dir) : n.Scalar());
-        break;
-      }
-      case ParamType::choice: {
-        if (!n.IsScalar() ||
-            std::find(p.choices.begin(), p.choices.end(), n.Scalar()) == p.choices.end()) {
-          auto& d =
-              diag.error(raw->loc, "parameter '" + p.name + "' of " + owner + ": expected one of " +
-                                       join(p.choices, " | ") + ", got " + quoted(n));
-          if (n.IsScalar()) {
-            auto close = closest_names(n.Scalar(), p.choices, 1);
-            if (!close.empty()) d.notes.push_back("did you mean '" + close.front() + "'?");
-          }
-          break;
-        }
-        out.set(p.name, n.Scalar());
-        break;
-      }
-      case ParamType::string_list:
-      case ParamType::path_list: {
-        if (!n.IsSequence() && !n.IsScalar()) {
-          bad("a list of " + std::string(p.type == ParamType::path_list ? "paths" : "strings"));
-          break;
-        }
-        std::vector<std::string> v;
-        bool ok = true;
-        for (const auto& item : list_items(n)) {
-          if (!item.IsScalar()) {
-            diag.error(loc_of(item, raw->loc.file), "parameter '" + p.name + "' of " + owner +
-                                                        ": every element must be a plain value");
-            ok = false;
-            continue;
-          }
-          v.push_back(p.type == ParamType::path_list ? resolve(item.Scalar(), raw->base_dir)
-                                                     : item.Scalar());
-        }
-        if (ok) out.set(p.name, std::move(v));
-        break;
-      }
-      case ParamType::real_list: {
-        if (!n.IsSequence() && !n.IsScalar()) {
-          bad("a list of real numbers");
-          break;
-        }
-        std::vector<double> v;
-        bool ok = true;
-        for (const auto& item : list_items(n)) {
-          double d = 0;
-          SourceLoc at = item.Mark().is_null() ? raw->loc : loc_of(item, raw->loc.file);
-          if (!item.IsScalar() || !parse_real(item.Scalar(), d)) {
-            diag.error(at, "parameter '" + p.name + "' of " + owner +
-                               ": expected a real number in the list, got " + quoted(item));
-            ok = false;
-          } else if (!in_range(p, d)) {
-            diag.error(at, "parameter '" + p.name + "' of " + owner + ": every element must be " +
-                               range_text(p) + ", got " + item.Scalar());
-            ok = false;
-          }
-          v.push_back(d);
-        }
-        if (ok) out.set(p.name, std::move(v));
-        break;
-      }
-      case ParamType::resource: {
-        if (!n.IsScalar()) {
-          bad("the name of a resource");
-          break;
-        }
-        auto it = resource_kinds.find(n.Scalar());
-        if (it == resource_kinds.end()) {
-          std::vector<std::string> known;
-          for (const auto& [name, kind] : resource_kinds)
-            if (kind == p.resource_kind) known.push_back(name);
-          auto& d = diag.error(raw->loc, "parameter '" + p.name + "' of " + owner +
-                                             ": unknown resource '" + n.Scalar() + "'");
-          d.notes.push_back(
-              known.empty() ? "the pipeline declares no resource of kind '" + p.resource_kind + "'"
-                            : "resources of kind '" + p.resource_kind + "': " + join(known));
-          break;
-        }
-        if (it->second != p.resource_kind) {
-          diag.error(raw->loc, "parameter '" + p.name + "' of " + owner + ": resource '" +
-                                   n.Scalar() + "' is a '" + it->second + "', expected a '" +
-                                   p.resource_kind + "'");
-          break;
-        }
-        out.set(p.name, n.Scalar());
-        break;
-      }
-    }
+    std::optional<ParamValue> v =
+        raw ? ValueConverter(p, *raw, owner, resource_kinds, diag).convert()
+            : default_of(p, owner_loc, owner, resource_kinds, diag);
+    if (v) out.set(p.name, std::move(*v));
   }
   return out;
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -311,137 +312,146 @@ class Loader {
   void build_stages(Pipeline& pipeline) {
     std::vector<std::string> stage_names;
     for (auto& s : stages_) stage_names.push_back(s.name);
-
     std::vector<PipelineStage> built;
-    for (auto& s : stages_) {
-      PipelineStage ps;
-      ps.name = s.name;
-      ps.kind = s.kind;
-      ps.loc = s.loc;
-      ps.queue_capacity = static_cast<int>(s.queue);
-      ps.policy = s.policy == "drop_oldest" ? SourcePolicy::drop_oldest : SourcePolicy::block;
-      if (s.has_kind) {
-        ps.factory = registry_.require_stage(s.kind);
-        if (!ps.factory) {
-          auto& d =
-              diag_.error(s.kind_loc, "stage '" + s.name + "': unknown stage kind '" + s.kind +
-                                          "'" + did_you_mean(s.kind, registry_.stage_names()));
-          std::string searched;
-          for (const auto& dir : registry_.search_path())
-            searched += (searched.empty() ? "" : ", ") + dir.string();
-          d.notes.push_back("searched: " + searched);
-          for (const auto& r : registry_.refused()) d.notes.push_back("refused: " + r.reason);
-        }
-      }
-      if (ps.factory) {
-        const StageSpec& spec = ps.factory->spec;
-        const std::string owner = "stage '" + s.name + "' (" + s.kind + ")";
-        ps.params = detail::convert_params(spec, s.values, s.loc, owner, kinds_, kStageKeys, diag_);
-        if (s.has_policy && spec.role != StageRole::source)
-          diag_.error(s.policy_loc, owner + ": 'policy' applies to sources only");
-        if (spec.role == StageRole::source && !s.input_refs.empty())
-          diag_.error(s.input_refs.front().port_loc, owner + " is a source and has no inputs");
-      }
-      built.push_back(std::move(ps));
-    }
-
+    for (auto& s : stages_) built.push_back(declare_stage(s));
     // Connections, now that every stage's kind is known.
     for (size_t i = 0; i < stages_.size(); ++i) {
       auto& ps = built[i];
       if (!ps.factory || ps.factory->spec.role == StageRole::source) continue;
-      const StageSpec& spec = ps.factory->spec;
-      const std::string owner = "stage '" + ps.name + "' (" + ps.kind + ")";
       std::set<std::string> connected;
       for (const auto& ref : stages_[i].input_refs) {
-        const std::string& port = ref.port;
-        const std::string& text = ref.from;
-        const SourceLoc& loc = ref.loc;
-        int in_index = spec.input_index(port);
-        if (in_index < 0) {
-          std::vector<std::string> ports;
-          for (const auto& p : spec.inputs()) ports.push_back(p.name);
-          diag_
-              .error(ref.port_loc,
-                     owner + " has no input '" + port + "'" + did_you_mean(port, ports))
-              .notes.push_back("inputs of " + ps.kind + ": " +
-                               (ports.empty() ? std::string("(none)") : join(ports)));
-          continue;
-        }
-        connected.insert(port);
-        const std::string& want = spec.inputs()[in_index].type;
-        auto dot = text.find('.');
-        std::string from = text.substr(0, dot);
-        std::string from_port = dot == std::string::npos ? "" : text.substr(dot + 1);
-        auto it = std::find(stage_names.begin(), stage_names.end(), from);
-        if (it == stage_names.end()) {
-          diag_.error(loc, owner + ": input '" + port + "' names unknown stage '" + from + "'" +
-                               did_you_mean(from, stage_names));
-          continue;
-        }
-        size_t from_i = it - stage_names.begin();
-        if (!built[from_i].factory) continue;
-        const StageSpec& from_spec = built[from_i].factory->spec;
-        int out_index = -1;
-        if (from_port.empty()) {
-          std::vector<int> matching;
-          for (size_t o = 0; o < from_spec.outputs().size(); ++o)
-            if (from_spec.outputs()[o].type == want) matching.push_back(static_cast<int>(o));
-          if (matching.size() != 1) {
-            diag_
-                .error(loc, owner + ": input '" + port + "' names stage '" + from + "' but " +
-                                (matching.empty() ? "none" : "several") +
-                                " of its outputs carry '" + want + "'; write " + from + ".PORT")
-                .notes.push_back("outputs of " + from + ": " + port_list(from_spec));
-            continue;
-          }
-          out_index = matching.front();
-        } else {
-          out_index = from_spec.output_index(from_port);
-          if (out_index < 0) {
-            std::vector<std::string> ports;
-            for (const auto& p : from_spec.outputs()) ports.push_back(p.name);
-            diag_
-                .error(loc, owner + ": stage '" + from + "' (" + built[from_i].kind +
-                                ") has no output '" + from_port + "'" +
-                                did_you_mean(from_port, ports))
-                .notes.push_back("outputs of " + from + ": " + port_list(from_spec));
-            continue;
-          }
-        }
-        const PortSpec& out_port = from_spec.outputs()[out_index];
-        if (out_port.type != want) {
-          diag_.error(loc, "packet-type mismatch: " + from + "." + out_port.name + " carries '" +
-                               out_port.type + "' but input '" + port + "' of " + owner +
-                               " expects '" + want + "'");
-          continue;
-        }
-        Connection c;
-        c.port = port;
-        c.port_index = in_index;
-        c.from_stage = from;
-        c.from_port = out_port.name;
-        c.from_stage_index = static_cast<int>(from_i);
-        c.from_port_index = out_index;
-        c.loc = loc;
-        ps.inputs.push_back(c);
+        if (ps.factory->spec.input_index(ref.port) >= 0) connected.insert(ref.port);
+        if (auto c = connect(ps, ref, built, stage_names)) ps.inputs.push_back(*c);
       }
-      for (const auto& p : spec.inputs()) {
-        if (p.optional || connected.count(p.name)) continue;
-        auto& d = diag_.error(ps.loc,
-                              owner + ": input '" + p.name + "' (" + p.type + ") is not connected");
-        std::vector<std::string> offers;
-        for (const auto& other : built)
-          if (other.factory)
-            for (const auto& o : other.factory->spec.outputs())
-              if (o.type == p.type) offers.push_back(other.name + "." + o.name);
-        d.notes.push_back(offers.empty() ? "no stage in this pipeline emits '" + p.type + "'"
-                                         : "add inputs: {" + p.name + ": " + offers.front() +
-                                               "} (candidates: " + join(offers) + ")");
-      }
+      report_unconnected(ps, connected, built);
     }
-
     topological_order(built);
     pipeline.stages = std::move(built);
+  }
+
+  // The stage with its kind's factory and converted parameters (errors go to diag_).
+  PipelineStage declare_stage(const RawEntry& s) {
+    PipelineStage ps;
+    ps.name = s.name;
+    ps.kind = s.kind;
+    ps.loc = s.loc;
+    ps.queue_capacity = static_cast<int>(s.queue);
+    ps.policy = s.policy == "drop_oldest" ? SourcePolicy::drop_oldest : SourcePolicy::block;
+    if (s.has_kind) {
+      ps.factory = registry_.require_stage(s.kind);
+      if (!ps.factory) {
+        auto& d = diag_.error(s.kind_loc, "stage '" + s.name + "': unknown stage kind '" + s.kind +
+                                              "'" + did_you_mean(s.kind, registry_.stage_names()));
+        std::vector<std::string> searched;
+        for (const auto& dir : registry_.search_path()) searched.push_back(dir.string());
+        d.notes.push_back("searched: " + join(searched));
+        for (const auto& r : registry_.refused()) d.notes.push_back("refused: " + r.reason);
+      }
+    }
+    if (ps.factory) {
+      const StageSpec& spec = ps.factory->spec;
+      const std::string owner = "stage '" + s.name + "' (" + s.kind + ")";
+      ps.params = detail::convert_params(spec, s.values, s.loc, owner, kinds_, kStageKeys, diag_);
+      if (s.has_policy && spec.role != StageRole::source)
+        diag_.error(s.policy_loc, owner + ": 'policy' applies to sources only");
+      if (spec.role == StageRole::source && !s.input_refs.empty())
+        diag_.error(s.input_refs.front().port_loc, owner + " is a source and has no inputs");
+    }
+    return ps;
+  }
+
+  // The output port `text` (STAGE or STAGE.PORT) names for input ref.port of ps, when it exists
+  // and carries the input's packet type.
+  std::optional<Connection> connect(const PipelineStage& ps, const RawEntry::InputRef& ref,
+                                    const std::vector<PipelineStage>& built,
+                                    const std::vector<std::string>& stage_names) {
+    const StageSpec& spec = ps.factory->spec;
+    const std::string owner = "stage '" + ps.name + "' (" + ps.kind + ")";
+    const std::string& port = ref.port;
+    const SourceLoc& loc = ref.loc;
+    const int in_index = spec.input_index(port);
+    if (in_index < 0) {
+      std::vector<std::string> ports;
+      for (const auto& p : spec.inputs()) ports.push_back(p.name);
+      diag_.error(ref.port_loc, owner + " has no input '" + port + "'" + did_you_mean(port, ports))
+          .notes.push_back("inputs of " + ps.kind + ": " +
+                           (ports.empty() ? std::string("(none)") : join(ports)));
+      return std::nullopt;
+    }
+    const std::string& want = spec.inputs()[in_index].type;
+    const auto dot = ref.from.find('.');
+    const std::string from = ref.from.substr(0, dot);
+    const std::string from_port = dot == std::string::npos ? "" : ref.from.substr(dot + 1);
+    auto it = std::find(stage_names.begin(), stage_names.end(), from);
+    if (it == stage_names.end()) {
+      diag_.error(loc, owner + ": input '" + port + "' names unknown stage '" + from + "'" +
+                           did_you_mean(from, stage_names));
+      return std::nullopt;
+    }
+    const size_t from_i = it - stage_names.begin();
+    if (!built[from_i].factory) return std::nullopt;
+    const StageSpec& from_spec = built[from_i].factory->spec;
+    int out_index = -1;
+    if (from_port.empty()) {
+      std::vector<int> matching;
+      for (size_t o = 0; o < from_spec.outputs().size(); ++o)
+        if (from_spec.outputs()[o].type == want) matching.push_back(static_cast<int>(o));
+      if (matching.size() != 1) {
+        diag_
+            .error(loc, owner + ": input '" + port + "' names stage '" + from + "' but " +
+                            (matching.empty() ? "none" : "several") + " of its outputs carry '" +
+                            want + "'; write " + from + ".PORT")
+            .notes.push_back("outputs of " + from + ": " + port_list(from_spec));
+        return std::nullopt;
+      }
+      out_index = matching.front();
+    } else {
+      out_index = from_spec.output_index(from_port);
+      if (out_index < 0) {
+        std::vector<std::string> ports;
+        for (const auto& p : from_spec.outputs()) ports.push_back(p.name);
+        diag_
+            .error(loc, owner + ": stage '" + from + "' (" + built[from_i].kind +
+                            ") has no output '" + from_port + "'" + did_you_mean(from_port, ports))
+            .notes.push_back("outputs of " + from + ": " + port_list(from_spec));
+        return std::nullopt;
+      }
+    }
+    const PortSpec& out_port = from_spec.outputs()[out_index];
+    if (out_port.type != want) {
+      diag_.error(loc, "packet-type mismatch: " + from + "." + out_port.name + " carries '" +
+                           out_port.type + "' but input '" + port + "' of " + owner + " expects '" +
+                           want + "'");
+      return std::nullopt;
+    }
+    Connection c;
+    c.port = port;
+    c.port_index = in_index;
+    c.from_stage = from;
+    c.from_port = out_port.name;
+    c.from_stage_index = static_cast<int>(from_i);
+    c.from_port_index = out_index;
+    c.loc = loc;
+    return c;
+  }
+
+  // Every required input of ps that no ref connected, with the outputs that could feed it.
+  void report_unconnected(const PipelineStage& ps, const std::set<std::string>& connected,
+                          const std::vector<PipelineStage>& built) {
+    const std::string owner = "stage '" + ps.name + "' (" + ps.kind + ")";
+    for (const auto& p : ps.factory->spec.inputs()) {
+      if (p.optional || connected.count(p.name)) continue;
+      auto& d =
+          diag_.error(ps.loc, owner + ": input '" + p.name + "' (" + p.type + ") is not connected");
+      std::vector<std::string> offers;
+      for (const auto& other : built)
+        if (other.factory)
+          for (const auto& o : other.factory->spec.outputs())
+            if (o.type == p.type) offers.push_back(other.name + "." + o.name);
+      d.notes.push_back(offers.empty() ? "no stage in this pipeline emits '" + p.type + "'"
+                                       : "add inputs: {" + p.name + ": " + offers.front() +
+                                             "} (candidates: " + join(offers) + ")");
+    }
   }
 
   static std::string port_list(const StageSpec& spec) {

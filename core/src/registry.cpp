@@ -196,7 +196,8 @@ bool Registry::load_file(const fs::path& path) {
                     entry->doc ? entry->doc : "",
                     entry->compiler ? entry->compiler : "",
                     {},
-                    {}};
+                    {},
+                    entry->role && *entry->role ? entry->role : "other"};
   for (auto& s : c.stages) {
     s.plugin_file = name;
     info.stages.push_back(s.spec.name());

@@ -1,4 +1,4 @@
-// Rig calibration file (issue 3 point 2): OpenCV cv::FileStorage YAML so that any OpenCV user can
+// Rig calibration file: OpenCV cv::FileStorage YAML so that any OpenCV user can
 // read and write it. See rig_calibration.hpp for the keys.
 #include "mimic/rig_calibration.hpp"
 
@@ -217,10 +217,10 @@ void write_rig_calibration(const RigCalibration& rig, const std::filesystem::pat
 
 void register_rig_calibration_resource(Registrar& registrar) {
   ResourceFactory f;
-  f.spec.kind("rig_calibration")
+  f.spec.kind(std::string(ResourceTraits<RigCalibration>::kind))
       .doc(
           "camera intrinsics, distortion and poses in the robot base frame (OpenCV FileStorage "
-          "YAML, issue 3)");
+          "YAML)");
   f.spec.required("calibration", ParamType::path)
       .doc("the calibration file: image_width, image_height, camera_count, camera_<i>_K/dist/R/t");
   f.load = [](const Params& p) -> std::shared_ptr<const void> {

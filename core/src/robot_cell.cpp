@@ -1,4 +1,4 @@
-// The `robot` resource kind (issue 5 point 8): safety envelope, speed limit, tool, user frame,
+// The `robot` resource kind: safety envelope, speed limit, tool, user frame,
 // I/O mapping and MOTOMAN PL table.
 #include "mimic/robot_cell.hpp"
 
@@ -101,9 +101,10 @@ RobotCell robot_cell_from_params(const Params& p) {
 void register_robot_cell_resource(Registrar& registrar) {
   const RobotCell d = demonstrator_robot_cell();
   ResourceFactory f;
-  f.spec.kind("robot").doc(
-      "the robot a program is for: safety envelope, TCP speed limit, tool, user frame, I/O "
-      "mapping, MOTOMAN PL table (issue 5 point 8; defaults: the thesis demonstrator, §5.1)");
+  f.spec.kind(std::string(ResourceTraits<RobotCell>::kind))
+      .doc(
+          "the robot a program is for: safety envelope, TCP speed limit, tool, user frame, I/O "
+          "mapping, MOTOMAN PL table (defaults: the thesis demonstrator, §5.1)");
   f.spec.string("name", d.name).doc("robot name, for messages and program headers");
   f.spec.reals("workspace_min_mm", {700, -500, 0})
       .unit("mm")

@@ -30,12 +30,6 @@ extern "C" void on_stop_signal(int) {
   g_stop.store(true);
 }
 
-// Frames, blobs and candidates may be dropped on a live source's edges; poses, trajectories and
-// programs never are.
-bool droppable(std::string_view type) {
-  return type == "frames" || type == "blobs" || type == "candidates";
-}
-
 struct Item {
   int port = 0;
   int edge = 0;
@@ -203,30 +197,20 @@ struct Node : Emitter {
   }
 };
 
-}  // namespace
-
-void request_stop() { g_stop.store(true); }
-
-RunResult run_pipeline(const Pipeline& pipeline, const RunOptions& options) {
-  RunResult result;
-  Shared shared;
-  shared.log = options.log ? options.log : &std::cerr;
-  g_stop.store(false);
-  g_signals.store(0);
-
-  Resources resources;
-  for (const auto& r : pipeline.resources) resources.add(r.name, r.value);
-
-  // Live (drop_oldest) sources make every droppable edge downstream of them lossy.
+// Live (drop_oldest) sources make every droppable edge downstream of them lossy.
+std::vector<bool> live_stages(const Pipeline& pipeline) {
   std::vector<bool> live(pipeline.stages.size(), false);
   for (size_t i = 0; i < pipeline.stages.size(); ++i) {
     const auto& s = pipeline.stages[i];
     live[i] = s.factory->spec.role == StageRole::source && s.policy == SourcePolicy::drop_oldest;
     for (const auto& c : s.inputs) live[i] = live[i] || live[c.from_stage_index];
   }
+  return live;
+}
 
-  for (size_t i = 0; i < pipeline.stages.size(); ++i) {
-    const auto& s = pipeline.stages[i];
+// One node per stage and one edge per connection, with its queue and drop policy.
+void build_graph(const Pipeline& pipeline, Shared& shared) {
+  for (const auto& s : pipeline.stages) {
     auto node = std::make_unique<Node>();
     node->shared = &shared;
     node->stage = &s;
@@ -237,23 +221,27 @@ RunResult run_pipeline(const Pipeline& pipeline, const RunOptions& options) {
     node->in_edges = static_cast<int>(s.inputs.size());
     shared.nodes.push_back(std::move(node));
   }
+  const std::vector<bool> live = live_stages(pipeline);
   for (size_t i = 0; i < pipeline.stages.size(); ++i)
     for (const auto& c : pipeline.stages[i].inputs) {
       Edge e;
       e.to = static_cast<int>(i);
       e.to_port = c.port_index;
       const auto& from = pipeline.stages[c.from_stage_index];
-      e.drop = live[c.from_stage_index] &&
-               droppable(from.factory->spec.outputs()[c.from_port_index].type);
+      // Which packets may be dropped is the packet type's to say (PacketTraits::droppable).
+      e.drop =
+          live[c.from_stage_index] && from.factory->spec.outputs()[c.from_port_index].droppable;
       e.stats.from = c.from_stage + "." + c.from_port;
       e.stats.to = pipeline.stages[i].name + "." + c.port;
       shared.edges.push_back(e);
       shared.nodes[c.from_stage_index]->out_edges[c.from_port_index].push_back(
           static_cast<int>(shared.edges.size() - 1));
     }
+}
 
-  // Build every stage before any runs: a stage that cannot start (a file it cannot open) stops
-  // the run before a single frame is produced.
+// Builds every stage before any runs, so that a stage that cannot start (a file it cannot open)
+// stops the run before a single frame is produced. Returns the error, empty on success.
+std::string create_stages(Shared& shared, const Resources& resources) {
   for (auto& node : shared.nodes) {
     StageContext ctx;
     ctx.name = node->stage->name;
@@ -264,67 +252,94 @@ RunResult run_pipeline(const Pipeline& pipeline, const RunOptions& options) {
     try {
       node->instance = node->stage->factory->create(ctx);
     } catch (const std::exception& e) {
-      result.ok = false;
-      result.error = "stage '" + node->stage->name + "' (" + node->stage->kind +
-                     ") could not start: " + e.what();
-      return result;
+      return "stage '" + node->stage->name + "' (" + node->stage->kind +
+             ") could not start: " + e.what();
     }
   }
+  return {};
+}
 
-  struct sigaction old_int {
-  }, old_term{};
-  if (options.handle_signals) {
+// SIGINT and SIGTERM request a stop while it lives; the previous handlers come back after.
+class StopSignals {
+ public:
+  explicit StopSignals(bool install) : installed_(install) {
+    if (!installed_) return;
     struct sigaction sa {};
     sa.sa_handler = on_stop_signal;
     sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    if (!installed_) return;
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  bool installed_;
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+// Progress on a terminal, for runs over a second, until stopped.
+class Progress {
+ public:
+  Progress(bool enabled, Shared& shared) : shared_(shared) {
+    if (enabled && isatty(STDERR_FILENO)) thread_ = std::thread([this] { loop(); });
+  }
+  ~Progress() { stop(); }
+  void stop() {
+    if (!thread_.joinable()) return;
+    {
+      std::lock_guard lock(mu_);
+      done_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+    if (printed_) std::fprintf(stderr, "\n");
   }
 
-  const auto start = std::chrono::steady_clock::now();
+ private:
+  void loop() {
+    std::unique_lock lock(mu_);
+    while (!cv_.wait_for(lock, std::chrono::milliseconds(250), [&] { return done_; })) {
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+      if (elapsed < 1.0) continue;
+      const uint64_t frames = shared_.source_packets.load();
+      std::lock_guard log_lock(shared_.mu);
+      std::fprintf(stderr, "\rmimic: %llu frames, %.1f frames/s, %.1f s elapsed   ",
+                   static_cast<unsigned long long>(frames), frames / elapsed, elapsed);
+      std::fflush(stderr);
+      printed_ = true;
+    }
+  }
+
+  Shared& shared_;
+  const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::mutex mu_;
+  std::condition_variable cv_;
+  bool done_ = false, printed_ = false;
+  std::thread thread_;
+};
+
+// One thread per stage until every stage has finished.
+void run_threads(Shared& shared, const RunOptions& options) {
+  StopSignals signals(options.handle_signals);
+  Progress progress(options.progress, shared);
   std::vector<std::thread> threads;
   for (auto& node : shared.nodes) {
     Node* n = node.get();
     threads.emplace_back([n] { n->is_source ? n->run_source() : n->run_stage(); });
   }
-
-  // Progress on a terminal, for runs over a second.
-  std::mutex progress_mu;
-  std::condition_variable progress_cv;
-  bool done = false, printed = false;
-  std::thread progress;
-  if (options.progress && isatty(STDERR_FILENO)) {
-    progress = std::thread([&] {
-      std::unique_lock lock(progress_mu);
-      while (!progress_cv.wait_for(lock, std::chrono::milliseconds(250), [&] { return done; })) {
-        double elapsed =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        if (elapsed < 1.0) continue;
-        uint64_t frames = shared.source_packets.load();
-        std::lock_guard log_lock(shared.mu);
-        std::fprintf(stderr, "\rmimic: %llu frames, %.1f frames/s, %.1f s elapsed   ",
-                     static_cast<unsigned long long>(frames), frames / elapsed, elapsed);
-        std::fflush(stderr);
-        printed = true;
-      }
-    });
-  }
-
   for (auto& t : threads) t.join();
-  if (progress.joinable()) {
-    {
-      std::lock_guard lock(progress_mu);
-      done = true;
-    }
-    progress_cv.notify_all();
-    progress.join();
-    if (printed) std::fprintf(stderr, "\n");
-  }
-  if (options.handle_signals) {
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
-  }
+  progress.stop();
+}
 
+void summarise(const Shared& shared, RunResult& result) {
   result.stopped = g_signals.load() > 0;
   result.error = shared.error;
   result.ok = shared.error.empty();
@@ -340,6 +355,29 @@ RunResult run_pipeline(const Pipeline& pipeline, const RunOptions& options) {
     if (node->warned > 20)
       *shared.log << "note: stage '" << node->stage->name << "' gave " << node->warned
                   << " warnings; the first 20 were shown\n";
+}
+
+}  // namespace
+
+void request_stop() { g_stop.store(true); }
+
+RunResult run_pipeline(const Pipeline& pipeline, const RunOptions& options) {
+  RunResult result;
+  Shared shared;
+  shared.log = options.log ? options.log : &std::cerr;
+  g_stop.store(false);
+  g_signals.store(0);
+
+  Resources resources;
+  for (const auto& r : pipeline.resources) resources.add(r.name, r.kind, r.value);
+  build_graph(pipeline, shared);
+  result.error = create_stages(shared, resources);
+  if (!result.error.empty()) {
+    result.ok = false;
+    return result;
+  }
+  run_threads(shared, options);
+  summarise(shared, result);
   return result;
 }
 

@@ -15,13 +15,38 @@ void Emitter::emit(const std::string& port, Packet p) {
 }
 
 std::shared_ptr<const void> Resources::find(const std::string& name) const {
-  for (const auto& [n, v] : items_)
-    if (n == name) return v;
+  for (const auto& item : items_)
+    if (item.name == name) return item.value;
   return nullptr;
 }
 
-void Resources::add(const std::string& name, std::shared_ptr<const void> value) {
-  items_.emplace_back(name, std::move(value));
+void Resources::add(const std::string& name, const std::string& kind,
+                    std::shared_ptr<const void> value) {
+  items_.push_back({name, kind, std::move(value)});
+}
+
+std::shared_ptr<const void> Resources::checked(const std::string& name,
+                                               std::string_view kind) const {
+  for (const auto& item : items_) {
+    if (item.name != name) continue;
+    if (!item.kind.empty() && item.kind != kind)
+      throw std::runtime_error("resource '" + name + "' is a '" + item.kind + "', read as a '" +
+                               std::string(kind) + "'");
+    return item.value;
+  }
+  throw std::runtime_error("resource '" + name + "' is not available");
+}
+
+void StageContext::check_resource_param(const std::string& param, std::string_view kind) const {
+  if (!spec) return;
+  const ParamSpec* p = spec->find_param(param);
+  const std::string who = "stage '" + name + "' (" + spec->name() + ")";
+  if (!p || p->type != ParamType::resource)
+    throw std::logic_error(who + " reads resource parameter '" + param +
+                           "', which it does not declare as a resource");
+  if (p->resource_kind != kind)
+    throw std::logic_error(who + " declares resource parameter '" + param + "' of kind '" +
+                           p->resource_kind + "' but reads it as a '" + std::string(kind) + "'");
 }
 
 namespace detail {

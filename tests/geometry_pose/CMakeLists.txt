@@ -1,3 +1,3 @@
-# Epipolar geometry, triangulation, sphere fit, Kabsch (issue 4 point 1), against closed forms and
+# Epipolar geometry, triangulation, sphere fit, Kabsch, against closed forms and
 # numpy / scipy / cv2 from Debian's python3.
 mimic_add_test(geometry_pose SOURCES test_geometry_pose.cpp)

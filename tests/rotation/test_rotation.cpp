@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -17,7 +18,6 @@ namespace {
 
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
-constexpr double kPi = 3.14159265358979323846;
 
 struct QuatCase {
   Quaterniond q;
@@ -39,11 +39,15 @@ const Reference& reference() {
     Reference r;
     const std::string cmd = std::string(MIMIC_REFERENCE_PYTHON) + " " + MIMIC_SOURCE_DIR +
                             "/tests/rotation/scipy_reference.py";
-    std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
+    FILE* pipe = popen(cmd.c_str(), "r");
     if (!pipe) throw std::runtime_error("cannot run " + cmd);
     std::string text;
     char buf[4096];
-    while (size_t n = fread(buf, 1, sizeof buf, pipe.get())) text.append(buf, n);
+    while (size_t n = fread(buf, 1, sizeof buf, pipe)) text.append(buf, n);
+    // Without scipy every comparison below would loop over nothing and pass: fail instead.
+    if (const int status = pclose(pipe); status != 0)
+      throw std::runtime_error(cmd + " failed (status " + std::to_string(status) +
+                               "): the rotation tests need scipy for MIMIC_REFERENCE_PYTHON");
     std::istringstream in(text);
     std::string tag;
     while (in >> tag) {
@@ -72,6 +76,8 @@ const Reference& reference() {
         throw std::runtime_error("unexpected reference line tag " + tag);
       }
     }
+    if (r.quats.empty() || r.eulers.empty())
+      throw std::runtime_error(cmd + " gave no reference cases");
     return r;
   }();
   return ref;
@@ -174,8 +180,8 @@ TEST(Rotation, RoundTripsIncludingGimbalLock) {
 TEST(Rotation, RotationVectorMatchesScipy) {
   for (const auto& c : reference().quats) {
     const Vector3d v = mimic::rotation_vector(c.q);
-    EXPECT_LE(v.norm(), kPi + 1e-12);
-    if (std::abs(c.rotvec.norm() - kPi) < 1e-9) {
+    EXPECT_LE(v.norm(), std::numbers::pi + 1e-12);
+    if (std::abs(c.rotvec.norm() - std::numbers::pi) < 1e-9) {
       // at a half turn +axis and -axis are the same rotation
       EXPECT_LT(std::min((v - c.rotvec).norm(), (v + c.rotvec).norm()), 1e-9);
     } else {
@@ -219,6 +225,50 @@ TEST(Rotation, QuaternionSignContinuity) {
   EXPECT_GT(mimic::quaternion_near(q.normalized(), p).w(), 0.0);
 }
 
+TEST(Rotation, AngleBetweenIsTheRotationBetween) {
+  const Vector3d axis = Vector3d(1, -2, 0.5).normalized();
+  const Quaterniond r0(Eigen::AngleAxisd(0.8, Vector3d(0.3, 0.1, -1).normalized()));
+  for (double angle : {1e-7, 0.01, 0.3, 1.0, 2.5, std::numbers::pi - 1e-6}) {
+    const Quaterniond r1 = r0 * Quaterniond(Eigen::AngleAxisd(angle, axis));
+    EXPECT_NEAR(mimic::rotation_angle_between(r0, r1), angle, 1e-12 * (1 + angle)) << angle;
+    EXPECT_NEAR(mimic::rotation_angle_between(r1, r0), angle, 1e-12 * (1 + angle)) << angle;
+    // -q is the same orientation
+    EXPECT_NEAR(mimic::rotation_angle_between(r0, Quaterniond(-r1.coeffs())), angle,
+                1e-12 * (1 + angle));
+  }
+  // More than a half turn about an axis is the shorter turn the other way round.
+  const Quaterniond long_way(Eigen::AngleAxisd(3.5, axis));
+  EXPECT_NEAR(mimic::rotation_angle_between(Quaterniond::Identity(), long_way),
+              2 * std::numbers::pi - 3.5, 1e-12);
+  // 90 deg about z then 90 deg about x, seen from the start: 120 deg (the cube-diagonal turn).
+  const Quaterniond z90(Eigen::AngleAxisd(std::numbers::pi / 2, Vector3d::UnitZ()));
+  const Quaterniond x90(Eigen::AngleAxisd(std::numbers::pi / 2, Vector3d::UnitX()));
+  EXPECT_NEAR(mimic::rotation_angle_between(Quaterniond::Identity(), z90 * x90),
+              2 * std::numbers::pi / 3, 1e-12);
+}
+
+TEST(Rotation, SlerpTakesTheShortArc) {
+  const Vector3d axis = Vector3d(0.2, 1, -0.4).normalized();
+  const Quaterniond q0(Eigen::AngleAxisd(0.4, Vector3d::UnitX()));
+  const Quaterniond q1 = q0 * Quaterniond(Eigen::AngleAxisd(2.0, axis));  // 2 rad apart
+  for (const Quaterniond& end : {q1, Quaterniond(-q1.coeffs())}) {
+    for (double t : {0.0, 0.25, 0.5, 1.0}) {
+      const Quaterniond s = mimic::slerp(q0, end, t);
+      // t of the way along the 2 rad arc, about the same axis
+      const Quaterniond want = q0 * Quaterniond(Eigen::AngleAxisd(2.0 * t, axis));
+      EXPECT_LT(mimic::rotation_angle_between(s, want), 1e-12) << t;
+      EXPECT_GE(s.coeffs().dot(q0.coeffs()), 0.0) << t;  // in q0's hemisphere
+    }
+  }
+}
+
+TEST(Rotation, SkewIsTheCrossProduct) {
+  const Vector3d a(0.3, -1.2, 2.0), b(-4.0, 0.5, 1.5);
+  EXPECT_LT((mimic::skew(a) * b - a.cross(b)).norm(), 1e-15);
+  EXPECT_LT((mimic::skew(a) + mimic::skew(a).transpose()).norm(), 1e-15);  // antisymmetric
+  EXPECT_LT((mimic::skew(a) * a).norm(), 1e-15);
+}
+
 TEST(Rotation, EulerNearKeepsRxAtGimbalLock) {
   const Vector3d prev(25.0, 89.0, 40.0);
   const Quaterniond q = mimic::quaternion_from_euler_xyz_deg({25.0, 90.0, 41.0});
@@ -247,14 +297,14 @@ Vector3d eq_3_12_printed(const Quaterniond& q) {
   const double phi = std::atan2(2 * (r * i + j * k), 1 - 2 * (i * i + j * j));
   const double theta = std::asin(2 * (r * j + k * i));
   const double psi = std::atan2(2 * (r * k + j * j), 1 - 2 * (j * j + k * k));
-  return Vector3d(psi, theta, phi) * 180.0 / kPi;
+  return Vector3d(psi, theta, phi) * 180.0 / std::numbers::pi;
 }
 Vector3d eq_3_12_corrected(const Quaterniond& q) {
   const double r = q.w(), i = q.x(), j = q.y(), k = q.z();
   const double psi = std::atan2(2 * (r * i + j * k), 1 - 2 * (i * i + j * j));  // about X
   const double theta = std::asin(std::clamp(2 * (r * j - k * i), -1.0, 1.0));   // about Y
   const double phi = std::atan2(2 * (r * k + i * j), 1 - 2 * (j * j + k * k));  // about Z
-  return Vector3d(psi, theta, phi) * 180.0 / kPi;
+  return Vector3d(psi, theta, phi) * 180.0 / std::numbers::pi;
 }
 
 // The printed eq. 3.12 does not reproduce scipy's angles (its phi is the X angle, the sign in

@@ -1,5 +1,5 @@
 mimic_add_test(runtime_tests SOURCES loader_test.cpp pipeline_test.cpp runtime_test.cpp
-  harness_test.cpp cli_test.cpp spec_bind_test.cpp)
+  harness_test.cpp cli_test.cpp spec_bind_test.cpp resources_test.cpp)
 add_dependencies(runtime_tests mimic_test_plugins mimic_cli)
 target_compile_definitions(runtime_tests PRIVATE
   MIMIC_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test-plugins"

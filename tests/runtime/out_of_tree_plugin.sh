@@ -21,14 +21,15 @@ test -f "$work/example/pose_offset.so"
 cat > "$work/p.yaml" <<YAML
 version: 1
 stages:
-  source: {plugin: test_pose_source, count: 5}
-  offset: {plugin: pose_offset, offset_mm: [0, 0, 100], inputs: {poses: source.poses}}
-  sink: {plugin: test_sink, path: out.txt, inputs: {poses: offset.poses}}
+  source: {plugin: test_pose_source, count: 5, yaw_deg: 90}
+  offset: {plugin: pose_offset, offset_mm: [10, -20, 100], inputs: {poses: source.poses}}
+  sink: {plugin: test_sink, path: out.txt, xyz: true, inputs: {poses: offset.poses}}
 YAML
 "$prefix/bin/mimic" describe pose_offset --plugin-path "$work/example" | grep -q "offset_mm"
 "$prefix/bin/mimic" run "$work/p.yaml" --quiet --plugin-path "$work/example" \
   --plugin-path "$test_plugins"
-grep -q "^pose 4 4.000000$" "$work/out.txt"
+# The offset turns with the marker: 90 deg about z takes (10, -20, 100) to (20, 10, 100).
+grep -q "^pose 4 24.000000 10.000000 100.000000$" "$work/out.txt"
 rm "$work/out.txt"
 MIMIC_PLUGIN_PATH="$work/example:$test_plugins" "$prefix/bin/mimic" run "$work/p.yaml" --quiet
 grep -q "^end$" "$work/out.txt"

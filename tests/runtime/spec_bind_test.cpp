@@ -80,6 +80,23 @@ TEST(SpecBind, RequiredHasNoDefault) {
   EXPECT_TRUE(std::holds_alternative<std::monostate>(s.find_param("file")->default_value));
 }
 
+TEST(SpecBind, OptionalPathIsSetOnlyWhenGiven) {
+  struct WithCsv {
+    std::optional<std::string> csv;
+  };
+  mimic::StageSpec s;
+  s.bind_path("csv", &WithCsv::csv);
+  const auto* csv = s.find_param("csv");
+  ASSERT_NE(csv, nullptr);
+  EXPECT_EQ(csv->type, mimic::ParamType::path);
+  EXPECT_FALSE(csv->required);
+  EXPECT_TRUE(std::holds_alternative<std::monostate>(csv->default_value));
+  mimic::Params p;
+  EXPECT_FALSE(s.fill<WithCsv>(p).csv.has_value());
+  p.set("csv", std::string("/tmp/samples.csv"));
+  EXPECT_EQ(s.fill<WithCsv>(p).csv, "/tmp/samples.csv");
+}
+
 TEST(SpecBind, FillingAnotherStructIsAPluginBug) {
   struct Other {
     int x = 0;

@@ -1,4 +1,4 @@
-// Marker model (issue 3 point 1): the shipped thesis marker and broken marker files, each with a
+// Marker model: the shipped thesis marker and broken marker files, each with a
 // message naming the LED.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Rig calibration file (issue 3 point 2): round trip, a file written by OpenCV's Python binding
+// Rig calibration file: round trip, a file written by OpenCV's Python binding
 // read by mimic (the contract with every OpenCV user), and bad files with messages naming the
 // file and the key.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
-// Core geometry of issue 5 against independent references: scipy.interpolate.BSpline and
-// scipy.spatial.transform.Slerp, numpy's SVD, and closed forms.
+// Core geometry (B-splines, quaternion interpolation) against independent references:
+// scipy.interpolate.BSpline and scipy.spatial.transform.Slerp, numpy's SVD, and closed forms.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -31,7 +31,12 @@ class StageHarness {
 
   // Declares a shared resource (loaded by its kind's loader) or hands one in directly.
   void resource(const std::string& name, const std::string& kind, const std::string& fields_yaml);
+  // Untyped values are handed over unchecked; prefer the typed form, which records the kind.
   void resource(const std::string& name, std::shared_ptr<const void> value);
+  template <typename T>
+  void resource(const std::string& name, std::shared_ptr<const T> value) {
+    resource_of_kind(name, std::string(ResourceTraits<T>::kind), std::move(value));
+  }
 
   void push(const std::string& port, Packet packet);
   bool produce();  // a source's produce(); false at its end of stream
@@ -53,6 +58,8 @@ class StageHarness {
  private:
   class Collect;
   Stage& stage();
+  void resource_of_kind(const std::string& name, const std::string& kind,
+                        std::shared_ptr<const void> value);
   std::unique_ptr<Registry> registry_;
   const StageFactory* factory_ = nullptr;
   Params params_;

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "mimic/hue.hpp"  // the colour classes are hue intervals
+#include "mimic/resource_kind.hpp"
 
 namespace mimic {
 
@@ -53,6 +54,7 @@ struct MarkerModel {
   // Unit emission axis of LED i in the marker frame (the radial direction).
   Eigen::Vector3d normal(size_t i) const { return leds[i].position_mm.normalized(); }
 };
+MIMIC_RESOURCE_KIND(MarkerModel, "marker_model");
 
 // Throws std::runtime_error naming the file and the LED for every violation (stars not unique,
 // neighbours not symmetric, a position off the sphere).

@@ -12,16 +12,30 @@
 
 namespace mimic {
 
-// Every packet type declares its port-type name once, beside its definition:
-//   template <> struct PacketTraits<BlobSet> { static constexpr std::string_view name = "blobs"; };
+// Every packet type declares its port-type name once, beside its definition, and whether a live
+// source's edge may drop it under load:
+//   MIMIC_PACKET_TYPE(MarkerPose, "pose");            // never dropped
+//   MIMIC_DROPPABLE_PACKET_TYPE(BlobSet, "blobs");     // the next frame's supersedes it
 template <typename T>
 struct PacketTraits;
 
-#define MIMIC_PACKET_TYPE(T, NAME)                 \
-  template <>                                      \
-  struct PacketTraits<T> {                         \
-    static constexpr std::string_view name = NAME; \
+#define MIMIC_PACKET_TYPE_TRAITS(T, NAME, DROPPABLE) \
+  template <>                                        \
+  struct PacketTraits<T> {                           \
+    static constexpr std::string_view name = NAME;   \
+    static constexpr bool droppable = DROPPABLE;     \
   }
+#define MIMIC_PACKET_TYPE(T, NAME) MIMIC_PACKET_TYPE_TRAITS(T, NAME, false)
+#define MIMIC_DROPPABLE_PACKET_TYPE(T, NAME) MIMIC_PACKET_TYPE_TRAITS(T, NAME, true)
+
+// Whether packets of type T may be dropped (false for a trait written without the flag).
+template <typename T>
+constexpr bool packet_droppable() {
+  if constexpr (requires { PacketTraits<T>::droppable; })
+    return PacketTraits<T>::droppable;
+  else
+    return false;
+}
 
 class Packet {
  public:

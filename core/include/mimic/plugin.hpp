@@ -20,7 +20,7 @@
 // Bumped on any change to the entry struct or to the C++ types that cross the boundary (stage.hpp,
 // spec.hpp, params.hpp, packet.hpp, packets/). A plugin with another major, or a newer minor, is
 // refused.
-#define MIMIC_ABI_MAJOR 1
+#define MIMIC_ABI_MAJOR 2
 #define MIMIC_ABI_MINOR 0
 
 // Stage classes cross the boundary as C++ objects, so plugin and core must agree on the compiler
@@ -90,6 +90,9 @@ typedef struct mimic_plugin_descriptor {
   // Registers the stage kinds. Returns 0 on success; on failure writes a message and returns
   // non-zero. Exceptions never cross: the macro below catches them.
   int (*init)(mimic::Registrar* registrar, mimic_error_buffer* error);
+  // What the plugin's stages are for ("sources", "detectors", "writers", ...): the plugins/<role>/
+  // folder it is built in, MIMIC_PLUGIN_ROLE; `mimic plugins` groups by it.
+  const char* role;
 } mimic_plugin_descriptor;
 }
 
@@ -98,6 +101,11 @@ void write_error(mimic_error_buffer* error, const char* text);
 }
 
 #define MIMIC_PLUGIN_ENTRY_SYMBOL "mimic_plugin_entry"
+
+// Set by mimic_add_plugin(... ROLE <role>) or, in the mimic tree, from plugins/<role>/.
+#ifndef MIMIC_PLUGIN_ROLE
+#define MIMIC_PLUGIN_ROLE "other"
+#endif
 
 #define MIMIC_PLUGIN(NAME, DOC)                                                          \
   static void mimic_plugin_register(mimic::Registrar& registrar);                        \
@@ -120,5 +128,6 @@ void write_error(mimic_error_buffer* error, const char* text);
                                                       MIMIC_COMPILER,                    \
                                                       NAME,                              \
                                                       DOC,                               \
-                                                      &mimic_plugin_init};               \
+                                                      &mimic_plugin_init,                \
+                                                      MIMIC_PLUGIN_ROLE};                \
   static void mimic_plugin_register(mimic::Registrar& registrar)

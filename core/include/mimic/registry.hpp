@@ -18,6 +18,7 @@ struct LoadedPlugin {
   std::string file;
   std::string name, doc, compiler;
   std::vector<std::string> stages, resources;
+  std::string role;  // "sources", "detectors", ... ("other" when the plugin says nothing)
 };
 
 struct RefusedPlugin {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "mimic/geometry/camera.hpp"
+#include "mimic/resource_kind.hpp"
 
 namespace mimic {
 
@@ -34,6 +35,7 @@ struct RigCalibration {
   // Hue classes of camera i, empty when the file has none for it.
   const std::vector<HueClass>& camera_hue_classes(size_t i) const;
 };
+MIMIC_RESOURCE_KIND(RigCalibration, "rig_calibration");
 
 // Throws std::runtime_error naming the file and the key on any problem (missing camera, wrong
 // matrix size, singular K or non-orthonormal R).

@@ -1,5 +1,5 @@
-// The robot the program is for: safety envelope, speed limit, tool, user frame and I/O mapping
-// (issue 5, point 8). A shared resource of kind `robot`.
+// The robot the program is for: safety envelope, speed limit, tool, user frame and I/O mapping.
+// A shared resource of kind `robot`.
 #pragma once
 
 #include <Eigen/Core>
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mimic/params.hpp"
+#include "mimic/resource_kind.hpp"
 
 namespace mimic {
 
@@ -39,6 +40,7 @@ struct RobotCell {
     return it == outputs.end() ? -1 : it->second;
   }
 };
+MIMIC_RESOURCE_KIND(RobotCell, "robot");
 
 // The thesis demonstrator (§5.1): the workspace of the rig, 1500 mm/s, spray on output 1 and the
 // turntable on output 2, PL levels of a MOTOMAN controller with its default blending table.

@@ -15,6 +15,7 @@
 
 #include "mimic/packet.hpp"
 #include "mimic/params.hpp"
+#include "mimic/resource_kind.hpp"
 
 namespace mimic {
 
@@ -133,7 +134,8 @@ struct PortSpec {
   std::string name;
   std::string type;  // PacketTraits<T>::name
   std::string doc;
-  bool optional = false;  // an input that may stay unconnected
+  bool optional = false;   // an input that may stay unconnected
+  bool droppable = false;  // PacketTraits: a live source's edge may drop it under load
 };
 
 class ParamListSpec {
@@ -150,8 +152,13 @@ class ParamListSpec {
   // A parameter that must be given (no default), or that may stay unset (`optional`).
   ParamRef required(std::string name, ParamType type);
   ParamRef optional(std::string name, ParamType type);
-  // A reference to a shared resource; the default is the resource named like the parameter.
+  // A reference to a shared resource; the default is the resource named like the parameter. By
+  // type, the kind comes from ResourceTraits<T>: s.resource<RigCalibration>("rig").
   ParamRef resource(std::string name, std::string kind);
+  template <typename T>
+  ParamRef resource(std::string name) {
+    return resource(std::move(name), std::string(ResourceTraits<T>::kind));
+  }
 
   // A parameter bound to a member of the options struct O: the type and the default come from the
   // member (its initialiser in O{}), the binding adds unit, range and doc:
@@ -246,16 +253,19 @@ class StageSpec : public ParamListSpec {
   template <typename T>
   StageSpec& input(std::string port, std::string doc = {}) {
     inputs_.push_back({std::move(port), std::string(PacketTraits<T>::name), std::move(doc)});
+    inputs_.back().droppable = packet_droppable<T>();
     return *this;
   }
   template <typename T>
   StageSpec& optional_input(std::string port, std::string doc = {}) {
     inputs_.push_back({std::move(port), std::string(PacketTraits<T>::name), std::move(doc), true});
+    inputs_.back().droppable = packet_droppable<T>();
     return *this;
   }
   template <typename T>
   StageSpec& output(std::string port, std::string doc = {}) {
     outputs_.push_back({std::move(port), std::string(PacketTraits<T>::name), std::move(doc)});
+    outputs_.back().droppable = packet_droppable<T>();
     return *this;
   }
 

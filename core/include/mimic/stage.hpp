@@ -14,6 +14,7 @@
 
 #include "mimic/packet.hpp"
 #include "mimic/params.hpp"
+#include "mimic/resource_kind.hpp"
 #include "mimic/spec.hpp"
 
 namespace mimic {
@@ -36,20 +37,31 @@ struct Input {
 };
 
 // Shared resources (rig calibration, marker model, robot cell) are built once per run by the
-// resource kind's loader and handed to every stage that names them.
+// resource kind's loader and handed to every stage that names them. Each value carries the kind it
+// was loaded as, and is read back only as the type of that kind.
 class Resources {
  public:
+  // Throws std::runtime_error when there is no resource `name`, or when it is of another kind than
+  // T's (ResourceTraits<T>::kind); a value added without a kind is not checked.
   template <typename T>
   std::shared_ptr<const T> get(const std::string& name) const {
-    auto it = find(name);
-    if (!it) throw std::runtime_error("resource '" + name + "' is not available");
-    return std::static_pointer_cast<const T>(it);
+    return std::static_pointer_cast<const T>(checked(name, ResourceTraits<T>::kind));
   }
   std::shared_ptr<const void> find(const std::string& name) const;
-  void add(const std::string& name, std::shared_ptr<const void> value);
+  // `kind` is the resource kind the value was loaded as ("rig_calibration").
+  void add(const std::string& name, const std::string& kind, std::shared_ptr<const void> value);
+  template <typename T>
+  void add(const std::string& name, std::shared_ptr<const T> value) {
+    add(name, std::string(ResourceTraits<T>::kind), std::move(value));
+  }
 
  private:
-  std::vector<std::pair<std::string, std::shared_ptr<const void>>> items_;
+  struct Item {
+    std::string name, kind;
+    std::shared_ptr<const void> value;
+  };
+  std::shared_ptr<const void> checked(const std::string& name, std::string_view kind) const;
+  std::vector<Item> items_;
 };
 
 struct StageContext {
@@ -59,12 +71,16 @@ struct StageContext {
   const Resources* resources = nullptr;
   const std::atomic<bool>* stop_requested = nullptr;  // set on SIGINT / SIGTERM / a failure
 
-  // The resource named by a `resource` parameter: ctx.resource<RigCalibration>("rig").
+  // The resource named by a `resource` parameter: ctx.resource<RigCalibration>("rig"). Throws
+  // std::logic_error when the stage did not declare `param` as a resource of T's kind (a plugin
+  // bug), std::runtime_error when the resource handed over is of another kind.
   template <typename T>
   std::shared_ptr<const T> resource(const std::string& param) const {
+    check_resource_param(param, ResourceTraits<T>::kind);
     return resources->get<T>(params.string(param));
   }
   bool stopping() const { return stop_requested && stop_requested->load(); }
+  void check_resource_param(const std::string& param, std::string_view kind) const;
   // The stage's options struct, filled from its bound parameters (StageSpec::bind).
   template <typename O>
   O options() const {

@@ -1,4 +1,4 @@
-// Trajectory and I/O files (issue 5 point 1, point 10). One format for everyone who reads or
+// Trajectory and I/O files. One format for everyone who reads or
 // writes them: the `pose_csv` / `io_csv` sources, the `trajectory_csv` sink, and the
 // `program_files` sink when it writes DIR/filtered.csv.
 //

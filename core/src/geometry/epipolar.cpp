@@ -6,15 +6,9 @@
 #include <limits>
 #include <stdexcept>
 
-namespace mimic {
+#include "mimic/geometry/rotation.hpp"
 
-namespace {
-Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
-  Eigen::Matrix3d m;
-  m << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
-  return m;
-}
-}  // namespace
+namespace mimic {
 
 Eigen::Matrix3d fundamental_from_projections(const Matrix34d& P1, const Matrix34d& P2) {
   // Camera centre of P1: the right null vector of P1 (eq. 3.19's c).

@@ -3,15 +3,17 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mimic/geometry/rotation.hpp"
+
 namespace mimic {
 
 size_t make_signs_consistent(std::span<Eigen::Quaterniond> q) {
   size_t flips = 0;
-  for (size_t i = 1; i < q.size(); ++i)
-    if (q[i - 1].dot(q[i]) < 0.0) {
-      q[i].coeffs() = -q[i].coeffs();
-      ++flips;
-    }
+  for (size_t i = 1; i < q.size(); ++i) {
+    const Eigen::Quaterniond near = quaternion_near(q[i], q[i - 1]);
+    if (near.coeffs() != q[i].coeffs()) ++flips;
+    q[i] = near;
+  }
   return flips;
 }
 
@@ -37,7 +39,9 @@ Eigen::Quaterniond quat_exp(const Eigen::Vector3d& v) {
   return Eigen::Quaterniond(std::cos(theta), axis.x(), axis.y(), axis.z());
 }
 
-Eigen::Quaterniond slerp(const Eigen::Quaterniond& q0, const Eigen::Quaterniond& q1, double t) {
+Eigen::Quaterniond slerp(const Eigen::Quaterniond& q0, const Eigen::Quaterniond& q1_in, double t) {
+  // The short arc: q1 and -q1 are one orientation, and the arc through the nearer is the rotation.
+  const Eigen::Quaterniond q1 = quaternion_near(q1_in, q0);
   const double c = std::clamp(q0.dot(q1), -1.0, 1.0);
   const double theta = std::acos(c);
   const double s = std::sin(theta);
@@ -55,20 +59,18 @@ Eigen::Quaterniond squad_control(const Eigen::Quaterniond& q_prev, const Eigen::
                                  const Eigen::Quaterniond& q_next) {
   const Eigen::Quaterniond qi = q.conjugate();
   // Make both relative rotations take the short way, whatever the caller's signs.
-  Eigen::Quaterniond a = qi * q_next, b = qi * q_prev;
-  if (a.w() < 0) a.coeffs() = -a.coeffs();
-  if (b.w() < 0) b.coeffs() = -b.coeffs();
+  // (w >= 0: nearest to the identity).
+  const Eigen::Quaterniond id = Eigen::Quaterniond::Identity();
+  const Eigen::Quaterniond a = quaternion_near(qi * q_next, id),
+                           b = quaternion_near(qi * q_prev, id);
   const Eigen::Vector3d e = -(quat_log(a) + quat_log(b)) / 4.0;  // eq. 4.21
-  Eigen::Quaterniond s = q * quat_exp(e);
-  if (s.dot(q) < 0) s.coeffs() = -s.coeffs();
-  return s.normalized();
+  return quaternion_near(q * quat_exp(e), q).normalized();
 }
 
 Eigen::Quaterniond squad(const Eigen::Quaterniond& q_i, const Eigen::Quaterniond& q_i1,
                          const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, double t) {
-  Eigen::Quaterniond x = slerp(q_i, q_i1, t), y = slerp(a, b, t);
-  if (x.dot(y) < 0) y.coeffs() = -y.coeffs();
-  return slerp(x, y, 2.0 * t * (1.0 - t));  // eq. 4.20
+  const Eigen::Quaterniond x = slerp(q_i, q_i1, t), y = slerp(a, b, t);
+  return slerp(x, y, 2.0 * t * (1.0 - t));  // eq. 4.20 (slerp takes the short arc)
 }
 
 SquadSpline::SquadSpline(std::vector<Eigen::Quaterniond> q) : q_(std::move(q)) {
@@ -102,8 +104,9 @@ std::vector<Eigen::Quaterniond> squad_filter(std::span<const Eigen::Quaterniond>
     const double a = rotation_angle_between(q[i - 1], q[i]);
     const double b = rotation_angle_between(q[i], q[i + 1]);
     const double t = (a + b) > 1e-12 ? a / (a + b) : 0.5;
-    Eigen::Quaterniond qs = squad(q[i - 1], q[i + 1], s_prev, s_next, t);
-    if (qs.dot(q[i]) < 0) qs.coeffs() = -qs.coeffs();
+    // qs in q_i's hemisphere first, so that the result keeps q_i's sign.
+    const Eigen::Quaterniond qs =
+        quaternion_near(squad(q[i - 1], q[i + 1], s_prev, s_next, t), q[i]);
     out[i] = slerp(qs, q[i], measurement_weight);
   }
   return out;

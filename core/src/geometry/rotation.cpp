@@ -1,13 +1,13 @@
 #include "mimic/geometry/rotation.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace mimic {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegPerRad = 180.0 / kPi;
-constexpr double kRadPerDeg = kPi / 180.0;
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 // cos(ry) below this is gimbal lock: the general formulas would divide ~1e-16 rounding noise by
 // cos(ry), so rx and rz would be noise; at the threshold the error of assuming cos(ry) = 0 is
 // below 1e-9 rad.
@@ -53,7 +53,7 @@ Eigen::Vector3d euler_xyz_deg_from_matrix(const Eigen::Matrix3d& R) {
     // ry = +-90: R = Rz(rz) Ry(+-90) Rx(rx) depends on rz -+ rx only; with rx = 0,
     // r12 = -sin(rz), r22 = cos(rz) for both signs.
     rx = 0.0;
-    ry = R(2, 0) < 0 ? kPi / 2 : -kPi / 2;
+    ry = R(2, 0) < 0 ? std::numbers::pi / 2 : -std::numbers::pi / 2;
     rz = std::atan2(-R(0, 1), R(1, 1));
   }
   return {wrap_deg(rx * kDegPerRad), ry * kDegPerRad, wrap_deg(rz * kDegPerRad)};
@@ -124,6 +124,12 @@ Eigen::Quaterniond quaternion_near(const Eigen::Quaterniond& q,
                                    const Eigen::Quaterniond& previous) {
   if (q.coeffs().dot(previous.coeffs()) < 0) return Eigen::Quaterniond(-q.coeffs());
   return q;
+}
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
+  Eigen::Matrix3d m;
+  m << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+  return m;
 }
 
 }  // namespace mimic

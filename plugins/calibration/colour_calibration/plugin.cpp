@@ -63,8 +63,8 @@ class ColourCalibration : public Stage {
         .range(0, 1000000)
         .unit("px")
         .doc("only blobs at least this large are sampled (0: all)");
-    s.resource("rig", "rig_calibration").doc("the calibration to copy");
-    s.resource("marker", "marker_model").doc("the colour set");
+    s.resource<RigCalibration>("rig").doc("the calibration to copy");
+    s.resource<MarkerModel>("marker").doc("the colour set");
   }
 
   ColourCalibration(const StageContext& ctx, const Options& options)

@@ -76,8 +76,8 @@ class LedBlobs : public Stage {
     s.bind("min_saturation", &Options::min_saturation)
         .range(0, 1)
         .doc("clusters less saturated than this are white light: colour unknown");
-    s.resource("rig", "rig_calibration").doc("per-camera hue classes (hue_classes), if calibrated");
-    s.resource("marker", "marker_model").doc("colour set and default hue classes");
+    s.resource<RigCalibration>("rig").doc("per-camera hue classes (hue_classes), if calibrated");
+    s.resource<MarkerModel>("marker").doc("colour set and default hue classes");
   }
 
   LedBlobs(const StageContext& ctx, const Options& options)

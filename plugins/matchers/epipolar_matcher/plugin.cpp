@@ -41,8 +41,8 @@ class EpipolarMatcherStage : public mimic::Stage {
     s.bind("max_candidates", &Options::max_candidates)
         .range(1, 100000)
         .doc("keep at most this many candidates");
-    s.resource("rig", "rig_calibration").doc("camera models");
-    s.resource("marker", "marker_model").doc("colour names for `confusable`");
+    s.resource<mimic::RigCalibration>("rig").doc("camera models");
+    s.resource<mimic::MarkerModel>("marker").doc("colour names for `confusable`");
   }
 
   EpipolarMatcherStage(const mimic::StageContext& ctx, const Options& options)

@@ -23,9 +23,9 @@ double rotation_angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterni
 Eigen::Vector3d quat_log(const Eigen::Quaterniond& q);
 Eigen::Quaterniond quat_exp(const Eigen::Vector3d& v);
 
-// eq. 4.19: sin((1-t) theta)/sin theta q0 + sin(t theta)/sin theta q1, cos theta = q0 . q1.
-// Taken literally (no hemisphere flip: call make_signs_consistent first); lerp + normalise when
-// theta is tiny.
+// eq. 4.19: sin((1-t) theta)/sin theta q0 + sin(t theta)/sin theta q1, cos theta = q0 . q1, along
+// the short arc: q1 is taken in q0's hemisphere (q1 and -q1 are one orientation), so the result
+// is in q0's. Lerp + normalise when theta is tiny.
 Eigen::Quaterniond slerp(const Eigen::Quaterniond& q0, const Eigen::Quaterniond& q1, double t);
 
 // eq. 4.21: s_i = q_i exp(-(ln(q_i^-1 q_{i+1}) + ln(q_i^-1 q_{i-1})) / 4)

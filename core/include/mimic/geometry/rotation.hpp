@@ -69,6 +69,9 @@ Eigen::Vector4d abb_quaternion(const Eigen::Quaterniond& q);
 Eigen::Quaterniond quaternion_near(const Eigen::Quaterniond& q, const Eigen::Quaterniond& previous);
 // Sign continuity along a sequence: make_signs_consistent() in quaternion_interp.hpp.
 
+// The cross-product matrix [a]x: skew(a) * b == a.cross(b).
+Eigen::Matrix3d skew(const Eigen::Vector3d& a);
+
 // The angle between two orientations is rotation_angle_between() in quaternion_interp.hpp.
 
 }  // namespace mimic

@@ -15,9 +15,9 @@ struct Blob {
   double u_px = 0.0;  // intensity-weighted centroid, pixel centres at integer coordinates
   double v_px = 0.0;
   int area_px = 0;
-  int peak = 0;            // brightest pixel value (0..255)
-  double intensity = 0.0;  // summed brightness over the cluster
-  double hue_deg = 0.0;    // mean hue, eq. 4.4, in [0, 360)
+  int peak = 0;                 // brightest pixel value (0..255)
+  double intensity = 0.0;       // summed brightness over the cluster
+  double hue_deg = 0.0;         // mean hue, eq. 4.4, in [0, 360)
   int colour = kUnknownColour;  // index into MarkerModel::colours, or kUnknownColour
 };
 
@@ -32,6 +32,7 @@ struct BlobSet {
   double t_s = 0.0;
   std::vector<CameraBlobs> cameras;
 };
-MIMIC_PACKET_TYPE(BlobSet, "blobs");
+// A live source may drop these under load: the next frame's supersede them.
+MIMIC_DROPPABLE_PACKET_TYPE(BlobSet, "blobs");
 
 }  // namespace mimic

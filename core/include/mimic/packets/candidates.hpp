@@ -38,6 +38,7 @@ struct CandidateSet {
   // nothing was unusual.
   std::string status;
 };
-MIMIC_PACKET_TYPE(CandidateSet, "candidates");
+// A live source may drop these under load: the next frame's supersede them.
+MIMIC_DROPPABLE_PACKET_TYPE(CandidateSet, "candidates");
 
 }  // namespace mimic

@@ -1,4 +1,5 @@
-// Synchronised frames from N cameras (thesis §3.3.4: the sincrovision triggers all cameras at once).
+// Synchronised frames from N cameras (thesis §3.3.4: the sincrovision triggers all cameras at
+// once).
 #pragma once
 
 #include <cstdint>
@@ -44,6 +45,7 @@ struct FrameSet {
   double t_s = 0.0;   // capture time (trigger instant), seconds since the start
   std::vector<CameraFrame> cameras;
 };
-MIMIC_PACKET_TYPE(FrameSet, "frames");
+// A live source may drop these under load: the next frame's supersede them.
+MIMIC_DROPPABLE_PACKET_TYPE(FrameSet, "frames");
 
 }  // namespace mimic

@@ -1,4 +1,4 @@
-// Ground truth of a rendered frame (synthetic rig, issue 3): where every LED of the marker is in
+// Ground truth of a rendered frame (synthetic rig): where every LED of the marker is in
 // every camera, and whether it was drawn. Detectors and pose stages are scored against it.
 #pragma once
 

@@ -3,7 +3,7 @@
 //
 // Produced by the `segmenter` stage (plugins/trajectory/segmenter). What a writer can rely on:
 //  - every move is inside the robot's workspace box and its speed is in (0, max_tcp_speed_mm_s]
-//    (the segmenter fails, or clips and reports, before a plan is emitted: issue 5 point 8);
+//    (the segmenter fails, or clips and reports, before a plan is emitted);
 //  - positions are millimetres in the robot base frame, or in the user frame when in_user_frame;
 //    orientations are unit quaternions (w >= 0 is NOT guaranteed; neighbours have consistent sign);
 //  - blend_mm is the wanted blending distance; on MOTOMAN the PL level is a controller setting,

@@ -461,60 +461,43 @@ std::vector<HueInterval> classes_for_camera(const MarkerModel& marker, const Rig
   return out;
 }
 
-CameraBlobs detect(const Image& img, const DetectorParams& p,
-                   const std::vector<HueInterval>& classes, Workspace& ws) {
-  CameraBlobs out;
-  auto fail = [&](std::string why) {
-    out.ok = false;
-    out.status = std::move(why);
-    return out;
-  };
+namespace {
+
+// Why the image cannot be scanned (empty: it can); a message for CameraBlobs::status.
+std::string image_problem(const Image& img, const DetectorParams& p) {
   const int bpp = channels(img.format);
-  if (bpp == 0) return fail("unknown pixel format " + std::to_string(static_cast<int>(img.format)));
+  if (bpp == 0) return "unknown pixel format " + std::to_string(static_cast<int>(img.format));
   if (img.width <= 0 || img.height <= 0)
-    return fail("empty image (" + std::to_string(img.width) + "x" + std::to_string(img.height) +
-                ")");
+    return "empty image (" + std::to_string(img.width) + "x" + std::to_string(img.height) + ")";
   if (img.format == PixelFormat::bayer_rggb8 && (img.width < 2 || img.height < 2))
-    return fail("Bayer image of " + std::to_string(img.width) + "x" + std::to_string(img.height) +
-                " holds no complete 2x2 cell");
+    return "Bayer image of " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+           " holds no complete 2x2 cell";
   if (static_cast<int64_t>(img.stride_bytes) < static_cast<int64_t>(img.width) * bpp)
-    return fail("row stride of " + std::to_string(img.stride_bytes) + " bytes is less than width " +
-                std::to_string(img.width) + " x " + std::to_string(bpp) + " channel(s) of " +
-                to_string(img.format) + ": wrong channel count for the format");
+    return "row stride of " + std::to_string(img.stride_bytes) + " bytes is less than width " +
+           std::to_string(img.width) + " x " + std::to_string(bpp) + " channel(s) of " +
+           to_string(img.format) + ": wrong channel count for the format";
   const int64_t needed =
       static_cast<int64_t>(img.stride_bytes) * (img.height - 1) + int64_t{img.width} * bpp;
   if (static_cast<int64_t>(img.pixels.size()) < needed)
-    return fail("pixel buffer of " + std::to_string(img.pixels.size()) + " bytes is smaller than " +
-                std::to_string(needed) + " bytes needed for " + std::to_string(img.width) + "x" +
-                std::to_string(img.height) + " " + to_string(img.format) +
-                " (wrong channel count or truncated frame)");
+    return "pixel buffer of " + std::to_string(img.pixels.size()) + " bytes is smaller than " +
+           std::to_string(needed) + " bytes needed for " + std::to_string(img.width) + "x" +
+           std::to_string(img.height) + " " + to_string(img.format) +
+           " (wrong channel count or truncated frame)";
   for (int t : {p.threshold_r, p.threshold_g, p.threshold_b})
-    if (t < 1 || t > 255) return fail("threshold " + std::to_string(t) + " outside 1..255");
+    if (t < 1 || t > 255) return "threshold " + std::to_string(t) + " outside 1..255";
+  return {};
+}
 
-  const bool bayer = img.format == PixelFormat::bayer_rggb8;
-  const int64_t samples =
-      bayer ? int64_t{img.width / 2} * (img.height / 2) : int64_t{img.width} * img.height;
-  const int64_t max_bright = std::max<int64_t>(
-      1, static_cast<int64_t>(p.max_bright_fraction * static_cast<double>(samples)));
-  Clusterer c(ws, p, max_bright);
-  bool done;
-  if (bayer)
-    done = scan_bayer(img, p, c);
-  else if (img.format == PixelFormat::bgr8)
-    done = scan_interleaved(img, 3, 2, 1, 0, p, c);
-  else if (img.format == PixelFormat::rgb8)
-    done = scan_interleaved(img, 3, 0, 1, 2, p, c);
-  else
-    done = scan_interleaved(img, 1, 0, 0, 0, p, c);
+// One pass over the image; false when a cap abandoned it.
+bool scan(const Image& img, const DetectorParams& p, Clusterer& c) {
+  if (img.format == PixelFormat::bayer_rggb8) return scan_bayer(img, p, c);
+  if (img.format == PixelFormat::bgr8) return scan_interleaved(img, 3, 2, 1, 0, p, c);
+  if (img.format == PixelFormat::rgb8) return scan_interleaved(img, 3, 0, 1, 2, p, c);
+  return scan_interleaved(img, 1, 0, 0, 0, p, c);
+}
 
-  if (!done && c.flooded())
-    return fail("more than " + fixed(100.0 * p.max_bright_fraction, 1) +
-                " % of the image is above threshold (saturated or flooded frame): no blobs");
-  if (!done && c.capped())
-    return fail("more than " + std::to_string(p.max_clusters) +
-                " clusters in the image (cap max_clusters): noise or specks, no blobs");
-
-  // Merge every provisional cluster into its root and emit the roots in scan order.
+// Every provisional cluster's sums added into its root's.
+void merge_into_roots(Workspace& ws, Clusterer& c) {
   const int n = static_cast<int>(ws.parent.size());
   for (int l = 0; l < n; ++l) {
     const int root = c.find(l);
@@ -528,37 +511,77 @@ CameraBlobs detect(const Image& img, const DetectorParams& p,
     d.x0 = std::min(d.x0, s.x0), d.x1 = std::max(d.x1, s.x1);
     d.y0 = std::min(d.y0, s.y0), d.y1 = std::max(d.y1, s.y1);
   }
+}
+
+// Whether a merged cluster of `area_px` is an LED spot: area limits, not a hot pixel, not
+// elongated, filling enough of its bounding box.
+bool is_spot(const Image& img, const DetectorParams& p, const Workspace::Stats& s, int area_px) {
+  if (area_px < p.min_area_px || area_px > p.max_area_px || s.w <= 0) return false;
+  if (s.lit <= 1 && is_hot_pixel(img, p, s)) return false;
+  if (p.max_elongation > 0) {
+    const double bw = s.x1 - s.x0 + 1, bh = s.y1 - s.y0 + 1;
+    // +1 on both sides so that tiny clusters (1x3) are not judged by their quantised shape.
+    if ((std::max(bw, bh) + 1.0) / (std::min(bw, bh) + 1.0) > p.max_elongation) return false;
+  }
+  return !(p.min_fill > 0 &&
+           s.samples < p.min_fill * static_cast<double>(s.x1 - s.x0 + 1) * (s.y1 - s.y0 + 1));
+}
+
+// The blob of a spot: centroid (refined in a Gaussian window), size, brightness, hue and class.
+Blob blob_of(const Image& img, const DetectorParams& p, const Workspace::Stats& s, int area_px,
+             const std::vector<HueInterval>& classes) {
+  Blob b;
+  b.u_px = s.wx / s.w;
+  b.v_px = s.wy / s.w;
+  if (p.window_sigma_px > 0) refine_centroid(img, p, s, b);
+  b.area_px = area_px;
+  b.peak = s.peak;
+  b.intensity = s.intensity;
+  if (img.format == PixelFormat::mono8) {
+    b.hue_deg = 0.0;
+    b.colour = kUnknownColour;
+  } else {
+    b.hue_deg = hue_deg(s.r, s.g, s.b);
+    b.colour = saturation(s.r, s.g, s.b) < p.min_saturation ? kUnknownColour
+                                                            : classify_hue(b.hue_deg, classes);
+  }
+  return b;
+}
+
+}  // namespace
+
+CameraBlobs detect(const Image& img, const DetectorParams& p,
+                   const std::vector<HueInterval>& classes, Workspace& ws) {
+  CameraBlobs out;
+  auto fail = [&](std::string why) {
+    out.ok = false;
+    out.status = std::move(why);
+    return out;
+  };
+  if (std::string problem = image_problem(img, p); !problem.empty()) return fail(problem);
+
+  const bool bayer = img.format == PixelFormat::bayer_rggb8;
+  const int64_t samples =
+      bayer ? int64_t{img.width / 2} * (img.height / 2) : int64_t{img.width} * img.height;
+  const int64_t max_bright = std::max<int64_t>(
+      1, static_cast<int64_t>(p.max_bright_fraction * static_cast<double>(samples)));
+  Clusterer c(ws, p, max_bright);
+  const bool done = scan(img, p, c);
+  if (!done && c.flooded())
+    return fail("more than " + fixed(100.0 * p.max_bright_fraction, 1) +
+                " % of the image is above threshold (saturated or flooded frame): no blobs");
+  if (!done && c.capped())
+    return fail("more than " + std::to_string(p.max_clusters) +
+                " clusters in the image (cap max_clusters): noise or specks, no blobs");
+
+  // The roots in scan order are the clusters.
+  merge_into_roots(ws, c);
   const int area_scale = bayer ? 4 : 1;
-  for (int l = 0; l < n; ++l) {
+  for (int l = 0; l < static_cast<int>(ws.parent.size()); ++l) {
     if (ws.parent[l] != l) continue;
     const auto& s = ws.stats[l];
     const int area = s.samples * area_scale;
-    if (area < p.min_area_px || area > p.max_area_px || s.w <= 0) continue;
-    if (s.lit <= 1 && is_hot_pixel(img, p, s)) continue;
-    if (p.max_elongation > 0) {
-      const double bw = s.x1 - s.x0 + 1, bh = s.y1 - s.y0 + 1;
-      // +1 on both sides so that tiny clusters (1x3) are not judged by their quantised shape.
-      if ((std::max(bw, bh) + 1.0) / (std::min(bw, bh) + 1.0) > p.max_elongation) continue;
-    }
-    if (p.min_fill > 0 &&
-        s.samples < p.min_fill * static_cast<double>(s.x1 - s.x0 + 1) * (s.y1 - s.y0 + 1))
-      continue;
-    Blob b;
-    b.u_px = s.wx / s.w;
-    b.v_px = s.wy / s.w;
-    if (p.window_sigma_px > 0) refine_centroid(img, p, s, b);
-    b.area_px = area;
-    b.peak = s.peak;
-    b.intensity = s.intensity;
-    if (img.format == PixelFormat::mono8) {
-      b.hue_deg = 0.0;
-      b.colour = kUnknownColour;
-    } else {
-      b.hue_deg = hue_deg(s.r, s.g, s.b);
-      b.colour = saturation(s.r, s.g, s.b) < p.min_saturation ? kUnknownColour
-                                                              : classify_hue(b.hue_deg, classes);
-    }
-    out.blobs.push_back(b);
+    if (is_spot(img, p, s, area)) out.blobs.push_back(blob_of(img, p, s, area, classes));
   }
   return out;
 }
