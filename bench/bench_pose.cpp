@@ -9,7 +9,7 @@
 #include <random>
 #include <string>
 
-#include "matchers/epipolar_matcher/epipolar_matching.hpp"
+#include "mimic/epipolar_matcher/epipolar_matching.hpp"
 #include "mimic/geometry/sphere_fit.hpp"
 #include "pose/marker_pose/marker_pose_estimation.hpp"
 #include "pose/marker_pose/synthetic_blobs.hpp"
