@@ -1,4 +1,4 @@
-// Marker model file (issue 3 point 1; thesis §4.3.1.1 and Table 4.3). See marker_model.hpp.
+// Marker model file (thesis §4.3.1.1 and Table 4.3). See marker_model.hpp.
 #include "mimic/marker_model.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -24,15 +24,6 @@ int MarkerModel::colour_index(const std::string& n) const {
   for (size_t i = 0; i < colours.size(); ++i)
     if (colours[i].name == n) return static_cast<int>(i);
   return -1;
-}
-
-bool hue_in_interval(double hue_deg, double min_deg, double max_deg) {
-  auto wrap = [](double a) {
-    a = std::fmod(a, 360.0);
-    return a < 0.0 ? a + 360.0 : a;
-  };
-  const double h = wrap(hue_deg), lo = wrap(min_deg), hi = wrap(max_deg);
-  return lo <= hi ? (h >= lo && h <= hi) : (h >= lo || h <= hi);
 }
 
 void validate_marker_model(const MarkerModel& m, const std::string& where) {
@@ -196,7 +187,7 @@ MarkerModel read_marker_model(const std::filesystem::path& file) {
 
 void register_marker_model_resource(Registrar& registrar) {
   ResourceFactory f;
-  f.spec.kind("marker_model")
+  f.spec.kind(std::string(ResourceTraits<MarkerModel>::kind))
       .doc("luminous marker: LED positions, colours, neighbours and colour set (thesis §4.3.1.1)");
   f.spec.required("file", ParamType::path).doc("the marker YAML file (pipelines/markers/)");
   f.load = [](const Params& p) -> std::shared_ptr<const void> {

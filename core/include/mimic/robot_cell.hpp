@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mimic/params.hpp"
+#include "mimic/resource_kind.hpp"
 
 namespace mimic {
 
@@ -39,6 +40,7 @@ struct RobotCell {
     return it == outputs.end() ? -1 : it->second;
   }
 };
+MIMIC_RESOURCE_KIND(RobotCell, "robot");
 
 // The thesis demonstrator (§5.1): the workspace of the rig, 1500 mm/s, spray on output 1 and the
 // turntable on output 2, PL levels of a MOTOMAN controller with its default blending table.

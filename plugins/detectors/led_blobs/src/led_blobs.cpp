@@ -1,4 +1,4 @@
-// LED cluster detection, thesis §4.3.1.3. See led_blobs.hpp for the contract.
+// LED cluster detection, thesis §4.3.1.3. See mimic/led_blobs/led_blobs.hpp for the contract.
 //
 // Speed: the sincrovision frame is almost entirely dark (thesis §3.3.4), so the pass is built
 // around skipping darkness: a whole row is first tested 64 bytes at a time with SSE2 (max of the
@@ -6,7 +6,7 @@
 // of 16 samples tested at once, and only bright blocks reach the scalar per-sample code. Runs are
 // linked to the row above as they close (single pass, union-find over runs), and every cluster's
 // sums are accumulated in integers while its run is open.
-#include "led_blobs.hpp"
+#include "mimic/led_blobs/led_blobs.hpp"
 
 #include <emmintrin.h>
 
@@ -16,11 +16,11 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "mimic/text_format.hpp"
+
 namespace mimic::led_blobs {
 
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 // True when any of the n bytes is >= t (t in 1..255). SSE2 is part of x86-64, no dispatch needed.
 inline bool any_at_least(const uint8_t* p, int n, uint8_t t) {
@@ -402,19 +402,13 @@ bool is_hot_pixel(const Image& img, const DetectorParams& p, const Workspace::St
   return n == 0 || sum < p.hot_pixel_ratio * value * n;
 }
 
-std::string fmt(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
 }  // namespace
 
 double hue_deg(double r, double g, double b) {
   const double alpha = 0.5 * (2.0 * r - g - b);  // eq. 4.4
   const double beta = 0.5 * std::sqrt(3.0) * (g - b);
   if (alpha == 0.0 && beta == 0.0) return 0.0;
-  double h = std::atan2(beta, alpha) * 180.0 / kPi;
+  double h = std::atan2(beta, alpha) * 180.0 / std::numbers::pi;
   if (h < 0.0) h += 360.0;
   if (h >= 360.0) h -= 360.0;
   return h;
@@ -425,30 +419,6 @@ double saturation(double r, double g, double b) {
   if (m <= 0.0) return 0.0;
   const double alpha = 0.5 * (2.0 * r - g - b), beta = 0.5 * std::sqrt(3.0) * (g - b);
   return std::sqrt(alpha * alpha + beta * beta) / m;
-}
-
-double hue_distance_deg(double a_deg, double b_deg) {
-  double d = std::fmod(std::fabs(a_deg - b_deg), 360.0);
-  return d > 180.0 ? 360.0 - d : d;
-}
-
-bool hue_in_interval(double h, double lo, double hi) {
-  auto wrap = [](double x) {
-    x = std::fmod(x, 360.0);
-    return x < 0 ? x + 360.0 : x;
-  };
-  h = wrap(h);
-  lo = wrap(lo);
-  hi = wrap(hi);
-  if (lo <= hi) return h >= lo && h <= hi;
-  return h >= lo || h <= hi;  // wraps through 0
-}
-
-double hue_interval_centre_deg(double lo, double hi) {
-  double span = std::fmod(hi - lo, 360.0);
-  if (span < 0) span += 360.0;
-  double c = std::fmod(lo + 0.5 * span, 360.0);
-  return c < 0 ? c + 360.0 : c;
 }
 
 int classify_hue(double h, const std::vector<HueInterval>& classes) {
@@ -475,11 +445,11 @@ std::vector<HueInterval> classes_for_camera(const MarkerModel& marker, const Rig
       for (size_t i = 0; i < marker.colours.size(); ++i)
         if (marker.colours[i].name == hc.colour) idx = static_cast<int>(i);
       if (idx == kUnknownColour) {
-        std::string names;
-        for (const auto& c : marker.colours) names += (names.empty() ? "" : ", ") + c.name;
+        std::vector<std::string> names;
+        for (const auto& c : marker.colours) names.push_back(c.name);
         throw std::runtime_error("rig calibration, camera " + std::to_string(camera) +
                                  ": hue class '" + hc.colour + "' is not a colour of marker '" +
-                                 marker.name + "' (" + names + ")");
+                                 marker.name + "' (" + join(names) + ")");
       }
       out.push_back({idx, hc.hue_min_deg, hc.hue_max_deg});
     }
@@ -491,60 +461,43 @@ std::vector<HueInterval> classes_for_camera(const MarkerModel& marker, const Rig
   return out;
 }
 
-CameraBlobs detect(const Image& img, const DetectorParams& p,
-                   const std::vector<HueInterval>& classes, Workspace& ws) {
-  CameraBlobs out;
-  auto fail = [&](std::string why) {
-    out.ok = false;
-    out.status = std::move(why);
-    return out;
-  };
+namespace {
+
+// Why the image cannot be scanned (empty: it can); a message for CameraBlobs::status.
+std::string image_problem(const Image& img, const DetectorParams& p) {
   const int bpp = channels(img.format);
-  if (bpp == 0) return fail("unknown pixel format " + std::to_string(static_cast<int>(img.format)));
+  if (bpp == 0) return "unknown pixel format " + std::to_string(static_cast<int>(img.format));
   if (img.width <= 0 || img.height <= 0)
-    return fail("empty image (" + std::to_string(img.width) + "x" + std::to_string(img.height) +
-                ")");
+    return "empty image (" + std::to_string(img.width) + "x" + std::to_string(img.height) + ")";
   if (img.format == PixelFormat::bayer_rggb8 && (img.width < 2 || img.height < 2))
-    return fail("Bayer image of " + std::to_string(img.width) + "x" + std::to_string(img.height) +
-                " holds no complete 2x2 cell");
+    return "Bayer image of " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+           " holds no complete 2x2 cell";
   if (static_cast<int64_t>(img.stride_bytes) < static_cast<int64_t>(img.width) * bpp)
-    return fail("row stride of " + std::to_string(img.stride_bytes) + " bytes is less than width " +
-                std::to_string(img.width) + " x " + std::to_string(bpp) + " channel(s) of " +
-                to_string(img.format) + ": wrong channel count for the format");
+    return "row stride of " + std::to_string(img.stride_bytes) + " bytes is less than width " +
+           std::to_string(img.width) + " x " + std::to_string(bpp) + " channel(s) of " +
+           to_string(img.format) + ": wrong channel count for the format";
   const int64_t needed =
       static_cast<int64_t>(img.stride_bytes) * (img.height - 1) + int64_t{img.width} * bpp;
   if (static_cast<int64_t>(img.pixels.size()) < needed)
-    return fail("pixel buffer of " + std::to_string(img.pixels.size()) + " bytes is smaller than " +
-                std::to_string(needed) + " bytes needed for " + std::to_string(img.width) + "x" +
-                std::to_string(img.height) + " " + to_string(img.format) +
-                " (wrong channel count or truncated frame)");
+    return "pixel buffer of " + std::to_string(img.pixels.size()) + " bytes is smaller than " +
+           std::to_string(needed) + " bytes needed for " + std::to_string(img.width) + "x" +
+           std::to_string(img.height) + " " + to_string(img.format) +
+           " (wrong channel count or truncated frame)";
   for (int t : {p.threshold_r, p.threshold_g, p.threshold_b})
-    if (t < 1 || t > 255) return fail("threshold " + std::to_string(t) + " outside 1..255");
+    if (t < 1 || t > 255) return "threshold " + std::to_string(t) + " outside 1..255";
+  return {};
+}
 
-  const bool bayer = img.format == PixelFormat::bayer_rggb8;
-  const int64_t samples =
-      bayer ? int64_t{img.width / 2} * (img.height / 2) : int64_t{img.width} * img.height;
-  const int64_t max_bright = std::max<int64_t>(
-      1, static_cast<int64_t>(p.max_bright_fraction * static_cast<double>(samples)));
-  Clusterer c(ws, p, max_bright);
-  bool done;
-  if (bayer)
-    done = scan_bayer(img, p, c);
-  else if (img.format == PixelFormat::bgr8)
-    done = scan_interleaved(img, 3, 2, 1, 0, p, c);
-  else if (img.format == PixelFormat::rgb8)
-    done = scan_interleaved(img, 3, 0, 1, 2, p, c);
-  else
-    done = scan_interleaved(img, 1, 0, 0, 0, p, c);
+// One pass over the image; false when a cap abandoned it.
+bool scan(const Image& img, const DetectorParams& p, Clusterer& c) {
+  if (img.format == PixelFormat::bayer_rggb8) return scan_bayer(img, p, c);
+  if (img.format == PixelFormat::bgr8) return scan_interleaved(img, 3, 2, 1, 0, p, c);
+  if (img.format == PixelFormat::rgb8) return scan_interleaved(img, 3, 0, 1, 2, p, c);
+  return scan_interleaved(img, 1, 0, 0, 0, p, c);
+}
 
-  if (!done && c.flooded())
-    return fail("more than " + fmt(100.0 * p.max_bright_fraction, 1) +
-                " % of the image is above threshold (saturated or flooded frame): no blobs");
-  if (!done && c.capped())
-    return fail("more than " + std::to_string(p.max_clusters) +
-                " clusters in the image (cap max_clusters): noise or specks, no blobs");
-
-  // Merge every provisional cluster into its root and emit the roots in scan order.
+// Every provisional cluster's sums added into its root's.
+void merge_into_roots(Workspace& ws, Clusterer& c) {
   const int n = static_cast<int>(ws.parent.size());
   for (int l = 0; l < n; ++l) {
     const int root = c.find(l);
@@ -558,37 +511,77 @@ CameraBlobs detect(const Image& img, const DetectorParams& p,
     d.x0 = std::min(d.x0, s.x0), d.x1 = std::max(d.x1, s.x1);
     d.y0 = std::min(d.y0, s.y0), d.y1 = std::max(d.y1, s.y1);
   }
+}
+
+// Whether a merged cluster of `area_px` is an LED spot: area limits, not a hot pixel, not
+// elongated, filling enough of its bounding box.
+bool is_spot(const Image& img, const DetectorParams& p, const Workspace::Stats& s, int area_px) {
+  if (area_px < p.min_area_px || area_px > p.max_area_px || s.w <= 0) return false;
+  if (s.lit <= 1 && is_hot_pixel(img, p, s)) return false;
+  if (p.max_elongation > 0) {
+    const double bw = s.x1 - s.x0 + 1, bh = s.y1 - s.y0 + 1;
+    // +1 on both sides so that tiny clusters (1x3) are not judged by their quantised shape.
+    if ((std::max(bw, bh) + 1.0) / (std::min(bw, bh) + 1.0) > p.max_elongation) return false;
+  }
+  return !(p.min_fill > 0 &&
+           s.samples < p.min_fill * static_cast<double>(s.x1 - s.x0 + 1) * (s.y1 - s.y0 + 1));
+}
+
+// The blob of a spot: centroid (refined in a Gaussian window), size, brightness, hue and class.
+Blob blob_of(const Image& img, const DetectorParams& p, const Workspace::Stats& s, int area_px,
+             const std::vector<HueInterval>& classes) {
+  Blob b;
+  b.u_px = s.wx / s.w;
+  b.v_px = s.wy / s.w;
+  if (p.window_sigma_px > 0) refine_centroid(img, p, s, b);
+  b.area_px = area_px;
+  b.peak = s.peak;
+  b.intensity = s.intensity;
+  if (img.format == PixelFormat::mono8) {
+    b.hue_deg = 0.0;
+    b.colour = kUnknownColour;
+  } else {
+    b.hue_deg = hue_deg(s.r, s.g, s.b);
+    b.colour = saturation(s.r, s.g, s.b) < p.min_saturation ? kUnknownColour
+                                                            : classify_hue(b.hue_deg, classes);
+  }
+  return b;
+}
+
+}  // namespace
+
+CameraBlobs detect(const Image& img, const DetectorParams& p,
+                   const std::vector<HueInterval>& classes, Workspace& ws) {
+  CameraBlobs out;
+  auto fail = [&](std::string why) {
+    out.ok = false;
+    out.status = std::move(why);
+    return out;
+  };
+  if (std::string problem = image_problem(img, p); !problem.empty()) return fail(problem);
+
+  const bool bayer = img.format == PixelFormat::bayer_rggb8;
+  const int64_t samples =
+      bayer ? int64_t{img.width / 2} * (img.height / 2) : int64_t{img.width} * img.height;
+  const int64_t max_bright = std::max<int64_t>(
+      1, static_cast<int64_t>(p.max_bright_fraction * static_cast<double>(samples)));
+  Clusterer c(ws, p, max_bright);
+  const bool done = scan(img, p, c);
+  if (!done && c.flooded())
+    return fail("more than " + fixed(100.0 * p.max_bright_fraction, 1) +
+                " % of the image is above threshold (saturated or flooded frame): no blobs");
+  if (!done && c.capped())
+    return fail("more than " + std::to_string(p.max_clusters) +
+                " clusters in the image (cap max_clusters): noise or specks, no blobs");
+
+  // The roots in scan order are the clusters.
+  merge_into_roots(ws, c);
   const int area_scale = bayer ? 4 : 1;
-  for (int l = 0; l < n; ++l) {
+  for (int l = 0; l < static_cast<int>(ws.parent.size()); ++l) {
     if (ws.parent[l] != l) continue;
     const auto& s = ws.stats[l];
     const int area = s.samples * area_scale;
-    if (area < p.min_area_px || area > p.max_area_px || s.w <= 0) continue;
-    if (s.lit <= 1 && is_hot_pixel(img, p, s)) continue;
-    if (p.max_elongation > 0) {
-      const double bw = s.x1 - s.x0 + 1, bh = s.y1 - s.y0 + 1;
-      // +1 on both sides so that tiny clusters (1x3) are not judged by their quantised shape.
-      if ((std::max(bw, bh) + 1.0) / (std::min(bw, bh) + 1.0) > p.max_elongation) continue;
-    }
-    if (p.min_fill > 0 &&
-        s.samples < p.min_fill * static_cast<double>(s.x1 - s.x0 + 1) * (s.y1 - s.y0 + 1))
-      continue;
-    Blob b;
-    b.u_px = s.wx / s.w;
-    b.v_px = s.wy / s.w;
-    if (p.window_sigma_px > 0) refine_centroid(img, p, s, b);
-    b.area_px = area;
-    b.peak = s.peak;
-    b.intensity = s.intensity;
-    if (img.format == PixelFormat::mono8) {
-      b.hue_deg = 0.0;
-      b.colour = kUnknownColour;
-    } else {
-      b.hue_deg = hue_deg(s.r, s.g, s.b);
-      b.colour = saturation(s.r, s.g, s.b) < p.min_saturation ? kUnknownColour
-                                                              : classify_hue(b.hue_deg, classes);
-    }
-    out.blobs.push_back(b);
+    if (is_spot(img, p, s, area)) out.blobs.push_back(blob_of(img, p, s, area, classes));
   }
   return out;
 }
