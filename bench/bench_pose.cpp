@@ -11,8 +11,8 @@
 
 #include "matchers/epipolar_matcher/epipolar_matching.hpp"
 #include "mimic/geometry/sphere_fit.hpp"
-#include "pose/marker_pose/marker_pose_estimation.hpp"
-#include "pose/marker_pose/synthetic_blobs.hpp"
+#include <mimic/marker_pose/pose_estimator.hpp>
+#include <mimic/marker_pose/synthetic_blobs.hpp>
 
 namespace {
 
@@ -32,7 +32,7 @@ struct Fixture {
   std::vector<mimic::BlobSet> frames;
   Fixture() {
     std::mt19937 rng(7);
-    mimic::pose::SyntheticBlobOptions opt;
+    mimic::marker_pose::SyntheticBlobOptions opt;
     opt.noise_px = 0.15;
     opt.crosstalk = 0.045;
     opt.yellow = marker.colour_index("yellow");
@@ -42,7 +42,7 @@ struct Fixture {
     for (int i = 0; i < 64; ++i) {
       const Eigen::Quaterniond q = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized();
       frames.push_back(
-          mimic::pose::synthetic_blobs(rig, marker, q, {x(rng), y(rng), z(rng)}, opt, rng));
+          mimic::marker_pose::synthetic_blobs(rig, marker, q, {x(rng), y(rng), z(rng)}, opt, rng));
     }
   }
   mimic::epipolar::MatcherConfig mcfg() const {
@@ -68,12 +68,14 @@ void BM_SphereFit10(benchmark::State& state) {
 }
 BENCHMARK(BM_SphereFit10);
 
-void match_pose(benchmark::State& state, bool refine) {
+void match_pose(benchmark::State& state, const char* method, bool refine) {
   auto& f = fixture();
   const mimic::epipolar::Matcher matcher(f.rig.cameras, f.mcfg());
-  mimic::pose::PoseConfig pc;
+  mimic::marker_pose::PoseConfig pc;
+  pc.method = method;
   pc.refine = refine;
-  const mimic::pose::PoseEstimator est(f.marker, f.rig.cameras, pc);
+  pc.track = false;  // unrelated random poses: every frame is identified from scratch
+  mimic::marker_pose::PoseEstimator est(f.marker, f.rig.cameras, pc);
   size_t i = 0, ok = 0, n = 0;
   for (auto _ : state) {
     const auto c = matcher.match(f.frames[i++ % f.frames.size()]);
@@ -84,15 +86,12 @@ void match_pose(benchmark::State& state, bool refine) {
   }
   state.counters["ok_fraction"] = static_cast<double>(ok) / n;
 }
-void BM_MatchPose_Thesis(benchmark::State& s) { match_pose(s, false); }
-void BM_MatchPose_Refine(benchmark::State& s) { match_pose(s, true); }
+void BM_MatchPose_Thesis(benchmark::State& s) { match_pose(s, "thesis", false); }
+void BM_MatchPose_ThesisRefine(benchmark::State& s) { match_pose(s, "thesis", true); }
+void BM_MatchPose_Model(benchmark::State& s) { match_pose(s, "model", true); }
 BENCHMARK(BM_MatchPose_Thesis)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_MatchPose_Refine)->Unit(benchmark::kMicrosecond);
-
-// The whole online chain (rendered frame -> led_blobs -> match -> pose) is not benchmarked
-// here: rendering + detecting inside this executable (which links every _algo library) aborted
-// with "munmap_chunk(): invalid pointer" and there was no time left to find out why. Detection
-// time per image is in bench_led_blobs; add the match + pose figures below.
+BENCHMARK(BM_MatchPose_ThesisRefine)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MatchPose_Model)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

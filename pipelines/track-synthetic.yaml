@@ -1,5 +1,6 @@
 # Tracking on the synthetic rig (issue 4 point 6): rendered frames -> LED blobs -> epipolar
-# matching -> marker pose -> poses.csv, the thesis method (refine off) on the same candidates ->
+# matching -> marker pose (method model) -> poses.csv, the thesis method (sphere fit, stars, Kabsch,
+# refine off) on the same candidates ->
 # poses-thesis.csv, and the true poses in truth.csv, for
 #   mimic-accuracy truth.csv poses.csv        (and poses-thesis.csv)
 #
@@ -22,6 +23,7 @@ stages:
   pose_thesis:
     plugin: marker_pose
     inputs: {candidates: match.candidates}
+    method: thesis
     refine: false
     rig: rig
     marker: marker

@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "builtin_resources.hpp"
 
@@ -203,6 +204,27 @@ void register_marker_model_resource(Registrar& registrar) {
     return std::make_shared<const MarkerModel>(read_marker_model(p.string("file")));
   };
   registrar.add_resource(std::move(f));
+}
+
+std::vector<std::pair<int, int>> confusable_colour_pairs(const MarkerModel& model,
+                                                         const std::vector<std::string>& pairs,
+                                                         const std::string& where) {
+  std::vector<std::pair<int, int>> out;
+  for (const std::string& pair : pairs) {
+    const auto colon = pair.find(':');
+    if (colon == std::string::npos) {
+      throw std::runtime_error(where + ": confusable entry '" + pair +
+                               "' is not TRUE:READ_AS (e.g. yellow:red)");
+    }
+    const int truth = model.colour_index(pair.substr(0, colon));
+    const int read_as = model.colour_index(pair.substr(colon + 1));
+    if (truth < 0 || read_as < 0) {
+      throw std::runtime_error(where + ": confusable entry '" + pair +
+                               "' names a colour the marker '" + model.name + "' does not have");
+    }
+    out.emplace_back(truth, read_as);
+  }
+  return out;
 }
 
 }  // namespace mimic

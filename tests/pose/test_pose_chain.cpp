@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -15,8 +14,8 @@
 #include "mimic/marker_model.hpp"
 #include "mimic/packets/pose.hpp"
 #include "mimic/rig_calibration.hpp"
-#include "pose/marker_pose/marker_pose_estimation.hpp"
-#include "pose/marker_pose/synthetic_blobs.hpp"
+#include <mimic/marker_pose/pose_estimator.hpp>
+#include <mimic/marker_pose/synthetic_blobs.hpp>
 
 namespace {
 
@@ -33,16 +32,20 @@ struct Chain {
   mimic::RigCalibration rig;
   mimic::MarkerModel marker;
   mimic::epipolar::Matcher matcher;
-  mimic::pose::PoseEstimator thesis, refined;
+  // thesis: sphere fit, stars, Kabsch; refined: the same + reprojection refinement; model: the
+  // default method, without tracking (every frame here is an unrelated pose).
+  mimic::marker_pose::PoseEstimator thesis, refined, model;
   int yellow, red;
   static mimic::epipolar::MatcherConfig mcfg(const mimic::MarkerModel& m) {
     mimic::epipolar::MatcherConfig c;
     c.confusable = {{m.colour_index("yellow"), m.colour_index("red")}};
     return c;
   }
-  static mimic::pose::PoseConfig pcfg(bool refine) {
-    mimic::pose::PoseConfig c;
+  static mimic::marker_pose::PoseConfig pcfg(bool refine, const char* method = "thesis") {
+    mimic::marker_pose::PoseConfig c;
     c.refine = refine;
+    c.method = method;
+    c.track = false;
     return c;
   }
   explicit Chain(const fs::path& rig_file)
@@ -51,6 +54,7 @@ struct Chain {
         matcher(rig.cameras, mcfg(marker)),
         thesis(marker, rig.cameras, pcfg(false)),
         refined(marker, rig.cameras, pcfg(true)),
+        model(marker, rig.cameras, pcfg(true, "model")),
         yellow(marker.colour_index("yellow")),
         red(marker.colour_index("red")) {}
 };
@@ -75,7 +79,7 @@ void score(Score& s, const mimic::MarkerPose& p, const Quaterniond& q, const Vec
   if (p.status != mimic::PoseStatus::ok) return;
   ++s.ok;
   const double e = (p.position_mm - x).norm();
-  const double a = mimic::pose::orientation_error_deg(p.orientation, q);
+  const double a = mimic::marker_pose::orientation_error_deg(p.orientation, q);
   if (e > 10 || a > 10) ++s.gross;
   s.max_pos = std::max(s.max_pos, e);
   s.max_ang = std::max(s.max_ang, a);
@@ -86,13 +90,13 @@ void score(Score& s, const mimic::MarkerPose& p, const Quaterniond& q, const Vec
 TEST(EpipolarMatcher, EveryLedSeenTwiceBecomesACandidateAtItsPosition) {
   Chain ch(kRig2);
   std::mt19937 rng(11);
-  mimic::pose::SyntheticBlobOptions opt;
+  mimic::marker_pose::SyntheticBlobOptions opt;
   opt.noise_px = 0.05;
   for (int trial = 0; trial < 30; ++trial) {
     const Quaterniond q = random_orientation(rng);
     const Vector3d x = random_position(rng);
     std::vector<std::vector<int>> led;
-    const auto blobs = mimic::pose::synthetic_blobs(ch.rig, ch.marker, q, x, opt, rng, &led);
+    const auto blobs = mimic::marker_pose::synthetic_blobs(ch.rig, ch.marker, q, x, opt, rng, &led);
     const auto cands = ch.matcher.match(blobs);
     int both = 0;
     for (int l0 : led[0])
@@ -133,14 +137,14 @@ TEST(EpipolarMatcher, YellowReadAsRedStillMatchesAsYellow) {
 TEST(EpipolarMatcher, FourCamerasTriangulateWithEveryViewAndImproveDepth) {
   Chain ch(kRig4);
   std::mt19937 rng(13);
-  mimic::pose::SyntheticBlobOptions opt;
+  mimic::marker_pose::SyntheticBlobOptions opt;
   opt.noise_px = 0.0;
   int multi = 0;
   for (int trial = 0; trial < 20; ++trial) {
     const Quaterniond q = random_orientation(rng);
     const Vector3d x = random_position(rng);
     std::vector<std::vector<int>> led;
-    const auto blobs = mimic::pose::synthetic_blobs(ch.rig, ch.marker, q, x, opt, rng, &led);
+    const auto blobs = mimic::marker_pose::synthetic_blobs(ch.rig, ch.marker, q, x, opt, rng, &led);
     const auto cands = ch.matcher.match(blobs);
     for (const auto& c : cands.candidates) {
       const int l = led[c.views[0].camera][c.views[0].blob];
@@ -158,10 +162,10 @@ TEST(EpipolarMatcher, FourCamerasTriangulateWithEveryViewAndImproveDepth) {
 }
 
 void accuracy_run(const fs::path& rig, double noise_px, double crosstalk, int frames, Score* thesis,
-                  Score* refined) {
+                  Score* refined, Score* model = nullptr) {
   Chain ch(rig);
   std::mt19937 rng(21);
-  mimic::pose::SyntheticBlobOptions opt;
+  mimic::marker_pose::SyntheticBlobOptions opt;
   opt.noise_px = noise_px;
   opt.crosstalk = crosstalk;
   opt.yellow = ch.yellow;
@@ -170,15 +174,20 @@ void accuracy_run(const fs::path& rig, double noise_px, double crosstalk, int fr
     const Quaterniond q = random_orientation(rng);
     const Vector3d x = random_position(rng);
     const auto cands =
-        ch.matcher.match(mimic::pose::synthetic_blobs(ch.rig, ch.marker, q, x, opt, rng));
+        ch.matcher.match(mimic::marker_pose::synthetic_blobs(ch.rig, ch.marker, q, x, opt, rng));
     score(*thesis, ch.thesis.estimate(cands), q, x);
     score(*refined, ch.refined.estimate(cands), q, x);
+    if (model) score(*model, ch.model.estimate(cands), q, x);
   }
 }
 
 TEST(MarkerPose, ThesisAndRefinedPosesMatchTheTruth) {
-  Score thesis, refined;
-  accuracy_run(kRig2, 0.15, 0.0, 300, &thesis, &refined);
+  Score thesis, refined, model;
+  accuracy_run(kRig2, 0.15, 0.0, 300, &thesis, &refined, &model);
+  EXPECT_EQ(model.gross, 0);
+  EXPECT_GE(model.ok, 299) << "of 300";
+  EXPECT_LT(model.sum_pos / model.ok, 0.5);
+  EXPECT_LT(model.sum_ang / model.ok, 0.3);
   EXPECT_EQ(thesis.gross, 0);
   EXPECT_EQ(refined.gross, 0);
   EXPECT_GE(refined.ok, 297) << "of 300";
@@ -198,8 +207,10 @@ TEST(MarkerPose, ThesisAndRefinedPosesMatchTheTruth) {
 }
 
 TEST(MarkerPose, CrosstalkGivesNoGrossErrors) {
-  Score thesis, refined;
-  accuracy_run(kRig2, 0.15, 0.5, 300, &thesis, &refined);
+  Score thesis, refined, model;
+  accuracy_run(kRig2, 0.15, 0.5, 300, &thesis, &refined, &model);
+  EXPECT_EQ(model.gross, 0);
+  EXPECT_GE(model.ok, 295) << "of 300";
   EXPECT_EQ(thesis.gross, 0);
   EXPECT_EQ(refined.gross, 0);
   EXPECT_GE(refined.ok, 290) << "of 300";
@@ -208,9 +219,12 @@ TEST(MarkerPose, CrosstalkGivesNoGrossErrors) {
 TEST(MarkerPose, FourCameraGhostsAreResolvedAndDepthImproves) {
   // Opposite cameras give many ghost matches; the exhaustive search hits its cap and the
   // known-radius consensus must take over without a wrong pose.
-  Score t2, r2, t4, r4;
-  accuracy_run(kRig2, 0.15, 0.045, 150, &t2, &r2);
-  accuracy_run(kRig4, 0.15, 0.045, 150, &t4, &r4);
+  Score t2, r2, t4, r4, m2, m4;
+  accuracy_run(kRig2, 0.15, 0.045, 150, &t2, &r2, &m2);
+  accuracy_run(kRig4, 0.15, 0.045, 150, &t4, &r4, &m4);
+  EXPECT_EQ(m4.gross, 0);
+  EXPECT_GE(m4.ok, 149) << "of 150";
+  EXPECT_LT(m4.sum_pos / m4.ok, m2.sum_pos / m2.ok);
   EXPECT_EQ(r4.gross, 0);
   EXPECT_EQ(t4.gross, 0);
   EXPECT_GE(r4.ok, 148) << "of 150";
@@ -220,42 +234,70 @@ TEST(MarkerPose, FourCameraGhostsAreResolvedAndDepthImproves) {
 // ---- bad input ----
 
 mimic::BlobSet blobs_of(const Chain& ch, std::mt19937& rng,
-                        mimic::pose::SyntheticBlobOptions opt = {}) {
-  return mimic::pose::synthetic_blobs(
+                        mimic::marker_pose::SyntheticBlobOptions opt = {}) {
+  return mimic::marker_pose::synthetic_blobs(
       ch.rig, ch.marker, Quaterniond(Eigen::AngleAxisd(0.4, Vector3d(1, 2, 3).normalized())),
       Vector3d(1200, 0, 200), opt, rng);
 }
+
+// Both methods on one candidate set: the pose and the debug record of each.
+struct Both {
+  mimic::MarkerPose thesis, model;
+  mimic::marker_pose::PoseDebug thesis_dbg, model_dbg;
+};
+Both estimate_both(Chain& ch, const mimic::CandidateSet& cands) {
+  Both b;
+  b.thesis = ch.refined.estimate(cands, &b.thesis_dbg);
+  b.model = ch.model.estimate(cands, &b.model_dbg);
+  return b;
+}
+
+// ok and near the truth, or lost with one of the fixed reasons and a detail: never wrong.
+void expect_right_or_lost(const mimic::MarkerPose& pose, const mimic::marker_pose::PoseDebug& dbg,
+                          const Quaterniond& q, const Vector3d& x) {
+  if (pose.status == mimic::PoseStatus::ok) {
+    EXPECT_LT((pose.position_mm - x).norm(), 10.0);
+    EXPECT_LT(mimic::marker_pose::orientation_error_deg(pose.orientation, q), 10.0);
+  } else {
+    ASSERT_TRUE(dbg.reason.has_value());
+    EXPECT_EQ(pose.lost_reason, mimic::marker_pose::lost_reason_text(*dbg.reason));
+    EXPECT_FALSE(dbg.detail.empty());
+  }
+}
+
+const Quaterniond kBadInputQ(Eigen::AngleAxisd(0.4, Vector3d(1, 2, 3).normalized()));
+const Vector3d kBadInputX(1200, 0, 200);
 
 TEST(BadInput, FewerThanFourLedsIsLostWithAReason) {
   Chain ch(kRig2);
   std::mt19937 rng(31);
   auto blobs = blobs_of(ch, rng);
   for (auto& cam : blobs.cameras) cam.blobs.resize(std::min<size_t>(cam.blobs.size(), 3));
-  const auto pose = ch.refined.estimate(ch.matcher.match(blobs));
-  EXPECT_EQ(pose.status, mimic::PoseStatus::lost);
-  EXPECT_NE(pose.lost_reason.find("at least 4"), std::string::npos) << pose.lost_reason;
+  const Both r = estimate_both(ch, ch.matcher.match(blobs));
+  EXPECT_EQ(r.thesis.status, mimic::PoseStatus::lost);
+  EXPECT_EQ(r.thesis.lost_reason, "few LEDs");
+  EXPECT_NE(r.thesis_dbg.detail.find("at least 4"), std::string::npos) << r.thesis_dbg.detail;
+  EXPECT_EQ(r.model.status, mimic::PoseStatus::lost);
+  EXPECT_EQ(r.model.lost_reason, "few LEDs") << r.model_dbg.detail;
   blobs.cameras[0].blobs.clear();
   blobs.cameras[1].blobs.clear();
-  EXPECT_EQ(ch.refined.estimate(ch.matcher.match(blobs)).status, mimic::PoseStatus::lost);
+  const Both none = estimate_both(ch, ch.matcher.match(blobs));
+  EXPECT_EQ(none.thesis.status, mimic::PoseStatus::lost);
+  EXPECT_EQ(none.model.lost_reason, "no input");
 }
 
 TEST(BadInput, AllBlobsOneColourNeverGivesAWrongPose) {
   Chain ch(kRig2);
   std::mt19937 rng(32);
-  const Quaterniond q(Eigen::AngleAxisd(0.4, Vector3d(1, 2, 3).normalized()));
   auto blobs = blobs_of(ch, rng);
   for (auto& cam : blobs.cameras)
     for (auto& b : cam.blobs) b.colour = ch.marker.colour_index("green");
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto pose = ch.refined.estimate(ch.matcher.match(blobs));
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(s, 5.0);  // bounded, not a timing assertion on speed
-  if (pose.status == mimic::PoseStatus::ok) {
-    EXPECT_LT((pose.position_mm - Vector3d(1200, 0, 200)).norm(), 10.0);
-    EXPECT_LT(mimic::pose::orientation_error_deg(pose.orientation, q), 10.0);
-  } else {
-    EXPECT_FALSE(pose.lost_reason.empty());
-  }
+  const Both r = estimate_both(ch, ch.matcher.match(blobs));
+  // Work is bounded by counts, not by time.
+  EXPECT_LE(r.thesis_dbg.fits, 2 * ch.refined.config().max_fits);
+  EXPECT_LE(r.model_dbg.hypotheses, ch.model.config().max_hypotheses);
+  expect_right_or_lost(r.thesis, r.thesis_dbg, kBadInputQ, kBadInputX);
+  expect_right_or_lost(r.model, r.model_dbg, kBadInputQ, kBadInputX);
 }
 
 TEST(BadInput, NanAndOutOfImageCentroidsAreDroppedWithAStatus) {
@@ -274,22 +316,24 @@ TEST(BadInput, NanAndOutOfImageCentroidsAreDroppedWithAStatus) {
   const auto cands = ch.matcher.match(blobs);
   EXPECT_NE(cands.status.find("NaN or out-of-image"), std::string::npos) << cands.status;
   for (const auto& c : cands.candidates) EXPECT_TRUE(c.position_mm.allFinite());
-  const auto pose = ch.refined.estimate(cands);
-  EXPECT_EQ(pose.status, mimic::PoseStatus::ok) << pose.lost_reason;
+  const Both r = estimate_both(ch, cands);
+  EXPECT_EQ(r.thesis.status, mimic::PoseStatus::ok) << r.thesis_dbg.detail;
+  EXPECT_EQ(r.model.status, mimic::PoseStatus::ok) << r.model_dbg.detail;
   // Every blob NaN: lost, with the matcher's reason carried along.
   for (auto& cam : blobs.cameras)
     for (auto& b : cam.blobs) b.v_px = NAN;
-  const auto lost = ch.refined.estimate(ch.matcher.match(blobs));
-  EXPECT_EQ(lost.status, mimic::PoseStatus::lost);
-  EXPECT_NE(lost.lost_reason.find("NaN"), std::string::npos) << lost.lost_reason;
+  const Both lost = estimate_both(ch, ch.matcher.match(blobs));
+  EXPECT_EQ(lost.thesis.status, mimic::PoseStatus::lost);
+  EXPECT_NE(lost.thesis_dbg.detail.find("NaN"), std::string::npos) << lost.thesis_dbg.detail;
+  EXPECT_EQ(lost.model.lost_reason, "no input");
+  EXPECT_NE(lost.model_dbg.detail.find("NaN"), std::string::npos) << lost.model_dbg.detail;
 }
 
-TEST(BadInput, TwoHundredBlobsPerImageTakeBoundedTimeAndNoWrongPose) {
+TEST(BadInput, TwoHundredBlobsPerImageTakeBoundedWorkAndNoWrongPose) {
   Chain ch(kRig2);
   std::mt19937 rng(34);
   std::uniform_real_distribution<double> u(0, 1023), v(0, 767);
   std::uniform_int_distribution<int> col(0, 4);
-  const Quaterniond q(Eigen::AngleAxisd(0.4, Vector3d(1, 2, 3).normalized()));
   for (int trial = 0; trial < 3; ++trial) {
     auto blobs = blobs_of(ch, rng);
     for (auto& cam : blobs.cameras)
@@ -300,16 +344,12 @@ TEST(BadInput, TwoHundredBlobsPerImageTakeBoundedTimeAndNoWrongPose) {
         b.colour = col(rng);
         cam.blobs.push_back(b);
       }
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto pose = ch.refined.estimate(ch.matcher.match(blobs));
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_LT(s, 5.0);
-    if (pose.status == mimic::PoseStatus::ok) {
-      EXPECT_LT((pose.position_mm - Vector3d(1200, 0, 200)).norm(), 10.0);
-      EXPECT_LT(mimic::pose::orientation_error_deg(pose.orientation, q), 10.0);
-    } else {
-      EXPECT_FALSE(pose.lost_reason.empty());
-    }
+    const Both r = estimate_both(ch, ch.matcher.match(blobs));
+    EXPECT_LE(r.thesis_dbg.fits, 2 * ch.refined.config().max_fits);
+    EXPECT_LE(r.model_dbg.hypotheses, ch.model.config().max_hypotheses);
+    EXPECT_LE(r.model_dbg.verified, ch.model.config().verified_hypotheses);
+    expect_right_or_lost(r.thesis, r.thesis_dbg, kBadInputQ, kBadInputX);
+    expect_right_or_lost(r.model, r.model_dbg, kBadInputQ, kBadInputX);
   }
 }
 
@@ -362,9 +402,12 @@ TEST(BadInput, LostFrameOfOneCameraIsLostWithItsStatus) {
   auto blobs = blobs_of(ch, rng);
   blobs.cameras[1].ok = false;
   blobs.cameras[1].status = "file cam1/0042.png unreadable";
-  const auto pose = ch.refined.estimate(ch.matcher.match(blobs));
-  EXPECT_EQ(pose.status, mimic::PoseStatus::lost);
-  EXPECT_NE(pose.lost_reason.find("cam1/0042.png"), std::string::npos) << pose.lost_reason;
+  const Both r = estimate_both(ch, ch.matcher.match(blobs));
+  EXPECT_EQ(r.thesis.status, mimic::PoseStatus::lost);
+  EXPECT_NE(r.thesis_dbg.detail.find("cam1/0042.png"), std::string::npos) << r.thesis_dbg.detail;
+  // One camera: no 3D candidates, so no identification from scratch.
+  EXPECT_EQ(r.model.status, mimic::PoseStatus::lost);
+  EXPECT_NE(r.model_dbg.detail.find("cam1/0042.png"), std::string::npos) << r.model_dbg.detail;
 }
 
 }  // namespace
@@ -378,8 +421,8 @@ TEST(Plugins, MatcherPoseAndCsvThroughTheirSharedObjects) {
   std::mt19937 rng(41);
   const Quaterniond q(Eigen::AngleAxisd(0.9, Vector3d(0.2, -1, 0.4).normalized()));
   const Vector3d x(1000, 150, 250);
-  mimic::pose::SyntheticBlobOptions opt;
-  auto blobs = mimic::pose::synthetic_blobs(ch.rig, ch.marker, q, x, opt, rng);
+  mimic::marker_pose::SyntheticBlobOptions opt;
+  auto blobs = mimic::marker_pose::synthetic_blobs(ch.rig, ch.marker, q, x, opt, rng);
   blobs.frame = 7;
   blobs.t_s = 0.28;
 
@@ -393,8 +436,8 @@ TEST(Plugins, MatcherPoseAndCsvThroughTheirSharedObjects) {
   ASSERT_EQ(cands.size(), 1u);
   EXPECT_GE(cands[0].candidates.size(), 4u);
 
-  for (const char* refine : {"true", "false"}) {
-    mimic::testing::StageHarness p("marker_pose", std::string("{refine: ") + refine + "}");
+  for (const char* refine : {"{method: thesis, refine: true}", "{method: thesis, refine: false}", "{}"}) {
+    mimic::testing::StageHarness p("marker_pose", refine);
     p.resource("rig", "rig_calibration", "calibration: " + kRig2.string());
     p.resource("marker", "marker_model", "file: " + kMarker.string());
     p.push("candidates", mimic::Packet::make(cands[0], 7, 0.28));
@@ -404,7 +447,7 @@ TEST(Plugins, MatcherPoseAndCsvThroughTheirSharedObjects) {
     EXPECT_EQ(poses[0].status, mimic::PoseStatus::ok) << poses[0].lost_reason;
     EXPECT_EQ(poses[0].frame, 7);
     EXPECT_LT((poses[0].position_mm - x).norm(), 5.0) << refine;
-    EXPECT_LT(mimic::pose::orientation_error_deg(poses[0].orientation, q), 3.0) << refine;
+    EXPECT_LT(mimic::marker_pose::orientation_error_deg(poses[0].orientation, q), 3.0) << refine;
     EXPECT_GE(poses[0].leds_used, 4);
   }
 

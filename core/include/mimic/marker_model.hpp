@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace mimic {
@@ -58,6 +59,13 @@ MarkerModel read_marker_model(const std::filesystem::path& file);
 
 // The checks of read_marker_model on a model in memory; `where` prefixes every message.
 void validate_marker_model(const MarkerModel& model, const std::string& where);
+
+// Colour pairs TRUE:READ_AS by name ("yellow:red": a yellow LED whose red chip dominates reads as
+// red, thesis Table 5.3) as pairs of indices into `model.colours`. Throws std::runtime_error
+// starting with `where` for an entry that is not TRUE:READ_AS or names an unknown colour.
+std::vector<std::pair<int, int>> confusable_colour_pairs(const MarkerModel& model,
+                                                         const std::vector<std::string>& pairs,
+                                                         const std::string& where);
 
 // True when `hue_deg` lies in [min, max], where the interval may wrap through 0 (min > max).
 bool hue_in_interval(double hue_deg, double min_deg, double max_deg);

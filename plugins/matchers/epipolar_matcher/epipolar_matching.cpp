@@ -91,9 +91,11 @@ CandidateSet Matcher::match(const BlobSet& blobs) const {
 
   // Usable observations per camera: finite centroid inside the image, a known colour.
   std::vector<std::vector<Obs>> obs(n_cam);
+  out.images.resize(n_cam);
   for (int c = 0; c < n_cam; ++c) {
     const CameraBlobs& cb = blobs.cameras[c];
     const CameraModel& cam = cameras_[c];
+    out.images[c].ok = false;
     if (!cb.ok) {
       note("camera " + std::to_string(c) + ": " + (cb.status.empty() ? "no frame" : cb.status));
       continue;
@@ -104,6 +106,7 @@ CandidateSet Matcher::match(const BlobSet& blobs) const {
            std::to_string(config_.max_blobs_per_camera) + ", ignored");
       continue;
     }
+    out.images[c] = cb;
     int bad = 0;
     for (int b = 0; b < static_cast<int>(cb.blobs.size()); ++b) {
       const Blob& blob = cb.blobs[b];

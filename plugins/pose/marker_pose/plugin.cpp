@@ -1,67 +1,130 @@
-// marker_pose: 3D LED candidates -> six-DoF marker pose (thesis §4.3.1.5-4.3.1.6, + refine).
+// marker_pose: 3D LED candidates and blobs -> six-DoF marker pose (docs/tracking.md).
 #include <mimic/marker_model.hpp>
+#include <mimic/marker_pose/pose_estimator.hpp>
 #include <mimic/packets/candidates.hpp>
 #include <mimic/packets/pose.hpp>
 #include <mimic/plugin.hpp>
 #include <mimic/rig_calibration.hpp>
-
-#include "marker_pose_estimation.hpp"
+#include <string>
 
 namespace {
 
+using mimic::marker_pose::PoseConfig;
+
 class MarkerPoseStage : public mimic::Stage {
  public:
+  using Options = PoseConfig;
+
   static void declare(mimic::StageSpec& s) {
     s.name("marker_pose")
-        .doc(
-            "marker pose: sphere fit with ambiguity search, star identification, Kabsch "
-            "(thesis §4.3.1.5-4.3.1.6), then reprojection refinement");
+        .doc(std::string("marker pose: identification from the marker model (or the thesis' "
+                         "sphere fit, stars and Kabsch, §4.3.1.5-4.3.1.6), reprojection "
+                         "refinement on every identified blob, frame-to-frame tracking; ") +
+             mimic::marker_pose::PoseEstimator::minimum_text());
     s.input<mimic::CandidateSet>("candidates");
     s.output<mimic::MarkerPose>("pose");
-    s.boolean("refine", true)
+    s.bind_choice("method", &Options::method, {"model", "thesis"})
+        .doc(
+            "model: hypotheses from candidate triples verified against every blob of every "
+            "camera; thesis: sphere fit, stars, Kabsch");
+    s.bind("refine", &Options::refine)
         .doc(
             "minimise the reprojection error of every identified LED in every camera (robust "
             "Levenberg-Marquardt); false: the thesis' sphere centre + Kabsch");
-    s.boolean("partial_stars", true)
+    s.bind("partial_stars", &Options::partial_stars)
         .doc("also identify from an LED with two neighbours when no complete star is seen");
-    s.integer("min_leds", 4).range(4, 1000).doc("fewer identified LEDs: lost");
-    s.real("radius_tol_mm", 4.0).range(0.01, 100).unit("mm").doc("fitted radius vs the marker's");
-    s.real("shell_tol_mm", 4.0)
+    s.bind("min_leds", &Options::min_leds).range(4, 1000).doc("fewer identified LEDs: lost");
+    s.bind("radius_tol_mm", &Options::radius_tol_mm)
+        .range(0.01, 100)
+        .unit("mm")
+        .doc("fitted radius vs the marker's");
+    s.bind("shell_tol_mm", &Options::shell_tol_mm)
         .range(0.01, 100)
         .unit("mm")
         .doc("largest distance of an LED from the fitted shell");
-    s.real("spacing_tol_mm", 5.0).range(0.01, 100).unit("mm").doc("neighbour distance tolerance");
-    s.real("ident_tol_mm", 6.0)
+    s.bind("spacing_tol_mm", &Options::spacing_tol_mm)
+        .range(0.01, 100)
+        .unit("mm")
+        .doc("neighbour distance tolerance");
+    s.bind("ident_tol_mm", &Options::ident_tol_mm)
         .range(0.01, 100)
         .unit("mm")
         .doc("predicted-to-observed LED distance of an identification");
-    s.integer("max_candidates", 40)
+    s.bind("max_candidates", &Options::max_candidates)
         .range(4, 63)
         .doc("candidates entering the sphere search (lowest residuals)");
-    s.integer("max_fits", 3000)
+    s.bind("max_fits", &Options::max_fits)
         .range(1, 10000000)
         .doc("sphere fits per frame before the frame is lost");
-    s.real("visibility_margin_deg", 15.0)
+    s.bind("visibility_margin_deg", &Options::visibility_margin_deg)
         .range(0, 90)
         .unit("deg")
         .doc("slack on the emission cone when rejecting impossible identifications");
-    s.real("huber_px", 1.0)
+    s.bind("huber_px", &Options::huber_px)
         .range(0.01, 100)
         .unit("px")
         .doc("robust loss threshold of the refinement");
-    s.real("outlier_px", 4.0)
+    s.bind("outlier_px", &Options::outlier_px)
         .range(0.1, 1000)
         .unit("px")
         .doc("views off by more after refinement are dropped");
-    s.real("max_rms_px", 2.0)
+    s.bind("max_rms_px", &Options::max_rms_px)
         .range(0.01, 1000)
         .unit("px")
         .doc("refined RMS reprojection residual above this: lost");
+    s.bind("confusable", &Options::confusable)
+        .doc("colour pairs TRUE:READ_AS a blob of an LED may show (as for epipolar_matcher)");
+    s.bind("distance_tol_mm", &Options::distance_tol_mm)
+        .range(0.01, 50)
+        .unit("mm")
+        .doc("model: candidate distance vs LED distance of a hypothesis triple");
+    s.bind("max_hypotheses", &Options::max_hypotheses)
+        .range(1, 1000000)
+        .doc("model: hypotheses per frame before the search stops (lost: search cap)");
+    s.bind("verified_hypotheses", &Options::verified_hypotheses)
+        .range(2, 1000)
+        .doc("model: best hypotheses (by identified candidates) verified against the images");
+    s.bind("gate_px", &Options::gate_px)
+        .range(0.1, 100)
+        .unit("px")
+        .doc("model: a blob this near a predicted LED, of its colour, is that LED");
+    s.bind("miss_margin_deg", &Options::miss_margin_deg)
+        .range(0, 90)
+        .unit("deg")
+        .doc("model: an LED this far inside its emission cone must be seen, else it is missed");
+    s.bind("miss_weight", &Options::miss_weight)
+        .range(0, 100)
+        .doc("model: a missed LED view costs this many explained views");
+    s.bind("max_missed_fraction", &Options::max_missed_fraction)
+        .range(0, 1)
+        .doc("model: more of the views predicted visible missed: lost (no match)");
+    s.bind("ambiguity_margin", &Options::ambiguity_margin)
+        .range(0, 1000)
+        .doc("model: the best two distinct poses closer in score: lost (ambiguous)");
+    s.bind("track", &Options::track)
+        .doc("model: predict the pose from the last two and associate blobs near it");
+    s.bind("reidentify_every", &Options::reidentify_every)
+        .range(1, 1000000)
+        .doc("model: identify from scratch at least every this many frames while tracking");
+    s.bind("track_gate_px", &Options::track_gate_px)
+        .range(0.1, 200)
+        .unit("px")
+        .doc("model: association gate around the predicted LEDs while tracking");
+    s.bind("max_jump_mm", &Options::max_jump_mm)
+        .range(0.1, 10000)
+        .unit("mm")
+        .doc("model: a tracked pose farther from the prediction is identified from scratch");
+    s.bind("max_jump_deg", &Options::max_jump_deg)
+        .range(0.1, 180)
+        .unit("deg")
+        .doc("model: a tracked rotation farther from the prediction is identified from scratch");
     s.resource("rig", "rig_calibration").doc("camera models");
     s.resource("marker", "marker_model").doc("LED positions, colours, neighbours");
   }
 
-  explicit MarkerPoseStage(const mimic::StageContext& ctx) : est_(make(ctx)) {}
+  MarkerPoseStage(const mimic::StageContext& ctx, const Options& o)
+      : est_(*ctx.resource<mimic::MarkerModel>("marker"),
+             ctx.resource<mimic::RigCalibration>("rig")->cameras, o) {}
 
   void process(const mimic::Input& in, mimic::Emitter& out) override {
     const auto& c = in.packet.get<mimic::CandidateSet>();
@@ -69,27 +132,12 @@ class MarkerPoseStage : public mimic::Stage {
     out.emit("pose", mimic::Packet::make(std::move(p), c.frame, c.t_s));
   }
 
- private:
-  static mimic::pose::PoseEstimator make(const mimic::StageContext& ctx) {
-    const auto& p = ctx.params;
-    mimic::pose::PoseConfig cfg;
-    cfg.refine = p.boolean("refine");
-    cfg.partial_stars = p.boolean("partial_stars");
-    cfg.min_leds = static_cast<int>(p.integer("min_leds"));
-    cfg.radius_tol_mm = p.real("radius_tol_mm");
-    cfg.shell_tol_mm = p.real("shell_tol_mm");
-    cfg.spacing_tol_mm = p.real("spacing_tol_mm");
-    cfg.ident_tol_mm = p.real("ident_tol_mm");
-    cfg.max_candidates = static_cast<int>(p.integer("max_candidates"));
-    cfg.max_fits = static_cast<int>(p.integer("max_fits"));
-    cfg.visibility_margin_deg = p.real("visibility_margin_deg");
-    cfg.huber_px = p.real("huber_px");
-    cfg.outlier_px = p.real("outlier_px");
-    cfg.max_rms_px = p.real("max_rms_px");
-    return mimic::pose::PoseEstimator(*ctx.resource<mimic::MarkerModel>("marker"),
-                                      ctx.resource<mimic::RigCalibration>("rig")->cameras, cfg);
+  void finish(mimic::Emitter& out) override {
+    if (est_.summary().frames() > 0) out.warn("marker_pose: " + est_.summary().text());
   }
-  mimic::pose::PoseEstimator est_;
+
+ private:
+  mimic::marker_pose::PoseEstimator est_;
 };
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mimic/packet.hpp"
+#include "mimic/packets/blobs.hpp"
 
 namespace mimic {
 
@@ -34,6 +35,11 @@ struct CandidateSet {
   int64_t frame = 0;
   double t_s = 0.0;
   std::vector<Candidate> candidates;
+  // The blobs the candidates were matched from, per camera, indexed as BlobRef::blob, matched or
+  // not: the pose stage verifies identifications against every blob and uses LEDs seen by one
+  // camera only. A camera whose blobs were not used this frame (no frame, noise storm) has
+  // ok = false. Empty when the producer does not carry blobs.
+  std::vector<CameraBlobs> images;
   // Why the set is empty or partial ("camera 1: 3 blobs with NaN centroid dropped"); empty when
   // nothing was unusual.
   std::string status;

@@ -11,7 +11,7 @@
 #include "mimic/packets/blobs.hpp"
 #include "mimic/rig_calibration.hpp"
 
-namespace mimic::pose {
+namespace mimic::marker_pose {
 
 struct SyntheticBlobOptions {
   double noise_px = 0.1;      // centroid noise, standard deviation per axis
@@ -25,4 +25,4 @@ BlobSet synthetic_blobs(const RigCalibration& rig, const MarkerModel& marker,
                         const SyntheticBlobOptions& options, std::mt19937& rng,
                         std::vector<std::vector<int>>* blob_led = nullptr);
 
-}  // namespace mimic::pose
+}  // namespace mimic::marker_pose

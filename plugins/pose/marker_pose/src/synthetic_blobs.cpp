@@ -1,8 +1,8 @@
-#include "synthetic_blobs.hpp"
+#include "mimic/marker_pose/synthetic_blobs.hpp"
 
 #include <cmath>
 
-namespace mimic::pose {
+namespace mimic::marker_pose {
 
 BlobSet synthetic_blobs(const RigCalibration& rig, const MarkerModel& marker,
                         const Eigen::Quaterniond& orientation, const Eigen::Vector3d& position_mm,
@@ -40,4 +40,4 @@ BlobSet synthetic_blobs(const RigCalibration& rig, const MarkerModel& marker,
   return set;
 }
 
-}  // namespace mimic::pose
+}  // namespace mimic::marker_pose

@@ -1,0 +1,151 @@
+// Six-DoF marker pose from LED candidates and blobs (thesis §4.3.1.5-4.3.1.6; docs/tracking.md).
+//
+// method "model" (default), per frame set:
+//   1. identification: hypotheses from candidate triples matching LED triples (hypotheses.hpp),
+//      refitted on every candidate they identify, the best few verified against every blob of
+//      every camera (verification.hpp); the best two distinct poses too close in score: lost
+//      "ambiguous";
+//   2. refinement (refinement.hpp) on every identified blob in every camera, including LEDs seen
+//      by one camera only, then verified again;
+//   3. while tracking, the pose is predicted (tracking.hpp), blobs are associated near the
+//      predicted LEDs in each image, refined and verified; failure, a jump beyond the motion
+//      limits or every `reidentify_every` frames: identification from scratch.
+// method "thesis": sphere search, stars, Kabsch (thesis.hpp), then optionally the same
+// refinement on the identified candidates' views.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mimic/geometry/camera.hpp"
+#include "mimic/marker_model.hpp"
+#include "mimic/marker_pose/geometry.hpp"
+#include "mimic/marker_pose/thesis.hpp"
+#include "mimic/marker_pose/tracking.hpp"
+#include "mimic/marker_pose/verification.hpp"
+#include "mimic/packets/candidates.hpp"
+#include "mimic/packets/pose.hpp"
+
+namespace mimic::marker_pose {
+
+// The fixed set of reasons a frame is lost (the pose CSV's status is "lost: <reason>").
+enum class LostReason : uint8_t {
+  no_input,    // no usable blobs or candidates (no frame, every blob invalid, noise storm)
+  few_leds,    // fewer LEDs seen or identified than the minimum
+  no_match,    // no hypothesis explains the blobs (verification failed)
+  ambiguous,   // two different poses explain the blobs about equally well
+  residual,    // the refined reprojection residual is above max_rms_px
+  search_cap,  // the work cap of the search was reached first
+};
+inline constexpr int kLostReasonCount = 6;
+const char* lost_reason_text(LostReason r);  // "no input", "few LEDs", ...
+
+struct PoseConfig {
+  std::string method = "model";
+  bool refine = true;
+  // thesis method
+  bool partial_stars = true;
+  int min_leds = 4;
+  double radius_tol_mm = 4.0;
+  double shell_tol_mm = 4.0;
+  double spacing_tol_mm = 5.0;
+  double ident_tol_mm = 6.0;
+  int max_candidates = 40;
+  int max_fits = 3000;
+  double visibility_margin_deg = 15.0;
+  // refinement
+  double huber_px = 1.0;
+  double outlier_px = 4.0;
+  double max_rms_px = 2.0;
+  int max_iterations = 15;
+  // model method
+  std::vector<std::string> confusable = {"yellow:red"};
+  double distance_tol_mm = 3.0;
+  int max_hypotheses = 4000;
+  int verified_hypotheses = 8;
+  double gate_px = 4.0;
+  double miss_margin_deg = 5.0;
+  double miss_weight = 1.0;
+  double max_missed_fraction = 0.34;
+  double ambiguity_margin = 3.0;
+  bool track = true;
+  int reidentify_every = 50;
+  double track_gate_px = 10.0;
+  double max_jump_mm = 15.0;
+  double max_jump_deg = 10.0;
+};
+
+struct PoseDebug {
+  int fits = 0;               // sphere fits run (thesis)
+  int hypotheses = 0;         // identification hypotheses generated
+  int verified = 0;           // hypotheses verified against the images
+  bool tracked = false;       // the pose came from frame-to-frame tracking
+  bool identified = false;    // identification from scratch ran this frame
+  std::optional<LostReason> reason;
+  std::string detail;         // why lost, in words (with the numbers)
+  std::vector<int> led_of;    // per candidate: LED index or -1
+  Verification verification;  // of the final pose (model method)
+  double best_score = 0.0, second_score = 0.0;  // of the two best distinct hypotheses
+};
+
+// Counts over a run, for the end-of-run summary.
+class RunSummary {
+ public:
+  explicit RunSummary(int cameras = 0);
+  void add(const MarkerPose& pose, const PoseDebug& debug,
+           const std::vector<std::vector<double>>& residuals_px);
+  std::string text() const;  // frames tracked (%), lost by reason, residuals per camera
+  int frames() const { return frames_; }
+  int ok() const { return ok_; }
+  int lost(LostReason r) const { return lost_[static_cast<int>(r)]; }
+  // p-quantile (0..1) of camera c's reprojection residuals (px), from a 0.01 px histogram.
+  double residual_quantile_px(int camera, double p) const;
+
+ private:
+  int frames_ = 0, ok_ = 0, tracked_ = 0;
+  std::array<int, kLostReasonCount> lost_{};
+  std::vector<std::vector<int>> histogram_;  // per camera, 0.01 px bins up to 20 px
+};
+
+class PoseEstimator {
+ public:
+  // Throws std::runtime_error when the marker has fewer than four LEDs or no neighbour spacing,
+  // when `confusable` names unknown colours, or (method model) when the marker's colours cannot
+  // tell two LEDs apart (naming them).
+  PoseEstimator(const MarkerModel& marker, std::vector<CameraModel> cameras, PoseConfig config);
+
+  // One frame set. Frames must arrive in order: tracking keeps the last poses.
+  MarkerPose estimate(const CandidateSet& set, PoseDebug* debug = nullptr);
+  void reset_tracking() { motion_.reset(); }
+
+  const PoseConfig& config() const { return config_; }
+  const RunSummary& summary() const { return summary_; }
+  // What the method needs in view, for `describe` and docs/tracking.md.
+  static const char* minimum_text();
+
+ private:
+  MarkerPose estimate_thesis(const CandidateSet& set, PoseDebug& dbg,
+                             std::vector<std::vector<double>>* residuals);
+  MarkerPose estimate_model(const CandidateSet& set, PoseDebug& dbg,
+                            std::vector<std::vector<double>>* residuals);
+
+  std::string marker_name_;
+  MarkerGeometry marker_;
+  std::vector<CameraModel> cameras_;
+  std::vector<PinholeCamera> pinholes_;
+  PoseConfig config_;
+  double spacing_mm_ = 0.0;
+  std::vector<std::vector<int>> neighbours_;
+  MotionModel motion_;
+  int64_t frames_since_identification_ = 0;
+  RunSummary summary_;
+};
+
+// The rotation angle between two orientations (shortest path, degrees), thesis Table 5.6.
+double orientation_error_deg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
+
+}  // namespace mimic::marker_pose

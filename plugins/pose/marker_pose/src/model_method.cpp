@@ -1,0 +1,258 @@
+// The model method of PoseEstimator: identification from the marker model, refinement on every
+// identified blob, frame-to-frame tracking (docs/tracking.md).
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "mimic/geometry/kabsch.hpp"
+#include "mimic/marker_pose/hypotheses.hpp"
+#include "mimic/marker_pose/pose_estimator.hpp"
+#include "mimic/marker_pose/refinement.hpp"
+
+namespace mimic::marker_pose {
+
+namespace {
+
+constexpr double kDistinctDeg = 5.0;  // hypotheses closer than this and 10 mm are one pose
+constexpr double kDistinctMm = 10.0;
+
+bool distinct(const RigidPose& a, const RigidPose& b) {
+  return (a.t - b.t).norm() > kDistinctMm || rotation_angle_deg(a.R, b.R) > kDistinctDeg;
+}
+
+struct Scored {
+  RigidPose pose;
+  int candidates = 0;  // 3D candidates identified
+  double rms_mm = 0.0;
+  double score = 0.0;  // image verification
+};
+
+struct Outcome {
+  bool ok = false;
+  LostReason reason = LostReason::no_match;
+  std::string detail;
+  RigidPose pose;
+  Verification verification;
+  std::vector<ReprojectionObservation> obs;
+  double rms_px = 0.0;
+};
+
+VerifyOptions verify_options(const PoseConfig& c) {
+  VerifyOptions vo;
+  vo.visibility.visibility_margin_deg = c.visibility_margin_deg;
+  vo.visibility.miss_margin_deg = c.miss_margin_deg;
+  vo.gate_px = c.gate_px;
+  vo.miss_weight = c.miss_weight;
+  return vo;
+}
+
+// The candidates a hypothesis identifies, and the rigid fit on all of them.
+bool refit_on_candidates(const MarkerGeometry& marker, const CandidateSet& set,
+                         std::span<const int> selected, double tol_mm, Scored* s,
+                         std::vector<int>* led_of) {
+  for (int round = 0; round < 2; ++round) {
+    *led_of = assign_candidates(s->pose, marker, set, selected, tol_mm);
+    std::vector<Eigen::Vector3d> from, to;
+    for (size_t p = 0; p < led_of->size(); ++p)
+      if ((*led_of)[p] >= 0) {
+        from.push_back(marker.position_mm[(*led_of)[p]]);
+        to.push_back(set.candidates[selected[p]].position_mm);
+      }
+    if (from.size() < 3) return false;
+    const RigidFit f = kabsch(from, to);
+    if (!f.ok) return false;
+    s->pose = {f.R, f.t};
+    s->candidates = static_cast<int>(from.size());
+    s->rms_mm = f.rms;
+  }
+  return true;
+}
+
+// Refines `start` on the blobs associated within `first_gate_px`, associates again within gate_px
+// at the refined pose, refines, drops outliers, and checks the final verification.
+Outcome refine_and_check(const RigidPose& start, double first_gate_px, const MarkerGeometry& marker,
+                         std::span<const PinholeCamera> cameras,
+                         std::span<const CameraImage> images, const PoseConfig& c) {
+  Outcome out;
+  VerifyOptions vo = verify_options(c);
+  const ReprojectionCost cost(cameras, c.huber_px);
+  const SolverOptions so{c.max_iterations};
+  RigidPose pose = start;
+  for (int round = 0; round < 2; ++round) {
+    vo.gate_px = round == 0 ? first_gate_px : c.gate_px;
+    const Verification v = verify_pose(pose, marker, cameras, images, vo);
+    out.obs = observations_of(v, marker, images);
+    if (c.refine) solve_pose_lm(cost, out.obs, &pose, so);
+  }
+  if (c.refine) {
+    std::vector<ReprojectionObservation> kept;
+    for (const auto& o : out.obs)
+      if (cost.residual(pose, o).norm() <= c.outlier_px) kept.push_back(o);
+    if (kept.size() != out.obs.size() && kept.size() >= 3) {
+      out.obs = std::move(kept);
+      solve_pose_lm(cost, out.obs, &pose, so);
+    }
+  }
+  vo.gate_px = c.gate_px;
+  out.verification = verify_pose(pose, marker, cameras, images, vo);
+  out.pose = pose;
+  out.rms_px = cost.rms_px(pose, out.obs);
+  const Verification& v = out.verification;
+  const int min_leds = std::max(4, c.min_leds);
+  if (v.leds < min_leds) {
+    out.reason = LostReason::few_leds;
+    out.detail = std::to_string(v.leds) + " LEDs explained, at least " + std::to_string(min_leds) +
+                 " needed";
+    return out;
+  }
+  if (v.missed > c.max_missed_fraction * v.predicted) {
+    out.reason = LostReason::no_match;
+    out.detail = std::to_string(v.missed) + " of " + std::to_string(v.predicted) +
+                 " LED views predicted visible are not seen";
+    return out;
+  }
+  if (c.refine && !(out.rms_px <= c.max_rms_px)) {
+    out.reason = LostReason::residual;
+    out.detail = "reprojection residual " + std::to_string(out.rms_px) + " px above max_rms_px";
+    return out;
+  }
+  out.ok = true;
+  return out;
+}
+
+// Identification from scratch: triple hypotheses, refitted on the candidates they identify, the
+// best `verified_hypotheses` verified on the images; the best two distinct poses must differ by
+// `ambiguity_margin` in score.
+Outcome identify(const CandidateSet& set, std::span<const CameraImage> images,
+                 const MarkerGeometry& marker, std::span<const PinholeCamera> cameras,
+                 const PoseConfig& c, PoseDebug& dbg) {
+  Outcome out;
+  const std::vector<int> sel = select_candidates(set, c.max_candidates);
+  if (sel.size() < 3) {
+    out.reason = sel.empty() ? LostReason::no_input : LostReason::few_leds;
+    out.detail = std::to_string(sel.size()) +
+                 " LED candidates seen by two cameras, identification needs 3";
+    return out;
+  }
+  const std::vector<uint64_t> conflicts = conflict_masks(set, sel);
+  HypothesisOptions ho;
+  ho.distance_tol_mm = c.distance_tol_mm;
+  ho.max_hypotheses = c.max_hypotheses;
+  ho.visibility = verify_options(c).visibility;
+  const HypothesisSet hyps = triple_hypotheses(marker, set, sel, conflicts, cameras, ho);
+  dbg.hypotheses = static_cast<int>(hyps.items.size());
+  std::vector<Scored> scored;
+  std::set<std::vector<int>> seen;
+  std::vector<int> led_of;
+  for (const Hypothesis& h : hyps.items) {
+    Scored s;
+    s.pose = h.pose;
+    if (!refit_on_candidates(marker, set, sel, c.ident_tol_mm, &s, &led_of)) continue;
+    if (!seen.insert(led_of).second) continue;  // the same identification as an earlier one
+    scored.push_back(s);
+  }
+  if (scored.empty()) {
+    out.reason = hyps.capped ? LostReason::search_cap : LostReason::no_match;
+    out.detail = std::to_string(hyps.items.size()) + " hypotheses from " +
+                 std::to_string(sel.size()) + " candidates, none consistent with the marker";
+    return out;
+  }
+  std::sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) {
+    return a.candidates != b.candidates ? a.candidates > b.candidates : a.rms_mm < b.rms_mm;
+  });
+  if (static_cast<int>(scored.size()) > c.verified_hypotheses) scored.resize(c.verified_hypotheses);
+  VerifyOptions vo = verify_options(c);
+  for (Scored& s : scored) s.score = verify_pose(s.pose, marker, cameras, images, vo).score(c.miss_weight);
+  dbg.verified = static_cast<int>(scored.size());
+  std::stable_sort(scored.begin(), scored.end(),
+                   [](const Scored& a, const Scored& b) { return a.score > b.score; });
+  const Scored& best = scored[0];
+  dbg.best_score = best.score;
+  dbg.second_score = -1e9;
+  for (size_t i = 1; i < scored.size(); ++i)
+    if (distinct(scored[i].pose, best.pose)) {
+      dbg.second_score = scored[i].score;
+      break;
+    }
+  if (dbg.second_score > best.score - c.ambiguity_margin) {
+    out.reason = LostReason::ambiguous;
+    out.detail = "two poses explain the blobs almost equally (scores " +
+                 std::to_string(best.score) + " and " + std::to_string(dbg.second_score) + ")";
+    return out;
+  }
+  out = refine_and_check(best.pose, c.gate_px, marker, cameras, images, c);
+  if (!out.ok && hyps.capped && out.reason == LostReason::no_match) out.reason = LostReason::search_cap;
+  return out;
+}
+
+}  // namespace
+
+MarkerPose PoseEstimator::estimate_model(const CandidateSet& set, PoseDebug& dbg,
+                                         std::vector<std::vector<double>>* residuals) {
+  MarkerPose pose;
+  const std::vector<CameraImage> images = image_blobs(set, cameras_);
+  int blobs = 0;
+  for (const auto& img : images) blobs += img.usable ? static_cast<int>(img.blobs.size()) : 0;
+  if (blobs == 0) {
+    dbg.reason = LostReason::no_input;
+    dbg.detail = "no usable blobs";
+    motion_.reset();
+    return pose;
+  }
+  const std::optional<RigidPose> predicted =
+      config_.track ? motion_.predict(set.frame, set.t_s) : std::nullopt;
+  const bool due = frames_since_identification_ + 1 >= config_.reidentify_every;
+  const MotionLimits limits{config_.max_jump_mm, config_.max_jump_deg};
+  auto track = [&]() {
+    Outcome t = refine_and_check(*predicted, config_.track_gate_px, marker_, pinholes_, images,
+                                 config_);
+    if (t.ok && !within_motion_limits(*predicted, t.pose, limits)) {
+      t.ok = false;
+      t.reason = LostReason::no_match;
+      t.detail = "tracked pose jumped beyond the motion limits";
+    }
+    return t;
+  };
+  Outcome result;
+  if (predicted && !due) {
+    result = track();
+    dbg.tracked = result.ok;
+  }
+  if (!result.ok) {
+    dbg.identified = true;
+    result = identify(set, images, marker_, pinholes_, config_, dbg);
+    if (result.ok) {
+      frames_since_identification_ = 0;
+    } else if (predicted && due) {
+      // Identification from scratch failed on a routine check; the tracked pose, verified, stands.
+      Outcome t = track();
+      if (t.ok) result = std::move(t), dbg.tracked = true;
+    }
+  } else {
+    ++frames_since_identification_;
+  }
+  if (!result.ok) {
+    dbg.reason = result.reason;
+    dbg.detail = result.detail;
+    motion_.reset();
+    return pose;
+  }
+  dbg.verification = result.verification;
+  for (const auto& o : result.obs) {
+    const ReprojectionCost cost(pinholes_, config_.huber_px);
+    (*residuals)[o.camera].push_back(cost.residual(result.pose, o).norm());
+  }
+  motion_.update({result.pose, set.t_s, set.frame});
+  Eigen::Quaterniond q(result.pose.R);
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1.0;
+  pose.position_mm = result.pose.t;
+  pose.orientation = q;
+  pose.status = PoseStatus::ok;
+  pose.leds_used = result.verification.leds;
+  pose.rms_px = result.rms_px;
+  return pose;
+}
+
+}  // namespace mimic::marker_pose

@@ -1,0 +1,203 @@
+#include "mimic/marker_pose/pose_estimator.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <stdexcept>
+
+#include "mimic/geometry/kabsch.hpp"
+#include "mimic/geometry/quaternion_interp.hpp"
+#include "mimic/marker_pose/hypotheses.hpp"
+#include "mimic/marker_pose/refinement.hpp"
+
+namespace mimic::marker_pose {
+
+const char* lost_reason_text(LostReason r) {
+  switch (r) {
+    case LostReason::no_input: return "no input";
+    case LostReason::few_leds: return "few LEDs";
+    case LostReason::no_match: return "no match";
+    case LostReason::ambiguous: return "ambiguous";
+    case LostReason::residual: return "residual";
+    case LostReason::search_cap: return "search cap";
+  }
+  return "unknown";
+}
+
+double orientation_error_deg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return rotation_angle_between(a, b) * 180.0 / M_PI;
+}
+
+const char* PoseEstimator::minimum_text() {
+  return "identification from scratch needs 3 LEDs seen by two or more cameras and 4 LEDs in "
+         "all (the 4th may be seen by one camera); while tracking, 4 LEDs in any cameras";
+}
+
+namespace {
+
+std::vector<std::vector<int>> neighbour_indices(const MarkerModel& marker, double* spacing_mm) {
+  std::vector<std::vector<int>> nb(marker.leds.size());
+  double sum = 0.0;
+  int count = 0;
+  for (size_t i = 0; i < marker.leds.size(); ++i)
+    for (int id : marker.leds[i].neighbours) {
+      const int j = marker.index_of(id);
+      if (j < 0) continue;
+      nb[i].push_back(j);
+      sum += (marker.leds[i].position_mm - marker.leds[j].position_mm).norm();
+      ++count;
+    }
+  *spacing_mm = count ? sum / count : 0.0;
+  return nb;
+}
+
+}  // namespace
+
+PoseEstimator::PoseEstimator(const MarkerModel& marker, std::vector<CameraModel> cameras,
+                             PoseConfig config)
+    : marker_name_(marker.name),
+      cameras_(std::move(cameras)),
+      config_(std::move(config)),
+      summary_(static_cast<int>(cameras_.size())) {
+  const std::string where = "marker '" + marker.name + "'";
+  if (config_.method != "model" && config_.method != "thesis")
+    throw std::runtime_error("marker_pose: method '" + config_.method + "' is not model or thesis");
+  if (marker.leds.size() < 4) {
+    throw std::runtime_error(where + " has " + std::to_string(marker.leds.size()) +
+                             " LEDs; the pose needs at least four");
+  }
+  marker_ = MarkerGeometry::from(marker,
+                                 confusable_colour_pairs(marker, config_.confusable, "marker_pose"));
+  neighbours_ = neighbour_indices(marker, &spacing_mm_);
+  if (config_.method == "thesis" && spacing_mm_ <= 0.0)
+    throw std::runtime_error(where + " declares no LED neighbours");
+  if (config_.method == "model") {
+    const auto pair = indistinguishable_leds(marker_);
+    if (pair[0] >= 0) {
+      throw std::runtime_error(
+          where + ": LEDs " + std::to_string(marker_.id[pair[0]]) + " and " +
+          std::to_string(marker_.id[pair[1]]) +
+          " cannot be told apart (a rotation of the marker maps every LED onto an LED of the "
+          "same colour); colour the LEDs so that no rotation preserves the colours");
+    }
+  }
+  pinholes_ = pinhole_cameras(cameras_);
+}
+
+MarkerPose PoseEstimator::estimate(const CandidateSet& set, PoseDebug* debug) {
+  PoseDebug local;
+  PoseDebug& dbg = debug ? *debug : local;
+  dbg = PoseDebug{};
+  dbg.led_of.assign(set.candidates.size(), -1);
+  std::vector<std::vector<double>> residuals(cameras_.size());
+  MarkerPose p = config_.method == "thesis" ? estimate_thesis(set, dbg, &residuals)
+                                            : estimate_model(set, dbg, &residuals);
+  p.frame = set.frame;
+  p.t_s = set.t_s;
+  if (p.status != PoseStatus::ok) {
+    const LostReason r = dbg.reason.value_or(LostReason::no_match);
+    dbg.reason = r;
+    p.lost_reason = lost_reason_text(r);
+    if (!set.status.empty()) {
+      if (!dbg.detail.empty()) dbg.detail += ' ';
+      dbg.detail.append("(").append(set.status).append(")");
+    }
+  }
+  summary_.add(p, dbg, residuals);
+  return p;
+}
+
+// ---------------------------------------------------------------- thesis
+
+MarkerPose PoseEstimator::estimate_thesis(const CandidateSet& set, PoseDebug& dbg,
+                                          std::vector<std::vector<double>>* residuals) {
+  MarkerPose out;
+  ThesisOptions o;
+  o.partial_stars = config_.partial_stars;
+  o.min_leds = config_.min_leds;
+  o.radius_tol_mm = config_.radius_tol_mm;
+  o.shell_tol_mm = config_.shell_tol_mm;
+  o.spacing_tol_mm = config_.spacing_tol_mm;
+  o.ident_tol_mm = config_.ident_tol_mm;
+  o.max_candidates = config_.max_candidates;
+  o.max_fits = config_.max_fits;
+  o.visibility_margin_deg = config_.visibility_margin_deg;
+  const ThesisIdentification id =
+      identify_thesis(set, marker_, neighbours_, spacing_mm_, pinholes_, o);
+  dbg.fits = id.fits;
+  dbg.hypotheses = id.hypotheses;
+  dbg.identified = true;
+  if (!id.ok) {
+    dbg.reason = id.reason;
+    dbg.detail = id.detail;
+    return out;
+  }
+  dbg.led_of = id.led_of;
+  RigidPose pose = id.kabsch_pose;
+  if (!config_.refine && id.sphere_ok) pose.t = id.sphere_centre_mm;
+  std::vector<ReprojectionObservation> obs;
+  for (size_t k = 0; k < set.candidates.size(); ++k) {
+    if (id.led_of[k] < 0) continue;
+    for (const auto& v : set.candidates[k].views) {
+      if (v.camera < 0 || v.camera >= static_cast<int>(cameras_.size())) continue;
+      const CameraModel& cam = cameras_[v.camera];
+      const Eigen::Vector2d n = undistort_normalised(cam, Eigen::Vector2d(v.u_px, v.v_px));
+      if (!n.allFinite()) continue;
+      obs.push_back({marker_.position_mm[id.led_of[k]], v.camera,
+                     Eigen::Vector2d(cam.K(0, 0) * n.x(), cam.K(1, 1) * n.y()), id.led_of[k]});
+    }
+  }
+  const ReprojectionCost cost(pinholes_, config_.huber_px);
+  if (config_.refine) {
+    const SolverOptions so{config_.max_iterations};
+    solve_pose_lm(cost, obs, &pose, so);
+    // Views far off after the robust solve are outliers (a blob merged with a neighbour's).
+    std::vector<ReprojectionObservation> kept;
+    for (const auto& ob : obs)
+      if (cost.residual(pose, ob).norm() <= config_.outlier_px) kept.push_back(ob);
+    if (kept.size() != obs.size()) {
+      obs = std::move(kept);
+      solve_pose_lm(cost, obs, &pose, so);
+    }
+  }
+  std::set<int> used;
+  VisibilityOptions vis;
+  vis.visibility_margin_deg = config_.visibility_margin_deg;
+  for (const auto& ob : obs) {
+    const Eigen::Vector3d w = pose.R * ob.x_marker_mm + pose.t;
+    if (led_visibility(w, pose.R * marker_.normal[ob.led], pinholes_[ob.camera].centre_world_mm,
+                       marker_.emission_half_angle_deg, vis) == Visibility::hidden) {
+      dbg.reason = LostReason::no_match;
+      dbg.detail = "LED " + std::to_string(marker_.id[ob.led]) +
+                   " identified but faces away from a camera that saw it";
+      return out;
+    }
+    used.insert(ob.led);
+  }
+  const int min_leds = std::max(4, config_.min_leds);
+  if (static_cast<int>(used.size()) < min_leds) {
+    dbg.reason = LostReason::few_leds;
+    dbg.detail = "only " + std::to_string(used.size()) + " LEDs left after outlier removal";
+    return out;
+  }
+  const double rms = cost.rms_px(pose, obs);
+  if (config_.refine && !(rms <= config_.max_rms_px)) {
+    dbg.reason = LostReason::residual;
+    dbg.detail = "reprojection residual " + std::to_string(rms) + " px above max_rms_px";
+    return out;
+  }
+  for (const auto& ob : obs) (*residuals)[ob.camera].push_back(cost.residual(pose, ob).norm());
+  Eigen::Quaterniond q(pose.R);
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1.0;
+  out.position_mm = pose.t;
+  out.orientation = q;
+  out.status = PoseStatus::ok;
+  out.leds_used = static_cast<int>(used.size());
+  out.rms_px = rms;
+  return out;
+}
+
+}  // namespace mimic::marker_pose

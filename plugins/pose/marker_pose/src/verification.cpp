@@ -1,0 +1,122 @@
+#include "mimic/marker_pose/verification.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mimic::marker_pose {
+
+std::vector<CameraImage> image_blobs(const CandidateSet& set, std::span<const CameraModel> cameras) {
+  const int n_cam = static_cast<int>(cameras.size());
+  std::vector<CameraImage> out(n_cam);
+  auto add = [&](int c, int blob, double u, double v, int colour) {
+    if (!std::isfinite(u) || !std::isfinite(v) || colour < 0) return;
+    const CameraModel& cam = cameras[c];
+    if (cam.width > 0 && (u < -0.5 || v < -0.5 || u > cam.width - 0.5 || v > cam.height - 0.5))
+      return;
+    const Eigen::Vector2d n = undistort_normalised(cam, Eigen::Vector2d(u, v));
+    if (!n.allFinite()) return;
+    out[c].blobs.push_back({Eigen::Vector2d(cam.K(0, 0) * n.x(), cam.K(1, 1) * n.y()), colour, blob});
+  };
+  if (static_cast<int>(set.images.size()) == n_cam) {
+    for (int c = 0; c < n_cam; ++c) {
+      const CameraBlobs& cb = set.images[c];
+      out[c].usable = out[c].complete = cb.ok;
+      if (!cb.ok) continue;
+      for (int b = 0; b < static_cast<int>(cb.blobs.size()); ++b)
+        add(c, b, cb.blobs[b].u_px, cb.blobs[b].v_px, cb.blobs[b].colour);
+    }
+    return out;
+  }
+  // No blobs carried: the candidates' views are what is known; a blob may appear in several
+  // candidates (ambiguous matches), keep it once.
+  std::vector<std::vector<int>> seen(n_cam);
+  for (const Candidate& cand : set.candidates)
+    for (const BlobRef& v : cand.views) {
+      if (v.camera < 0 || v.camera >= n_cam) continue;
+      if (std::find(seen[v.camera].begin(), seen[v.camera].end(), v.blob) != seen[v.camera].end())
+        continue;
+      seen[v.camera].push_back(v.blob);
+      out[v.camera].usable = true;
+      add(v.camera, v.blob, v.u_px, v.v_px, cand.colour);
+    }
+  return out;
+}
+
+Visibility led_visibility(const Eigen::Vector3d& led_world_mm, const Eigen::Vector3d& normal_world,
+                          const Eigen::Vector3d& camera_centre_mm, double half_angle_deg,
+                          const VisibilityOptions& options) {
+  const double c = normal_world.dot((camera_centre_mm - led_world_mm).normalized());
+  const double deg = 180.0 / M_PI;
+  // cos is decreasing: compare cosines, no acos per LED.
+  const double possible_deg = std::min(90.0, half_angle_deg + options.visibility_margin_deg);
+  if (c < std::cos(possible_deg / deg)) return Visibility::hidden;
+  const double visible_deg = std::min(89.0, half_angle_deg - options.miss_margin_deg);
+  if (visible_deg > 0 && c >= std::cos(visible_deg / deg)) return Visibility::visible;
+  return Visibility::possible;
+}
+
+namespace {
+
+struct Pair {
+  double d2;
+  int led, blob;
+};
+
+}  // namespace
+
+Verification verify_pose(const RigidPose& pose, const MarkerGeometry& marker,
+                         std::span<const PinholeCamera> cameras,
+                         std::span<const CameraImage> images, const VerifyOptions& options) {
+  Verification v;
+  const int n_led = marker.size();
+  const double gate2 = options.gate_px * options.gate_px;
+  std::vector<int> cameras_of_led(n_led, 0);
+  std::vector<Pair> pairs;
+  std::vector<Eigen::Vector2d> at(n_led);
+  std::vector<Visibility> vis(n_led);
+  std::vector<char> led_taken, blob_taken;
+  for (int c = 0; c < static_cast<int>(cameras.size()) && c < static_cast<int>(images.size());
+       ++c) {
+    const CameraImage& img = images[c];
+    if (!img.usable) continue;
+    const PinholeCamera& cam = cameras[c];
+    pairs.clear();
+    for (int l = 0; l < n_led; ++l) {
+      const Eigen::Vector3d w = pose.R * marker.position_mm[l] + pose.t;
+      vis[l] = led_visibility(w, pose.R * marker.normal[l], cam.centre_world_mm,
+                              marker.emission_half_angle_deg, options.visibility);
+      if (vis[l] == Visibility::hidden || !cam.focal_project(w, &at[l])) {
+        vis[l] = Visibility::hidden;
+        continue;
+      }
+      if (vis[l] == Visibility::visible && !cam.inside(at[l], options.visibility.border_px))
+        vis[l] = Visibility::possible;
+      for (int b = 0; b < static_cast<int>(img.blobs.size()); ++b) {
+        const double d2 = (img.blobs[b].focal_xy - at[l]).squaredNorm();
+        if (d2 <= gate2 && marker.blob_compatible(l, img.blobs[b].colour)) pairs.push_back({d2, l, b});
+      }
+    }
+    std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.d2 < b.d2; });
+    led_taken.assign(n_led, 0);
+    blob_taken.assign(img.blobs.size(), 0);
+    for (const Pair& p : pairs) {
+      if (led_taken[p.led] || blob_taken[p.blob]) continue;
+      led_taken[p.led] = blob_taken[p.blob] = 1;
+      v.matches.push_back({c, p.led, p.blob, std::sqrt(p.d2)});
+      ++cameras_of_led[p.led];
+      ++v.explained;
+    }
+    for (int l = 0; l < n_led; ++l) {
+      if (vis[l] != Visibility::visible) continue;
+      ++v.predicted;
+      if (!led_taken[l] && img.complete) ++v.missed;
+    }
+  }
+  for (int l = 0; l < n_led; ++l) {
+    v.leds += cameras_of_led[l] > 0;
+    v.multi_view_leds += cameras_of_led[l] > 1;
+  }
+  return v;
+}
+
+}  // namespace mimic::marker_pose
