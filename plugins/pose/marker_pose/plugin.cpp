@@ -97,7 +97,9 @@ class MarkerPoseStage : public mimic::Stage {
         .doc("model: a missed LED view costs this many explained views");
     s.bind("max_missed_fraction", &Options::max_missed_fraction)
         .range(0, 1)
-        .doc("model: more of the views predicted visible missed: lost (no match)");
+        .doc(
+            "model: missed LED views plus unexplained blobs on the marker above this fraction of "
+            "the views predicted visible: lost (no match)");
     s.bind("ambiguity_margin", &Options::ambiguity_margin)
         .range(0, 1000)
         .doc("model: the best two distinct poses closer in score: lost (ambiguous)");

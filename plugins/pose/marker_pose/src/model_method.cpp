@@ -14,19 +14,34 @@ namespace mimic::marker_pose {
 
 namespace {
 
-constexpr double kDistinctDeg = 5.0;  // hypotheses closer than this and 10 mm are one pose
-constexpr double kDistinctMm = 10.0;
-
-bool distinct(const RigidPose& a, const RigidPose& b) {
-  return (a.t - b.t).norm() > kDistinctMm || rotation_angle_deg(a.R, b.R) > kDistinctDeg;
-}
 
 struct Scored {
   RigidPose pose;
   int candidates = 0;  // 3D candidates identified
   double rms_mm = 0.0;
   double score = 0.0;  // image verification
+  Verification verification;
+  std::vector<int> led_of;  // per selected candidate
 };
+
+// Two hypotheses are rival identities unless the blobs both explain mostly get the same LEDs: a
+// symmetric rotation labels shared blobs differently, a second marker shares none, and a
+// hypothesis a few degrees off the best one labels them alike (the same identity).
+bool rival_identity(const Verification& a, const Verification& b) {
+  int same = 0, different = 0;
+  for (const ViewMatch& x : a.matches)
+    for (const ViewMatch& y : b.matches)
+      if (x.camera == y.camera && x.blob == y.blob) (x.led == y.led ? same : different)++;
+  return same <= different;
+}
+
+// The same identity in 3D: the candidates both identify mostly get the same LEDs.
+bool same_identity(const std::vector<int>& a, const std::vector<int>& b) {
+  int same = 0, different = 0;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (a[i] >= 0 && b[i] >= 0) (a[i] == b[i] ? same : different)++;
+  return same > different;
+}
 
 struct Outcome {
   bool ok = false;
@@ -106,10 +121,11 @@ Outcome refine_and_check(const RigidPose& start, double first_gate_px, const Mar
                  " needed";
     return out;
   }
-  if (v.missed > c.max_missed_fraction * v.predicted) {
+  if (v.inconsistent() > c.max_missed_fraction * v.predicted) {
     out.reason = LostReason::no_match;
     out.detail = std::to_string(v.missed) + " of " + std::to_string(v.predicted) +
-                 " LED views predicted visible are not seen";
+                 " LED views predicted visible are not seen, " + std::to_string(v.stray) +
+                 " blobs on the marker unexplained";
     return out;
   }
   if (c.refine && !(out.rms_px <= c.max_rms_px)) {
@@ -122,7 +138,8 @@ Outcome refine_and_check(const RigidPose& start, double first_gate_px, const Mar
 }
 
 // Identification from scratch: triple hypotheses, refitted on the candidates they identify, the
-// best `verified_hypotheses` verified on the images; the best two distinct poses must differ by
+// best `verified_hypotheses` identities verified on the images; the best two rival identities
+// must differ by
 // `ambiguity_margin` in score.
 Outcome identify(const CandidateSet& set, std::span<const CameraImage> images,
                  const MarkerGeometry& marker, std::span<const PinholeCamera> cameras,
@@ -150,7 +167,8 @@ Outcome identify(const CandidateSet& set, std::span<const CameraImage> images,
     s.pose = h.pose;
     if (!refit_on_candidates(marker, set, sel, c.ident_tol_mm, &s, &led_of)) continue;
     if (!seen.insert(led_of).second) continue;  // the same identification as an earlier one
-    scored.push_back(s);
+    s.led_of = led_of;
+    scored.push_back(std::move(s));
   }
   if (scored.empty()) {
     out.reason = hyps.capped ? LostReason::search_cap : LostReason::no_match;
@@ -161,9 +179,21 @@ Outcome identify(const CandidateSet& set, std::span<const CameraImage> images,
   std::sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) {
     return a.candidates != b.candidates ? a.candidates > b.candidates : a.rms_mm < b.rms_mm;
   });
-  if (static_cast<int>(scored.size()) > c.verified_hypotheses) scored.resize(c.verified_hypotheses);
+  // The best few identities, each once: near copies of one hypothesis would crowd out a rival (a
+  // second marker) that must be verified too.
+  std::vector<Scored> top;
+  for (Scored& s : scored) {
+    if (static_cast<int>(top.size()) >= c.verified_hypotheses) break;
+    bool copy = false;
+    for (const Scored& t : top) copy = copy || same_identity(s.led_of, t.led_of);
+    if (!copy) top.push_back(std::move(s));
+  }
+  scored = std::move(top);
   VerifyOptions vo = verify_options(c);
-  for (Scored& s : scored) s.score = verify_pose(s.pose, marker, cameras, images, vo).score(c.miss_weight);
+  for (Scored& s : scored) {
+    s.verification = verify_pose(s.pose, marker, cameras, images, vo);
+    s.score = s.verification.score(c.miss_weight);
+  }
   dbg.verified = static_cast<int>(scored.size());
   std::stable_sort(scored.begin(), scored.end(),
                    [](const Scored& a, const Scored& b) { return a.score > b.score; });
@@ -171,7 +201,7 @@ Outcome identify(const CandidateSet& set, std::span<const CameraImage> images,
   dbg.best_score = best.score;
   dbg.second_score = -1e9;
   for (size_t i = 1; i < scored.size(); ++i)
-    if (distinct(scored[i].pose, best.pose)) {
+    if (rival_identity(scored[i].verification, best.verification)) {
       dbg.second_score = scored[i].score;
       break;
     }

@@ -111,6 +111,18 @@ Verification verify_pose(const RigidPose& pose, const MarkerGeometry& marker,
       ++v.predicted;
       if (!led_taken[l] && img.complete) ++v.missed;
     }
+    if (!img.complete) continue;
+    // The sphere through the LEDs seen from the camera: a disc of angular radius asin(R / d).
+    const Eigen::Vector3d centre_cam = cam.R * pose.t + cam.t;
+    const double d = centre_cam.norm();
+    if (centre_cam.z() <= marker.radius_mm || d <= marker.radius_mm) continue;
+    const Eigen::Vector2d centre_px(cam.fx * centre_cam.x() / centre_cam.z(),
+                                    cam.fy * centre_cam.y() / centre_cam.z());
+    const double disc_px =
+        std::min(cam.fx, cam.fy) * std::tan(std::asin(marker.radius_mm / d)) - options.gate_px;
+    if (disc_px <= 0) continue;
+    for (int b = 0; b < static_cast<int>(img.blobs.size()); ++b)
+      if (!blob_taken[b] && (img.blobs[b].focal_xy - centre_px).norm() < disc_px) ++v.stray;
   }
   for (int l = 0; l < n_led; ++l) {
     v.leds += cameras_of_led[l] > 0;

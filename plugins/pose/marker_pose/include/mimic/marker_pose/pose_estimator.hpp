@@ -70,7 +70,7 @@ struct PoseConfig {
   double gate_px = 4.0;
   double miss_margin_deg = 5.0;
   double miss_weight = 1.0;
-  double max_missed_fraction = 0.34;
+  double max_missed_fraction = 0.2;
   double ambiguity_margin = 3.0;
   bool track = true;
   int reidentify_every = 50;

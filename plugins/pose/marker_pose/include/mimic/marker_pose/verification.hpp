@@ -55,11 +55,14 @@ struct ViewMatch {
 struct Verification {
   int explained = 0;  // (camera, LED) views with a compatible blob within the gate
   int missed = 0;     // views predicted visible in a complete camera with no blob there
+  int stray = 0;      // blobs inside the marker's image disc that no LED explains (a
+                      // mirror image, a wrong rotation: the marker would hide or explain them)
   int predicted = 0;  // views predicted visible
   int leds = 0;       // distinct LEDs explained
   int multi_view_leds = 0;  // LEDs explained in two or more cameras
   std::vector<ViewMatch> matches;
-  double score(double miss_weight) const { return explained - miss_weight * missed; }
+  int inconsistent() const { return missed + stray; }
+  double score(double miss_weight) const { return explained - miss_weight * inconsistent(); }
 };
 
 struct VerifyOptions {
@@ -69,7 +72,9 @@ struct VerifyOptions {
 };
 
 // Projects every LED into every usable camera at `pose` and associates blobs one to one (nearest
-// first) with the LEDs predicted visible or possible.
+// first) with the LEDs predicted visible or possible. In a complete camera, a predicted-visible
+// LED with no blob is missed, and an unexplained blob inside the disc the marker's sphere covers
+// in the image (its radius shrunk by `gate_px`) is stray.
 Verification verify_pose(const RigidPose& pose, const MarkerGeometry& marker,
                          std::span<const PinholeCamera> cameras,
                          std::span<const CameraImage> images, const VerifyOptions& options);
