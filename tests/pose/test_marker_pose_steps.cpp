@@ -300,7 +300,9 @@ TEST(Tracking, ConstantVelocityPredictsUniformMotionExactly) {
   ASSERT_TRUE(p.has_value());
   EXPECT_LT((p->t - pose_at(0.04).t).norm(), 1e-9);
   EXPECT_LT(angle_deg(p->R, pose_at(0.04).R), 1e-6);
-  EXPECT_FALSE(m.predict(3, 0.06).has_value()) << "no pose of frame 2: no prediction";
+  EXPECT_TRUE(m.predict(4, 0.08).has_value()) << "across two lost frames";
+  EXPECT_LT((m.predict(4, 0.08)->t - pose_at(0.08).t).norm(), 1e-9);
+  EXPECT_FALSE(m.predict(5, 0.10).has_value()) << "more than 3 frames after the last pose";
   EXPECT_TRUE(mp::within_motion_limits(*p, pose_at(0.04), {}));
   EXPECT_FALSE(mp::within_motion_limits(*p, pose_at(0.5), {}));
 }

@@ -100,6 +100,9 @@ class MarkerPoseStage : public mimic::Stage {
         .doc(
             "model: missed LED views plus unexplained blobs on the marker above this fraction of "
             "the views predicted visible: lost (no match)");
+    s.bind("track_max_missed_fraction", &Options::track_max_missed_fraction)
+        .range(0, 1)
+        .doc("model: the same while tracking (the identity is carried over from the last frame)");
     s.bind("ambiguity_margin", &Options::ambiguity_margin)
         .range(0, 1000)
         .doc("model: the best two distinct poses closer in score: lost (ambiguous)");

@@ -86,8 +86,8 @@ bool refit_on_candidates(const MarkerGeometry& marker, const CandidateSet& set,
 
 // Refines `start` on the blobs associated within `first_gate_px`, associates again within gate_px
 // at the refined pose, refines, drops outliers, and checks the final verification.
-Outcome refine_and_check(const RigidPose& start, double first_gate_px, const MarkerGeometry& marker,
-                         std::span<const PinholeCamera> cameras,
+Outcome refine_and_check(const RigidPose& start, double first_gate_px, double max_missed_fraction,
+                         const MarkerGeometry& marker, std::span<const PinholeCamera> cameras,
                          std::span<const CameraImage> images, const PoseConfig& c) {
   Outcome out;
   VerifyOptions vo = verify_options(c);
@@ -121,7 +121,7 @@ Outcome refine_and_check(const RigidPose& start, double first_gate_px, const Mar
                  " needed";
     return out;
   }
-  if (v.inconsistent() > c.max_missed_fraction * v.predicted) {
+  if (v.inconsistent() > max_missed_fraction * v.predicted) {
     out.reason = LostReason::no_match;
     out.detail = std::to_string(v.missed) + " of " + std::to_string(v.predicted) +
                  " LED views predicted visible are not seen, " + std::to_string(v.stray) +
@@ -160,13 +160,15 @@ Outcome identify(const CandidateSet& set, std::span<const CameraImage> images,
   const HypothesisSet hyps = triple_hypotheses(marker, set, sel, conflicts, cameras, ho);
   dbg.hypotheses = static_cast<int>(hyps.items.size());
   std::vector<Scored> scored;
-  std::set<std::vector<int>> seen;
+  std::set<std::vector<int>> seen, seeds;
   std::vector<int> led_of;
   for (const Hypothesis& h : hyps.items) {
     Scored s;
     s.pose = h.pose;
+    // Many triples of one marker give the same identification: refit each only once.
+    if (!seeds.insert(assign_candidates(h.pose, marker, set, sel, c.ident_tol_mm)).second) continue;
     if (!refit_on_candidates(marker, set, sel, c.ident_tol_mm, &s, &led_of)) continue;
-    if (!seen.insert(led_of).second) continue;  // the same identification as an earlier one
+    if (!seen.insert(led_of).second) continue;
     s.led_of = led_of;
     scored.push_back(std::move(s));
   }
@@ -211,7 +213,7 @@ Outcome identify(const CandidateSet& set, std::span<const CameraImage> images,
                  std::to_string(best.score) + " and " + std::to_string(dbg.second_score) + ")";
     return out;
   }
-  out = refine_and_check(best.pose, c.gate_px, marker, cameras, images, c);
+  out = refine_and_check(best.pose, c.gate_px, c.max_missed_fraction, marker, cameras, images, c);
   if (!out.ok && hyps.capped && out.reason == LostReason::no_match) out.reason = LostReason::search_cap;
   return out;
 }
@@ -235,7 +237,11 @@ MarkerPose PoseEstimator::estimate_model(const CandidateSet& set, PoseDebug& dbg
   const bool due = frames_since_identification_ + 1 >= config_.reidentify_every;
   const MotionLimits limits{config_.max_jump_mm, config_.max_jump_deg};
   auto track = [&]() {
-    Outcome t = refine_and_check(*predicted, config_.track_gate_px, marker_, pinholes_, images,
+    // The identity is carried over from the last frame and the motion limits hold it near the
+    // prediction, so a tracked frame may miss more views (a lamp streak over an LED) than an
+    // identification from scratch.
+    Outcome t = refine_and_check(*predicted, config_.track_gate_px,
+                                 config_.track_max_missed_fraction, marker_, pinholes_, images,
                                  config_);
     if (t.ok && !within_motion_limits(*predicted, t.pose, limits)) {
       t.ok = false;
@@ -265,7 +271,6 @@ MarkerPose PoseEstimator::estimate_model(const CandidateSet& set, PoseDebug& dbg
   if (!result.ok) {
     dbg.reason = result.reason;
     dbg.detail = result.detail;
-    motion_.reset();
     return pose;
   }
   dbg.verification = result.verification;

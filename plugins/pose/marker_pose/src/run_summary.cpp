@@ -20,7 +20,8 @@ void RunSummary::add(const MarkerPose& pose, const PoseDebug& debug,
     ++ok_;
     tracked_ += debug.tracked;
   } else {
-    ++lost_[static_cast<int>(debug.reason.value_or(LostReason::no_match))];
+    const int r = static_cast<int>(debug.reason.value_or(LostReason::no_match));
+    if (lost_[r]++ == 0) example_[r] = "frame " + std::to_string(pose.frame) + ": " + debug.detail;
   }
   for (size_t c = 0; c < residuals_px.size() && c < histogram_.size(); ++c)
     for (double r : residuals_px[c]) {
@@ -53,6 +54,7 @@ std::string RunSummary::text() const {
     std::snprintf(buf, sizeof buf, "; lost: %s %d", lost_reason_text(static_cast<LostReason>(r)),
                   lost_[r]);
     s += buf;
+    s += " (first at " + example_[r] + ")";
   }
   for (size_t c = 0; c < histogram_.size(); ++c) {
     std::snprintf(buf, sizeof buf, "; camera %zu residual median %.2f px, 95th percentile %.2f px",

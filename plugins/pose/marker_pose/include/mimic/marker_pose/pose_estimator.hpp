@@ -71,12 +71,13 @@ struct PoseConfig {
   double miss_margin_deg = 5.0;
   double miss_weight = 1.0;
   double max_missed_fraction = 0.2;
+  double track_max_missed_fraction = 0.34;
   double ambiguity_margin = 3.0;
   bool track = true;
   int reidentify_every = 50;
   double track_gate_px = 10.0;
-  double max_jump_mm = 15.0;
-  double max_jump_deg = 10.0;
+  double max_jump_mm = 40.0;
+  double max_jump_deg = 20.0;
 };
 
 struct PoseDebug {
@@ -108,6 +109,7 @@ class RunSummary {
  private:
   int frames_ = 0, ok_ = 0, tracked_ = 0;
   std::array<int, kLostReasonCount> lost_{};
+  std::array<std::string, kLostReasonCount> example_;  // the first detail of each reason
   std::vector<std::vector<int>> histogram_;  // per camera, 0.01 px bins up to 20 px
 };
 

@@ -17,21 +17,24 @@ struct TimedPose {
 
 class MotionModel {
  public:
+  // Predictions reach at most `max_gap_frames` frames past the last pose (lost frames between).
+  explicit MotionModel(int max_gap_frames = 3) : max_gap_frames_(max_gap_frames) {}
   void reset() { last_.reset(), previous_.reset(); }
-  // A pose of frame `p.frame`; a gap since the last one (a lost frame) restarts the history.
+  // A pose of frame `p.frame`; the velocity is taken from two poses of consecutive frames only.
   void update(const TimedPose& p);
   // The pose at t_s: the last one moved on by the last velocity (translation and rotation
-  // vector per second); the last pose when only one is known. Empty without a pose of frame
-  // `frame - 1`.
+  // vector per second); the last pose when no velocity is known. Empty without a pose within
+  // max_gap_frames before `frame`.
   std::optional<RigidPose> predict(int64_t frame, double t_s) const;
 
  private:
+  int max_gap_frames_;
   std::optional<TimedPose> last_, previous_;
 };
 
 struct MotionLimits {
-  double max_jump_mm = 15.0;   // a found pose farther from the prediction is re-identified
-  double max_jump_deg = 10.0;
+  double max_jump_mm = 40.0;   // a found pose farther from the prediction is re-identified
+  double max_jump_deg = 20.0;
 };
 
 bool within_motion_limits(const RigidPose& predicted, const RigidPose& found,
