@@ -106,6 +106,10 @@ class MarkerPoseStage : public mimic::Stage {
     s.bind("ambiguity_margin", &Options::ambiguity_margin)
         .range(0, 1000)
         .doc("model: the best two distinct poses closer in score: lost (ambiguous)");
+    s.bind("identify_max_rms_px", &Options::identify_max_rms_px)
+        .range(0.01, 1000)
+        .unit("px")
+        .doc("model: an identification from scratch with a larger refined RMS residual is lost");
     s.bind("track", &Options::track)
         .doc("model: predict the pose from the last two and associate blobs near it");
     s.bind("reidentify_every", &Options::reidentify_every)
@@ -118,7 +122,7 @@ class MarkerPoseStage : public mimic::Stage {
     s.bind("max_jump_mm", &Options::max_jump_mm)
         .range(0.1, 10000)
         .unit("mm")
-        .doc("model: a tracked pose farther from the prediction is identified from scratch");
+        .doc("model: a tracked pose farther from the prediction (plus twice its step) is identified from scratch");
     s.bind("max_jump_deg", &Options::max_jump_deg)
         .range(0.1, 180)
         .unit("deg")

@@ -214,6 +214,14 @@ Outcome identify(const CandidateSet& set, std::span<const CameraImage> images,
     return out;
   }
   out = refine_and_check(best.pose, c.gate_px, c.max_missed_fraction, marker, cameras, images, c);
+  // With few LEDs in view a wrong identity can explain them, but not at the centroid noise
+  // (0.1 px, thesis Table 5.3): from scratch, the residual must be that of a right one.
+  if (out.ok && c.refine && out.rms_px > c.identify_max_rms_px) {
+    out.ok = false;
+    out.reason = LostReason::residual;
+    out.detail = "identified pose has a reprojection residual of " + std::to_string(out.rms_px) +
+                 " px, above identify_max_rms_px";
+  }
   if (!out.ok && hyps.capped && out.reason == LostReason::no_match) out.reason = LostReason::search_cap;
   return out;
 }
@@ -243,30 +251,37 @@ MarkerPose PoseEstimator::estimate_model(const CandidateSet& set, PoseDebug& dbg
     Outcome t = refine_and_check(*predicted, config_.track_gate_px,
                                  config_.track_max_missed_fraction, marker_, pinholes_, images,
                                  config_);
-    if (t.ok && !within_motion_limits(*predicted, t.pose, limits)) {
+    if (t.ok && !within_motion_limits(*predicted, t.pose, limits, motion_.predicted_step(set.t_s))) {
       t.ok = false;
       t.reason = LostReason::no_match;
       t.detail = "tracked pose jumped beyond the motion limits";
     }
     return t;
   };
+  // A tracked pose is taken as it is only when it passes the test of an identification from
+  // scratch; one that passes only the looser tracking test (a lamp over an LED, or a wrong pose
+  // the association drifted into after a sudden turn) is checked against identification from
+  // scratch, which wins when it succeeds. An ambiguity found from scratch is never overruled.
+  Outcome tracked;
+  if (predicted) tracked = track();
+  const Verification& tv = tracked.verification;
+  const bool plausible =
+      tracked.ok && (!config_.refine || tracked.rms_px <= config_.identify_max_rms_px);
+  const bool clean = plausible && tv.inconsistent() <= config_.max_missed_fraction * tv.predicted;
   Outcome result;
-  if (predicted && !due) {
-    result = track();
-    dbg.tracked = result.ok;
-  }
-  if (!result.ok) {
+  if (clean && !due) {
+    result = std::move(tracked);
+    dbg.tracked = true;
+    ++frames_since_identification_;
+  } else {
     dbg.identified = true;
     result = identify(set, images, marker_, pinholes_, config_, dbg);
     if (result.ok) {
       frames_since_identification_ = 0;
-    } else if (predicted && due) {
-      // Identification from scratch failed on a routine check; the tracked pose, verified, stands.
-      Outcome t = track();
-      if (t.ok) result = std::move(t), dbg.tracked = true;
+    } else if (plausible && result.reason != LostReason::ambiguous) {
+      result = std::move(tracked);
+      dbg.tracked = true;
     }
-  } else {
-    ++frames_since_identification_;
   }
   if (!result.ok) {
     dbg.reason = result.reason;

@@ -27,10 +27,17 @@ std::optional<RigidPose> MotionModel::predict(int64_t frame, double t_s) const {
   return p;
 }
 
+std::pair<double, double> MotionModel::predicted_step(double t_s) const {
+  if (!last_ || !previous_ || last_->t_s <= previous_->t_s) return {0.0, 0.0};
+  const double k = (t_s - last_->t_s) / (last_->t_s - previous_->t_s);
+  return {k * (last_->pose.t - previous_->pose.t).norm(),
+          k * rotation_angle_deg(last_->pose.R, previous_->pose.R)};
+}
+
 bool within_motion_limits(const RigidPose& predicted, const RigidPose& found,
-                          const MotionLimits& limits) {
-  return (predicted.t - found.t).norm() <= limits.max_jump_mm &&
-         rotation_angle_deg(predicted.R, found.R) <= limits.max_jump_deg;
+                          const MotionLimits& limits, std::pair<double, double> step) {
+  return (predicted.t - found.t).norm() <= limits.max_jump_mm + 2.0 * step.first &&
+         rotation_angle_deg(predicted.R, found.R) <= limits.max_jump_deg + 2.0 * step.second;
 }
 
 }  // namespace mimic::marker_pose

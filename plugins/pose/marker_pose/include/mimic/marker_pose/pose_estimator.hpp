@@ -73,11 +73,12 @@ struct PoseConfig {
   double max_missed_fraction = 0.2;
   double track_max_missed_fraction = 0.34;
   double ambiguity_margin = 3.0;
+  double identify_max_rms_px = 0.4;
   bool track = true;
   int reidentify_every = 50;
   double track_gate_px = 10.0;
-  double max_jump_mm = 40.0;
-  double max_jump_deg = 20.0;
+  double max_jump_mm = 15.0;
+  double max_jump_deg = 10.0;
 };
 
 struct PoseDebug {

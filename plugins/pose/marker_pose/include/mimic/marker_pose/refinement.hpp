@@ -2,9 +2,10 @@
 // analytic Jacobian) apart from the solver that minimises it.
 //
 // The solver is a small Levenberg-Marquardt over the 6-DoF pose rather than Ceres: a tracked
-// frame has 10-40 residuals of 6 unknowns, and bench_pose (BM_Refine*) measures Ceres' problem
-// set-up and solve at many times the analytic solver's cost on the same observations, against an
-// online budget of 0.2 ms for the whole chain per stereo frame set.
+// frame has 10-40 residuals of 6 unknowns, and bench_pose measures Ceres (BM_Refine_Ceres:
+// automatic derivatives, Huber loss, dense QR) at about five times the time of this solver
+// (BM_Refine_Analytic) on the same 16 views from the same start, both reaching the true pose,
+// against an online budget of 0.2 ms for the whole chain per stereo frame set.
 #pragma once
 
 #include <Eigen/Core>

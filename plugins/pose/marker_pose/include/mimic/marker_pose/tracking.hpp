@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <utility>
 
 #include "mimic/marker_pose/geometry.hpp"
 
@@ -26,6 +27,9 @@ class MotionModel {
   // vector per second); the last pose when no velocity is known. Empty without a pose within
   // max_gap_frames before `frame`.
   std::optional<RigidPose> predict(int64_t frame, double t_s) const;
+  // How far the prediction for `t_s` moves the last pose (mm, deg): a reversal of the motion
+  // misses the prediction by up to twice this.
+  std::pair<double, double> predicted_step(double t_s) const;
 
  private:
   int max_gap_frames_;
@@ -33,11 +37,13 @@ class MotionModel {
 };
 
 struct MotionLimits {
-  double max_jump_mm = 40.0;   // a found pose farther from the prediction is re-identified
-  double max_jump_deg = 20.0;
+  double max_jump_mm = 15.0;   // a found pose farther from the prediction is re-identified
+  double max_jump_deg = 10.0;
 };
 
+// |found - predicted| within the limits plus twice the predicted step (a reversal at speed).
 bool within_motion_limits(const RigidPose& predicted, const RigidPose& found,
-                          const MotionLimits& limits);
+                          const MotionLimits& limits,
+                          std::pair<double, double> step = {0.0, 0.0});
 
 }  // namespace mimic::marker_pose
