@@ -1,4 +1,4 @@
-# Tracking on the synthetic rig (issue 4 point 6): rendered frames -> LED blobs -> epipolar
+# Tracking on the synthetic rig: rendered frames -> LED blobs -> epipolar
 # matching -> marker pose (method model) -> poses.csv, the thesis method (sphere fit, stars, Kabsch,
 # refine off) on the same candidates ->
 # poses-thesis.csv, and the true poses in truth.csv, for

@@ -1,4 +1,4 @@
-# Epipolar matcher, marker pose and poses_csv (issue 4): against ground truth from projected
+# Epipolar matcher, marker pose and poses_csv: against ground truth from projected
 # marker LEDs, every bad input of the issue, and through the real plugins.
 mimic_add_test(pose_chain SOURCES test_pose_chain.cpp
   LIBRARIES epipolar_matcher_algo marker_pose_algo)

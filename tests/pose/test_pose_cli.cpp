@@ -1,4 +1,4 @@
-// The pipelines of issue 4 point 6 through the `mimic` command, and mimic-accuracy on their
+// The tracking pipelines through the `mimic` command, and mimic-accuracy on their
 // output: the track-files command shape is a contract used by acceptance tests.
 #include <gtest/gtest.h>
 
