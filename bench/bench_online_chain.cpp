@@ -232,8 +232,8 @@ void BM_OpenCvChain(benchmark::State& state) {
     }
     if (obj.size() < 4) return false;
     cv::Mat rvec, tvec;
-    const bool ok = cv::solvePnP(obj, img, cams[0].K, cams[0].dist, rvec, tvec, false,
-                                 cv::SOLVEPNP_ITERATIVE);
+    const bool ok =
+        cv::solvePnP(obj, img, cams[0].K, cams[0].dist, rvec, tvec, false, cv::SOLVEPNP_ITERATIVE);
     benchmark::DoNotOptimize(tvec);
     return ok;
   });
@@ -259,14 +259,16 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   const double ref = median(g_ms["opencv chain"]);
-  std::printf("\nmedian time per stereo frame set (%d consecutive 1024x768 Bayer frame sets of the "
-              "spray demonstration, one core)\n",
-              kFrameSets);
+  std::printf(
+      "\nmedian time per stereo frame set (%d consecutive 1024x768 Bayer frame sets of the "
+      "spray demonstration, one core)\n",
+      kFrameSets);
   for (const char* n : {"mimic tracking", "mimic identifying", "opencv chain"}) {
     const double m = median(g_ms[n]);
-    std::printf("  %-18s %8.3f ms   pose in %5.1f %% of frame sets   ratio to the OpenCV chain "
-                "%.2f\n",
-                n, m, 100.0 * g_ok[n], ref > 0 ? m / ref : 0.0);
+    std::printf(
+        "  %-18s %8.3f ms   pose in %5.1f %% of frame sets   ratio to the OpenCV chain "
+        "%.2f\n",
+        n, m, 100.0 * g_ok[n], ref > 0 ? m / ref : 0.0);
   }
   return 0;
 }

@@ -10,14 +10,14 @@
 #endif
 
 #include <cstdlib>
+#include <mimic/marker_pose/pose_estimator.hpp>
+#include <mimic/marker_pose/refinement.hpp>
+#include <mimic/marker_pose/synthetic_blobs.hpp>
 #include <random>
 #include <string>
 
 #include "matchers/epipolar_matcher/epipolar_matching.hpp"
 #include "mimic/geometry/sphere_fit.hpp"
-#include <mimic/marker_pose/pose_estimator.hpp>
-#include <mimic/marker_pose/refinement.hpp>
-#include <mimic/marker_pose/synthetic_blobs.hpp>
 
 namespace {
 
@@ -162,7 +162,8 @@ struct CeresReprojection {
     for (int i = 0; i < 3; ++i) q[i] += t[i];
     T X[3];
     for (int i = 0; i < 3; ++i)
-      X[i] = T(cam->R(i, 0)) * q[0] + T(cam->R(i, 1)) * q[1] + T(cam->R(i, 2)) * q[2] + T(cam->t(i));
+      X[i] =
+          T(cam->R(i, 0)) * q[0] + T(cam->R(i, 1)) * q[1] + T(cam->R(i, 2)) * q[2] + T(cam->t(i));
     r[0] = T(cam->fx) * X[0] / X[2] - T(xy.x());
     r[1] = T(cam->fy) * X[1] / X[2] - T(xy.y());
     return true;

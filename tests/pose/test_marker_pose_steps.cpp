@@ -4,22 +4,21 @@
 // and a world rendered independently with OpenCV (render_blob_world.py). Every check is against
 // the true pose or an outside reference (numerical derivatives, cv2.projectPoints).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
-#include <random>
-#include <string>
-#include <unistd.h>
-
 #include <mimic/marker_pose/hypotheses.hpp>
 #include <mimic/marker_pose/pose_estimator.hpp>
 #include <mimic/marker_pose/refinement.hpp>
 #include <mimic/marker_pose/synthetic_blobs.hpp>
 #include <mimic/marker_pose/tracking.hpp>
 #include <mimic/marker_pose/verification.hpp>
+#include <random>
+#include <string>
 
 #include "matchers/epipolar_matcher/epipolar_matching.hpp"
 #include "mimic/csv_table.hpp"
@@ -224,9 +223,9 @@ TEST(MarkerColours, AColouringWithASymmetryIsRefusedNamingTwoLeds) {
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("LEDs " + std::to_string(g.id[pair[0]]) + " and " +
-                       std::to_string(g.id[pair[1]])),
-              std::string::npos)
+    EXPECT_NE(
+        msg.find("LEDs " + std::to_string(g.id[pair[0]]) + " and " + std::to_string(g.id[pair[1]])),
+        std::string::npos)
         << msg;
     EXPECT_NE(msg.find("cannot be told apart"), std::string::npos) << msg;
   }
@@ -252,10 +251,10 @@ TEST(Verification, TheTruePoseExplainsEveryBlobAndASymmetricOneDoesNot) {
   for (const auto& m : v.matches) EXPECT_LT(m.error_px, 0.5);
   // The marker turned by 72 degrees about an LED axis through the centre lands LEDs on LED
   // positions, with other colours: it must score clearly lower.
-  const Vector3d axis = truth.R * (w.geometry.position_mm[0] + w.geometry.position_mm[1] +
-                                   w.geometry.position_mm[2] + w.geometry.position_mm[3] +
-                                   w.geometry.position_mm[4])
-                                      .normalized();
+  const Vector3d axis =
+      truth.R * (w.geometry.position_mm[0] + w.geometry.position_mm[1] + w.geometry.position_mm[2] +
+                 w.geometry.position_mm[3] + w.geometry.position_mm[4])
+                    .normalized();
   for (double turn_deg : {72.0, 120.0, 180.0}) {
     mp::RigidPose other = truth;
     other.R = Eigen::AngleAxisd(turn_deg * M_PI / 180, axis).toRotationMatrix() * truth.R;
@@ -286,12 +285,12 @@ TEST(Verification, EmissionConeAndBodyDecideVisibility) {
 
 TEST(Tracking, ConstantVelocityPredictsUniformMotionExactly) {
   mp::MotionModel m;
-  const Vector3d v(120, -40, 10);             // mm/s
+  const Vector3d v(120, -40, 10);  // mm/s
   const Vector3d w_axis = Vector3d(1, 2, -1).normalized();
-  const double w = 0.8;                        // rad/s
+  const double w = 0.8;  // rad/s
   auto pose_at = [&](double t) {
-    return mp::RigidPose{Eigen::AngleAxisd(w * t, w_axis).toRotationMatrix() * kQ.toRotationMatrix(),
-                         kX + v * t};
+    return mp::RigidPose{
+        Eigen::AngleAxisd(w * t, w_axis).toRotationMatrix() * kQ.toRotationMatrix(), kX + v * t};
   };
   EXPECT_FALSE(m.predict(1, 0.02).has_value());
   m.update({pose_at(0.00), 0.00, 0});
@@ -570,13 +569,14 @@ PyWorld render_python_world(const fs::path& rig, const fs::path& marker, int fra
   const fs::path dir = fs::temp_directory_path() / ("mimic_pyworld_" + std::to_string(::getpid()));
   const std::string cmd = std::string(MIMIC_REFERENCE_PYTHON) + " " +
                           (kSource / "tests/pose/render_blob_world.py").string() + " " +
-                          rig.string() + " " + marker.string() + " " + dir.string() +
-                          " --frames " + std::to_string(frames) + " " + extra;
+                          rig.string() + " " + marker.string() + " " + dir.string() + " --frames " +
+                          std::to_string(frames) + " " + extra;
   if (std::system(cmd.c_str()) != 0) throw std::runtime_error("failed: " + cmd);
   PyWorld out;
   const auto cams = mimic::read_rig_calibration(rig).cameras.size();
-  const auto blobs = mimic::csv::parse_table(mimic::csv::read_all(dir / "blobs.csv", "blobs"),
-                                             "blobs.csv", {"frame", "t", "camera", "u", "v", "colour"});
+  const auto blobs =
+      mimic::csv::parse_table(mimic::csv::read_all(dir / "blobs.csv", "blobs"), "blobs.csv",
+                              {"frame", "t", "camera", "u", "v", "colour"});
   for (const auto& [line, f] : blobs.rows) {
     const auto num = [&](const char* c) { return std::stod(f[blobs.col.at(c)]); };
     const int64_t frame = static_cast<int64_t>(num("frame"));
@@ -590,8 +590,9 @@ PyWorld render_python_world(const fs::path& rig, const fs::path& marker, int fra
     b.colour = static_cast<int>(num("colour"));
     set.cameras[static_cast<size_t>(num("camera"))].blobs.push_back(b);
   }
-  const auto truth = mimic::csv::parse_table(mimic::csv::read_all(dir / "truth.csv", "truth"),
-                                             "truth.csv", {"frame", "x", "y", "z", "qw", "qx", "qy", "qz"});
+  const auto truth =
+      mimic::csv::parse_table(mimic::csv::read_all(dir / "truth.csv", "truth"), "truth.csv",
+                              {"frame", "x", "y", "z", "qw", "qx", "qy", "qz"});
   for (const auto& [line, f] : truth.rows) {
     const auto num = [&](const char* c) { return std::stod(f[truth.col.at(c)]); };
     const int64_t frame = static_cast<int64_t>(num("frame"));

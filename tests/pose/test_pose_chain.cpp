@@ -6,6 +6,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <mimic/marker_pose/pose_estimator.hpp>
+#include <mimic/marker_pose/synthetic_blobs.hpp>
 #include <random>
 #include <string>
 
@@ -14,8 +16,6 @@
 #include "mimic/marker_model.hpp"
 #include "mimic/packets/pose.hpp"
 #include "mimic/rig_calibration.hpp"
-#include <mimic/marker_pose/pose_estimator.hpp>
-#include <mimic/marker_pose/synthetic_blobs.hpp>
 
 namespace {
 
@@ -184,9 +184,10 @@ void accuracy_run(const fs::path& rig, double noise_px, double crosstalk, int fr
       if (getenv("POSE_DEBUG")) {
         const double e = (p.position_mm - x).norm();
         if (p.status != mimic::PoseStatus::ok || e > 1.5)
-          std::printf("DBG %s %s e=%.2f leds=%d rms=%.2f hyp=%d ver=%d best=%.1f second=%.1f cands=%zu\n",
-                      p.lost_reason.c_str(), d.detail.c_str(), e, p.leds_used, p.rms_px, d.hypotheses,
-                      d.verified, d.best_score, d.second_score, cands.candidates.size());
+          std::printf(
+              "DBG %s %s e=%.2f leds=%d rms=%.2f hyp=%d ver=%d best=%.1f second=%.1f cands=%zu\n",
+              p.lost_reason.c_str(), d.detail.c_str(), e, p.leds_used, p.rms_px, d.hypotheses,
+              d.verified, d.best_score, d.second_score, cands.candidates.size());
       }
     }
   }
@@ -447,7 +448,8 @@ TEST(Plugins, MatcherPoseAndCsvThroughTheirSharedObjects) {
   ASSERT_EQ(cands.size(), 1u);
   EXPECT_GE(cands[0].candidates.size(), 4u);
 
-  for (const char* refine : {"{method: thesis, refine: true}", "{method: thesis, refine: false}", "{}"}) {
+  for (const char* refine :
+       {"{method: thesis, refine: true}", "{method: thesis, refine: false}", "{}"}) {
     mimic::testing::StageHarness p("marker_pose", refine);
     p.resource("rig", "rig_calibration", "calibration: " + kRig2.string());
     p.resource("marker", "marker_model", "file: " + kMarker.string());

@@ -122,7 +122,9 @@ class MarkerPoseStage : public mimic::Stage {
     s.bind("max_jump_mm", &Options::max_jump_mm)
         .range(0.1, 10000)
         .unit("mm")
-        .doc("model: a tracked pose farther from the prediction (plus twice its step) is identified from scratch");
+        .doc(
+            "model: a tracked pose farther from the prediction (plus twice its step) is identified "
+            "from scratch");
     s.bind("max_jump_deg", &Options::max_jump_deg)
         .range(0.1, 180)
         .unit("deg")

@@ -52,7 +52,8 @@ PinholeCamera PinholeCamera::from(const CameraModel& cam) {
   return p;
 }
 
-bool PinholeCamera::focal_project(const Eigen::Vector3d& world_mm, Eigen::Vector2d* focal_xy) const {
+bool PinholeCamera::focal_project(const Eigen::Vector3d& world_mm,
+                                  Eigen::Vector2d* focal_xy) const {
   const Eigen::Vector3d X = R * world_mm + t;
   if (X.z() <= 1e-9) return false;
   *focal_xy = Eigen::Vector2d(fx * X.x() / X.z(), fy * X.y() / X.z());

@@ -197,15 +197,16 @@ std::array<int, 2> indistinguishable_leds(const MarkerGeometry& marker) {
             std::abs(marker.distance_mm(j, k) - marker.distance_mm(r1, r2)) > tol)
           continue;
         if (i == 0 && j == r1 && k == r2) continue;
-        const RigidPose s = triad_transform(
-            {marker.position_mm[0], marker.position_mm[r1], marker.position_mm[r2]},
-            {marker.position_mm[i], marker.position_mm[j], marker.position_mm[k]});
+        const RigidPose s =
+            triad_transform({marker.position_mm[0], marker.position_mm[r1], marker.position_mm[r2]},
+                            {marker.position_mm[i], marker.position_mm[j], marker.position_mm[k]});
         bool symmetric = true;
         for (int l = 0; l < n && symmetric; ++l) {
           const Eigen::Vector3d q = s.R * marker.position_mm[l] + s.t;
           bool found = false;
           for (int m = 0; m < n && !found; ++m)
-            found = marker.colour[m] == marker.colour[l] && (marker.position_mm[m] - q).norm() <= tol;
+            found =
+                marker.colour[m] == marker.colour[l] && (marker.position_mm[m] - q).norm() <= tol;
           symmetric = found;
         }
         if (!symmetric) continue;

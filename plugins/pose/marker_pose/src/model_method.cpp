@@ -14,7 +14,6 @@ namespace mimic::marker_pose {
 
 namespace {
 
-
 struct Scored {
   RigidPose pose;
   int candidates = 0;  // 3D candidates identified
@@ -137,6 +136,42 @@ Outcome refine_and_check(const RigidPose& start, double first_gate_px, double ma
   return out;
 }
 
+// Each hypothesis refitted on the candidates it identifies, each identification once.
+std::vector<Scored> refitted_identities(const HypothesisSet& hyps, const MarkerGeometry& marker,
+                                        const CandidateSet& set, std::span<const int> sel,
+                                        double tol_mm) {
+  std::vector<Scored> scored;
+  std::set<std::vector<int>> seen, seeds;
+  std::vector<int> led_of;
+  for (const Hypothesis& h : hyps.items) {
+    Scored s;
+    s.pose = h.pose;
+    // Many triples of one marker give the same identification: refit each only once.
+    if (!seeds.insert(assign_candidates(h.pose, marker, set, sel, tol_mm)).second) continue;
+    if (!refit_on_candidates(marker, set, sel, tol_mm, &s, &led_of)) continue;
+    if (!seen.insert(led_of).second) continue;
+    s.led_of = led_of;
+    scored.push_back(std::move(s));
+  }
+  return scored;
+}
+
+// The best `count` identities by candidates identified, each once: near copies of one hypothesis
+// would crowd out a rival (a second marker) that must be verified too.
+std::vector<Scored> best_identities(std::vector<Scored> scored, int count) {
+  std::sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) {
+    return a.candidates != b.candidates ? a.candidates > b.candidates : a.rms_mm < b.rms_mm;
+  });
+  std::vector<Scored> top;
+  for (Scored& s : scored) {
+    if (static_cast<int>(top.size()) >= count) break;
+    bool copy = false;
+    for (const Scored& t : top) copy = copy || same_identity(s.led_of, t.led_of);
+    if (!copy) top.push_back(std::move(s));
+  }
+  return top;
+}
+
 // Identification from scratch: triple hypotheses, refitted on the candidates they identify, the
 // best `verified_hypotheses` identities verified on the images; the best two rival identities
 // must differ by
@@ -148,8 +183,8 @@ Outcome identify(const CandidateSet& set, std::span<const CameraImage> images,
   const std::vector<int> sel = select_candidates(set, c.max_candidates);
   if (sel.size() < 3) {
     out.reason = sel.empty() ? LostReason::no_input : LostReason::few_leds;
-    out.detail = std::to_string(sel.size()) +
-                 " LED candidates seen by two cameras, identification needs 3";
+    out.detail =
+        std::to_string(sel.size()) + " LED candidates seen by two cameras, identification needs 3";
     return out;
   }
   const std::vector<uint64_t> conflicts = conflict_masks(set, sel);
@@ -159,38 +194,14 @@ Outcome identify(const CandidateSet& set, std::span<const CameraImage> images,
   ho.visibility = verify_options(c).visibility;
   const HypothesisSet hyps = triple_hypotheses(marker, set, sel, conflicts, cameras, ho);
   dbg.hypotheses = static_cast<int>(hyps.items.size());
-  std::vector<Scored> scored;
-  std::set<std::vector<int>> seen, seeds;
-  std::vector<int> led_of;
-  for (const Hypothesis& h : hyps.items) {
-    Scored s;
-    s.pose = h.pose;
-    // Many triples of one marker give the same identification: refit each only once.
-    if (!seeds.insert(assign_candidates(h.pose, marker, set, sel, c.ident_tol_mm)).second) continue;
-    if (!refit_on_candidates(marker, set, sel, c.ident_tol_mm, &s, &led_of)) continue;
-    if (!seen.insert(led_of).second) continue;
-    s.led_of = led_of;
-    scored.push_back(std::move(s));
-  }
+  std::vector<Scored> scored = refitted_identities(hyps, marker, set, sel, c.ident_tol_mm);
   if (scored.empty()) {
     out.reason = hyps.capped ? LostReason::search_cap : LostReason::no_match;
     out.detail = std::to_string(hyps.items.size()) + " hypotheses from " +
                  std::to_string(sel.size()) + " candidates, none consistent with the marker";
     return out;
   }
-  std::sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) {
-    return a.candidates != b.candidates ? a.candidates > b.candidates : a.rms_mm < b.rms_mm;
-  });
-  // The best few identities, each once: near copies of one hypothesis would crowd out a rival (a
-  // second marker) that must be verified too.
-  std::vector<Scored> top;
-  for (Scored& s : scored) {
-    if (static_cast<int>(top.size()) >= c.verified_hypotheses) break;
-    bool copy = false;
-    for (const Scored& t : top) copy = copy || same_identity(s.led_of, t.led_of);
-    if (!copy) top.push_back(std::move(s));
-  }
-  scored = std::move(top);
+  scored = best_identities(std::move(scored), c.verified_hypotheses);
   VerifyOptions vo = verify_options(c);
   for (Scored& s : scored) {
     s.verification = verify_pose(s.pose, marker, cameras, images, vo);
@@ -222,7 +233,8 @@ Outcome identify(const CandidateSet& set, std::span<const CameraImage> images,
     out.detail = "identified pose has a reprojection residual of " + std::to_string(out.rms_px) +
                  " px, above identify_max_rms_px";
   }
-  if (!out.ok && hyps.capped && out.reason == LostReason::no_match) out.reason = LostReason::search_cap;
+  if (!out.ok && hyps.capped && out.reason == LostReason::no_match)
+    out.reason = LostReason::search_cap;
   return out;
 }
 
@@ -248,10 +260,11 @@ MarkerPose PoseEstimator::estimate_model(const CandidateSet& set, PoseDebug& dbg
     // The identity is carried over from the last frame and the motion limits hold it near the
     // prediction, so a tracked frame may miss more views (a lamp streak over an LED) than an
     // identification from scratch.
-    Outcome t = refine_and_check(*predicted, config_.track_gate_px,
-                                 config_.track_max_missed_fraction, marker_, pinholes_, images,
-                                 config_);
-    if (t.ok && !within_motion_limits(*predicted, t.pose, limits, motion_.predicted_step(set.t_s))) {
+    Outcome t =
+        refine_and_check(*predicted, config_.track_gate_px, config_.track_max_missed_fraction,
+                         marker_, pinholes_, images, config_);
+    if (t.ok &&
+        !within_motion_limits(*predicted, t.pose, limits, motion_.predicted_step(set.t_s))) {
       t.ok = false;
       t.reason = LostReason::no_match;
       t.detail = "tracked pose jumped beyond the motion limits";

@@ -16,12 +16,18 @@ namespace mimic::marker_pose {
 
 const char* lost_reason_text(LostReason r) {
   switch (r) {
-    case LostReason::no_input: return "no input";
-    case LostReason::few_leds: return "few LEDs";
-    case LostReason::no_match: return "no match";
-    case LostReason::ambiguous: return "ambiguous";
-    case LostReason::residual: return "residual";
-    case LostReason::search_cap: return "search cap";
+    case LostReason::no_input:
+      return "no input";
+    case LostReason::few_leds:
+      return "few LEDs";
+    case LostReason::no_match:
+      return "no match";
+    case LostReason::ambiguous:
+      return "ambiguous";
+    case LostReason::residual:
+      return "residual";
+    case LostReason::search_cap:
+      return "search cap";
   }
   return "unknown";
 }
@@ -36,6 +42,26 @@ const char* PoseEstimator::minimum_text() {
 }
 
 namespace {
+
+// The views of the identified candidates (the thesis method refines on those only).
+std::vector<ReprojectionObservation> candidate_views(const CandidateSet& set,
+                                                     const std::vector<int>& led_of,
+                                                     const MarkerGeometry& marker,
+                                                     const std::vector<CameraModel>& cameras) {
+  std::vector<ReprojectionObservation> obs;
+  for (size_t k = 0; k < set.candidates.size(); ++k) {
+    if (led_of[k] < 0) continue;
+    for (const auto& v : set.candidates[k].views) {
+      if (v.camera < 0 || v.camera >= static_cast<int>(cameras.size())) continue;
+      const CameraModel& cam = cameras[v.camera];
+      const Eigen::Vector2d n = undistort_normalised(cam, Eigen::Vector2d(v.u_px, v.v_px));
+      if (!n.allFinite()) continue;
+      obs.push_back({marker.position_mm[led_of[k]], v.camera,
+                     Eigen::Vector2d(cam.K(0, 0) * n.x(), cam.K(1, 1) * n.y()), led_of[k]});
+    }
+  }
+  return obs;
+}
 
 std::vector<std::vector<int>> neighbour_indices(const MarkerModel& marker, double* spacing_mm) {
   std::vector<std::vector<int>> nb(marker.leds.size());
@@ -68,8 +94,8 @@ PoseEstimator::PoseEstimator(const MarkerModel& marker, std::vector<CameraModel>
     throw std::runtime_error(where + " has " + std::to_string(marker.leds.size()) +
                              " LEDs; the pose needs at least four");
   }
-  marker_ = MarkerGeometry::from(marker,
-                                 confusable_colour_pairs(marker, config_.confusable, "marker_pose"));
+  marker_ = MarkerGeometry::from(
+      marker, confusable_colour_pairs(marker, config_.confusable, "marker_pose"));
   neighbours_ = neighbour_indices(marker, &spacing_mm_);
   if (config_.method == "thesis" && spacing_mm_ <= 0.0)
     throw std::runtime_error(where + " declares no LED neighbours");
@@ -137,18 +163,7 @@ MarkerPose PoseEstimator::estimate_thesis(const CandidateSet& set, PoseDebug& db
   dbg.led_of = id.led_of;
   RigidPose pose = id.kabsch_pose;
   if (!config_.refine && id.sphere_ok) pose.t = id.sphere_centre_mm;
-  std::vector<ReprojectionObservation> obs;
-  for (size_t k = 0; k < set.candidates.size(); ++k) {
-    if (id.led_of[k] < 0) continue;
-    for (const auto& v : set.candidates[k].views) {
-      if (v.camera < 0 || v.camera >= static_cast<int>(cameras_.size())) continue;
-      const CameraModel& cam = cameras_[v.camera];
-      const Eigen::Vector2d n = undistort_normalised(cam, Eigen::Vector2d(v.u_px, v.v_px));
-      if (!n.allFinite()) continue;
-      obs.push_back({marker_.position_mm[id.led_of[k]], v.camera,
-                     Eigen::Vector2d(cam.K(0, 0) * n.x(), cam.K(1, 1) * n.y()), id.led_of[k]});
-    }
-  }
+  std::vector<ReprojectionObservation> obs = candidate_views(set, id.led_of, marker_, cameras_);
   const ReprojectionCost cost(pinholes_, config_.huber_px);
   if (config_.refine) {
     const SolverOptions so{config_.max_iterations};

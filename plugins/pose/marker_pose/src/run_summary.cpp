@@ -46,8 +46,9 @@ double RunSummary::residual_quantile_px(int camera, double p) const {
 
 std::string RunSummary::text() const {
   char buf[160];
-  std::snprintf(buf, sizeof buf, "%d frames, pose in %d (%.2f %%), %d of them tracked frame to frame",
-                frames_, ok_, frames_ ? 100.0 * ok_ / frames_ : 0.0, tracked_);
+  std::snprintf(buf, sizeof buf,
+                "%d frames, pose in %d (%.2f %%), %d of them tracked frame to frame", frames_, ok_,
+                frames_ ? 100.0 * ok_ / frames_ : 0.0, tracked_);
   std::string s = buf;
   for (int r = 0; r < kLostReasonCount; ++r) {
     if (lost_[r] == 0) continue;

@@ -76,7 +76,8 @@ SphereSearch sphere_search(const SearchSpace& s, uint64_t allowed, double radius
       const int c = pool[f.pos];
       // "exclude" first on the stack so that "include" (lower residuals first) runs first.
       if (np - f.pos - 1 >= k - f.count) stack.push_back({f.pos + 1, f.count, f.mask});
-      if (!(s.conflict[c] & f.mask)) stack.push_back({f.pos + 1, f.count + 1, f.mask | uint64_t{1} << c});
+      if (!(s.conflict[c] & f.mask))
+        stack.push_back({f.pos + 1, f.count + 1, f.mask | uint64_t{1} << c});
     }
   }
   return out;
@@ -124,6 +125,37 @@ uint64_t radius_consensus(const SearchSpace& s, double R, double tol, int* count
   return best;
 }
 
+// The sphere search on every candidate, and when its cap is hit, once more on the candidates of
+// the known-radius consensus.
+SphereSearch find_sphere(const SearchSpace& space, double R, const ThesisOptions& o, int min_leds) {
+  const int n = space.n();
+  const uint64_t all = n >= 64 ? ~uint64_t{0} : (uint64_t{1} << n) - 1;
+  SphereSearch found = sphere_search(space, all, R, o, min_leds);
+  if (found.mask == 0 && found.capped) {
+    int count = 0;
+    const uint64_t inliers = radius_consensus(space, R, o.shell_tol_mm, &count);
+    if (count >= min_leds) {
+      const int fits = found.fits;
+      found = sphere_search(space, inliers, R, o, min_leds);
+      found.capped = found.capped || found.mask == 0;
+      found.fits += fits;
+    }
+  }
+  return found;
+}
+
+// Points at the known LED spacing of each other are neighbours (§4.3.1.6).
+std::vector<std::vector<int>> neighbour_graph(const std::vector<const Candidate*>& pts,
+                                              double spacing_mm, double tol_mm) {
+  const int m = static_cast<int>(pts.size());
+  std::vector<std::vector<int>> nb(m);
+  for (int a = 0; a < m; ++a)
+    for (int b = a + 1; b < m; ++b)
+      if (std::abs((pts[a]->position_mm - pts[b]->position_mm).norm() - spacing_mm) <= tol_mm)
+        nb[a].push_back(b), nb[b].push_back(a);
+  return nb;
+}
+
 struct StarHypothesis {
   RigidPose pose;
   std::vector<int> led_of;  // per accepted point
@@ -164,7 +196,8 @@ void propagate(const StarContext& s, StarHypothesis& h) {
     double best_d = s.o.ident_tol_mm;
     for (int l = 0; l < n_led; ++l) {
       if (!s.marker.candidate_compatible(l, *s.pts[p])) continue;
-      const double d = (h.pose.R * s.marker.position_mm[l] + h.pose.t - s.pts[p]->position_mm).norm();
+      const double d =
+          (h.pose.R * s.marker.position_mm[l] + h.pose.t - s.pts[p]->position_mm).norm();
       if (d < best_d) best_d = d, best = l;
     }
     if (best < 0 || !possible(s, h.pose, p, best)) continue;
@@ -176,7 +209,8 @@ void propagate(const StarContext& s, StarHypothesis& h) {
     owner_d[best] = best_d;
     h.led_of[p] = best;
   }
-  h.score = static_cast<int>(std::count_if(h.led_of.begin(), h.led_of.end(), [](int l) { return l >= 0; }));
+  h.score = static_cast<int>(
+      std::count_if(h.led_of.begin(), h.led_of.end(), [](int l) { return l >= 0; }));
 }
 
 bool refit(const StarContext& s, StarHypothesis& h) {
@@ -275,51 +309,37 @@ ThesisIdentification identify_thesis(const CandidateSet& set, const MarkerGeomet
 
   // --- sphere search (§4.3.1.5), the known-radius consensus when capped ---
   const double R = marker.radius_mm;
-  const uint64_t all = n >= 64 ? ~uint64_t{0} : (uint64_t{1} << n) - 1;
-  SphereSearch found = sphere_search(space, all, R, o, min_leds);
+  const SphereSearch found = find_sphere(space, R, o, min_leds);
   out.fits = found.fits;
-  if (found.mask == 0 && found.capped) {
-    int count = 0;
-    const uint64_t inliers = radius_consensus(space, R, o.shell_tol_mm, &count);
-    if (count >= min_leds) {
-      const bool was_capped = found.capped;
-      found = sphere_search(space, inliers, R, o, min_leds);
-      found.capped = found.capped || (found.mask == 0 && was_capped);
-      out.fits += found.fits;
-    }
-  }
   if (found.mask == 0) {
     if (found.capped)
       return lost(LostReason::search_cap, "sphere search cap reached (" +
                                               std::to_string(o.max_fits) + " fits, " +
                                               std::to_string(n) + " candidates)");
-    return lost(LostReason::no_match, "no set of " + std::to_string(min_leds) + " or more of the " +
-                                          std::to_string(n) + " candidates lies on a sphere of radius " +
-                                          std::to_string(R) + " mm");
+    return lost(LostReason::no_match,
+                "no set of " + std::to_string(min_leds) + " or more of the " + std::to_string(n) +
+                    " candidates lies on a sphere of radius " + std::to_string(R) + " mm");
   }
 
   // --- stars on the accepted points (§4.3.1.6) ---
   StarContext s{marker, neighbours, cameras, o, {}, 0.0};
   std::vector<int> S;
   for (int i = 0; i < n; ++i)
-    if (found.mask >> i & 1) S.push_back(space.idx[i]), s.pts.push_back(&set.candidates[space.idx[i]]);
+    if (found.mask >> i & 1)
+      S.push_back(space.idx[i]), s.pts.push_back(&set.candidates[space.idx[i]]);
   s.cos_limit = std::cos(std::min(90.0, marker.emission_half_angle_deg + o.visibility_margin_deg) *
                          M_PI / 180.0);
   const int m = static_cast<int>(S.size());
-  std::vector<std::vector<int>> nb(m);
-  for (int a = 0; a < m; ++a)
-    for (int b = a + 1; b < m; ++b)
-      if (std::abs((s.pts[a]->position_mm - s.pts[b]->position_mm).norm() - spacing_mm) <=
-          o.spacing_tol_mm)
-        nb[a].push_back(b), nb[b].push_back(a);
+  const std::vector<std::vector<int>> nb = neighbour_graph(s.pts, spacing_mm, o.spacing_tol_mm);
   std::vector<StarHypothesis> kept;
   bool any_complete_star = false, any_partial = false;
   star_seeds(s, nb, 3, &kept, &out.hypotheses, &any_complete_star);
   if (kept.empty() && o.partial_stars) star_seeds(s, nb, 2, &kept, &out.hypotheses, &any_partial);
   if (kept.empty()) {
     if (!any_complete_star && !o.partial_stars)
-      return lost(LostReason::no_match, "no complete star (an LED and its three neighbours) among " +
-                                            std::to_string(m) + " points on the sphere");
+      return lost(LostReason::no_match,
+                  "no complete star (an LED and its three neighbours) among " + std::to_string(m) +
+                      " points on the sphere");
     return lost(LostReason::no_match, "no identification of the " + std::to_string(m) +
                                           " points on the sphere is consistent with the marker");
   }
@@ -335,8 +355,8 @@ ThesisIdentification identify_thesis(const CandidateSet& set, const MarkerGeomet
                                           " LEDs identified, at least " + std::to_string(min_leds) +
                                           " needed");
   if (rival >= best->score)
-    return lost(LostReason::ambiguous, "two orientations explain " + std::to_string(best->score) +
-                                           " LEDs each");
+    return lost(LostReason::ambiguous,
+                "two orientations explain " + std::to_string(best->score) + " LEDs each");
 
   // --- the thesis pose: sphere centre of the identified LEDs, Kabsch rotation ---
   std::vector<Eigen::Vector3d> idp;

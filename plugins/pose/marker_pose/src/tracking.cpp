@@ -15,7 +15,8 @@ void MotionModel::update(const TimedPose& p) {
 }
 
 std::optional<RigidPose> MotionModel::predict(int64_t frame, double t_s) const {
-  if (!last_ || frame <= last_->frame || frame - last_->frame > max_gap_frames_) return std::nullopt;
+  if (!last_ || frame <= last_->frame || frame - last_->frame > max_gap_frames_)
+    return std::nullopt;
   if (!previous_ || last_->t_s <= previous_->t_s) return last_->pose;
   const double k = (t_s - last_->t_s) / (last_->t_s - previous_->t_s);
   RigidPose p;

@@ -5,7 +5,8 @@
 
 namespace mimic::marker_pose {
 
-std::vector<CameraImage> image_blobs(const CandidateSet& set, std::span<const CameraModel> cameras) {
+std::vector<CameraImage> image_blobs(const CandidateSet& set,
+                                     std::span<const CameraModel> cameras) {
   const int n_cam = static_cast<int>(cameras.size());
   std::vector<CameraImage> out(n_cam);
   auto add = [&](int c, int blob, double u, double v, int colour) {
@@ -15,7 +16,8 @@ std::vector<CameraImage> image_blobs(const CandidateSet& set, std::span<const Ca
       return;
     const Eigen::Vector2d n = undistort_normalised(cam, Eigen::Vector2d(u, v));
     if (!n.allFinite()) return;
-    out[c].blobs.push_back({Eigen::Vector2d(cam.K(0, 0) * n.x(), cam.K(1, 1) * n.y()), colour, blob});
+    out[c].blobs.push_back(
+        {Eigen::Vector2d(cam.K(0, 0) * n.x(), cam.K(1, 1) * n.y()), colour, blob});
   };
   if (static_cast<int>(set.images.size()) == n_cam) {
     for (int c = 0; c < n_cam; ++c) {
@@ -93,7 +95,8 @@ Verification verify_pose(const RigidPose& pose, const MarkerGeometry& marker,
         vis[l] = Visibility::possible;
       for (int b = 0; b < static_cast<int>(img.blobs.size()); ++b) {
         const double d2 = (img.blobs[b].focal_xy - at[l]).squaredNorm();
-        if (d2 <= gate2 && marker.blob_compatible(l, img.blobs[b].colour)) pairs.push_back({d2, l, b});
+        if (d2 <= gate2 && marker.blob_compatible(l, img.blobs[b].colour))
+          pairs.push_back({d2, l, b});
       }
     }
     std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.d2 < b.d2; });

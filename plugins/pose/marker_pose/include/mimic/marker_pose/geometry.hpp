@@ -29,8 +29,8 @@ struct MarkerGeometry {
   std::vector<Eigen::Vector3d> position_mm;  // marker frame
   std::vector<Eigen::Vector3d> normal;       // unit emission axis (radial, §4.3.1.1)
   std::vector<int> colour;
-  std::vector<int> id;                       // the marker file's LED ids, for messages
-  Eigen::MatrixXd distance_mm;               // |p_i - p_j|
+  std::vector<int> id;          // the marker file's LED ids, for messages
+  Eigen::MatrixXd distance_mm;  // |p_i - p_j|
   double radius_mm = 0.0;
   double emission_half_angle_deg = 90.0;
   int colours = 0;

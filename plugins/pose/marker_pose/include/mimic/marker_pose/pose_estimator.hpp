@@ -82,15 +82,15 @@ struct PoseConfig {
 };
 
 struct PoseDebug {
-  int fits = 0;               // sphere fits run (thesis)
-  int hypotheses = 0;         // identification hypotheses generated
-  int verified = 0;           // hypotheses verified against the images
-  bool tracked = false;       // the pose came from frame-to-frame tracking
-  bool identified = false;    // identification from scratch ran this frame
+  int fits = 0;             // sphere fits run (thesis)
+  int hypotheses = 0;       // identification hypotheses generated
+  int verified = 0;         // hypotheses verified against the images
+  bool tracked = false;     // the pose came from frame-to-frame tracking
+  bool identified = false;  // identification from scratch ran this frame
   std::optional<LostReason> reason;
-  std::string detail;         // why lost, in words (with the numbers)
-  std::vector<int> led_of;    // per candidate: LED index or -1
-  Verification verification;  // of the final pose (model method)
+  std::string detail;                           // why lost, in words (with the numbers)
+  std::vector<int> led_of;                      // per candidate: LED index or -1
+  Verification verification;                    // of the final pose (model method)
   double best_score = 0.0, second_score = 0.0;  // of the two best distinct hypotheses
 };
 
@@ -111,7 +111,7 @@ class RunSummary {
   int frames_ = 0, ok_ = 0, tracked_ = 0;
   std::array<int, kLostReasonCount> lost_{};
   std::array<std::string, kLostReasonCount> example_;  // the first detail of each reason
-  std::vector<std::vector<int>> histogram_;  // per camera, 0.01 px bins up to 20 px
+  std::vector<std::vector<int>> histogram_;            // per camera, 0.01 px bins up to 20 px
 };
 
 class PoseEstimator {

@@ -25,8 +25,8 @@ struct ReprojectionObservation {
 };
 
 // r = (fx X/Z, fy Y/Z) - focal_xy with (X, Y, Z) = R_c (R x + t) + t_c; the Jacobian is with
-// respect to a left rotation increment w (R <- exp(w) R) and the translation: J = [-J_w [Rx]x, J_w],
-// J_w = d r / d x_world.
+// respect to a left rotation increment w (R <- exp(w) R) and the translation: J = [-J_w [Rx]x,
+// J_w], J_w = d r / d x_world.
 class ReprojectionCost {
  public:
   ReprojectionCost(std::span<const PinholeCamera> cameras, double huber_px);

@@ -40,9 +40,9 @@ struct ThesisOptions {
 struct ThesisIdentification {
   bool ok = false;
   LostReason reason{};
-  std::string detail;           // why not, in words
-  std::vector<int> led_of;      // per candidate of the set: LED index or -1
-  RigidPose kabsch_pose;        // rigid fit of the identified LEDs
+  std::string detail;       // why not, in words
+  std::vector<int> led_of;  // per candidate of the set: LED index or -1
+  RigidPose kabsch_pose;    // rigid fit of the identified LEDs
   Eigen::Vector3d sphere_centre_mm = Eigen::Vector3d::Zero();  // of the identified LEDs
   bool sphere_ok = false;
   int fits = 0, hypotheses = 0;

@@ -37,13 +37,12 @@ class MotionModel {
 };
 
 struct MotionLimits {
-  double max_jump_mm = 15.0;   // a found pose farther from the prediction is re-identified
+  double max_jump_mm = 15.0;  // a found pose farther from the prediction is re-identified
   double max_jump_deg = 10.0;
 };
 
 // |found - predicted| within the limits plus twice the predicted step (a reversal at speed).
 bool within_motion_limits(const RigidPose& predicted, const RigidPose& found,
-                          const MotionLimits& limits,
-                          std::pair<double, double> step = {0.0, 0.0});
+                          const MotionLimits& limits, std::pair<double, double> step = {0.0, 0.0});
 
 }  // namespace mimic::marker_pose

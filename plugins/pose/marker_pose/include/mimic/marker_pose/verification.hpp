@@ -22,8 +22,8 @@ struct ImageBlob {
 };
 
 struct CameraImage {
-  bool usable = false;   // the camera's blobs were used this frame
-  bool complete = false; // every blob of the frame is here (an LED not found counts as missed)
+  bool usable = false;    // the camera's blobs were used this frame
+  bool complete = false;  // every blob of the frame is here (an LED not found counts as missed)
   std::vector<ImageBlob> blobs;
 };
 
@@ -67,8 +67,8 @@ struct Verification {
 
 struct VerifyOptions {
   VisibilityOptions visibility;
-  double gate_px = 4.0;     // a blob this near a predicted LED (and of its colour) explains it
-  double miss_weight = 1.0; // a missed view costs this many explained views
+  double gate_px = 4.0;      // a blob this near a predicted LED (and of its colour) explains it
+  double miss_weight = 1.0;  // a missed view costs this many explained views
 };
 
 // Projects every LED into every usable camera at `pose` and associates blobs one to one (nearest
