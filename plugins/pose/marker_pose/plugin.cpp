@@ -109,7 +109,9 @@ class MarkerPoseStage : public mimic::Stage {
     s.bind("identify_max_rms_px", &Options::identify_max_rms_px)
         .range(0.01, 1000)
         .unit("px")
-        .doc("model: an identification from scratch with a larger refined RMS residual is lost");
+        .doc(
+            "model: a larger refined RMS residual (worst view left out) is lost from scratch and "
+            "ends tracking");
     s.bind("track", &Options::track)
         .doc("model: predict the pose from the last two and associate blobs near it");
     s.bind("reidentify_every", &Options::reidentify_every)

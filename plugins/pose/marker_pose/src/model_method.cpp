@@ -50,7 +50,22 @@ struct Outcome {
   Verification verification;
   std::vector<ReprojectionObservation> obs;
   double rms_px = 0.0;
+  double trimmed_rms_px = 0.0;  // without the worst view (a lamp streak merged with one LED)
 };
+
+// The RMS residual without the largest one: a wrong identity misfits every view, a blob merged
+// with a lamp streak only its own.
+double trimmed_rms_px(const ReprojectionCost& cost, const RigidPose& pose,
+                      std::span<const ReprojectionObservation> obs) {
+  if (obs.size() < 5) return cost.rms_px(pose, obs);
+  double sum = 0.0, worst = 0.0;
+  for (const auto& o : obs) {
+    const double e2 = cost.residual(pose, o).squaredNorm();
+    sum += e2;
+    worst = std::max(worst, e2);
+  }
+  return std::sqrt((sum - worst) / static_cast<double>(obs.size() - 1));
+}
 
 VerifyOptions verify_options(const PoseConfig& c) {
   VerifyOptions vo;
@@ -112,6 +127,7 @@ Outcome refine_and_check(const RigidPose& start, double first_gate_px, double ma
   out.verification = verify_pose(pose, marker, cameras, images, vo);
   out.pose = pose;
   out.rms_px = cost.rms_px(pose, out.obs);
+  out.trimmed_rms_px = trimmed_rms_px(cost, pose, out.obs);
   const Verification& v = out.verification;
   const int min_leds = std::max(4, c.min_leds);
   if (v.leds < min_leds) {
@@ -264,7 +280,7 @@ MarkerPose PoseEstimator::estimate_model(const CandidateSet& set, PoseDebug& dbg
         refine_and_check(*predicted, config_.track_gate_px, config_.track_max_missed_fraction,
                          marker_, pinholes_, images, config_);
     if (t.ok &&
-        !within_motion_limits(*predicted, t.pose, limits, motion_.predicted_step(set.t_s))) {
+        !within_motion_limits(*predicted, t.pose, limits, motion_.predicted_step_mm(set.t_s))) {
       t.ok = false;
       t.reason = LostReason::no_match;
       t.detail = "tracked pose jumped beyond the motion limits";
@@ -279,7 +295,7 @@ MarkerPose PoseEstimator::estimate_model(const CandidateSet& set, PoseDebug& dbg
   if (predicted) tracked = track();
   const Verification& tv = tracked.verification;
   const bool plausible =
-      tracked.ok && (!config_.refine || tracked.rms_px <= config_.identify_max_rms_px);
+      tracked.ok && (!config_.refine || tracked.trimmed_rms_px <= config_.identify_max_rms_px);
   const bool clean = plausible && tv.inconsistent() <= config_.max_missed_fraction * tv.predicted;
   Outcome result;
   if (clean && !due) {

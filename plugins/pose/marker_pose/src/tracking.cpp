@@ -28,17 +28,16 @@ std::optional<RigidPose> MotionModel::predict(int64_t frame, double t_s) const {
   return p;
 }
 
-std::pair<double, double> MotionModel::predicted_step(double t_s) const {
-  if (!last_ || !previous_ || last_->t_s <= previous_->t_s) return {0.0, 0.0};
+double MotionModel::predicted_step_mm(double t_s) const {
+  if (!last_ || !previous_ || last_->t_s <= previous_->t_s) return 0.0;
   const double k = (t_s - last_->t_s) / (last_->t_s - previous_->t_s);
-  return {k * (last_->pose.t - previous_->pose.t).norm(),
-          k * rotation_angle_deg(last_->pose.R, previous_->pose.R)};
+  return k * (last_->pose.t - previous_->pose.t).norm();
 }
 
 bool within_motion_limits(const RigidPose& predicted, const RigidPose& found,
-                          const MotionLimits& limits, std::pair<double, double> step) {
-  return (predicted.t - found.t).norm() <= limits.max_jump_mm + 2.0 * step.first &&
-         rotation_angle_deg(predicted.R, found.R) <= limits.max_jump_deg + 2.0 * step.second;
+                          const MotionLimits& limits, double step_mm) {
+  return (predicted.t - found.t).norm() <= limits.max_jump_mm + 2.0 * step_mm &&
+         rotation_angle_deg(predicted.R, found.R) <= limits.max_jump_deg;
 }
 
 }  // namespace mimic::marker_pose

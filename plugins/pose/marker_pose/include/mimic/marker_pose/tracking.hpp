@@ -4,7 +4,6 @@
 
 #include <cstdint>
 #include <optional>
-#include <utility>
 
 #include "mimic/marker_pose/geometry.hpp"
 
@@ -27,9 +26,9 @@ class MotionModel {
   // vector per second); the last pose when no velocity is known. Empty without a pose within
   // max_gap_frames before `frame`.
   std::optional<RigidPose> predict(int64_t frame, double t_s) const;
-  // How far the prediction for `t_s` moves the last pose (mm, deg): a reversal of the motion
+  // How far the prediction for `t_s` moves the last position (mm): a reversal of the motion
   // misses the prediction by up to twice this.
-  std::pair<double, double> predicted_step(double t_s) const;
+  double predicted_step_mm(double t_s) const;
 
  private:
   int max_gap_frames_;
@@ -41,8 +40,10 @@ struct MotionLimits {
   double max_jump_deg = 10.0;
 };
 
-// |found - predicted| within the limits plus twice the predicted step (a reversal at speed).
+// |found - predicted| within max_jump_mm plus twice the predicted step (a reversal of a pass at
+// speed), and the rotation within max_jump_deg (turns do not reverse that fast, and the rotation
+// of few LEDs is noisy enough to inflate a step-based allowance).
 bool within_motion_limits(const RigidPose& predicted, const RigidPose& found,
-                          const MotionLimits& limits, std::pair<double, double> step = {0.0, 0.0});
+                          const MotionLimits& limits, double step_mm = 0.0);
 
 }  // namespace mimic::marker_pose
