@@ -267,7 +267,7 @@ int main(int argc, char** argv) {
     const double m = median(g_ms[n]);
     std::printf(
         "  %-18s %8.3f ms   pose in %5.1f %% of frame sets   ratio to the OpenCV chain "
-        "%.2f\n",
+        "%.4f\n",
         n, m, 100.0 * g_ok[n], ref > 0 ? m / ref : 0.0);
   }
   return 0;
