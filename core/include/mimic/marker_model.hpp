@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mimic/hue.hpp"  // the colour classes are hue intervals
@@ -62,6 +63,13 @@ MarkerModel read_marker_model(const std::filesystem::path& file);
 
 // The checks of read_marker_model on a model in memory; `where` prefixes every message.
 void validate_marker_model(const MarkerModel& model, const std::string& where);
+
+// Colour pairs TRUE:READ_AS by name ("yellow:red": a yellow LED whose red chip dominates reads as
+// red, thesis Table 5.3) as pairs of indices into `model.colours`. Throws std::runtime_error
+// starting with `where` for an entry that is not TRUE:READ_AS or names an unknown colour.
+std::vector<std::pair<int, int>> confusable_colour_pairs(const MarkerModel& model,
+                                                         const std::vector<std::string>& pairs,
+                                                         const std::string& where);
 
 // The resource kind `marker_model` (field `file`) loads a std::shared_ptr<const MarkerModel>; it is
 // registered by core (builtin_resources.hpp).

@@ -266,6 +266,16 @@ CandidateSet Matcher::match(const BlobSet& blobs) const {
   for (int c = 0; c < n_cam; ++c)
     obs[c] =
         usable_observations(blobs.cameras[c], cameras_[c], c, config_.max_blobs_per_camera, &notes);
+  // Every camera's blobs travel with the candidates, so that the pose stage can use LEDs seen by
+  // one camera only; a camera whose blobs were ignored is marked not ok.
+  out.images.resize(n_cam);
+  for (int c = 0; c < n_cam; ++c) {
+    const CameraBlobs& cb = blobs.cameras[c];
+    if (cb.ok && static_cast<int>(cb.blobs.size()) <= config_.max_blobs_per_camera)
+      out.images[c] = cb;
+    else
+      out.images[c].ok = false;
+  }
 
   // Every pair of compatible colour under the epipolar limit (thesis Fig. 4.12).
   std::vector<KeyedCandidate> found;
