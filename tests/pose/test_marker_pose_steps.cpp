@@ -20,7 +20,7 @@
 #include <random>
 #include <string>
 
-#include "matchers/epipolar_matcher/epipolar_matching.hpp"
+#include <mimic/epipolar_matcher/epipolar_matching.hpp>
 #include "mimic/csv_table.hpp"
 #include "mimic/marker_model.hpp"
 #include "mimic/rig_calibration.hpp"
