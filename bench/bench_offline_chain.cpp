@@ -21,11 +21,11 @@
 #include "trajectory/segmenter/segment.hpp"
 #include "trajectory/smoother/smooth.hpp"
 #include "trajectory/trajectory_accumulator/assemble.hpp"
-#include "writers/abb_rapid/abb_rapid.hpp"
-#include "writers/fanuc_ls/fanuc_ls.hpp"
-#include "writers/kuka_krl/kuka_krl.hpp"
-#include "writers/motoman_inform/motoman_inform.hpp"
-#include "writers/urscript/urscript.hpp"
+#include "mimic/abb_rapid/abb_rapid.hpp"
+#include "mimic/fanuc_ls/fanuc_ls.hpp"
+#include "mimic/kuka_krl/kuka_krl.hpp"
+#include "mimic/motoman_inform/motoman_inform.hpp"
+#include "mimic/urscript/urscript.hpp"
 
 using namespace mimic;
 using namespace mimic::trajectory;

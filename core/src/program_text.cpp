@@ -148,4 +148,13 @@ size_t count_lines(const std::string& text) {
   return size_t(std::count(text.begin(), text.end(), '\n'));
 }
 
+std::string join_lines(const std::vector<std::string>& lines, const char* eol) {
+  std::string s;
+  for (const auto& l : lines) {
+    s += l;
+    s += eol;
+  }
+  return s;
+}
+
 }  // namespace mimic

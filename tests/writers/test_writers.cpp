@@ -4,23 +4,26 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <clocale>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <locale>
 #include <memory>
 #include <sstream>
 
+#include "mimic/abb_rapid/abb_rapid.hpp"
+#include "mimic/fanuc_ls/fanuc_ls.hpp"
 #include "mimic/geometry/quaternion_interp.hpp"
 #include "mimic/geometry/rotation.hpp"
+#include "mimic/kuka_krl/kuka_krl.hpp"
+#include "mimic/motoman_inform/motoman_inform.hpp"
 #include "mimic/program_text.hpp"
-#include "writers/abb_rapid/abb_rapid.hpp"
-#include "writers/fanuc_ls/fanuc_ls.hpp"
-#include "writers/kuka_krl/kuka_krl.hpp"
-#include "writers/motoman_inform/motoman_inform.hpp"
+#include "mimic/urscript/urscript.hpp"
 #include "writers/readers.hpp"
 #include "writers/sample_plan.hpp"
-#include "writers/urscript/urscript.hpp"
 
 namespace {
 
@@ -114,6 +117,28 @@ void report(const char* what, const RobotProgram& p) {
 size_t count_moves(const MotionPlan& plan) {
   size_t n = 0;
   for (const auto& s : plan.steps) n += s.kind == PlanStep::Kind::move;
+  return n;
+}
+
+// For each move of the plan: the distance from the previous and to the next move's target (0
+// where there is none), computed here from the plan's positions and not with the writers' own
+// neighbour_lengths, so that a wrong limit in both cannot agree with itself.
+struct Neighbours {
+  std::vector<double> before_mm, after_mm;
+};
+Neighbours plan_neighbours(const MotionPlan& plan) {
+  Neighbours n{std::vector<double>(plan.steps.size(), 0.0),
+               std::vector<double>(plan.steps.size(), 0.0)};
+  std::vector<size_t> moves;
+  for (size_t i = 0; i < plan.steps.size(); ++i)
+    if (plan.steps[i].kind == PlanStep::Kind::move) moves.push_back(i);
+  for (size_t k = 1; k < moves.size(); ++k) {
+    const Eigen::Vector3d a = plan.steps[moves[k - 1]].move.position_mm;
+    const Eigen::Vector3d b = plan.steps[moves[k]].move.position_mm;
+    const double d = std::sqrt((b - a).dot(b - a));
+    n.after_mm[moves[k - 1]] = d;
+    n.before_mm[moves[k]] = d;
+  }
   return n;
 }
 
@@ -218,7 +243,7 @@ TEST(Abb, ModuleParsesBackAndMatchesThePlan) {
   const ReadProgram r = mimic::testing::read_abb(prog);
   expect_matches_plan(plan, r, {0.0006, 1e-6, 0.05 + 1e-9, 0.0005 + 1e-9});
   // quaternion order [q1=w, ...], q1 >= 0, unit to the printed precision
-  const auto lengths = mimic::neighbour_lengths(plan);
+  const Neighbours lengths = plan_neighbours(plan);
   for (size_t i = 0; i < r.steps.size(); ++i) {
     if (r.steps[i].kind != ReadStep::Kind::move) continue;
     const auto& q = r.steps[i].rot;
@@ -267,7 +292,7 @@ TEST(Kuka, SrcDatParseBackAndMatchThePlan) {
   const ReadProgram r = mimic::testing::read_kuka(prog, 100000);
   // $VEL.CP in m/s with 5 decimals = 0.01 mm/s
   expect_matches_plan(plan, r, {0.0006, 5e-6, 0.005 + 1e-9, 0.0005 + 1e-9});
-  const auto lengths = mimic::neighbour_lengths(plan);
+  const Neighbours lengths = plan_neighbours(plan);
   for (size_t i = 0; i < r.steps.size(); ++i) {
     if (r.steps[i].kind == ReadStep::Kind::move && r.steps[i].blend_mm > 0) {
       EXPECT_LE(r.steps[i].blend_mm,
@@ -332,7 +357,7 @@ TEST(Ur, ScriptParsesBackAndMatchesThePlan) {
   const ReadProgram r = mimic::testing::read_urscript(prog);
   // metres with 6 decimals = 1 um; rotation vector with 6 decimals
   expect_matches_plan(plan, r, {0.0006, 5e-6, 0.005 + 1e-9, 0.0005 + 1e-9});
-  const auto lengths = mimic::neighbour_lengths(plan);
+  const Neighbours lengths = plan_neighbours(plan);
   size_t blended = 0;
   for (size_t i = 0; i < r.steps.size(); ++i) {
     if (r.steps[i].kind != ReadStep::Kind::move) continue;
@@ -357,15 +382,18 @@ TEST(Writers, UserFramePlans) {
   plan.in_user_frame = true;
   plan.base_from_user = Eigen::Translation3d(900, -100, 50) *
                         Eigen::AngleAxisd(0.5, Eigen::Vector3d(0.2, 0.3, 1).normalized());
-  // ABB: a work object that is the user frame, used by every MoveL
+  // ABB: a work object that is the user frame, used by every MoveL. Its quaternion, worked out
+  // by hand: a rotation of 0.5 rad about the unit axis n is [cos 0.25, sin 0.25 n] (w first).
+  const Eigen::Vector3d n = Eigen::Vector3d(0.2, 0.3, 1).normalized();
+  char expected[256];
+  std::snprintf(expected, sizeof expected,
+                "  PERS wobjdata wobjMimic:=[FALSE,TRUE,\"\",[[900.000,-100.000,50.000],[%.8f,%.8f,"
+                "%.8f,%.8f]],[[0,0,0],[1,0,0,0]]];\n",
+                std::cos(0.25), std::sin(0.25) * n.x(), std::sin(0.25) * n.y(),
+                std::sin(0.25) * n.z());
   const RobotProgram abb = mimic::abb::write(plan, {});
   const std::string& t = abb.files[0].content;
-  const Eigen::Vector4d q =
-      mimic::abb_quaternion(Eigen::Quaterniond(plan.base_from_user.rotation()));
-  EXPECT_NE(t.find("PERS wobjdata wobjMimic:=[FALSE,TRUE,\"\",[[900.000,-100.000,50.000],[" +
-                   mimic::format_fixed(q[0], 8) + ","),
-            std::string::npos)
-      << t.substr(0, 600);
+  EXPECT_NE(t.find(expected), std::string::npos) << expected << "\n" << t.substr(0, 600);
   EXPECT_EQ(t.find("\\WObj:=wobj0;"), std::string::npos);
   EXPECT_NO_THROW(mimic::testing::read_abb(abb));
   // UR: movel poses are in the base frame
@@ -435,7 +463,64 @@ TEST(Writers, BadPlansGiveClearErrors) {
                std::runtime_error);
 }
 
+// Switches the C and C++ locales to one that writes a decimal comma, for the scope.
+class CommaLocale {
+ public:
+  CommaLocale() : c_(std::setlocale(LC_ALL, nullptr)), cpp_(std::locale()) {
+    for (const char* name : {"de_DE.UTF-8", "de_DE.utf8", "fr_FR.UTF-8", "fr_FR.utf8"}) {
+      if (!std::setlocale(LC_ALL, name)) continue;
+      std::locale::global(std::locale(name));
+      name_ = name;
+      return;
+    }
+  }
+  ~CommaLocale() {
+    std::setlocale(LC_ALL, c_.c_str());
+    std::locale::global(cpp_);
+  }
+  const std::string& name() const { return name_; }
+
+ private:
+  std::string c_;
+  std::locale cpp_;
+  std::string name_;
+};
+
+// Every writer's program, with the dates fixed so that two runs can be compared byte for byte.
+std::vector<RobotProgram> all_programs(const MotionPlan& plan) {
+  mimic::motoman::Options mo;
+  mo.date = "2026/12/13 10:00";
+  mimic::fanuc::Options fo;
+  fo.date = "26-12-13";
+  return {mimic::motoman::write(plan, mo), mimic::abb::write(plan, {}),
+          mimic::kuka::write(plan, {}), mimic::fanuc::write(plan, fo), mimic::ur::write(plan, {})};
+}
+
 TEST(Writers, NumbersIgnoreTheLocale) {
+  MotionPlan plan = mimic::testing::sample_plan(2, 12);
+  plan.in_user_frame = true;
+  plan.base_from_user = Eigen::Translation3d(900.25, -100.5, 50.125) *
+                        Eigen::AngleAxisd(0.5, Eigen::Vector3d(0.2, 0.3, 1).normalized());
+  const std::vector<RobotProgram> in_c = all_programs(plan);
+  CommaLocale comma;
+  ASSERT_FALSE(comma.name().empty())
+      << "no locale with a decimal comma (de_DE.UTF-8); .ci/setup generates one";
+  // The switch took: printf and iostreams now write "1,5".
+  char probe[16];
+  std::snprintf(probe, sizeof probe, "%.1f", 1.5);
+  ASSERT_STREQ(probe, "1,5") << comma.name();
+  std::ostringstream os;
+  os << 1.5;
+  ASSERT_EQ(os.str(), "1,5") << comma.name();
+  const std::vector<RobotProgram> in_comma = all_programs(plan);
+  ASSERT_EQ(in_comma.size(), in_c.size());
+  for (size_t w = 0; w < in_c.size(); ++w) {
+    ASSERT_EQ(in_comma[w].files.size(), in_c[w].files.size()) << in_c[w].language;
+    for (size_t f = 0; f < in_c[w].files.size(); ++f)
+      EXPECT_EQ(in_comma[w].files[f].content, in_c[w].files[f].content)
+          << in_c[w].language << " " << in_c[w].files[f].name << " differs in " << comma.name();
+    EXPECT_EQ(in_comma[w].notes, in_c[w].notes) << in_c[w].language;
+  }
   EXPECT_EQ(mimic::format_fixed(-0.00001, 3), "0.000");
   EXPECT_EQ(mimic::format_fixed(1234.5678, 2), "1234.57");
   EXPECT_EQ(mimic::format_fixed(-2.5, 1), "-2.5");

@@ -56,6 +56,9 @@ std::string describe_frame(const Eigen::Isometry3d& base_from_frame);
 // Number of decimal digits of n (>= 1).
 int decimal_digits(size_t n);
 
+// The lines, each followed by `eol` ("\n", or "\r\n" for controllers that want CRLF).
+std::string join_lines(const std::vector<std::string>& lines, const char* eol);
+
 // Count of '\n' in text (lines when every line ends with a newline).
 size_t count_lines(const std::string& text);
 

@@ -1,2 +1,2 @@
-mimic_add_algo_library(abb_rapid_algo SOURCES abb_rapid.cpp)
+mimic_add_algo_library(abb_rapid_algo SOURCES src/abb_rapid.cpp)
 mimic_add_plugin(abb_rapid SOURCES plugin.cpp LIBRARIES abb_rapid_algo)

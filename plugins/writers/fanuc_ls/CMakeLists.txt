@@ -1,2 +1,2 @@
-mimic_add_algo_library(fanuc_ls_algo SOURCES fanuc_ls.cpp)
+mimic_add_algo_library(fanuc_ls_algo SOURCES src/fanuc_ls.cpp)
 mimic_add_plugin(fanuc_ls SOURCES plugin.cpp LIBRARIES fanuc_ls_algo)

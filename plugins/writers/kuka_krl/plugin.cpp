@@ -1,15 +1,13 @@
-// kuka_krl: MotionPlan -> KUKA KRL .src/.dat (issue 5 point 7, thesis §4.4.3).
-#include <mimic/packets/motion_plan.hpp>
-#include <mimic/packets/robot_program.hpp>
+// kuka_krl: MotionPlan -> KUKA KRL .src/.dat (thesis §4.4.3).
+#include <mimic/kuka_krl/kuka_krl.hpp>
 #include <mimic/plugin.hpp>
-#include <mimic/robot_cell.hpp>
-
-#include "kuka_krl.hpp"
+#include <mimic/program_writer.hpp>
 
 namespace {
 
-class KukaKrl : public mimic::Stage {
+class KukaKrl : public mimic::ProgramWriterStage {
  public:
+  using Options = mimic::kuka::Options;
   static void declare(mimic::StageSpec& s) {
     s.name("kuka_krl")
         .doc(
@@ -17,34 +15,25 @@ class KukaKrl : public mimic::Stage {
             "with C_DIS, $OUT[n], WAIT SEC (thesis §4.4.3)");
     s.input<mimic::MotionPlan>("plan");
     s.output<mimic::RobotProgram>("program");
-    s.string("name", "").doc("program name (at most 24 characters); empty: the plan's name");
-    s.integer("max_lines", 1400)
+    s.bind("name", &Options::name)
+        .doc("program name (at most 24 characters); empty: the plan's name");
+    s.bind("max_lines", &Options::max_lines)
         .range(40, 1000000)
         .unit("lines")
         .doc("lines per .src; a longer program is split into part programs called in order");
-    s.integer("tool", 1).range(1, 16).doc("$TOOL = TOOL_DATA[tool]");
-    s.integer("base", 1).range(1, 32).doc(
-        "$BASE = BASE_DATA[base] when the plan is in the user frame");
+    s.bind("tool", &Options::tool).range(1, 16).doc("$TOOL = TOOL_DATA[tool]");
+    s.bind("base", &Options::base)
+        .range(1, 32)
+        .doc("$BASE = BASE_DATA[base] when the plan is in the user frame");
     s.resource("robot", "robot").doc("TCP speed limit");
   }
-  explicit KukaKrl(const mimic::StageContext& ctx) {
-    o_.name = ctx.params.string("name");
-    o_.max_lines = int(ctx.params.integer("max_lines"));
-    o_.tool = int(ctx.params.integer("tool"));
-    o_.base = int(ctx.params.integer("base"));
-    robot_ = ctx.resource<mimic::RobotCell>("robot");
-  }
-  void process(const mimic::Input& in, mimic::Emitter& out) override {
-    mimic::MotionPlan plan = in.packet.get<mimic::MotionPlan>();
-    plan.max_tcp_speed_mm_s = std::min(plan.max_tcp_speed_mm_s, robot_->max_tcp_speed_mm_s);
-    auto prog = mimic::kuka::write(plan, o_);
-    for (const auto& n : prog.notes) out.warn(n);
-    out.emit("program", mimic::Packet::make(std::move(prog), in.packet.frame(), in.packet.t_s()));
-  }
+  KukaKrl(const mimic::StageContext& ctx, const Options& o) : ProgramWriterStage(ctx), o_(o) {}
 
  private:
-  mimic::kuka::Options o_;
-  std::shared_ptr<const mimic::RobotCell> robot_;
+  mimic::RobotProgram write(const mimic::MotionPlan& plan) const override {
+    return mimic::kuka::write(plan, o_);
+  }
+  Options o_;
 };
 
 }  // namespace

@@ -1,2 +1,2 @@
-mimic_add_algo_library(motoman_inform_algo SOURCES motoman_inform.cpp)
+mimic_add_algo_library(motoman_inform_algo SOURCES src/motoman_inform.cpp)
 mimic_add_plugin(motoman_inform SOURCES plugin.cpp LIBRARIES motoman_inform_algo)

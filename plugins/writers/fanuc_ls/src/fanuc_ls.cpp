@@ -1,4 +1,4 @@
-#include "fanuc_ls.hpp"
+#include "mimic/fanuc_ls/fanuc_ls.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -22,12 +22,6 @@ std::string today() {
   char buf[16];
   std::strftime(buf, sizeof buf, "%y-%m-%d", &tm);
   return buf;
-}
-
-std::string join(const std::vector<std::string>& lines) {
-  std::string s;
-  for (const auto& l : lines) s += l + "\r\n";
-  return s;
 }
 
 std::string numbered(size_t n, const std::string& body) {
@@ -71,7 +65,61 @@ std::string program(const std::string& name, const std::string& date,
   l.push_back("/POS");
   l.insert(l.end(), pos.begin(), pos.end());
   l.push_back("/END");
-  return join(l);
+  return join_lines(l, "\r\n");
+}
+
+// What the steps of a program adjusted, for the notes.
+struct Counts {
+  size_t raised = 0, capped_cnt = 0;
+};
+
+// What every step's text needs besides the step.
+struct Context {
+  const Options& o;
+  int uf;
+  double vmax;
+};
+
+// "L P[n] ..." (and the position's /POS record), "DO[n]=..." or "WAIT ...".
+void append_step(const PlanStep& st, size_t i, const Context& ctx, std::vector<std::string>& mn,
+                 std::vector<std::string>& pos, size_t& n, Counts& counts) {
+  const Options& o = ctx.o;
+  if (st.kind == PlanStep::Kind::move) {
+    const auto& m = st.move;
+    double v = std::round(m.speed_mm_s);  // TP takes whole mm/sec
+    if (v < 1) {
+      v = 1;
+      ++counts.raised;
+    }
+    if (v > ctx.vmax + 0.5)
+      throw std::runtime_error(std::string(kWriter) + ": step " + std::to_string(i) + ": speed " +
+                               format_fixed(m.speed_mm_s, 1) + " mm/s exceeds " +
+                               format_fixed(ctx.vmax, 0) + " mm/sec");
+    std::string term = "FINE";
+    if (m.blend_mm > 0) {
+      double c = std::round(m.blend_mm * o.cnt_per_mm);
+      if (c > 100) ++counts.capped_cnt;
+      term = "CNT" + std::to_string(int(std::clamp(c, 1.0, 100.0)));
+    }
+    ++n;
+    mn.push_back("L P[" + std::to_string(n) + "] " + format_fixed(v, 0) + "mm/sec " + term + " ;");
+    const Eigen::Vector3d wpr = fanuc_wpr_deg(m.orientation);
+    pos.push_back("P[" + std::to_string(n) + "]{");
+    pos.push_back("   GP1:");
+    pos.push_back("\tUF : " + std::to_string(ctx.uf) + ", UT : " + std::to_string(o.tool) +
+                  ",\t\tCONFIG : '" + o.config + "',");
+    pos.push_back("\tX = " + padded(m.position_mm.x(), 3, 9) +
+                  "  mm,\tY = " + padded(m.position_mm.y(), 3, 9) +
+                  "  mm,\tZ = " + padded(m.position_mm.z(), 3, 9) + "  mm,");
+    pos.push_back("\tW = " + padded(wpr[0], 3, 9) + " deg,\tP = " + padded(wpr[1], 3, 9) +
+                  " deg,\tR = " + padded(wpr[2], 3, 9) + " deg");
+    pos.push_back("};");
+  } else if (st.kind == PlanStep::Kind::set_output) {
+    mn.push_back("  DO[" + std::to_string(st.set_output.output) +
+                 "]=" + (st.set_output.on ? "ON" : "OFF") + " ;");
+  } else {
+    mn.push_back("  WAIT " + padded(st.wait.duration_s, 2, 6) + "(sec) ;");
+  }
 }
 
 }  // namespace
@@ -90,7 +138,8 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
 
   RobotProgram prog;
   prog.language = kWriter;
-  size_t raised = 0, capped_cnt = 0;
+  Counts counts;
+  const Context ctx{o, uf, vmax};
   // /MN: UFRAME_NUM and UTOOL_NUM first, then one line per step.
   const size_t budget = size_t(std::max(o.max_lines, 10)) - 2;
   const auto parts = split_steps(plan, budget, 1, 1);
@@ -107,46 +156,8 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
                                    "  UTOOL_NUM=" + std::to_string(o.tool) + " ;"};
     std::vector<std::string> pos;
     size_t n = 0;
-    for (size_t i = parts[p].first; i < parts[p].second; ++i) {
-      const auto& st = plan.steps[i];
-      if (st.kind == PlanStep::Kind::move) {
-        const auto& m = st.move;
-        double v = std::round(m.speed_mm_s);  // TP takes whole mm/sec
-        if (v < 1) {
-          v = 1;
-          ++raised;
-        }
-        if (v > vmax + 0.5)
-          throw std::runtime_error(std::string(kWriter) + ": step " + std::to_string(i) +
-                                   ": speed " + format_fixed(m.speed_mm_s, 1) + " mm/s exceeds " +
-                                   format_fixed(vmax, 0) + " mm/sec");
-        std::string term = "FINE";
-        if (m.blend_mm > 0) {
-          double c = std::round(m.blend_mm * o.cnt_per_mm);
-          if (c > 100) ++capped_cnt;
-          term = "CNT" + std::to_string(int(std::clamp(c, 1.0, 100.0)));
-        }
-        ++n;
-        mn.push_back("L P[" + std::to_string(n) + "] " + format_fixed(v, 0) + "mm/sec " + term +
-                     " ;");
-        const Eigen::Vector3d wpr = fanuc_wpr_deg(m.orientation);
-        pos.push_back("P[" + std::to_string(n) + "]{");
-        pos.push_back("   GP1:");
-        pos.push_back("\tUF : " + std::to_string(uf) + ", UT : " + std::to_string(o.tool) +
-                      ",\t\tCONFIG : '" + o.config + "',");
-        pos.push_back("\tX = " + padded(m.position_mm.x(), 3, 9) +
-                      "  mm,\tY = " + padded(m.position_mm.y(), 3, 9) +
-                      "  mm,\tZ = " + padded(m.position_mm.z(), 3, 9) + "  mm,");
-        pos.push_back("\tW = " + padded(wpr[0], 3, 9) + " deg,\tP = " + padded(wpr[1], 3, 9) +
-                      " deg,\tR = " + padded(wpr[2], 3, 9) + " deg");
-        pos.push_back("};");
-      } else if (st.kind == PlanStep::Kind::set_output) {
-        mn.push_back("  DO[" + std::to_string(st.set_output.output) +
-                     "]=" + (st.set_output.on ? "ON" : "OFF") + " ;");
-      } else {
-        mn.push_back("  WAIT " + padded(st.wait.duration_s, 2, 6) + "(sec) ;");
-      }
-    }
+    for (size_t i = parts[p].first; i < parts[p].second; ++i)
+      append_step(plan.steps[i], i, ctx, mn, pos, n, counts);
     prog.positions += n;
     prog.files.push_back({name + ".ls", program(name, date, mn, pos)});
   }
@@ -163,8 +174,10 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
   if (plan.in_user_frame)
     prog.notes.push_back("positions are in UFRAME " + std::to_string(uf) +
                          "; it must be taught as " + describe_frame(plan.base_from_user));
-  if (raised) prog.notes.push_back(std::to_string(raised) + " speeds below 1 mm/sec raised to 1");
-  if (capped_cnt) prog.notes.push_back(std::to_string(capped_cnt) + " blends capped at CNT100");
+  if (counts.raised)
+    prog.notes.push_back(std::to_string(counts.raised) + " speeds below 1 mm/sec raised to 1");
+  if (counts.capped_cnt)
+    prog.notes.push_back(std::to_string(counts.capped_cnt) + " blends capped at CNT100");
   return prog;
 }
 

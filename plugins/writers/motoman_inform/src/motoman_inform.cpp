@@ -1,9 +1,11 @@
-#include "motoman_inform.hpp"
+#include "mimic/motoman_inform/motoman_inform.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
+#include <sstream>
 #include <stdexcept>
 
 #include "mimic/geometry/rotation.hpp"
@@ -26,13 +28,9 @@ std::string now_utc() {
   return buf;
 }
 
-// Lines are collected without terminator and joined with CRLF: LF-only files give
-// "ERROR 3200: NOP or END instruction not found" on the controller.
-std::string join_crlf(const std::vector<std::string>& lines) {
-  std::string s;
-  for (const auto& l : lines) s += l + "\r\n";
-  return s;
-}
+// Lines are joined with CRLF: LF-only files give "ERROR 3200: NOP or END instruction not found"
+// on the controller.
+constexpr const char* kEol = "\r\n";
 
 std::string rconf_line(const std::vector<int>& flags) {
   std::string s = "///RCONF ";
@@ -61,7 +59,7 @@ std::string render(const JobText& job, const MotionPlan& plan, const Options& o,
     l.push_back("///TOOL " + std::to_string(o.tool));
     l.push_back(plan.in_user_frame ? "///POSTYPE USER" : "///POSTYPE BASE");
     l.push_back("///RECTAN");
-    l.push_back(rconf_line(o.rconf));
+    l.push_back(rconf_line(parse_rconf(o.rconf)));
     l.insert(l.end(), job.pos.begin(), job.pos.end());
   }
   l.push_back("//INST");
@@ -77,7 +75,51 @@ std::string render(const JobText& job, const MotionPlan& plan, const Options& o,
   l.push_back("NOP");
   l.insert(l.end(), job.inst.begin(), job.inst.end());
   l.push_back("END");
-  return join_crlf(l);
+  return join_lines(l, kEol);
+}
+
+// What the steps of a program adjusted, for the notes.
+struct Counts {
+  size_t raised = 0, timers_split = 0;
+};
+
+// A move's C record and MOVL, a DOUT, or the TIMERs of a wait (several for a long one).
+void append_step(const PlanStep& st, size_t i, const MotionPlan& plan,
+                 const std::vector<double>& pl, JobText& job, Eigen::Vector3d& prev_euler,
+                 Counts& counts) {
+  if (st.kind == PlanStep::Kind::move) {
+    const auto& m = st.move;
+    const Eigen::Vector3d e = euler_xyz_deg_near(m.orientation, prev_euler);
+    prev_euler = e;
+    char label[32];
+    std::snprintf(label, sizeof label, "C%05zu", job.positions++);
+    job.pos.push_back(std::string(label) + "=" + format_fixed(m.position_mm.x(), 3) + "," +
+                      format_fixed(m.position_mm.y(), 3) + "," +
+                      format_fixed(m.position_mm.z(), 3) + "," + format_fixed(e.x(), 4) + "," +
+                      format_fixed(e.y(), 4) + "," + format_fixed(e.z(), 4));
+    double v = std::round(m.speed_mm_s * 10.0) / 10.0;
+    if (v < kMinSpeed) {
+      v = kMinSpeed;
+      ++counts.raised;
+    }
+    if (v > plan.max_tcp_speed_mm_s + 0.05)
+      throw std::runtime_error(std::string(kWriter) + ": step " + std::to_string(i) + ": speed " +
+                               format_fixed(m.speed_mm_s, 1) + " mm/s exceeds the robot's " +
+                               format_fixed(plan.max_tcp_speed_mm_s, 1) + " mm/s");
+    job.inst.push_back("MOVL " + std::string(label) + " V=" + format_fixed(v, 1) +
+                       " PL=" + std::to_string(pl_level(pl, m.blend_mm)));
+  } else if (st.kind == PlanStep::Kind::set_output) {
+    job.inst.push_back("DOUT OT#(" + std::to_string(st.set_output.output) + ") " +
+                       (st.set_output.on ? "ON" : "OFF"));
+  } else {
+    double rest = std::round(st.wait.duration_s * 100.0) / 100.0;
+    if (rest > kMaxTimer_s) ++counts.timers_split;
+    while (rest > 0.0) {
+      const double t = std::min(rest, kMaxTimer_s);
+      job.inst.push_back("TIMER T=" + format_fixed(t, 2));
+      rest = std::round((rest - t) * 100.0) / 100.0;
+    }
+  }
 }
 
 }  // namespace
@@ -85,6 +127,24 @@ std::string render(const JobText& job, const MotionPlan& plan, const Options& o,
 const std::vector<double>& default_pl_mm() {
   static const std::vector<double> t = {0, 12.5, 25, 50, 100, 200, 400, 800, 1600};
   return t;
+}
+
+std::vector<int> parse_rconf(const std::string& flags) {
+  std::vector<int> v;
+  std::stringstream in(flags);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (item != "0" && item != "1")
+      throw std::runtime_error(std::string(kWriter) + ": rconf '" + flags +
+                               "' must be comma-separated 0/1 flags (flip, lower arm, rear, "
+                               "R>=180, T>=180, S>=180, ...), got '" +
+                               item + "'");
+    v.push_back(item == "1");
+  }
+  if (v.size() > 24)
+    throw std::runtime_error(std::string(kWriter) + ": rconf has at most 24 fields, got " +
+                             std::to_string(v.size()));
+  return v;
 }
 
 int pl_level(const std::vector<double>& pl_mm, double blend_mm) {
@@ -102,9 +162,7 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
     throw std::runtime_error(std::string(kWriter) + ": user frame must be 1-63");
   if (o.tool < 0 || o.tool > 63)
     throw std::runtime_error(std::string(kWriter) + ": tool must be 0-63");
-  if (o.rconf.size() > 24)
-    throw std::runtime_error(std::string(kWriter) + ": ///RCONF has 24 fields, got " +
-                             std::to_string(o.rconf.size()));
+  parse_rconf(o.rconf);  // throws on a bad one before any text is made
   const std::vector<double>& pl = !o.pl_mm.empty()      ? o.pl_mm
                                   : !plan.pl_mm.empty() ? plan.pl_mm
                                                         : default_pl_mm();
@@ -114,7 +172,7 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
 
   RobotProgram prog;
   prog.language = kWriter;
-  size_t raised = 0, timers_split = 0;
+  Counts counts;
 
   const size_t budget = size_t(std::max(o.max_lines, 40)) - kHeaderLines;
   const auto parts = split_steps(plan, budget, 2, 1);  // a move: C record + MOVL
@@ -136,43 +194,8 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
       num.insert(0, size_t(width) - num.size(), '0');
       job.name = part_base + "_" + num;
     }
-    for (size_t i = parts[p].first; i < parts[p].second; ++i) {
-      const auto& st = plan.steps[i];
-      if (st.kind == PlanStep::Kind::move) {
-        const auto& m = st.move;
-        const Eigen::Vector3d e = euler_xyz_deg_near(m.orientation, prev_euler);
-        prev_euler = e;
-        char label[32];
-        std::snprintf(label, sizeof label, "C%05zu", job.positions++);
-        job.pos.push_back(std::string(label) + "=" + format_fixed(m.position_mm.x(), 3) + "," +
-                          format_fixed(m.position_mm.y(), 3) + "," +
-                          format_fixed(m.position_mm.z(), 3) + "," + format_fixed(e.x(), 4) + "," +
-                          format_fixed(e.y(), 4) + "," + format_fixed(e.z(), 4));
-        double v = std::round(m.speed_mm_s * 10.0) / 10.0;
-        if (v < kMinSpeed) {
-          v = kMinSpeed;
-          ++raised;
-        }
-        if (v > plan.max_tcp_speed_mm_s + 0.05)
-          throw std::runtime_error(std::string(kWriter) + ": step " + std::to_string(i) +
-                                   ": speed " + format_fixed(m.speed_mm_s, 1) +
-                                   " mm/s exceeds the robot's " +
-                                   format_fixed(plan.max_tcp_speed_mm_s, 1) + " mm/s");
-        job.inst.push_back("MOVL " + std::string(label) + " V=" + format_fixed(v, 1) +
-                           " PL=" + std::to_string(pl_level(pl, m.blend_mm)));
-      } else if (st.kind == PlanStep::Kind::set_output) {
-        job.inst.push_back("DOUT OT#(" + std::to_string(st.set_output.output) + ") " +
-                           (st.set_output.on ? "ON" : "OFF"));
-      } else {
-        double rest = std::round(st.wait.duration_s * 100.0) / 100.0;
-        if (rest > kMaxTimer_s) ++timers_split;
-        while (rest > 0.0) {
-          const double t = std::min(rest, kMaxTimer_s);
-          job.inst.push_back("TIMER T=" + format_fixed(t, 2));
-          rest = std::round((rest - t) * 100.0) / 100.0;
-        }
-      }
-    }
+    for (size_t i = parts[p].first; i < parts[p].second; ++i)
+      append_step(plan.steps[i], i, plan, pl, job, prev_euler, counts);
     prog.positions += job.positions;
     jobs.push_back(std::move(job));
   }
@@ -196,10 +219,10 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
   if (plan.in_user_frame)
     prog.notes.push_back("positions are in user frame UF#(" + std::to_string(o.user_frame) +
                          "); it must be taught as " + describe_frame(plan.base_from_user));
-  if (raised)
-    prog.notes.push_back(std::to_string(raised) + " speeds below 0.1 mm/s raised to V=0.1");
-  if (timers_split)
-    prog.notes.push_back(std::to_string(timers_split) +
+  if (counts.raised)
+    prog.notes.push_back(std::to_string(counts.raised) + " speeds below 0.1 mm/s raised to V=0.1");
+  if (counts.timers_split)
+    prog.notes.push_back(std::to_string(counts.timers_split) +
                          " waits longer than 655.35 s written as several TIMERs");
   return prog;
 }

@@ -1,6 +1,6 @@
-// ABB RAPID modules (.mod) from a motion plan (thesis §4.4.3). Format facts:
-// ../shared/reference/anchors-robot-languages.md §2.1: robtargets [[x,y,z],[q1..q4],conf,extax]
-// with q1 = w, MoveL ToPoint, speeddata, zonedata, tool \WObj; SetDO; WaitTime.
+// ABB RAPID modules (.mod) from a motion plan (thesis §4.4.3). The format: robtargets
+// [[x,y,z],[q1..q4],conf,extax] with q1 = w, MoveL ToPoint, speeddata, zonedata, tool \WObj;
+// SetDO; WaitTime.
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-#include "urscript.hpp"
+#include "mimic/urscript/urscript.hpp"
 
 #include <cctype>
 #include <cmath>

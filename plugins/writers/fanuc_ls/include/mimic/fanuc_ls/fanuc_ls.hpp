@@ -1,6 +1,6 @@
-// Fanuc TP programs as ASCII .ls from a motion plan (thesis §4.4.3). Format facts:
-// ../shared/reference/anchors-robot-languages.md §2.3: /PROG /ATTR /MN /POS /END, numbered /MN
-// lines "%4d:", L P[n] <v>mm/sec FINE|CNTk, DO[n]=ON/OFF, WAIT t(sec), positions in XYZWPR.
+// Fanuc TP programs as ASCII .ls from a motion plan (thesis §4.4.3). The format: /PROG /ATTR /MN
+// /POS /END, numbered /MN lines "%4d:", L P[n] <v>mm/sec FINE|CNTk, DO[n]=ON/OFF, WAIT t(sec),
+// positions in XYZWPR.
 #pragma once
 
 #include <string>

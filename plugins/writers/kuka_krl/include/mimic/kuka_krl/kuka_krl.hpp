@@ -1,6 +1,6 @@
-// KUKA KRL programs (.src + .dat) from a motion plan (thesis §4.4.3). Format facts:
-// ../shared/reference/anchors-robot-languages.md §2.2: LIN with A/B/C = Rz/Ry/Rx in degrees,
-// $VEL.CP in m/s, $APO.CDIS in mm with C_DIS, $OUT[n]=TRUE/FALSE, WAIT SEC.
+// KUKA KRL programs (.src + .dat) from a motion plan (thesis §4.4.3). The format: LIN with
+// A/B/C = Rz/Ry/Rx in degrees, $VEL.CP in m/s, $APO.CDIS in mm with C_DIS, $OUT[n]=TRUE/FALSE,
+// WAIT SEC.
 #pragma once
 
 #include <string>

@@ -1,6 +1,6 @@
-// Universal Robots URScript (.script) from a motion plan (thesis §4.4.3). Format facts:
-// ../shared/reference/anchors-robot-languages.md §2.4: movel(p[x,y,z,rx,ry,rz], a, v, r) in
-// metres, axis-angle radians, m/s^2, m/s and m; set_standard_digital_out(n, True|False); sleep.
+// Universal Robots URScript (.script) from a motion plan (thesis §4.4.3). The format:
+// movel(p[x,y,z,rx,ry,rz], a, v, r) in metres, axis-angle radians, m/s^2, m/s and m;
+// set_standard_digital_out(n, True|False); sleep.
 #pragma once
 
 #include <string>

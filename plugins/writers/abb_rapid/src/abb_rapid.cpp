@@ -1,0 +1,233 @@
+#include "mimic/abb_rapid/abb_rapid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "mimic/geometry/rotation.hpp"
+#include "mimic/program_text.hpp"
+
+namespace mimic::abb {
+namespace {
+
+constexpr const char* kWriter = "abb_rapid";
+constexpr size_t kOverhead = 16;  // header, PROC/ENDPROC, ConfL, ENDMODULE, comments
+
+// 123.4 -> "123_4": data names may not contain '.'
+std::string number_name(double v) {
+  std::string s = format_fixed(v, 1);
+  std::replace(s.begin(), s.end(), '.', '_');
+  return s;
+}
+
+// "[x,y,z],[q1,q2,q3,q4]" of a RAPID pose (q1 = w, q1 >= 0).
+std::string pose_text(const Eigen::Vector3d& t, const Eigen::Quaterniond& rotation) {
+  const Eigen::Vector4d q = abb_quaternion(rotation);
+  return "[" + format_fixed(t.x(), 3) + "," + format_fixed(t.y(), 3) + "," +
+         format_fixed(t.z(), 3) + "],[" + format_fixed(q[0], 8) + "," + format_fixed(q[1], 8) +
+         "," + format_fixed(q[2], 8) + "," + format_fixed(q[3], 8) + "]";
+}
+
+// The speed and zone data of every move: one declaration per distinct value, named after it.
+struct MotionData {
+  std::map<std::string, std::string> speed_decl, zone_decl;  // name -> declaration
+  std::vector<std::string> speed, zone;                      // per step (moves only)
+  size_t reduced = 0, raised = 0;
+};
+
+std::string speed_declaration(const std::string& name, double v_mm_s, const Options& o) {
+  return "CONST speeddata " + name + ":=[" + format_fixed(v_mm_s, 1) + "," +
+         format_fixed(o.v_ori_deg_s, 0) + "," + format_fixed(o.v_leax_mm_s, 0) + "," +
+         format_fixed(o.v_reax_deg_s, 0) + "];";
+}
+
+// zonedata [finep, pzone_tcp, pzone_ori, pzone_eax, zone_ori, zone_leax, zone_reax] scaled like
+// RAPID's predefined z10 = [FALSE,10,15,15,1.5,15,1.5].
+std::string zone_declaration(const std::string& name, double z_mm) {
+  return "CONST zonedata " + name + ":=[FALSE," + format_fixed(z_mm, 1) + "," +
+         format_fixed(1.5 * z_mm, 2) + "," + format_fixed(1.5 * z_mm, 2) + "," +
+         format_fixed(0.15 * z_mm, 3) + "," + format_fixed(1.5 * z_mm, 2) + "," +
+         format_fixed(0.15 * z_mm, 3) + "];";
+}
+
+MotionData motion_data(const MotionPlan& plan, const Options& o) {
+  const auto lengths = neighbour_lengths(plan);
+  MotionData d;
+  d.speed.resize(plan.steps.size());
+  d.zone.resize(plan.steps.size());
+  for (size_t i = 0; i < plan.steps.size(); ++i) {
+    if (plan.steps[i].kind != PlanStep::Kind::move) continue;
+    const auto& m = plan.steps[i].move;
+    double v = std::round(m.speed_mm_s * 10.0) / 10.0;
+    if (v < 0.1) {
+      v = 0.1;
+      ++d.raised;
+    }
+    if (v > plan.max_tcp_speed_mm_s + 0.05)
+      throw std::runtime_error(std::string(kWriter) + ": step " + std::to_string(i) + ": speed " +
+                               format_fixed(m.speed_mm_s, 1) + " mm/s exceeds the robot's " +
+                               format_fixed(plan.max_tcp_speed_mm_s, 1) + " mm/s");
+    d.speed[i] = "sd" + number_name(v);
+    d.speed_decl[d.speed[i]] = speed_declaration(d.speed[i], v, o);
+    double z = limited_blend_mm(plan, lengths, i, 0.5);
+    if (z < m.blend_mm - 1e-9 && lengths.after_mm[i] > 0) ++d.reduced;
+    z = std::floor(z * 10.0) / 10.0;  // never round a zone up past the limit
+    if (z <= 0) {
+      d.zone[i] = "fine";
+    } else {
+      d.zone[i] = "zd" + number_name(z);
+      d.zone_decl[d.zone[i]] = zone_declaration(d.zone[i], z);
+    }
+  }
+  return d;
+}
+
+// The speed and zone declarations that the moves of [b, e) use; speeddata (sd...) sort before
+// zonedata (zd...). A part module declares them LOCAL.
+std::vector<std::string> data_lines(const MotionPlan& plan, const MotionData& d, size_t b, size_t e,
+                                    bool local) {
+  std::map<std::string, std::string> used;
+  for (size_t i = b; i < e; ++i) {
+    if (plan.steps[i].kind != PlanStep::Kind::move) continue;
+    used[d.speed[i]] = d.speed_decl.at(d.speed[i]);
+    if (d.zone[i] != "fine") used[d.zone[i]] = d.zone_decl.at(d.zone[i]);
+  }
+  std::vector<std::string> l;
+  for (const auto& [k, decl] : used) l.push_back(std::string(local ? "  LOCAL " : "  ") + decl);
+  return l;
+}
+
+// The robtargets and the instructions of steps [b, e).
+struct Body {
+  std::vector<std::string> targets, instructions;
+};
+
+struct Names {
+  std::string tool, wobj;
+};
+
+Body body(const MotionPlan& plan, const MotionData& d, size_t b, size_t e, const Names& names,
+          const Options& o, size_t& target) {
+  Body out;
+  for (size_t i = b; i < e; ++i) {
+    const auto& st = plan.steps[i];
+    if (st.kind == PlanStep::Kind::move) {
+      // Appended, not `"p" + to_string()`: GCC 12 warns falsely (-Wrestrict, bug 105651) on that.
+      std::string pn = "p";
+      pn += std::to_string(++target);
+      // cf1, cf4, cf6, cfx = 0 and ConfL \Off: the controller picks the configuration nearest
+      // the current one along linear moves.
+      out.targets.push_back("  CONST robtarget " + pn + ":=[" +
+                            pose_text(st.move.position_mm, st.move.orientation) +
+                            ",[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];");
+      out.instructions.push_back("    MoveL " + pn + "," + d.speed[i] + "," + d.zone[i] + "," +
+                                 names.tool + "\\WObj:=" + names.wobj + ";");
+    } else if (st.kind == PlanStep::Kind::set_output) {
+      out.instructions.push_back("    SetDO " + o.signal_prefix +
+                                 std::to_string(st.set_output.output) + "," +
+                                 (st.set_output.on ? "1" : "0") + ";");
+    } else {
+      out.instructions.push_back("    WaitTime " + format_fixed(st.wait.duration_s, 3) + ";");
+    }
+  }
+  return out;
+}
+
+void append(std::vector<std::string>& l, const std::vector<std::string>& more) {
+  l.insert(l.end(), more.begin(), more.end());
+}
+
+void module_header(std::vector<std::string>& l, const std::string& module) {
+  l.insert(l.end(), {"%%%", "  VERSION:1", "  LANGUAGE:ENGLISH", "%%%", "", "MODULE " + module,
+                     "  ! generated by mimic from a demonstration (thesis 4.4.3)"});
+}
+
+// One part module NAME_k.mod: its LOCAL data, its robtargets and PROC NAME_k().
+TextFile part_module(const std::string& name, const MotionPlan& plan, const MotionData& d,
+                     std::pair<size_t, size_t> part, const Names& names, const Options& o,
+                     size_t& target) {
+  std::vector<std::string> l;
+  module_header(l, name);
+  append(l, data_lines(plan, d, part.first, part.second, true));
+  const Body b = body(plan, d, part.first, part.second, names, o, target);
+  append(l, b.targets);
+  l.push_back("  PROC " + name + "()");
+  append(l, b.instructions);
+  l.push_back("  ENDPROC");
+  l.push_back("ENDMODULE");
+  return {name + ".mod", join_lines(l, "\n")};
+}
+
+// The work object that is the user frame: wobjdata [robhold, ufprog, ufmec, uframe, oframe].
+std::string user_frame_wobj(const std::string& name, const Eigen::Isometry3d& base_from_user) {
+  return "  PERS wobjdata " + name + ":=[FALSE,TRUE,\"\",[" +
+         pose_text(base_from_user.translation(), Eigen::Quaterniond(base_from_user.rotation())) +
+         "],[[0,0,0],[1,0,0,0]]];";
+}
+
+}  // namespace
+
+RobotProgram write(const MotionPlan& plan, const Options& o) {
+  check_plan(plan, kWriter, 0);
+  const std::string base =
+      safe_identifier(o.name.empty() ? plan.name : o.name, kMaxIdentifier - 4, false);
+  Names names{safe_identifier(o.tool, kMaxIdentifier, false, "tool0"),
+              safe_identifier(o.wobj, kMaxIdentifier, false, "wobj0")};
+  // Targets in the user frame need a work object that is that frame: with the default wobj0 (the
+  // base frame) the module declares one from the plan's base_from_user (uframe of wobjdata).
+  std::string wobj_decl;
+  if (plan.in_user_frame && names.wobj == "wobj0") {
+    names.wobj = "wobjMimic";
+    wobj_decl = user_frame_wobj(names.wobj, plan.base_from_user);
+  }
+  const MotionData d = motion_data(plan, o);
+
+  const size_t budget = size_t(std::max(o.max_lines, 40)) - kOverhead;
+  const bool fits = 2 * plan.steps.size() + d.speed_decl.size() + d.zone_decl.size() <= budget;
+  // Split: each part module declares the speed and zone data it uses as LOCAL CONST, so a move
+  // costs its robtarget, its MoveL and at most one speeddata and one zonedata line.
+  const auto parts = fits ? std::vector<std::pair<size_t, size_t>>{{0, plan.steps.size()}}
+                          : split_steps(plan, budget, 4, 1);
+
+  RobotProgram prog;
+  prog.language = kWriter;
+  size_t target = 0;
+  std::vector<std::string> main;
+  module_header(main, base);
+  if (!wobj_decl.empty()) main.push_back(wobj_decl);
+  if (parts.size() == 1) {
+    append(main, data_lines(plan, d, 0, plan.steps.size(), false));
+    const Body b = body(plan, d, 0, plan.steps.size(), names, o, target);
+    append(main, b.targets);
+    main.push_back("  PROC main()");
+    main.push_back("    ConfL\\Off;");
+    append(main, b.instructions);
+  } else {
+    std::vector<std::string> calls;
+    for (size_t p = 0; p < parts.size(); ++p) {
+      const std::string pname = base + "_" + std::to_string(p + 1);
+      prog.files.push_back(part_module(pname, plan, d, parts[p], names, o, target));
+      calls.push_back("    " + pname + ";");
+    }
+    main.push_back("  PROC main()");
+    main.push_back("    ConfL\\Off;");
+    append(main, calls);
+    prog.notes.push_back("split into " + std::to_string(parts.size()) + " modules of at most " +
+                         std::to_string(o.max_lines) + " lines, called in order by main()");
+  }
+  main.push_back("  ENDPROC");
+  main.push_back("ENDMODULE");
+  prog.files.insert(prog.files.begin(), {base + ".mod", join_lines(main, "\n")});
+  prog.main_file = base + ".mod";
+  prog.positions = target;
+  prog.parts = parts.size();
+  if (d.reduced)
+    prog.notes.push_back(std::to_string(d.reduced) +
+                         " zones reduced to half the distance to a neighbouring target");
+  if (d.raised)
+    prog.notes.push_back(std::to_string(d.raised) + " speeds below 0.1 mm/s raised to 0.1");
+  return prog;
+}
+
+}  // namespace mimic::abb
