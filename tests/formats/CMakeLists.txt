@@ -1,2 +1,2 @@
-# File formats shared by several stages: the calibration grid, atomic text output.
-mimic_add_test(format_tests SOURCES test_calibration_grid.cpp)
+# File formats shared by several stages: the calibration grid, atomic text output, text formatting.
+mimic_add_test(format_tests SOURCES test_calibration_grid.cpp test_text_format.cpp)

@@ -6,7 +6,10 @@
 
 namespace {
 
+enum class Mode { fast, careful, exact };
+
 struct Options {
+  Mode mode = Mode::careful;
   bool refine = true;
   int min_leds = 4;
   double radius_mm = 50.0;
@@ -18,6 +21,8 @@ struct Options {
 
 mimic::StageSpec declared() {
   mimic::StageSpec s;
+  s.bind_choice("mode", &Options::mode,
+                {{"fast", Mode::fast}, {"careful", Mode::careful}, {"exact", Mode::exact}});
   s.bind("refine", &Options::refine);
   s.bind("min_leds", &Options::min_leds).range(3, 20);
   s.bind("radius_mm", &Options::radius_mm).unit("mm");
@@ -43,6 +48,10 @@ TEST(SpecBind, DefaultsAndTypesComeFromTheMembers) {
   EXPECT_EQ(s.find_param("radius_mm")->unit, "mm");
   EXPECT_EQ(s.find_param("method")->type, ParamType::choice);
   EXPECT_EQ(s.find_param("method")->choices.size(), 2u);
+  // an enum member: the choices in their order, the default the word of the initialiser
+  EXPECT_EQ(s.find_param("mode")->type, ParamType::choice);
+  EXPECT_EQ(s.find_param("mode")->choices, (std::vector<std::string>{"fast", "careful", "exact"}));
+  EXPECT_EQ(std::get<std::string>(s.find_param("mode")->default_value), "careful");
   EXPECT_EQ(s.find_param("file")->type, ParamType::path);
   EXPECT_EQ(s.find_param("offset_mm")->type, ParamType::real_list);
   EXPECT_EQ(std::get<std::vector<double>>(s.find_param("offset_mm")->default_value)[2], 3.0);
@@ -54,6 +63,7 @@ TEST(SpecBind, DefaultsAndTypesComeFromTheMembers) {
 TEST(SpecBind, FillSetsEveryBoundMember) {
   mimic::StageSpec s = declared();
   mimic::Params p;
+  p.set("mode", std::string("exact"));
   p.set("refine", false);
   p.set("min_leds", int64_t{7});
   p.set("radius_mm", 42.5);
@@ -62,6 +72,7 @@ TEST(SpecBind, FillSetsEveryBoundMember) {
   p.set("offset_mm", std::vector<double>{4, 5, 6});
   p.set("limit_mm", std::monostate{});
   Options o = s.fill<Options>(p);
+  EXPECT_EQ(o.mode, Mode::exact);
   EXPECT_FALSE(o.refine);
   EXPECT_EQ(o.min_leds, 7);
   EXPECT_EQ(o.radius_mm, 42.5);
@@ -78,6 +89,11 @@ TEST(SpecBind, RequiredHasNoDefault) {
   s.bind_path("file", &Options::file).required();
   EXPECT_TRUE(s.find_param("file")->required);
   EXPECT_TRUE(std::holds_alternative<std::monostate>(s.find_param("file")->default_value));
+}
+
+TEST(SpecBind, AnEnumDefaultOutsideTheChoicesIsAPluginBug) {
+  mimic::StageSpec s;
+  EXPECT_THROW(s.bind_choice("mode", &Options::mode, {{"fast", Mode::fast}}), std::logic_error);
 }
 
 TEST(SpecBind, FillingAnotherStructIsAPluginBug) {

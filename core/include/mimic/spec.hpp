@@ -11,6 +11,8 @@
 #include <string>
 #include <type_traits>
 #include <typeindex>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "mimic/packet.hpp"
@@ -175,6 +177,39 @@ class ParamListSpec {
     ParamRef r = bind_as(std::move(name), member, ParamType::choice, true);
     params_.back().choices = std::move(choices);
     return r;
+  }
+
+  // An enum member set from one of `choices`, each a word and the value it stands for; the
+  // default is the word of the member's initialiser in O{}:
+  //   s.bind_choice("mode", &SegmentOptions::mode, {{"free_hand", SegmentMode::free_hand}, ...});
+  template <typename O, typename E>
+  requires std::is_enum_v<E> ParamRef bind_choice(std::string name, E O::*member,
+                                                  std::vector<std::pair<std::string, E>> choices) {
+    ParamSpec p;
+    p.name = name;
+    p.type = ParamType::choice;
+    const E def = O{}.*member;
+    for (const auto& [word, value] : choices) {
+      p.choices.push_back(word);
+      if (value == def && std::holds_alternative<std::monostate>(p.default_value))
+        p.default_value = word;
+    }
+    if (std::holds_alternative<std::monostate>(p.default_value))
+      throw std::logic_error("parameter '" + name + "': the member's default is not a choice");
+    ParamBinding b;
+    b.name = name;
+    b.options_type = typeid(O);
+    b.assign = [member, name, choices = std::move(choices)](void* options, const Params& params) {
+      const std::string word = params.string(name);
+      for (const auto& [w, value] : choices) {
+        if (w != word) continue;
+        static_cast<O*>(options)->*member = value;
+        return;
+      }
+      throw std::logic_error("parameter '" + name + "': '" + word + "' is not one of its choices");
+    };
+    bindings_.push_back(std::move(b));
+    return add(std::move(p));
   }
 
   const std::vector<ParamSpec>& params() const { return params_; }

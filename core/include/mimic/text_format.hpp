@@ -1,0 +1,21 @@
+// Text shared by every stage, tool and message: printf-style formatting into a string of any length
+// (never truncated), fixed-point numbers, and lists joined with a separator.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace mimic {
+
+// printf-style formatting into a std::string; the result is as long as the text needs.
+//   strformat("frame %lld (t = %.3f s)", frame, t_s)
+std::string strformat(const char* format, ...) __attribute__((format(printf, 1, 2)));
+
+// `value` with exactly `digits` digits after the point ("%.*f"): fixed(12.345, 1) == "12.3".
+std::string fixed(double value, int digits);
+
+// The items with `separator` between them: join({"a", "b"}) == "a, b".
+std::string join(const std::vector<std::string>& items, std::string_view separator = ", ");
+
+}  // namespace mimic

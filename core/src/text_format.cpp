@@ -1,0 +1,36 @@
+#include "mimic/text_format.hpp"
+
+#include <cstdarg>
+#include <cstdio>
+
+namespace mimic {
+
+std::string strformat(const char* format, ...) {
+  va_list args;
+  va_start(args, format);
+  va_list again;
+  va_copy(again, args);
+  const int n = std::vsnprintf(nullptr, 0, format, args);
+  va_end(args);
+  std::string out;
+  if (n > 0) {
+    out.resize(static_cast<size_t>(n));
+    // The buffer holds n + 1 characters (std::string keeps room for the terminator).
+    std::vsnprintf(out.data(), out.size() + 1, format, again);
+  }
+  va_end(again);
+  return out;
+}
+
+std::string fixed(double value, int digits) { return strformat("%.*f", digits, value); }
+
+std::string join(const std::vector<std::string>& items, std::string_view separator) {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) {
+    if (i) out += separator;
+    out += items[i];
+  }
+  return out;
+}
+
+}  // namespace mimic
