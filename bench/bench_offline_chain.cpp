@@ -1,6 +1,6 @@
-// The offline chain of issue 5 (gap fill, both smoothers, segmentation, code generation, writing)
-// on 1500, 15,000 and 150,000 poses, plus the figures of issue 5 on the synthetic spray path
-// (Table 5.7, smoother errors against the true path, timing fidelity per segment).
+// The offline chain (gap fill, both smoothers, segmentation, code generation, writing; thesis
+// §4.4) on 1500, 15,000 and 150,000 poses, plus its figures on the synthetic spray path (Table 5.7,
+// smoother errors against the true path, timing fidelity per segment).
 //
 //   build-X/bin/bench_offline_chain                 figures, then the benchmarks and the ratios
 //   build-X/bin/bench_offline_chain --figures-only
@@ -14,17 +14,17 @@
 #include <map>
 #include <memory>
 
-#include "mimic/robot_cell.hpp"
-#include "mimic/trajectory_io.hpp"
-#include "sources/synthetic_spray_path/spray_path.hpp"
-#include "trajectory/gap_filler/gap_fill.hpp"
-#include "trajectory/segmenter/segment.hpp"
-#include "trajectory/smoother/smooth.hpp"
-#include "trajectory/trajectory_accumulator/assemble.hpp"
 #include "mimic/abb_rapid/abb_rapid.hpp"
 #include "mimic/fanuc_ls/fanuc_ls.hpp"
+#include "mimic/gap_filler/gap_fill.hpp"
 #include "mimic/kuka_krl/kuka_krl.hpp"
 #include "mimic/motoman_inform/motoman_inform.hpp"
+#include "mimic/robot_cell.hpp"
+#include "mimic/segmenter/segment.hpp"
+#include "mimic/smoother/smooth.hpp"
+#include "mimic/synthetic_spray_path/spray_path.hpp"
+#include "mimic/trajectory_accumulator/assemble.hpp"
+#include "mimic/trajectory_io.hpp"
 #include "mimic/urscript/urscript.hpp"
 
 using namespace mimic;

@@ -1,4 +1,4 @@
-// Core geometry of issue 5 against independent references: scipy.interpolate.BSpline and
+// Core trajectory geometry against independent references: scipy.interpolate.BSpline and
 // scipy.spatial.transform.Slerp, numpy's SVD, and closed forms.
 #include <gtest/gtest.h>
 

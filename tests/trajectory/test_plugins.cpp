@@ -1,5 +1,6 @@
 // The trajectory plugins through their real .so (mimic::testing::StageHarness), the `robot`
-// resource, and the program-from-trajectory pipeline with the command shape of issue 5 point 10.
+// resource, and the program-from-trajectory pipeline with the command shape of `mimic run
+// pipelines/program-from-trajectory.yaml`.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -162,7 +163,8 @@ TEST(Plugins, CsvSourcesAndSink) {
   StageHarness sink("trajectory_csv", "{path: " + (d / "sub" / "t.csv").string() + "}");
   sink.push("trajectory", mimic::Packet::make(line_trajectory(5, 100)));
   const std::string text = slurp(d / "sub" / "t.csv");
-  EXPECT_EQ(text.substr(0, text.find('\n')), "frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s,source");
+  EXPECT_EQ(text.substr(0, text.find('\n')),
+            "frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s,source");
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 6);
   fs::remove_all(d);
 }
@@ -174,7 +176,7 @@ TEST(Plugins, SyntheticSprayPathSource) {
   EXPECT_EQ(src.packets("io").size(), 2u);  // spray on, off
 }
 
-// The contract of issue 5 point 10, run as a user would.
+// The program-from-trajectory command, run as a user would.
 TEST(Pipeline, ProgramFromTrajectoryCommandShape) {
   const fs::path out = temp_dir("pft");
   const std::string cmd =

@@ -1,17 +1,17 @@
-// The trajectory stages of issue 5 on plain data, against ground truth (the synthetic spray path
-// or closed-form paths), and every bad input the issue lists.
+// The trajectory stages on plain data, against ground truth (the synthetic spray path or
+// closed-form paths), and the bad inputs each stage documents.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
+#include "mimic/gap_filler/gap_fill.hpp"
 #include "mimic/robot_cell.hpp"
+#include "mimic/segmenter/segment.hpp"
+#include "mimic/smoother/smooth.hpp"
+#include "mimic/synthetic_spray_path/spray_path.hpp"
+#include "mimic/trajectory_accumulator/assemble.hpp"
 #include "mimic/trajectory_io.hpp"
-#include "sources/synthetic_spray_path/spray_path.hpp"
-#include "trajectory/gap_filler/gap_fill.hpp"
-#include "trajectory/segmenter/segment.hpp"
-#include "trajectory/smoother/smooth.hpp"
-#include "trajectory/trajectory_accumulator/assemble.hpp"
 
 using namespace mimic;
 using namespace mimic::trajectory;
@@ -212,7 +212,7 @@ TEST_F(SmootherVsTruth, DefaultReducesEveryErrorAgainstRaw) {
 }
 
 TEST_F(SmootherVsTruth, ThesisMethodLosesTimeAlignment) {
-  // The measurement behind the default (issue 5 point 3): the thesis B-spline evaluated at the
+  // The measurement behind the default: the thesis B-spline evaluated at the
   // chord-length parameters of the noisy samples puts samples tens of mm away from where the tool
   // was at that instant, although it stays near the curve.
   SmoothOptions o;
@@ -308,7 +308,7 @@ TEST(Segmenter, SplitsAtIoAndStopsWithFaithfulTiming) {
     if (plan.steps[i].kind == K::set_output && plan.steps[i].set_output.on) {
       EXPECT_NEAR(plan.steps[i - 1].move.position_mm.x(), 850.0, 1e-9);
     }
-  // Timing fidelity per segment (issue 5 figure): the robot's time equals the operator's.
+  // Timing fidelity per segment: the robot's time equals the operator's.
   for (const auto& g : plan.segments)
     EXPECT_NEAR(g.programmed_duration_s, g.demo_duration_s, 0.05 * g.demo_duration_s + 1e-9);
   // Speeds: 100 mm/s on the first leg, 200 mm/s on the last.

@@ -1,2 +1,2 @@
-mimic_add_algo_library(synthetic_spray_path_algo SOURCES spray_path.cpp)
+mimic_add_algo_library(synthetic_spray_path_algo SOURCES src/spray_path.cpp)
 mimic_add_plugin(synthetic_spray_path SOURCES plugin.cpp LIBRARIES synthetic_spray_path_algo)

@@ -1,13 +1,13 @@
 // `gap_filler`: bridges short tracking gaps (linear position, Slerp orientation) and splits the
-// path at long ones, reporting their time spans (issue 5 point 2).
+// path at long ones, reporting their time spans.
+#include <mimic/gap_filler/gap_fill.hpp>
 #include <mimic/plugin.hpp>
-
-#include "gap_fill.hpp"
 
 namespace {
 
 class GapFiller : public mimic::Stage {
  public:
+  using Options = mimic::trajectory::GapFillOptions;
   static void declare(mimic::StageSpec& s) {
     s.name("gap_filler")
         .doc(
@@ -15,13 +15,16 @@ class GapFiller : public mimic::Stage {
             "longer gap splits the path and is reported with its span");
     s.input<mimic::Trajectory>("trajectory");
     s.output<mimic::Trajectory>("trajectory");
-    s.real("max_gap_s", 0.5).unit("s").range(0, 3600).doc("longest gap that is bridged");
-    s.real("period_s", 0).unit("s").range(0, 10).doc("sample period; 0 = median time step");
+    s.bind("max_gap_s", &Options::max_gap_s)
+        .unit("s")
+        .range(0, 3600)
+        .doc("longest gap that is bridged");
+    s.bind("period_s", &Options::period_s)
+        .unit("s")
+        .range(0, 10)
+        .doc("sample period; 0 = median time step");
   }
-  explicit GapFiller(const mimic::StageContext& ctx) {
-    opt_.max_gap_s = ctx.params.real("max_gap_s");
-    opt_.period_s = ctx.params.real("period_s");
-  }
+  GapFiller(const mimic::StageContext&, const Options& o) : opt_(o) {}
   void process(const mimic::Input& in, mimic::Emitter& out) override {
     std::vector<std::string> warnings;
     auto tr = mimic::trajectory::fill_gaps(in.packet.get<mimic::Trajectory>(), opt_, warnings);
@@ -30,7 +33,7 @@ class GapFiller : public mimic::Stage {
   }
 
  private:
-  mimic::trajectory::GapFillOptions opt_;
+  Options opt_;
 };
 
 }  // namespace

@@ -1,2 +1,2 @@
-mimic_add_algo_library(smoother_algo SOURCES smooth.cpp)
+mimic_add_algo_library(smoother_algo SOURCES src/smooth.cpp)
 mimic_add_plugin(smoother SOURCES plugin.cpp LIBRARIES smoother_algo)

@@ -1,2 +1,2 @@
-mimic_add_algo_library(trajectory_accumulator_algo SOURCES assemble.cpp)
+mimic_add_algo_library(trajectory_accumulator_algo SOURCES src/assemble.cpp)
 mimic_add_plugin(trajectory_accumulator SOURCES plugin.cpp LIBRARIES trajectory_accumulator_algo)

@@ -1,8 +1,7 @@
 // `trajectory_accumulator`: at end of stream the pose stream becomes one Trajectory, with the
-// I/O events merged by time (issue 5 point 1; thesis Fig. 4.16).
+// I/O events merged by time (thesis Fig. 4.16).
 #include <mimic/plugin.hpp>
-
-#include "assemble.hpp"
+#include <mimic/trajectory_accumulator/assemble.hpp>
 
 namespace {
 

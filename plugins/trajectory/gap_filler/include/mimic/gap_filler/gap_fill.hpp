@@ -1,4 +1,4 @@
-// Gap filling for lost poses (issue 5 point 2): across a gap up to max_gap_s the position is
+// Gap filling for lost poses (thesis §4.4.1): across a gap up to max_gap_s the position is
 // interpolated linearly and the orientation by Slerp (eq. 4.19) at the nominal sample period; a
 // longer gap splits the path and is reported with its time span.
 #pragma once

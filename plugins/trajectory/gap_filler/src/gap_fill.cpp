@@ -1,4 +1,4 @@
-#include "gap_fill.hpp"
+#include "mimic/gap_filler/gap_fill.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "assemble.hpp"
+#include "mimic/trajectory_accumulator/assemble.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,8 @@
-#include "smooth.hpp"
+#include "mimic/smoother/smooth.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "mimic/geometry/bspline.hpp"
@@ -10,7 +11,7 @@
 namespace mimic::trajectory {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -338,7 +339,11 @@ std::vector<TrajectorySample> smooth_piece(std::span<const TrajectorySample> in,
     }
     return out;
   }
-  return opt.method == SmoothMethod::thesis ? thesis_piece(in, opt) : time_spline_piece(in, opt);
+  SmoothOptions o = opt;
+  if (o.orientation == OrientationSmoothing::by_method)
+    o.orientation = o.method == SmoothMethod::thesis ? OrientationSmoothing::squad
+                                                     : OrientationSmoothing::spline;
+  return o.method == SmoothMethod::thesis ? thesis_piece(in, o) : time_spline_piece(in, o);
 }
 
 Trajectory smooth_trajectory(const Trajectory& in, const SmoothOptions& opt) {

@@ -1,4 +1,4 @@
-// Path segmentation and code generation (issue 5 points 5, 6, 8; thesis §4.4.2-4.4.3): split at
+// Path segmentation and code generation (thesis §4.4.2-4.4.3): split at
 // I/O changes, detect stops (speed under v_stop), then free-hand (every sample a linear move) or
 // lines (recursive 4D line fitting with time as the fourth axis, eq. 4.25-4.35), per-move speeds
 // from the timestamps, tolerance compensation points (eq. 4.37), the safety envelope of the

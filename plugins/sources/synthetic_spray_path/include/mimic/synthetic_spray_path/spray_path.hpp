@@ -1,5 +1,5 @@
-// A synthetic spray-painting demonstration with ground truth (stand-in for the synthetic rig until
-// the detection and pose stages exist): the thesis' baking-tray job (§5.2.4, Fig. 5.20) — the
+// A synthetic spray-painting demonstration with ground truth, for the offline chain without
+// cameras: the thesis' baking-tray job (§5.2.4, Fig. 5.20) — the
 // gun swings side to side in y while advancing in x at constant speed, z held near constant;
 // four passes with the turntable turned in between; the spray trigger on during each pass.
 // Tracking noise (Gaussian in position and orientation) and lost poses (random dropouts and
@@ -26,11 +26,12 @@ struct SprayScenario {
   double rest_s = 1.0;    // still at the start and at the end
   double turn_s = 1.5;    // turntable: still between passes
   double return_s = 2.0;  // move back to the start of the tray
-  Eigen::Vector3d noise_mm{0.7, 0.7,
-                           1.2};  // per-axis standard deviation (depth is worse, §4.3.1.7)
-  double noise_deg = 0.6;         // rotation-vector standard deviation per axis
-  double dropout = 0.02;          // probability of a lost pose
-  int occlusions = 2;             // occlusions of `occlusion_s` each
+  // per-axis standard deviation (depth is worse, §4.3.1.7), times noise_scale
+  Eigen::Vector3d noise_mm{0.7, 0.7, 1.2};
+  double noise_scale = 1.0;
+  double noise_deg = 0.6;  // rotation-vector standard deviation per axis
+  double dropout = 0.02;   // probability of a lost pose
+  int occlusions = 2;      // occlusions of `occlusion_s` each
   double occlusion_s = 0.28;
   uint64_t seed = 1;
   double max_duration_s = 0;  // > 0: cut the demonstration there

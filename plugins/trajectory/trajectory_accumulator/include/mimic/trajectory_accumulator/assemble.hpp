@@ -1,4 +1,4 @@
-// Trajectory assembly (issue 5 point 1, thesis §4.4 and Fig. 4.16): the pose stream becomes one
+// Trajectory assembly (thesis §4.4 and Fig. 4.16): the pose stream becomes one
 // trajectory at end of stream, the I/O event list is merged by time.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Trajectory smoothing (issue 5 points 3-4).
+// Trajectory smoothing (thesis §4.4.1).
 //
 // method thesis (§4.4.1.1-4.4.1.2): a clamped cubic B-spline whose control points are every
 // `decimate`-th sample, knots from averaged chord-length parameters (eq. 4.15-4.17), evaluated at
@@ -8,7 +8,8 @@
 // orientation is the Squad filter (eq. 4.20-4.22) with the weighted Slerp back toward the
 // measurement.
 //
-// method time_spline (the default, see the measurements in the report of issue 5): a smoothing
+// method time_spline (the default: on the synthetic spray demonstration it keeps the operator's
+// timing, which the chord-length parameters of the thesis method do not): a smoothing
 // spline in TIME — the Whittaker-Henderson penalised least squares with a penalty on the
 // `order`-th divided differences in time (a discrete smoothing spline), so every filtered sample
 // stays at its own timestamp and speeds are those of the operator. The smoothing weight is set
@@ -27,11 +28,12 @@
 namespace mimic::trajectory {
 
 enum class SmoothMethod { thesis, time_spline, none };
-enum class OrientationSmoothing { squad, spline, none };
+// by_method: squad for the thesis method, spline for time_spline.
+enum class OrientationSmoothing { by_method, squad, spline, none };
 
 struct SmoothOptions {
   SmoothMethod method = SmoothMethod::time_spline;
-  OrientationSmoothing orientation = OrientationSmoothing::spline;
+  OrientationSmoothing orientation = OrientationSmoothing::by_method;
   int decimate = 3;           // thesis: every s-th point is a control point
   int oversample = 4;         // output samples per input interval
   double squad_weight = 0.5;  // Slerp(q^s, q, w): 0 = Squad value, 1 = measurement

@@ -1,30 +1,21 @@
-#include "segment.hpp"
+#include "mimic/segmenter/segment.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <map>
+#include <numbers>
 #include <stdexcept>
 
 #include "mimic/geometry/line_fit.hpp"
 #include "mimic/geometry/quaternion_interp.hpp"
+#include "mimic/text_format.hpp"
 
 namespace mimic::trajectory {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-std::string strf(const char* f, ...) __attribute__((format(printf, 1, 2)));
-std::string strf(const char* f, ...) {
-  char buf[512];
-  va_list ap;
-  va_start(ap, f);
-  std::vsnprintf(buf, sizeof buf, f, ap);
-  va_end(ap);
-  return buf;
-}
+constexpr double kPi = std::numbers::pi;
 
 struct Node {
   double t_s;
@@ -34,7 +25,7 @@ struct Node {
   std::vector<IoEvent> io;  // I/O actions right after reaching this node
 };
 
-// The envelope check of issue 5 point 8 on one position.
+// The safety-envelope check of one position (the `robot` resource's workspace and policy).
 bool check_envelope(const RobotCell& robot, Eigen::Vector3d& p, double t_s, const char* what,
                     SegmentReport& rep) {
   if (robot.inside(p)) return true;
@@ -43,14 +34,14 @@ bool check_envelope(const RobotCell& robot, Eigen::Vector3d& p, double t_s, cons
     for (int k = 0; k < 3; ++k) {
       const char axis = "xyz"[k];
       if (p[k] < lo[k] || p[k] > hi[k] || !std::isfinite(p[k]))
-        throw std::runtime_error(
-            strf("the path leaves the robot envelope at t = %.3f s (%s): position (%.1f, %.1f, "
-                 "%.1f) mm, "
-                 "%c = %.1f mm is %s the limit %.1f mm (workspace %.1f..%.1f mm + margin %.1f mm); "
-                 "set envelope: clip on the robot resource to clip such samples instead",
-                 t_s, what, p.x(), p.y(), p.z(), axis, p[k], p[k] < lo[k] ? "below" : "above",
-                 p[k] < lo[k] ? lo[k] : hi[k], robot.workspace_min_mm[k], robot.workspace_max_mm[k],
-                 robot.margin_mm));
+        throw std::runtime_error(strformat(
+            "the path leaves the robot envelope at t = %.3f s (%s): position (%.1f, %.1f, "
+            "%.1f) mm, "
+            "%c = %.1f mm is %s the limit %.1f mm (workspace %.1f..%.1f mm + margin %.1f mm); "
+            "set envelope: clip on the robot resource to clip such samples instead",
+            t_s, what, p.x(), p.y(), p.z(), axis, p[k], p[k] < lo[k] ? "below" : "above",
+            p[k] < lo[k] ? lo[k] : hi[k], robot.workspace_min_mm[k], robot.workspace_max_mm[k],
+            robot.margin_mm));
     }
   }
   p = p.cwiseMax(lo).cwiseMin(hi);
@@ -236,7 +227,7 @@ class Builder {
   double limit_speed(double v, double t_s, const Eigen::Vector3d& p) {
     if (!std::isfinite(v) || v > robot_.max_tcp_speed_mm_s) {
       if (robot_.envelope_policy == EnvelopePolicy::fail)
-        throw std::runtime_error(strf(
+        throw std::runtime_error(strformat(
             "the path is too fast at t = %.3f s: %.1f mm/s at (%.1f, %.1f, %.1f) mm is over the "
             "robot's max_tcp_speed_mm_s = %.1f mm/s; set envelope: clip on the robot resource to "
             "clip such moves instead",
@@ -325,6 +316,129 @@ double programmed_duration_s(const MotionPlan& plan, const PlanSegment& seg) {
   return t;
 }
 
+namespace {
+
+// TCP nodes per piece: TCP = marker pose * tool, in the base frame; the envelope checked on every
+// sample. Throws on a non-finite sample or a time that does not increase.
+std::vector<std::vector<Node>> tcp_nodes(const Trajectory& tr, const RobotCell& robot,
+                                         SegmentReport& rep) {
+  std::vector<std::vector<Node>> pieces;
+  double prev_t = -1e300;
+  for (const auto& piece : tr.pieces) {
+    if (piece.empty()) continue;
+    std::vector<Node> nodes;
+    nodes.reserve(piece.size());
+    for (const auto& s : piece) {
+      if (!s.position_mm.allFinite() || !s.orientation.coeffs().allFinite() ||
+          !std::isfinite(s.t_s))
+        throw std::runtime_error(
+            strformat("the trajectory has a NaN or infinite sample at t = %.3f s", s.t_s));
+      if (s.t_s <= prev_t)
+        throw std::runtime_error(
+            strformat("the trajectory's time does not increase at t = %.6f s (after "
+                      "%.6f s)",
+                      s.t_s, prev_t));
+      prev_t = s.t_s;
+      Node n;
+      n.t_s = s.t_s;
+      const Eigen::Quaterniond q = s.orientation.normalized();
+      n.p = s.position_mm + q * robot.marker_from_tcp.translation();
+      n.q = (q * Eigen::Quaterniond(robot.marker_from_tcp.linear())).normalized();
+      n.speed_mm_s = s.speed_mm_s;
+      check_envelope(robot, n.p, n.t_s, "trajectory sample", rep);
+      nodes.push_back(std::move(n));
+    }
+    pieces.push_back(std::move(nodes));
+  }
+  return pieces;
+}
+
+// Consistent quaternion signs along the whole path (writers convert to Euler / axis-angle).
+void continue_signs(std::vector<std::vector<Node>>& pieces) {
+  Eigen::Quaterniond last = pieces.front().front().q;
+  for (auto& piece : pieces)
+    for (auto& n : piece) {
+      if (last.dot(n.q) < 0) n.q.coeffs() = -n.q.coeffs();
+      last = n.q;
+    }
+}
+
+// I/O events: to the piece whose time span holds them (an event in a long gap goes to the start
+// of the next piece, with a warning).
+void distribute_io(const std::vector<IoEvent>& io, std::vector<std::vector<Node>>& pieces,
+                   SegmentReport& rep) {
+  std::vector<std::vector<IoEvent>> per(pieces.size());
+  for (const auto& e : io) {
+    size_t k = 0;
+    while (k + 1 < pieces.size() && e.t_s > pieces[k].back().t_s) ++k;
+    IoEvent ev = e;
+    if (ev.t_s < pieces[k].front().t_s) {
+      if (k > 0)
+        rep.warnings.push_back(
+            strformat("I/O event '%s' at t = %.3f s falls in a tracking gap: it is "
+                      "done at the start of the next piece (t = %.3f s)",
+                      e.signal.c_str(), e.t_s, pieces[k].front().t_s));
+      ev.t_s = pieces[k].front().t_s;
+    }
+    per[k].push_back(ev);
+  }
+  for (size_t k = 0; k < pieces.size(); ++k) attach_io(pieces[k], per[k]);
+}
+
+// Stops: runs of intervals slower than v_stop lasting at least min_stop_s. stopped[i]: interval
+// (i-1, i) belongs to a stop.
+std::vector<char> stopped_intervals(const std::vector<Node>& nodes, const SegmentOptions& opt) {
+  const size_t n = nodes.size();
+  std::vector<char> slow(n, 0);  // slow[i]: interval (i-1, i) is slow
+  for (size_t i = 1; i < n; ++i)
+    slow[i] =
+        (nodes[i].p - nodes[i - 1].p).norm() < opt.v_stop_mm_s * (nodes[i].t_s - nodes[i - 1].t_s);
+  std::vector<char> stopped(n, 0);
+  for (size_t i = 1; i < n;) {
+    if (!slow[i]) {
+      ++i;
+      continue;
+    }
+    size_t j = i;
+    while (j + 1 < n && slow[j + 1]) ++j;
+    if (nodes[j].t_s - nodes[i - 1].t_s >= opt.min_stop_s)
+      for (size_t m = i; m <= j; ++m) stopped[m] = 1;
+    i = j + 1;
+  }
+  return stopped;
+}
+
+// One piece: segments cut at I/O nodes and where a stop begins or ends.
+void program_piece(Builder& b, std::vector<Node>& nodes, const SegmentOptions& opt) {
+  const size_t n = nodes.size();
+  const std::vector<char> stopped = stopped_intervals(nodes, opt);
+  size_t a = 0;
+  for (size_t i = 1; i < n; ++i) {
+    const bool cut = i + 1 == n || !nodes[i].io.empty() || stopped[i] != stopped[i + 1];
+    if (!cut) continue;
+    if (stopped[i]) {
+      // A stop: the robot holds at node a's position (the stop is still by definition).
+      b.stop(nodes, a, i);
+    } else {
+      b.motion(nodes, a, i);
+    }
+    a = i;
+  }
+}
+
+// User frame: targets in user coordinates (the envelope was checked in the base frame).
+void to_user_frame(MotionPlan& plan, const RobotCell& robot) {
+  const Eigen::Isometry3d user_from_base = robot.base_from_user.inverse();
+  const Eigen::Quaterniond r(user_from_base.linear());
+  for (auto& s : plan.steps)
+    if (s.kind == PlanStep::Kind::move) {
+      s.move.position_mm = user_from_base * s.move.position_mm;
+      s.move.orientation = (r * s.move.orientation).normalized();
+    }
+}
+
+}  // namespace
+
 MotionPlan segment_trajectory(const Trajectory& tr, const RobotCell& robot,
                               const SegmentOptions& opt, SegmentReport& rep) {
   if (tr.sample_count() < 2)
@@ -339,64 +453,9 @@ MotionPlan segment_trajectory(const Trajectory& tr, const RobotCell& robot,
   plan.base_from_user = robot.base_from_user;
   plan.notes = tr.notes;
 
-  // Nodes per piece: TCP = marker pose * tool, in the base frame; envelope on every sample.
-  std::vector<std::vector<Node>> pieces;
-  double prev_t = -1e300;
-  for (const auto& piece : tr.pieces) {
-    if (piece.empty()) continue;
-    std::vector<Node> nodes;
-    nodes.reserve(piece.size());
-    for (const auto& s : piece) {
-      if (!s.position_mm.allFinite() || !s.orientation.coeffs().allFinite() ||
-          !std::isfinite(s.t_s))
-        throw std::runtime_error(
-            strf("the trajectory has a NaN or infinite sample at t = %.3f s", s.t_s));
-      if (s.t_s <= prev_t)
-        throw std::runtime_error(
-            strf("the trajectory's time does not increase at t = %.6f s (after "
-                 "%.6f s)",
-                 s.t_s, prev_t));
-      prev_t = s.t_s;
-      Node n;
-      n.t_s = s.t_s;
-      const Eigen::Quaterniond q = s.orientation.normalized();
-      n.p = s.position_mm + q * robot.marker_from_tcp.translation();
-      n.q = (q * Eigen::Quaterniond(robot.marker_from_tcp.linear())).normalized();
-      n.speed_mm_s = s.speed_mm_s;
-      check_envelope(robot, n.p, n.t_s, "trajectory sample", rep);
-      nodes.push_back(std::move(n));
-    }
-    pieces.push_back(std::move(nodes));
-  }
-  // Consistent quaternion signs along the whole path (writers convert to Euler / axis-angle).
-  {
-    Eigen::Quaterniond last = pieces.front().front().q;
-    for (auto& piece : pieces)
-      for (auto& n : piece) {
-        if (last.dot(n.q) < 0) n.q.coeffs() = -n.q.coeffs();
-        last = n.q;
-      }
-  }
-  // I/O events: to the piece whose time span holds them (an event in a long gap goes to the start
-  // of the next piece).
-  {
-    std::vector<std::vector<IoEvent>> per(pieces.size());
-    for (const auto& e : tr.io) {
-      size_t k = 0;
-      while (k + 1 < pieces.size() && e.t_s > pieces[k].back().t_s) ++k;
-      IoEvent ev = e;
-      if (ev.t_s < pieces[k].front().t_s) {
-        if (k > 0)
-          rep.warnings.push_back(
-              strf("I/O event '%s' at t = %.3f s falls in a tracking gap: it is "
-                   "done at the start of the next piece (t = %.3f s)",
-                   e.signal.c_str(), e.t_s, pieces[k].front().t_s));
-        ev.t_s = pieces[k].front().t_s;
-      }
-      per[k].push_back(ev);
-    }
-    for (size_t k = 0; k < pieces.size(); ++k) attach_io(pieces[k], per[k]);
-  }
+  std::vector<std::vector<Node>> pieces = tcp_nodes(tr, robot, rep);
+  continue_signs(pieces);
+  distribute_io(tr.io, pieces, rep);
 
   size_t total = 0;
   for (const auto& piece : pieces) total += piece.size();
@@ -405,44 +464,13 @@ MotionPlan segment_trajectory(const Trajectory& tr, const RobotCell& robot,
   b.approach(pieces.front().front());
   b.add_io(pieces.front().front());
   for (size_t k = 0; k < pieces.size(); ++k) {
-    auto& nodes = pieces[k];
     if (k > 0) {
       // A long gap: one straight move across it, timed by the gap (reported by the gap filler).
-      std::vector<Node> bridge{pieces[k - 1].back(), nodes.front()};
+      std::vector<Node> bridge{pieces[k - 1].back(), pieces[k].front()};
       bridge[0].io.clear();
       b.motion(bridge, 0, 1, true);
     }
-    // Stops: runs of intervals slower than v_stop lasting at least min_stop_s.
-    const size_t n = nodes.size();
-    std::vector<char> slow(n, 0);  // slow[i]: interval (i-1, i) is slow
-    for (size_t i = 1; i < n; ++i)
-      slow[i] = (nodes[i].p - nodes[i - 1].p).norm() <
-                opt.v_stop_mm_s * (nodes[i].t_s - nodes[i - 1].t_s);
-    std::vector<char> stopped(n, 0);  // stopped[i]: interval (i-1, i) belongs to a stop
-    for (size_t i = 1; i < n;) {
-      if (!slow[i]) {
-        ++i;
-        continue;
-      }
-      size_t j = i;
-      while (j + 1 < n && slow[j + 1]) ++j;
-      if (nodes[j].t_s - nodes[i - 1].t_s >= opt.min_stop_s)
-        for (size_t m = i; m <= j; ++m) stopped[m] = 1;
-      i = j + 1;
-    }
-    // Segments: cut at I/O nodes and where stopped[] changes.
-    size_t a = 0;
-    for (size_t i = 1; i < n; ++i) {
-      const bool cut = i + 1 == n || !nodes[i].io.empty() || stopped[i] != stopped[i + 1];
-      if (!cut) continue;
-      if (stopped[i]) {
-        // A stop: the robot holds at node a's position (the stop is still by definition).
-        b.stop(nodes, a, i);
-      } else {
-        b.motion(nodes, a, i);
-      }
-      a = i;
-    }
+    program_piece(b, pieces[k], opt);
   }
   if (rep.clipped_positions > 0)
     plan.notes.push_back(std::to_string(rep.clipped_positions) +
@@ -452,16 +480,7 @@ MotionPlan segment_trajectory(const Trajectory& tr, const RobotCell& robot,
                          " moves slowed to the TCP speed limit");
   if (rep.raised_speeds > 0)
     plan.notes.push_back(std::to_string(rep.raised_speeds) + " moves raised to the minimum speed");
-  // User frame: targets in user coordinates (the envelope was checked in the base frame).
-  if (robot.has_user_frame) {
-    const Eigen::Isometry3d user_from_base = robot.base_from_user.inverse();
-    const Eigen::Quaterniond r(user_from_base.linear());
-    for (auto& s : plan.steps)
-      if (s.kind == PlanStep::Kind::move) {
-        s.move.position_mm = user_from_base * s.move.position_mm;
-        s.move.orientation = (r * s.move.orientation).normalized();
-      }
-  }
+  if (robot.has_user_frame) to_user_frame(plan, robot);
   return plan;
 }
 

@@ -1,13 +1,14 @@
-#include "spray_path.hpp"
+#include "mimic/synthetic_spray_path/spray_path.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 namespace mimic::synthetic {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 // Minimum-jerk blend 0..1 (smooth start and stop).
 double min_jerk(double u) {
@@ -103,7 +104,7 @@ std::vector<MarkerPose> spray_poses(const SprayScenario& s) {
     const bool dropped = u01(rng) < s.dropout;
     bool occluded = false;
     for (double b : occ_begin) occluded |= p.t_s >= b && p.t_s < b + s.occlusion_s;
-    p.position_mm = tp.position_mm + e.cwiseProduct(s.noise_mm);
+    p.position_mm = tp.position_mm + e.cwiseProduct(s.noise_mm * s.noise_scale);
     const Eigen::Vector3d rv = r * (s.noise_deg * kPi / 180.0);
     p.orientation =
         (tp.orientation * Eigen::Quaterniond(Eigen::AngleAxisd(
