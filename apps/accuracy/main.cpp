@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "poses_csv_format.hpp"
+#include "mimic/trajectory_io.hpp"
 
 namespace {
 
@@ -70,8 +70,8 @@ int main(int argc, char** argv) {
       return usage();
   }
   try {
-    const auto truth = mimic::poses_csv::read_poses_csv(argv[1]);
-    const auto poses = mimic::poses_csv::read_poses_csv(argv[2]);
+    const auto truth = mimic::read_pose_csv(argv[1]);
+    const auto poses = mimic::read_pose_csv(argv[2]);
     std::map<int64_t, const mimic::MarkerPose*> by_frame;
     for (const auto& t : truth) by_frame[t.frame] = &t;
     Stats ax[6], E, theta;

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "mimic/csv_table.hpp"
+#include "mimic/text_format.hpp"
 
 namespace mimic {
 
@@ -30,7 +31,10 @@ std::vector<MarkerPose> parse_pose_csv(const std::string& text, const std::strin
     MarkerPose p;
     const std::string& st = f[c("status")];
     p.status = st == "ok" ? PoseStatus::ok : PoseStatus::lost;
-    if (st != "ok" && st != "lost") p.lost_reason = st;
+    if (st.rfind("lost: ", 0) == 0)
+      p.lost_reason = st.substr(6);
+    else if (st != "ok" && st != "lost")
+      p.lost_reason = st;
     p.frame = int64_t(number(f[c("frame")], where, ln, "frame"));
     p.t_s = number(f[c("t")], where, ln, "t");
     if (p.status == PoseStatus::ok) {
@@ -44,8 +48,8 @@ std::vector<MarkerPose> parse_pose_csv(const std::string& text, const std::strin
                                  std::to_string(q.norm()) + " is not 1");
       p.orientation = q.normalized();
     }
-    if (tab.col.count("leds_used") && !f[c("leds_used")].empty())
-      p.leds_used = int(number(f[c("leds_used")], where, ln, "leds_used"));
+    if (tab.col.count("leds") && !f[c("leds")].empty())
+      p.leds_used = int(number(f[c("leds")], where, ln, "leds"));
     if (tab.col.count("rms_px") && !f[c("rms_px")].empty())
       p.rms_px = number(f[c("rms_px")], where, ln, "rms_px");
     out.push_back(std::move(p));
@@ -77,12 +81,12 @@ std::vector<IoEvent> read_io_csv(const std::filesystem::path& file) {
 }
 
 namespace {
+// The columns frame..status; the status is appended as it is (any length).
 void append_row(std::string& s, int64_t frame, double t, const Eigen::Vector3d& p,
                 const Eigen::Quaterniond& q, const char* status) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "%lld,%.6f,%.4f,%.4f,%.4f,%.8f,%.8f,%.8f,%.8f,%s",
-                (long long)frame, t, p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z(), status);
-  s += buf;
+  s += strformat("%lld,%.6f,%.4f,%.4f,%.4f,%.8f,%.8f,%.8f,%.8f,", (long long)frame, t, p.x(), p.y(),
+                 p.z(), q.w(), q.x(), q.y(), q.z());
+  s += status;
 }
 }  // namespace
 
@@ -94,33 +98,36 @@ std::string format_trajectory_csv(const Trajectory& tr) {
   for (const auto& piece : tr.pieces)
     for (const auto& x : piece) {
       append_row(s, x.frame, x.t_s, x.position_mm, x.orientation, "ok");
-      char buf[64];
-      std::snprintf(buf, sizeof buf, ",,,%.4f,%s\n", x.speed_mm_s,
-                    x.source == SampleSource::tracked  ? "tracked"
-                    : x.source == SampleSource::filled ? "filled"
-                                                       : "smoothed");
-      s += buf;
+      s += strformat(",,,%.4f,%s\n", x.speed_mm_s,
+                     x.source == SampleSource::tracked  ? "tracked"
+                     : x.source == SampleSource::filled ? "filled"
+                                                        : "smoothed");
     }
   return s;
 }
 
+std::string format_pose_row(const MarkerPose& p) {
+  const bool ok = p.status == PoseStatus::ok;
+  const double nan = std::nan("");
+  const Eigen::Vector3d x = ok ? p.position_mm : Eigen::Vector3d::Constant(nan);
+  const Eigen::Quaterniond q = ok ? p.orientation : Eigen::Quaterniond(nan, nan, nan, nan);
+  std::string status = ok ? "ok" : p.lost_reason.empty() ? "lost" : "lost: " + p.lost_reason;
+  for (char& ch : status)
+    if (ch == ',' || ch == '\n' || ch == '\r') ch = ';';
+  std::string s;
+  append_row(s, p.frame, p.t_s, x, q, status.c_str());
+  return s + strformat(",%d,%.4f", p.leds_used, p.rms_px);
+}
+
 std::string format_pose_csv(const std::vector<MarkerPose>& poses) {
-  std::string s = "frame,t,x,y,z,qw,qx,qy,qz,status\n";
-  for (const auto& p : poses) {
-    append_row(s, p.frame, p.t_s, p.position_mm, p.orientation,
-               p.status == PoseStatus::ok ? "ok" : "lost");
-    s += '\n';
-  }
+  std::string s = std::string(kPoseCsvHeader) + "\n";
+  for (const auto& p : poses) s += format_pose_row(p) + "\n";
   return s;
 }
 
 std::string format_io_csv(const std::vector<IoEvent>& events) {
   std::string s = "t,signal,value\n";
-  for (const auto& e : events) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "%.6f,%s,%g\n", e.t_s, e.signal.c_str(), e.value);
-    s += buf;
-  }
+  for (const auto& e : events) s += strformat("%.6f,%s,%g\n", e.t_s, e.signal.c_str(), e.value);
   return s;
 }
 

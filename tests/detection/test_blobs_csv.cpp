@@ -3,7 +3,7 @@
 
 #include <sstream>
 
-#include "sinks/blobs_csv/blobs_csv.hpp"
+#include "mimic/blobs_csv/blobs_csv.hpp"
 
 using namespace mimic;
 

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <string>
 
-#include "sinks/poses_csv/poses_csv_format.hpp"
+#include "mimic/trajectory_io.hpp"
 
 namespace {
 
@@ -64,8 +64,8 @@ TEST(PoseCli, TrackFilesContractCommandOnRenderedImages) {
       " --set rig.calibration=" + (kSource / "pipelines/rigs/demonstrator.yaml").string() +
       " --set out.path=" + poses.string();
   ASSERT_EQ(run(cmd, &out), 0) << cmd << "\n" << out;
-  const auto truth = mimic::poses_csv::read_poses_csv((dir / "truth.csv").string());
-  const auto got = mimic::poses_csv::read_poses_csv(poses.string());
+  const auto truth = mimic::read_pose_csv(dir / "truth.csv");
+  const auto got = mimic::read_pose_csv(poses);
   ASSERT_EQ(got.size(), 12u);
   ASSERT_EQ(truth.size(), 12u);
   int ok = 0;
@@ -99,7 +99,7 @@ TEST(PoseCli, TrackSyntheticWritesPosesThesisPosesAndTruth) {
       " --set truth.path=" + (dir / "t.csv").string();
   ASSERT_EQ(run(cmd, &out), 0) << out;
   for (const char* f : {"p.csv", "pt.csv", "t.csv"})
-    EXPECT_EQ(mimic::poses_csv::read_poses_csv((dir / f).string()).size(), 10u) << f;
+    EXPECT_EQ(mimic::read_pose_csv(dir / f).size(), 10u) << f;
   fs::remove_all(dir);
 }
 

@@ -440,6 +440,36 @@ TEST(Segmenter, ToolAndUserFrame) {
 
 // --- the files ---
 
+// What the pose stage knows about a pose (LEDs used, residual, why it was lost) survives the
+// file: the writer's `leds` column is the one the reader takes.
+TEST(TrajectoryIo, PoseCsvKeepsLedCountResidualAndLostReason) {
+  std::vector<MarkerPose> poses(3);
+  for (size_t i = 0; i < poses.size(); ++i) {
+    poses[i].frame = int64_t(10 + i);
+    poses[i].t_s = 0.04 * double(i);
+    poses[i].position_mm = {100.0 + double(i), -20.5, 300.25};
+    poses[i].orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+    poses[i].leds_used = 5 + int(i);
+    poses[i].rms_px = 0.125 * double(i + 1);
+    poses[i].status = PoseStatus::ok;
+  }
+  poses[1].status = PoseStatus::lost;
+  poses[1].lost_reason = "only 2 LEDs, need 4";
+  const std::string text = format_pose_csv(poses);
+  EXPECT_EQ(text.substr(0, text.find('\n')), "frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px");
+  const auto back = parse_pose_csv(text, "mem.csv");
+  ASSERT_EQ(back.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(back[i].frame, poses[i].frame);
+    EXPECT_EQ(back[i].status, poses[i].status);
+    EXPECT_EQ(back[i].leds_used, 5 + int(i)) << "row " << i;
+    EXPECT_NEAR(back[i].rms_px, 0.125 * double(i + 1), 1e-12);
+  }
+  EXPECT_EQ(back[1].lost_reason, "only 2 LEDs; need 4");  // the comma would split the row
+  EXPECT_NEAR(back[2].position_mm.x(), 102.0, 1e-9);
+  EXPECT_NEAR(back[2].orientation.angularDistance(poses[2].orientation), 0.0, 1e-7);
+}
+
 TEST(TrajectoryIo, PoseCsvRoundTripAndErrors) {
   const auto poses = line_poses(4);
   const auto back = parse_pose_csv(format_pose_csv(poses), "mem.csv");
@@ -448,12 +478,13 @@ TEST(TrajectoryIo, PoseCsvRoundTripAndErrors) {
   EXPECT_NEAR(back[3].t_s, poses[3].t_s, 1e-6);
   // Extra columns are ignored; `lost` rows may have empty numbers.
   const auto extra = parse_pose_csv(
-      "frame,t,x,y,z,qw,qx,qy,qz,status,leds_used,rms_px\n0,0,1,2,3,1,0,0,0,ok,6,0.2\n1,0.04,,,,,,,"
-      ",lost,,\n",
+      "frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,note\n0,0,1,2,3,1,0,0,0,ok,6,0.2,a\n1,0.04,,,"
+      ",,,,,lost,,,b\n",
       "x.csv");
   ASSERT_EQ(extra.size(), 2u);
   EXPECT_EQ(extra[1].status, PoseStatus::lost);
   EXPECT_EQ(extra[0].leds_used, 6);
+  EXPECT_DOUBLE_EQ(extra[0].rms_px, 0.2);
   auto err = [](const std::string& text) {
     try {
       parse_pose_csv(text, "bad.csv");

@@ -1,7 +1,7 @@
 // Helpers shared by the robot-language writers (plugins/writers/*): number formatting that does
 // not depend on the C locale, identifier rules, plan checks, blending limits and splitting a plan
-// into parts that fit a controller's program size limit (thesis §4.4.3; the format limits are in
-// ../shared/reference/anchors-robot-languages.md).
+// into parts that fit a controller's program size limit (thesis §4.4.3; each writer's header
+// states its format's limits).
 #pragma once
 
 #include <cstddef>

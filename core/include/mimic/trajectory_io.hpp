@@ -1,9 +1,12 @@
-// Trajectory and I/O files (issue 5 point 1, point 10). One format for everyone who reads or
-// writes them: the `pose_csv` / `io_csv` sources, the `trajectory_csv` sink, and the
-// `program_files` sink when it writes DIR/filtered.csv.
+// Trajectory and I/O files. One format for everyone who reads or writes them: the `pose_csv` /
+// `io_csv` sources, the `poses_csv` and `trajectory_csv` sinks, the `program_files` sink when it
+// writes DIR/filtered.csv, and mimic-accuracy.
 //
 // Pose CSV: a header line, then one pose per line. Columns are found by name, extra columns are
-// ignored:   frame,t,x,y,z,qw,qx,qy,qz,status,...     (t in s, x/y/z in mm, status ok|lost)
+// ignored:   frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px   (t in s, x/y/z in mm)
+//   status is `ok`, `lost` or `lost: <reason>` (commas in the reason become semicolons); a lost
+//   row written by mimic has nan position and orientation; leds (LEDs used) and rms_px (the
+//   reprojection residual) are optional when reading.
 // Trajectory CSV (written; also DIR/filtered.csv): the pose CSV's columns plus the speed,
 //   frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s,source
 //   status is `ok` for every written sample, leds and rms_px are empty, `source` is
@@ -28,9 +31,13 @@ std::vector<MarkerPose> parse_pose_csv(const std::string& text, const std::strin
 std::vector<IoEvent> read_io_csv(const std::filesystem::path& file);
 std::vector<IoEvent> parse_io_csv(const std::string& text, const std::string& where);
 
+inline constexpr const char* kPoseCsvHeader = "frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px";
+
 // Every piece in order; pieces are separated by nothing (a reader sees the time jump).
 std::string format_trajectory_csv(const Trajectory& trajectory);
+// kPoseCsvHeader and one row per pose; a row is format_pose_row without its newline.
 std::string format_pose_csv(const std::vector<MarkerPose>& poses);
+std::string format_pose_row(const MarkerPose& pose);
 std::string format_io_csv(const std::vector<IoEvent>& events);
 // Writes `text` to `file` byte for byte, creating the parent folder; throws naming the folder or
 // file and the system's reason on failure.

@@ -2,24 +2,28 @@
 // readable back with image_files (paths: [<dir>/cam0/*.png, <dir>/cam1/*.png]).
 #include <cstdio>
 #include <filesystem>
+#include <mimic/image_writer/png_writer.hpp>
 #include <mimic/packets/frames.hpp>
 #include <mimic/plugin.hpp>
 
-#include "png_writer.hpp"
-
 namespace {
+
+struct ImageWriterOptions {
+  std::string dir;
+  std::string prefix = "cam";
+};
 
 class ImageWriter : public mimic::Stage {
  public:
+  using Options = ImageWriterOptions;
   static void declare(mimic::StageSpec& s) {
     s.name("image_writer")
         .doc("writes per-camera PNG sequences: <dir>/cam<i>/<frame, 6 digits>.png");
     s.input<mimic::FrameSet>("frames");
-    s.required("dir", mimic::ParamType::path).doc("output folder (created)");
-    s.string("prefix", "cam").doc("camera folder prefix");
+    s.bind_path("dir", &Options::dir).required().doc("output folder (created)");
+    s.bind("prefix", &Options::prefix).doc("camera folder prefix");
   }
-  explicit ImageWriter(const mimic::StageContext& ctx)
-      : dir_(ctx.params.string("dir")), prefix_(ctx.params.string("prefix")) {
+  ImageWriter(const mimic::StageContext&, const Options& o) : dir_(o.dir), prefix_(o.prefix) {
     std::error_code ec;
     std::filesystem::create_directories(dir_, ec);
     if (ec)
@@ -57,6 +61,6 @@ class ImageWriter : public mimic::Stage {
 
 }  // namespace
 
-MIMIC_PLUGIN("image_writer", "per-camera PNG sequence writer (issue 3)") {
+MIMIC_PLUGIN("image_writer", "per-camera PNG sequence writer") {
   registrar.add_stage<ImageWriter>();
 }

@@ -1,2 +1,1 @@
-mimic_add_algo_library(poses_csv_algo SOURCES poses_csv_format.cpp)
-mimic_add_plugin(poses_csv SOURCES plugin.cpp LIBRARIES poses_csv_algo)
+mimic_add_plugin(poses_csv SOURCES plugin.cpp)

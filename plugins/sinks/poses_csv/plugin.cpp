@@ -1,38 +1,37 @@
-// poses_csv: marker poses -> CSV (issue 4, point 5).
-#include <fstream>
+// poses_csv: marker poses -> the pose CSV of mimic/trajectory_io.hpp, one row per pose as it
+// arrives, written under <path>.part and renamed to <path> at the end of the stream (a reader
+// never sees half a file).
 #include <mimic/packets/pose.hpp>
+#include <mimic/part_file.hpp>
 #include <mimic/plugin.hpp>
+#include <mimic/trajectory_io.hpp>
 #include <stdexcept>
-
-#include "poses_csv_format.hpp"
 
 namespace {
 
+struct PosesCsvOptions {
+  std::string path;
+};
+
 class PosesCsv : public mimic::Stage {
  public:
+  using Options = PosesCsvOptions;
   static void declare(mimic::StageSpec& s) {
-    s.name("poses_csv")
-        .doc("writes marker poses as CSV: " + std::string(mimic::poses_csv::kHeader));
+    s.name("poses_csv").doc("writes marker poses as CSV: " + std::string(mimic::kPoseCsvHeader));
     s.input<mimic::MarkerPose>("pose");
-    s.required("path", mimic::ParamType::path).doc("output CSV file (mm, s)");
+    s.bind_path("path", &Options::path).required().doc("output CSV file (mm, s)");
   }
-  explicit PosesCsv(const mimic::StageContext& ctx)
-      : path_(ctx.params.string("path")), out_(path_) {
-    if (!out_) throw std::runtime_error("poses_csv: cannot write " + path_);
-    out_ << mimic::poses_csv::kHeader << '\n';
+  PosesCsv(const mimic::StageContext&, const Options& o) : out_(o.path, "poses_csv") {
+    out_.stream() << mimic::kPoseCsvHeader << '\n';
   }
   void process(const mimic::Input& in, mimic::Emitter&) override {
-    out_ << mimic::poses_csv::format_row(in.packet.get<mimic::MarkerPose>()) << '\n';
-    if (!out_) throw std::runtime_error("poses_csv: writing " + path_ + " failed");
+    out_.stream() << mimic::format_pose_row(in.packet.get<mimic::MarkerPose>()) << '\n';
+    out_.check();
   }
-  void finish(mimic::Emitter&) override {
-    out_.flush();
-    if (!out_) throw std::runtime_error("poses_csv: writing " + path_ + " failed");
-  }
+  void finish(mimic::Emitter&) override { out_.commit(); }
 
  private:
-  std::string path_;
-  std::ofstream out_;
+  mimic::PartFile out_;
 };
 
 }  // namespace

@@ -1,19 +1,23 @@
 // program_files: writes a RobotProgram's files into `dir`, and the filtered and raw trajectories
-// as dir/filtered.csv and dir/raw.csv when those optional inputs are connected (issue 5 points
-// 9-10), so that everything a run produces follows one `--set out.dir=DIR`.
+// as dir/filtered.csv and dir/raw.csv when those optional inputs are connected, so that
+// everything a run produces follows one `--set out.dir=DIR`.
 #include <cstdio>
 #include <mimic/packets/robot_program.hpp>
 #include <mimic/packets/trajectory.hpp>
 #include <mimic/plugin.hpp>
+#include <mimic/program_files/program_files.hpp>
 #include <mimic/program_text.hpp>
 #include <mimic/trajectory_io.hpp>
 
-#include "program_files.hpp"
-
 namespace {
+
+struct ProgramFilesOptions {
+  std::string dir = "out";
+};
 
 class ProgramFiles : public mimic::Stage {
  public:
+  using Options = ProgramFilesOptions;
   static void declare(mimic::StageSpec& s) {
     s.name("program_files")
         .doc(
@@ -22,9 +26,9 @@ class ProgramFiles : public mimic::Stage {
     s.input<mimic::RobotProgram>("program", "the program to write");
     s.optional_input<mimic::Trajectory>("trajectory", "written as <dir>/filtered.csv");
     s.optional_input<mimic::Trajectory>("raw", "written as <dir>/raw.csv");
-    s.path("dir", "out").doc("output folder, created when missing");
+    s.bind_path("dir", &Options::dir).doc("output folder, created when missing");
   }
-  explicit ProgramFiles(const mimic::StageContext& ctx) : dir_(ctx.params.string("dir")) {}
+  ProgramFiles(const mimic::StageContext&, const Options& o) : dir_(o.dir) {}
   void process(const mimic::Input& in, mimic::Emitter&) override {
     if (in.packet.holds<mimic::RobotProgram>()) {
       const auto& prog = in.packet.get<mimic::RobotProgram>();

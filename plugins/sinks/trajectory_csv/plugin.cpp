@@ -5,15 +5,20 @@
 
 namespace {
 
+struct TrajectoryCsvOptions {
+  std::string path;
+};
+
 class TrajectoryCsv : public mimic::Stage {
  public:
+  using Options = TrajectoryCsvOptions;
   static void declare(mimic::StageSpec& s) {
     s.name("trajectory_csv")
         .doc("writes a trajectory: frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s,source");
     s.input<mimic::Trajectory>("trajectory");
-    s.required("path", mimic::ParamType::path).doc("output file (its folder is created)");
+    s.bind_path("path", &Options::path).required().doc("output file (its folder is created)");
   }
-  explicit TrajectoryCsv(const mimic::StageContext& ctx) : path_(ctx.params.string("path")) {}
+  TrajectoryCsv(const mimic::StageContext&, const Options& o) : path_(o.path) {}
   void process(const mimic::Input& in, mimic::Emitter&) override {
     mimic::write_text_file(path_, mimic::format_trajectory_csv(in.packet.get<mimic::Trajectory>()));
   }

@@ -1,4 +1,4 @@
-#include "png_writer.hpp"
+#include "mimic/image_writer/png_writer.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

@@ -1,11 +1,10 @@
-#include "blobs_csv.hpp"
+#include "mimic/blobs_csv/blobs_csv.hpp"
 
-#include <cstdio>
+#include "mimic/text_format.hpp"
 
 namespace mimic::blobs_csv {
 
 void write_rows(std::ostream& out, const BlobSet& set, const std::vector<std::string>& names) {
-  char line[256];
   for (size_t c = 0; c < set.cameras.size(); ++c) {
     const auto& cam = set.cameras[c];
     if (!cam.ok) continue;
@@ -13,10 +12,8 @@ void write_rows(std::ostream& out, const BlobSet& set, const std::vector<std::st
       const char* colour = b.colour >= 0 && b.colour < static_cast<int>(names.size())
                                ? names[b.colour].c_str()
                                : "unknown";
-      std::snprintf(line, sizeof line, "%lld,%zu,%.4f,%.4f,%d,%.1f,%.2f,%s\n",
-                    static_cast<long long>(set.frame), c, b.u_px, b.v_px, b.area_px, b.intensity,
-                    b.hue_deg, colour);
-      out << line;
+      out << strformat("%lld,%zu,%.4f,%.4f,%d,%.1f,%.2f,%s\n", static_cast<long long>(set.frame), c,
+                       b.u_px, b.v_px, b.area_px, b.intensity, b.hue_deg, colour);
     }
   }
 }

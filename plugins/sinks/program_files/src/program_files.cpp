@@ -1,4 +1,4 @@
-#include "program_files.hpp"
+#include "mimic/program_files/program_files.hpp"
 
 #include <stdexcept>
 

@@ -1,4 +1,4 @@
-// Blob table as CSV (issue 3 point 7): frame,camera,u,v,area,intensity,hue_deg,colour.
+// Blob table as CSV: frame,camera,u,v,area,intensity,hue_deg,colour.
 #pragma once
 
 #include <ostream>

@@ -1,5 +1,4 @@
-// Writes a robot program's files into a folder, and optionally the filtered trajectory as
-// DIR/filtered.csv (issue 5 points 9-10).
+// Writes a robot program's files into a folder.
 #pragma once
 
 #include <filesystem>
