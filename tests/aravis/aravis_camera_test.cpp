@@ -176,20 +176,26 @@ TEST(AravisCamera, NoTriggerGivesLostFramesThenAClearError) {
 }
 
 TEST(AravisCamera, StopRequestEndsALongWait) {
-  // timeout_s 30 and no trigger: only the stop request can end the wait.
+  // The simulator fires every 2 s (0.5 Hz, aligned to the clock), and timeout_s is 30. The first
+  // produce() waits for a frame and returns it; the stop comes 50 ms later, while the next frame
+  // is still ~2 s away, so only the stop can end the second wait: it must return false without a
+  // frame set. (A faster line could end the wait itself; a slower one makes the simulator's
+  // stream thread take a whole period to shut down.)
   StageHarness h("aravis_camera",
                  "{cameras: [Fake_1], trigger: hardware, trigger_source: Line0, "
                  "fake_trigger_hz: 0.5, width: 64, height: 64, timeout_s: 30, "
                  "max_consecutive_lost: 0}");
-  h.produce();  // opens the camera (and may catch a frame on the 2 s line)
+  ASSERT_TRUE(h.produce());
+  ASSERT_EQ(h.packets("frames").size(), 1u);
+  ASSERT_TRUE(h.outputs<mimic::FrameSet>("frames")[0].cameras[0].ok);
   std::thread stopper([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
     h.request_stop();
   });
-  bool more = true;
-  for (int i = 0; i < 5 && more; ++i) more = h.produce();
+  const bool more = h.produce();
   stopper.join();
   EXPECT_FALSE(more);
+  EXPECT_EQ(h.packets("frames").size(), 1u) << "a frame, not the stop, ended the wait";
 }
 
 TEST(AravisCamera, MissingCameraIsNamed) {

@@ -1,6 +1,6 @@
 // frame_sync: pixel-format codes, checked buffer copies, clock mapping and timestamp grouping,
 // on plain data with known truth.
-#include "sources/aravis_camera/frame_sync.hpp"
+#include "mimic/aravis_camera/frame_sync.hpp"
 
 #include <arv.h>
 #include <gtest/gtest.h>

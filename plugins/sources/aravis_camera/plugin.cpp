@@ -1,7 +1,8 @@
 // aravis_camera: synchronised frames from real GigE Vision / USB3 Vision cameras through Aravis
 // 0.8 (thesis §3.3.4 and §5.1: two 1024x768 colour cameras at 25 fps, ~3 ms exposure, triggered
-// together by the synchronisation device). A thin adapter from parameters onto Aravis; the
-// grouping of frames into FrameSets and the buffer checks live in frame_sync.hpp.
+// together by the synchronisation device). The Aravis side: opening and configuring the cameras,
+// triggering and waiting; the grouping of frames into FrameSets and the buffer checks, on plain
+// data, live in mimic/aravis_camera/frame_sync.hpp.
 //
 // Rules a user can rely on:
 //  - Every Aravis wait has a timeout, sliced into short waits that watch the run's stop request,
@@ -24,15 +25,16 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <mimic/aravis_camera/frame_sync.hpp>
 #include <mimic/packets/frames.hpp>
 #include <mimic/plugin.hpp>
+#include <mimic/text_format.hpp>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
-
-#include "frame_sync.hpp"
 
 namespace {
 
@@ -46,10 +48,9 @@ constexpr auto kWaitSlice = std::chrono::milliseconds(20);
 
 bool is_fake_id(const std::string& id) { return id.rfind(kFakePrefix, 0) == 0; }
 
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s.empty() ? "none" : s;
+// "a, b, c", or "none" for an empty list (device and feature lists in messages).
+std::string list_or_none(const std::vector<std::string>& v) {
+  return v.empty() ? "none" : mimic::join(v);
 }
 
 // `dup` is one of Aravis's arv_camera_dup_available_* calls (n written, then the array read:
@@ -130,77 +131,105 @@ struct Camera {
   }
 };
 
+struct AravisCameraOptions {
+  std::vector<std::string> cameras;
+  int camera_count = 2;
+  bool fake = false;
+  std::optional<double> fake_trigger_hz;
+  int width = 0, height = 0;
+  double exposure_s = 0.003;
+  std::optional<double> gain_db;
+  double fps = 25.0;
+  std::string trigger = "hardware";
+  std::string trigger_source = "Line1";
+  std::string pixel_format = "bayer_rggb8";
+  double timeout_s = 1.0;
+  int64_t max_frames = 0;
+  double sync_tolerance_s = 0.01;
+  int64_t max_consecutive_lost = 10;
+  int64_t buffer_count = 16;
+};
+
 class AravisCamera : public mimic::Source {
  public:
+  using Options = AravisCameraOptions;
   static void declare(mimic::StageSpec& s) {
     s.name("aravis_camera")
         .doc(
             "synchronised frames from GigE Vision / USB3 Vision cameras through Aravis 0.8 "
             "(thesis §3.3.4, §5.1)");
     s.output<mimic::FrameSet>("frames", "one CameraFrame per camera; lost frames keep their slot");
-    s.strings("cameras", {})
+    s.bind("cameras", &Options::cameras)
         .doc("Aravis device ids, in calibration order (empty: the first camera_count found)");
-    s.integer("camera_count", 2).range(1, 32).doc("cameras to open when `cameras` is empty");
-    s.boolean("fake", false)
+    s.bind("camera_count", &Options::camera_count)
+        .range(1, 32)
+        .doc("cameras to open when `cameras` is empty");
+    s.bind("fake", &Options::fake)
         .doc(
             "test/demo aid: with `cameras` empty, open camera_count Aravis simulated cameras "
             "(Fake_1); ids starting with 'Fake' enable the simulator too");
-    s.optional("fake_trigger_hz", mimic::ParamType::real)
+    s.bind("fake_trigger_hz", &Options::fake_trigger_hz)
         .unit("1/s")
         .doc(
             "test/demo aid: rate of a simulated camera's trigger line (default: fps); Aravis "
             "0.8's simulator ignores software trigger commands and fires at this rate instead");
-    s.integer("width", 0).range(0, 100000).unit("px").doc("image width (0: the camera's current)");
-    s.integer("height", 0)
+    s.bind("width", &Options::width)
+        .range(0, 100000)
+        .unit("px")
+        .doc("image width (0: the camera's current)");
+    s.bind("height", &Options::height)
         .range(0, 100000)
         .unit("px")
         .doc("image height (0: the camera's current)");
-    s.real("exposure_s", 0.003)
+    s.bind("exposure_s", &Options::exposure_s)
         .range(1e-6, 10.0)
         .unit("s")
         .doc("exposure time; short so that the LEDs do not smear (thesis §5.1: ~3 ms)");
-    s.optional("gain_db", mimic::ParamType::real).unit("dB").doc("analogue gain (unset: leave)");
-    s.real("fps", 25.0)
+    s.bind("gain_db", &Options::gain_db).unit("dB").doc("analogue gain (unset: leave)");
+    s.bind("fps", &Options::fps)
         .range(0.1, 1000.0)
         .unit("1/s")
         .doc(
             "frame rate: the free-run rate, the software trigger rate, or the expected hardware "
             "trigger rate (frame indices are trigger counts at this rate)");
-    s.choice("trigger", "hardware", {"hardware", "software", "free_run"})
+    s.bind_choice("trigger", &Options::trigger, {"hardware", "software", "free_run"})
         .doc(
             "hardware: the synchronisation device triggers every camera on trigger_source; "
             "software: this stage triggers every camera each frame; free_run: unsynchronised");
-    s.string("trigger_source", "Line1").doc("hardware trigger input line (GenICam TriggerSource)");
-    s.choice("pixel_format", "bayer_rggb8", {"bayer_rggb8", "mono8", "rgb8"})
+    s.bind("trigger_source", &Options::trigger_source)
+        .doc("hardware trigger input line (GenICam TriggerSource)");
+    s.bind_choice("pixel_format", &Options::pixel_format, {"bayer_rggb8", "mono8", "rgb8"})
         .doc("camera pixel format: BayerRG8, Mono8 or RGB8");
-    s.real("timeout_s", 1.0).range(0.001, 60.0).unit("s").doc("longest wait for one frame");
-    s.integer("max_frames", 0)
+    s.bind("timeout_s", &Options::timeout_s)
+        .range(0.001, 60.0)
+        .unit("s")
+        .doc("longest wait for one frame");
+    s.bind("max_frames", &Options::max_frames)
         .at_least(0)
         .doc("stop after this many frame sets (0: until stopped)");
-    s.real("sync_tolerance_s", 0.01)
+    s.bind("sync_tolerance_s", &Options::sync_tolerance_s)
         .range(0.0, 1.0)
         .unit("s")
         .doc(
             "frames of different cameras within this of each other belong to one trigger; must "
             "be below half the frame period");
-    s.integer("max_consecutive_lost", 10)
+    s.bind("max_consecutive_lost", &Options::max_consecutive_lost)
         .at_least(0)
         .doc("a camera losing this many frames in a row stops the run with an error (0: never)");
-    s.integer("buffer_count", 16).range(2, 1000).doc("stream buffers per camera");
+    s.bind("buffer_count", &Options::buffer_count).range(2, 1000).doc("stream buffers per camera");
   }
 
-  explicit AravisCamera(const mimic::StageContext& ctx)
+  AravisCamera(const mimic::StageContext& ctx, const Options& o)
       : stop_(ctx.stop_requested),
-        format_(mimic::aravis::pixel_format_from_param(ctx.params.string("pixel_format"))),
-        fps_(ctx.params.real("fps")),
-        timeout_s_(ctx.params.real("timeout_s")),
-        tolerance_s_(ctx.params.real("sync_tolerance_s")),
-        max_frames_(ctx.params.integer("max_frames")),
-        max_consecutive_lost_(ctx.params.integer("max_consecutive_lost")),
-        trigger_(ctx.params.string("trigger")),
-        trigger_source_(ctx.params.string("trigger_source")),
-        buffer_count_(ctx.params.integer("buffer_count")) {
-    const auto& p = ctx.params;
+        format_(mimic::aravis::pixel_format_from_param(o.pixel_format)),
+        fps_(o.fps),
+        timeout_s_(o.timeout_s),
+        tolerance_s_(o.sync_tolerance_s),
+        max_frames_(o.max_frames),
+        max_consecutive_lost_(o.max_consecutive_lost),
+        trigger_(o.trigger),
+        trigger_source_(o.trigger_source),
+        buffer_count_(o.buffer_count) {
     if (tolerance_s_ >= 0.5 / fps_) {
       std::ostringstream s;
       s << "aravis_camera: sync_tolerance_s " << tolerance_s_ << " s must be below half the frame "
@@ -208,10 +237,10 @@ class AravisCamera : public mimic::Source {
         << "triggers could be grouped together";
       throw std::runtime_error(s.str());
     }
-    std::vector<std::string> ids = p.strings("cameras");
-    const bool fake = p.boolean("fake");
+    std::vector<std::string> ids = o.cameras;
+    const bool fake = o.fake;
     if (fake || std::any_of(ids.begin(), ids.end(), is_fake_id)) arv_enable_interface("Fake");
-    const auto count = static_cast<size_t>(p.integer("camera_count"));
+    const auto count = static_cast<size_t>(o.camera_count);
     if (ids.empty()) {
       if (fake) {
         // Every opening of Fake_1 is an independent simulated camera.
@@ -228,13 +257,13 @@ class AravisCamera : public mimic::Source {
         if (seen.size() < count)
           throw std::runtime_error("aravis_camera: camera_count is " + std::to_string(count) +
                                    " but Aravis sees only " + std::to_string(seen.size()) +
-                                   " camera(s): " + join(seen));
+                                   " camera(s): " + list_or_none(seen));
         ids.assign(seen.begin(), seen.begin() + static_cast<long>(count));
       }
     }
     for (size_t i = 0; i < ids.size(); ++i) {
       cams_.push_back(std::make_unique<Camera>());
-      open(*cams_.back(), ids[i], static_cast<int>(i), p);
+      open(*cams_.back(), ids[i], static_cast<int>(i), o);
     }
     grouper_ = std::make_unique<FrameGrouper>(static_cast<int>(cams_.size()), tolerance_s_);
     consecutive_lost_.assign(cams_.size(), 0);
@@ -268,7 +297,7 @@ class AravisCamera : public mimic::Source {
  private:
   bool stopping() const { return stop_ && stop_->load(); }
 
-  void open(Camera& c, const std::string& id, int index, const mimic::Params& p) {
+  void open(Camera& c, const std::string& id, int index, const Options& o) {
     c.id = id;
     c.index = index;
     GError* e = nullptr;
@@ -278,11 +307,29 @@ class AravisCamera : public mimic::Source {
       g_clear_error(&e);
       std::vector<std::string> seen = visible_devices();
       throw std::runtime_error("aravis_camera: camera '" + id + "' not found (" + why +
-                               "); Aravis sees: " + join(seen));
+                               "); Aravis sees: " + list_or_none(seen));
     }
-    // Region: offsets 0 keep the Bayer phase RGGB of the full sensor.
-    const auto want_w = static_cast<int>(p.integer("width"));
-    const auto want_h = static_cast<int>(p.integer("height"));
+    set_region(c, o.width, o.height);
+    set_pixel_format(c);
+    set_exposure_and_gain(c, o);
+    configure_trigger(c, o);
+    arv_camera_set_acquisition_mode(c.camera, ARV_ACQUISITION_MODE_CONTINUOUS, &e);
+    c.check(e, "cannot set continuous acquisition");
+
+    const guint payload = arv_camera_get_payload(c.camera, &e);
+    c.check(e, "cannot read the payload size");
+    c.stream = arv_camera_create_stream(c.camera, nullptr, nullptr, &e);
+    if (!c.stream) {
+      if (!e) throw std::runtime_error(c.name() + ": cannot open a stream");
+      c.check(e, "cannot open a stream");
+    }
+    for (int64_t i = 0; i < o.buffer_count; ++i)
+      arv_stream_push_buffer(c.stream, arv_buffer_new_allocate(payload));
+  }
+
+  // Region: offsets 0 keep the Bayer phase RGGB of the full sensor; 0 keeps the current size.
+  void set_region(Camera& c, int want_w, int want_h) {
+    GError* e = nullptr;
     gint x = 0, y = 0, w = 0, h = 0;
     arv_camera_get_region(c.camera, &x, &y, &w, &h, &e);
     c.check(e, "cannot read the image region");
@@ -298,8 +345,11 @@ class AravisCamera : public mimic::Source {
     }
     c.width = w;
     c.height = h;
+  }
 
-    // Pixel format.
+  // The pixel format of the `pixel_format` choice, if the camera offers it.
+  void set_pixel_format(Camera& c) {
+    GError* e = nullptr;
     const auto& info = mimic::aravis::pixel_format_info(format_);
     guint n = 0;
     std::vector<std::string> formats = dup_strings([&](guint* count) {
@@ -313,11 +363,15 @@ class AravisCamera : public mimic::Source {
     c.check(e, "cannot list pixel formats");
     if (!offered)
       throw std::runtime_error(c.name() + " has no " + info.genicam_name +
-                               " pixel format (it offers " + join(formats) + ")");
+                               " pixel format (it offers " + list_or_none(formats) + ")");
     arv_camera_set_pixel_format(c.camera, static_cast<ArvPixelFormat>(info.pfnc), &e);
     c.check(e, std::string("cannot set pixel format ") + info.genicam_name);
+  }
 
-    // Exposure (thesis §5.1: short, so that the moving LEDs stay compact spots).
+  // Exposure (thesis §5.1: short, so that the moving LEDs stay compact spots) and, when given,
+  // the gain; automatic exposure and gain are switched off.
+  void set_exposure_and_gain(Camera& c, const Options& o) {
+    GError* e = nullptr;
     if (!arv_camera_is_exposure_time_available(c.camera, &e) || e) {
       g_clear_error(&e);
       throw std::runtime_error(c.name() +
@@ -329,10 +383,10 @@ class AravisCamera : public mimic::Source {
     g_clear_error(&e);
     if (exposure_auto) arv_camera_set_exposure_time_auto(c.camera, ARV_AUTO_OFF, &e);
     c.check(e, "cannot switch off automatic exposure");
-    set_bounded(c, "exposure time", p.real("exposure_s") * 1e6, 1e-6, "s",
+    set_bounded(c, "exposure time", o.exposure_s * 1e6, 1e-6, "s",
                 arv_camera_get_exposure_time_bounds, arv_camera_set_exposure_time);
 
-    if (p.has("gain_db")) {
+    if (o.gain_db) {
       if (!arv_camera_is_gain_available(c.camera, &e) || e) {
         g_clear_error(&e);
         throw std::runtime_error(c.name() + " has no gain feature (Gain), which gain_db needs");
@@ -341,23 +395,9 @@ class AravisCamera : public mimic::Source {
       g_clear_error(&e);
       if (gain_auto) arv_camera_set_gain_auto(c.camera, ARV_AUTO_OFF, &e);
       c.check(e, "cannot switch off automatic gain");
-      set_bounded(c, "gain", p.real("gain_db"), 1.0, "dB", arv_camera_get_gain_bounds,
+      set_bounded(c, "gain", *o.gain_db, 1.0, "dB", arv_camera_get_gain_bounds,
                   arv_camera_set_gain);
     }
-
-    configure_trigger(c, p);
-    arv_camera_set_acquisition_mode(c.camera, ARV_ACQUISITION_MODE_CONTINUOUS, &e);
-    c.check(e, "cannot set continuous acquisition");
-
-    const guint payload = arv_camera_get_payload(c.camera, &e);
-    c.check(e, "cannot read the payload size");
-    c.stream = arv_camera_create_stream(c.camera, nullptr, nullptr, &e);
-    if (!c.stream) {
-      if (!e) throw std::runtime_error(c.name() + ": cannot open a stream");
-      c.check(e, "cannot open a stream");
-    }
-    for (int64_t i = 0; i < p.integer("buffer_count"); ++i)
-      arv_stream_push_buffer(c.stream, arv_buffer_new_allocate(payload));
   }
 
   // Sets a float feature after checking it against the camera's bounds; `scale` converts the
@@ -379,7 +419,7 @@ class AravisCamera : public mimic::Source {
     c.check(e, "cannot set the " + what);
   }
 
-  void configure_trigger(Camera& c, const mimic::Params& p) {
+  void configure_trigger(Camera& c, const Options& o) {
     GError* e = nullptr;
     ArvFakeCamera* fake = nullptr;
     ArvDevice* device = arv_camera_get_device(c.camera);
@@ -415,7 +455,7 @@ class AravisCamera : public mimic::Source {
     const std::string source = trigger_ == "software" ? "Software" : trigger_source_;
     if (std::find(sources.begin(), sources.end(), source) == sources.end())
       throw std::runtime_error(c.name() + " has no trigger source '" + source + "' (it offers " +
-                               join(sources) + ")");
+                               list_or_none(sources) + ")");
     if (trigger_ == "software" && !arv_camera_is_software_trigger_supported(c.camera, &e)) {
       g_clear_error(&e);
       throw std::runtime_error(c.name() + " has no software trigger (TriggerSoftware)");
@@ -427,7 +467,7 @@ class AravisCamera : public mimic::Source {
       // the wall clock (so several simulators fire together, like cameras on one sync line),
       // and ignores software trigger commands. Its stream thread sleeps a whole period, so
       // releasing the stream at the end waits up to one period.
-      const double hz = p.has("fake_trigger_hz") ? p.real("fake_trigger_hz") : fps_;
+      const double hz = o.fake_trigger_hz.value_or(fps_);
       if (!(hz > 0.0)) throw std::runtime_error("aravis_camera: fake_trigger_hz must be > 0");
       arv_fake_camera_set_trigger_frequency(fake, hz);
     }

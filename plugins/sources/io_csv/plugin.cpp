@@ -1,17 +1,22 @@
-// `io_csv`: a recorded I/O CSV (t,signal,value) as an I/O event stream (issue 5 point 1).
+// `io_csv`: a recorded I/O CSV (t,signal,value) as an I/O event stream.
 #include <mimic/plugin.hpp>
 #include <mimic/trajectory_io.hpp>
 
 namespace {
 
+struct IoCsvOptions {
+  std::string path;
+};
+
 class IoCsv : public mimic::Source {
  public:
+  using Options = IoCsvOptions;
   static void declare(mimic::StageSpec& s) {
     s.name("io_csv").doc("reads an I/O CSV: t,signal,value (s, name, 0/1 for digital signals)");
     s.output<mimic::IoEvent>("events");
-    s.required("path", mimic::ParamType::path).doc("the I/O CSV file");
+    s.bind_path("path", &Options::path).required().doc("the I/O CSV file");
   }
-  explicit IoCsv(const mimic::StageContext& ctx) : path_(ctx.params.string("path")) {}
+  IoCsv(const mimic::StageContext&, const Options& o) : path_(o.path) {}
   bool produce(mimic::Emitter& out) override {
     if (!loaded_) {
       events_ = mimic::read_io_csv(path_);

@@ -1,18 +1,23 @@
-// `pose_csv`: a recorded pose CSV (frame,t,x,y,z,qw,qx,qy,qz,status,...) as a pose stream
-// (issue 5 point 1). The file is read and checked completely before the first pose is emitted.
+// `pose_csv`: a recorded pose CSV (frame,t,x,y,z,qw,qx,qy,qz,status,...) as a pose stream. The
+// file is read and checked completely before the first pose is emitted.
 #include <mimic/plugin.hpp>
 #include <mimic/trajectory_io.hpp>
 
 namespace {
 
+struct PoseCsvOptions {
+  std::string path;
+};
+
 class PoseCsv : public mimic::Source {
  public:
+  using Options = PoseCsvOptions;
   static void declare(mimic::StageSpec& s) {
     s.name("pose_csv").doc("reads a pose CSV: frame,t,x,y,z,qw,qx,qy,qz,status,... (mm, s)");
     s.output<mimic::MarkerPose>("poses");
-    s.required("path", mimic::ParamType::path).doc("the pose CSV file");
+    s.bind_path("path", &Options::path).required().doc("the pose CSV file");
   }
-  explicit PoseCsv(const mimic::StageContext& ctx) : path_(ctx.params.string("path")) {}
+  PoseCsv(const mimic::StageContext&, const Options& o) : path_(o.path) {}
   bool produce(mimic::Emitter& out) override {
     if (!loaded_) {
       poses_ = mimic::read_pose_csv(path_);

@@ -1,4 +1,4 @@
-#include "frame_sync.hpp"
+#include "mimic/aravis_camera/frame_sync.hpp"
 
 #include <algorithm>
 #include <cmath>
