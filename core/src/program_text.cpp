@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <cmath>
+#include <ctime>
 #include <stdexcept>
 
 #include "mimic/geometry/rotation.hpp"
@@ -155,6 +157,29 @@ std::string join_lines(const std::vector<std::string>& lines, const char* eol) {
     s += eol;
   }
   return s;
+}
+
+double programmed_speed(const MotionPlan& plan, size_t step, const std::string& writer,
+                        double per_mm_s, double limit_mm_s, size_t& raised) {
+  const double speed_mm_s = plan.steps[step].move.speed_mm_s;
+  double v = std::round(speed_mm_s * per_mm_s) / per_mm_s;
+  if (v < 1.0 / per_mm_s) {
+    v = 1.0 / per_mm_s;
+    ++raised;
+  }
+  if (v > limit_mm_s + 0.5 / per_mm_s)
+    throw std::runtime_error(writer + ": step " + std::to_string(step) + ": speed " +
+                             format_fixed(speed_mm_s, 1) + " mm/s exceeds the robot's " +
+                             format_fixed(limit_mm_s, 1) + " mm/s");
+  return v;
+}
+
+std::string utc_now(const char* format) {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[64];
+  return std::strftime(buf, sizeof buf, format, &tm) ? std::string(buf) : std::string();
 }
 
 }  // namespace mimic

@@ -56,6 +56,16 @@ std::string describe_frame(const Eigen::Isometry3d& base_from_frame);
 // Number of decimal digits of n (>= 1).
 int decimal_digits(size_t n);
 
+// The speed a controller is given for move `step`: its speed rounded to steps of 1/per_mm_s mm/s
+// (ABB and MOTOMAN 10, i.e. 0.1 mm/s; KUKA 100; Fanuc 1) and raised to one step when it rounds
+// below (counted in `raised`). Throws naming the writer and the step when the rounded speed
+// exceeds `limit_mm_s` by more than half a step.
+double programmed_speed(const MotionPlan& plan, size_t step, const std::string& writer,
+                        double per_mm_s, double limit_mm_s, size_t& raised);
+
+// The current UTC time in strftime's `format`, for the dates controllers show in a header.
+std::string utc_now(const char* format);
+
 // The lines, each followed by `eol` ("\n", or "\r\n" for controllers that want CRLF).
 std::string join_lines(const std::vector<std::string>& lines, const char* eol);
 

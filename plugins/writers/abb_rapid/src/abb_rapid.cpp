@@ -24,9 +24,14 @@ std::string number_name(double v) {
 // "[x,y,z],[q1,q2,q3,q4]" of a RAPID pose (q1 = w, q1 >= 0).
 std::string pose_text(const Eigen::Vector3d& t, const Eigen::Quaterniond& rotation) {
   const Eigen::Vector4d q = abb_quaternion(rotation);
-  return "[" + format_fixed(t.x(), 3) + "," + format_fixed(t.y(), 3) + "," +
-         format_fixed(t.z(), 3) + "],[" + format_fixed(q[0], 8) + "," + format_fixed(q[1], 8) +
-         "," + format_fixed(q[2], 8) + "," + format_fixed(q[3], 8) + "]";
+  // Appended, not `"[" + format_fixed(...)`: GCC 12 warns falsely (-Wrestrict, bug 105651) on that.
+  std::string s = "[";
+  s += format_fixed(t.x(), 3) + "," + format_fixed(t.y(), 3) + "," + format_fixed(t.z(), 3);
+  s += "],[";
+  s += format_fixed(q[0], 8) + "," + format_fixed(q[1], 8) + "," + format_fixed(q[2], 8) + "," +
+       format_fixed(q[3], 8);
+  s += "]";
+  return s;
 }
 
 // The speed and zone data of every move: one declaration per distinct value, named after it.
@@ -59,15 +64,7 @@ MotionData motion_data(const MotionPlan& plan, const Options& o) {
   for (size_t i = 0; i < plan.steps.size(); ++i) {
     if (plan.steps[i].kind != PlanStep::Kind::move) continue;
     const auto& m = plan.steps[i].move;
-    double v = std::round(m.speed_mm_s * 10.0) / 10.0;
-    if (v < 0.1) {
-      v = 0.1;
-      ++d.raised;
-    }
-    if (v > plan.max_tcp_speed_mm_s + 0.05)
-      throw std::runtime_error(std::string(kWriter) + ": step " + std::to_string(i) + ": speed " +
-                               format_fixed(m.speed_mm_s, 1) + " mm/s exceeds the robot's " +
-                               format_fixed(plan.max_tcp_speed_mm_s, 1) + " mm/s");
+    const double v = programmed_speed(plan, i, kWriter, 10, plan.max_tcp_speed_mm_s, d.raised);
     d.speed[i] = "sd" + number_name(v);
     d.speed_decl[d.speed[i]] = speed_declaration(d.speed[i], v, o);
     double z = limited_blend_mm(plan, lengths, i, 0.5);

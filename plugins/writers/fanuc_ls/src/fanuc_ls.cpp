@@ -1,10 +1,8 @@
 #include "mimic/fanuc_ls/fanuc_ls.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <stdexcept>
 
 #include "mimic/geometry/rotation.hpp"
@@ -14,15 +12,6 @@ namespace mimic::fanuc {
 namespace {
 
 constexpr const char* kWriter = "fanuc_ls";
-
-std::string today() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[16];
-  std::strftime(buf, sizeof buf, "%y-%m-%d", &tm);
-  return buf;
-}
 
 std::string numbered(size_t n, const std::string& body) {
   char buf[32];
@@ -75,6 +64,7 @@ struct Counts {
 
 // What every step's text needs besides the step.
 struct Context {
+  const MotionPlan& plan;
   const Options& o;
   int uf;
   double vmax;
@@ -86,15 +76,8 @@ void append_step(const PlanStep& st, size_t i, const Context& ctx, std::vector<s
   const Options& o = ctx.o;
   if (st.kind == PlanStep::Kind::move) {
     const auto& m = st.move;
-    double v = std::round(m.speed_mm_s);  // TP takes whole mm/sec
-    if (v < 1) {
-      v = 1;
-      ++counts.raised;
-    }
-    if (v > ctx.vmax + 0.5)
-      throw std::runtime_error(std::string(kWriter) + ": step " + std::to_string(i) + ": speed " +
-                               format_fixed(m.speed_mm_s, 1) + " mm/s exceeds " +
-                               format_fixed(ctx.vmax, 0) + " mm/sec");
+    // TP takes whole mm/sec
+    const double v = programmed_speed(ctx.plan, i, kWriter, 1, ctx.vmax, counts.raised);
     std::string term = "FINE";
     if (m.blend_mm > 0) {
       double c = std::round(m.blend_mm * o.cnt_per_mm);
@@ -132,14 +115,14 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
     throw std::runtime_error(std::string(kWriter) + ": user frame must be 1-9 and tool 1-10");
   const size_t L = size_t(o.name_length);
   const std::string base = safe_identifier(o.name.empty() ? plan.name : o.name, L, true);
-  const std::string date = o.date.empty() ? today() : o.date;
+  const std::string date = o.date.empty() ? utc_now("%y-%m-%d") : o.date;
   const int uf = plan.in_user_frame ? o.user_frame : 0;
   const double vmax = std::min(o.max_speed_mm_s, plan.max_tcp_speed_mm_s);
 
   RobotProgram prog;
   prog.language = kWriter;
   Counts counts;
-  const Context ctx{o, uf, vmax};
+  const Context ctx{plan, o, uf, vmax};
   // /MN: UFRAME_NUM and UTOOL_NUM first, then one line per step.
   const size_t budget = size_t(std::max(o.max_lines, 10)) - 2;
   const auto parts = split_steps(plan, budget, 1, 1);

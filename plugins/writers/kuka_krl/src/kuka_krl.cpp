@@ -45,15 +45,8 @@ StepTexts step_texts(const MotionPlan& plan) {
     if (st.kind == PlanStep::Kind::move) {
       const auto& m = st.move;
       t.move = true;
-      double v = std::round(m.speed_mm_s * 100.0) / 100.0;  // 1e-5 m/s
-      if (v < 0.01) {
-        v = 0.01;
-        ++out.raised;
-      }
-      if (v > plan.max_tcp_speed_mm_s + 0.005)
-        throw std::runtime_error(std::string(kWriter) + ": step " + std::to_string(i) + ": speed " +
-                                 format_fixed(m.speed_mm_s, 1) + " mm/s exceeds the robot's " +
-                                 format_fixed(plan.max_tcp_speed_mm_s, 1) + " mm/s");
+      // 0.01 mm/s steps: $VEL.CP in m/s with 5 decimals
+      const double v = programmed_speed(plan, i, kWriter, 100, plan.max_tcp_speed_mm_s, out.raised);
       t.vel_m_s = v / 1000.0;
       const double c = limited_blend_mm(plan, lengths, i, 0.5);
       if (c < m.blend_mm - 1e-9 && lengths.after_mm[i] > 0) ++out.reduced;

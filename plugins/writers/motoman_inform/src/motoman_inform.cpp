@@ -1,10 +1,8 @@
 #include "mimic/motoman_inform/motoman_inform.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <sstream>
 #include <stdexcept>
 
@@ -15,18 +13,8 @@ namespace mimic::motoman {
 namespace {
 
 constexpr const char* kWriter = "motoman_inform";
-constexpr double kMinSpeed = 0.1;       // V= resolution; V=0 is an INFORM error
 constexpr double kMaxTimer_s = 655.35;  // TIMER T= range 0.01-655.35 s
 constexpr size_t kHeaderLines = 20;     // /JOB ... NOP plus END, with margin
-
-std::string now_utc() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y/%m/%d %H:%M", &tm);
-  return buf;
-}
 
 // Lines are joined with CRLF: LF-only files give "ERROR 3200: NOP or END instruction not found"
 // on the controller.
@@ -97,15 +85,8 @@ void append_step(const PlanStep& st, size_t i, const MotionPlan& plan,
                       format_fixed(m.position_mm.y(), 3) + "," +
                       format_fixed(m.position_mm.z(), 3) + "," + format_fixed(e.x(), 4) + "," +
                       format_fixed(e.y(), 4) + "," + format_fixed(e.z(), 4));
-    double v = std::round(m.speed_mm_s * 10.0) / 10.0;
-    if (v < kMinSpeed) {
-      v = kMinSpeed;
-      ++counts.raised;
-    }
-    if (v > plan.max_tcp_speed_mm_s + 0.05)
-      throw std::runtime_error(std::string(kWriter) + ": step " + std::to_string(i) + ": speed " +
-                               format_fixed(m.speed_mm_s, 1) + " mm/s exceeds the robot's " +
-                               format_fixed(plan.max_tcp_speed_mm_s, 1) + " mm/s");
+    // V= has 0.1 mm/s steps, and V=0 is an INFORM error
+    const double v = programmed_speed(plan, i, kWriter, 10, plan.max_tcp_speed_mm_s, counts.raised);
     job.inst.push_back("MOVL " + std::string(label) + " V=" + format_fixed(v, 1) +
                        " PL=" + std::to_string(pl_level(pl, m.blend_mm)));
   } else if (st.kind == PlanStep::Kind::set_output) {
@@ -166,7 +147,7 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
   const std::vector<double>& pl = !o.pl_mm.empty()      ? o.pl_mm
                                   : !plan.pl_mm.empty() ? plan.pl_mm
                                                         : default_pl_mm();
-  const std::string date = o.date.empty() ? now_utc() : o.date;
+  const std::string date = o.date.empty() ? utc_now("%Y/%m/%d %H:%M") : o.date;
   const size_t L = size_t(o.name_length);
   std::string base = safe_identifier(o.name.empty() ? plan.name : o.name, L, true);
 
