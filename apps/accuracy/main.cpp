@@ -23,7 +23,7 @@
 
 #include "mimic/geometry/quaternion_interp.hpp"
 #include "mimic/geometry/rotation.hpp"
-#include "poses_csv_format.hpp"
+#include "mimic/trajectory_io.hpp"
 
 namespace {
 
@@ -154,8 +154,8 @@ int main(int argc, char** argv) {
       return usage();
   }
   try {
-    const auto truth = mimic::poses_csv::read_poses_csv(argv[1]);
-    const auto poses = mimic::poses_csv::read_poses_csv(argv[2]);
+    const auto truth = mimic::read_pose_csv(argv[1]);
+    const auto poses = mimic::read_pose_csv(argv[2]);
     Accuracy acc = compare(truth, poses, gross_mm, gross_deg);
     print_tables(acc, gross_mm, gross_deg);
     return 0;

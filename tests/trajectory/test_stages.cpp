@@ -1,17 +1,17 @@
-// The trajectory stages of issue 5 on plain data, against ground truth (the synthetic spray path
-// or closed-form paths), and every bad input the issue lists.
+// The trajectory stages on plain data, against ground truth (the synthetic spray path or
+// closed-form paths), and the bad inputs each stage documents.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
+#include "mimic/gap_filler/gap_fill.hpp"
 #include "mimic/robot_cell.hpp"
+#include "mimic/segmenter/segment.hpp"
+#include "mimic/smoother/smooth.hpp"
+#include "mimic/synthetic_spray_path/spray_path.hpp"
+#include "mimic/trajectory_accumulator/assemble.hpp"
 #include "mimic/trajectory_io.hpp"
-#include "sources/synthetic_spray_path/spray_path.hpp"
-#include "trajectory/gap_filler/gap_fill.hpp"
-#include "trajectory/segmenter/segment.hpp"
-#include "trajectory/smoother/smooth.hpp"
-#include "trajectory/trajectory_accumulator/assemble.hpp"
 
 using namespace mimic;
 using namespace mimic::trajectory;
@@ -212,7 +212,7 @@ TEST_F(SmootherVsTruth, DefaultReducesEveryErrorAgainstRaw) {
 }
 
 TEST_F(SmootherVsTruth, ThesisMethodLosesTimeAlignment) {
-  // The measurement behind the default (issue 5 point 3): the thesis B-spline evaluated at the
+  // The measurement behind the default: the thesis B-spline evaluated at the
   // chord-length parameters of the noisy samples puts samples tens of mm away from where the tool
   // was at that instant, although it stays near the curve.
   SmoothOptions o;
@@ -308,7 +308,7 @@ TEST(Segmenter, SplitsAtIoAndStopsWithFaithfulTiming) {
     if (plan.steps[i].kind == K::set_output && plan.steps[i].set_output.on) {
       EXPECT_NEAR(plan.steps[i - 1].move.position_mm.x(), 850.0, 1e-9);
     }
-  // Timing fidelity per segment (issue 5 figure): the robot's time equals the operator's.
+  // Timing fidelity per segment: the robot's time equals the operator's.
   for (const auto& g : plan.segments)
     EXPECT_NEAR(g.programmed_duration_s, g.demo_duration_s, 0.05 * g.demo_duration_s + 1e-9);
   // Speeds: 100 mm/s on the first leg, 200 mm/s on the last.
@@ -440,6 +440,36 @@ TEST(Segmenter, ToolAndUserFrame) {
 
 // --- the files ---
 
+// What the pose stage knows about a pose (LEDs used, residual, why it was lost) survives the
+// file: the writer's `leds` column is the one the reader takes.
+TEST(TrajectoryIo, PoseCsvKeepsLedCountResidualAndLostReason) {
+  std::vector<MarkerPose> poses(3);
+  for (size_t i = 0; i < poses.size(); ++i) {
+    poses[i].frame = int64_t(10 + i);
+    poses[i].t_s = 0.04 * double(i);
+    poses[i].position_mm = {100.0 + double(i), -20.5, 300.25};
+    poses[i].orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+    poses[i].leds_used = 5 + int(i);
+    poses[i].rms_px = 0.125 * double(i + 1);
+    poses[i].status = PoseStatus::ok;
+  }
+  poses[1].status = PoseStatus::lost;
+  poses[1].lost_reason = "only 2 LEDs, need 4";
+  const std::string text = format_pose_csv(poses);
+  EXPECT_EQ(text.substr(0, text.find('\n')), "frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px");
+  const auto back = parse_pose_csv(text, "mem.csv");
+  ASSERT_EQ(back.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(back[i].frame, poses[i].frame);
+    EXPECT_EQ(back[i].status, poses[i].status);
+    EXPECT_EQ(back[i].leds_used, 5 + int(i)) << "row " << i;
+    EXPECT_NEAR(back[i].rms_px, 0.125 * double(i + 1), 1e-12);
+  }
+  EXPECT_EQ(back[1].lost_reason, "only 2 LEDs; need 4");  // the comma would split the row
+  EXPECT_NEAR(back[2].position_mm.x(), 102.0, 1e-9);
+  EXPECT_NEAR(back[2].orientation.angularDistance(poses[2].orientation), 0.0, 1e-7);
+}
+
 TEST(TrajectoryIo, PoseCsvRoundTripAndErrors) {
   const auto poses = line_poses(4);
   const auto back = parse_pose_csv(format_pose_csv(poses), "mem.csv");
@@ -448,12 +478,13 @@ TEST(TrajectoryIo, PoseCsvRoundTripAndErrors) {
   EXPECT_NEAR(back[3].t_s, poses[3].t_s, 1e-6);
   // Extra columns are ignored; `lost` rows may have empty numbers.
   const auto extra = parse_pose_csv(
-      "frame,t,x,y,z,qw,qx,qy,qz,status,leds_used,rms_px\n0,0,1,2,3,1,0,0,0,ok,6,0.2\n1,0.04,,,,,,,"
-      ",lost,,\n",
+      "frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,note\n0,0,1,2,3,1,0,0,0,ok,6,0.2,a\n1,0.04,,,"
+      ",,,,,lost,,,b\n",
       "x.csv");
   ASSERT_EQ(extra.size(), 2u);
   EXPECT_EQ(extra[1].status, PoseStatus::lost);
   EXPECT_EQ(extra[0].leds_used, 6);
+  EXPECT_DOUBLE_EQ(extra[0].rms_px, 0.2);
   auto err = [](const std::string& text) {
     try {
       parse_pose_csv(text, "bad.csv");

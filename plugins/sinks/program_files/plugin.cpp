@@ -7,16 +7,20 @@
 #include <mimic/packets/robot_program.hpp>
 #include <mimic/packets/trajectory.hpp>
 #include <mimic/plugin.hpp>
+#include <mimic/program_files/program_files.hpp>
 #include <mimic/program_text.hpp>
 #include <mimic/trajectory_io.hpp>
 #include <optional>
 
-#include "program_files.hpp"
-
 namespace {
+
+struct ProgramFilesOptions {
+  std::string dir = "out";
+};
 
 class ProgramFiles : public mimic::Stage {
  public:
+  using Options = ProgramFilesOptions;
   static void declare(mimic::StageSpec& s) {
     s.name("program_files")
         .doc(
@@ -28,9 +32,9 @@ class ProgramFiles : public mimic::Stage {
     s.optional_input<mimic::Trajectory>("raw", "written as <dir>/raw.csv");
     s.optional_input<mimic::CalibrationGrid>(
         "grid", "the nodes a grid program visits, written as <dir>/grid.csv after the program");
-    s.path("dir", "out").doc("output folder, created when missing");
+    s.bind_path("dir", &Options::dir).doc("output folder, created when missing");
   }
-  explicit ProgramFiles(const mimic::StageContext& ctx) : dir_(ctx.params.string("dir")) {}
+  ProgramFiles(const mimic::StageContext&, const Options& o) : dir_(o.dir) {}
   void process(const mimic::Input& in, mimic::Emitter&) override {
     if (in.packet.holds<mimic::RobotProgram>()) {
       const auto& prog = in.packet.get<mimic::RobotProgram>();

@@ -1,0 +1,211 @@
+#include "mimic/motoman_inform/motoman_inform.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "mimic/geometry/rotation.hpp"
+#include "mimic/program_text.hpp"
+
+namespace mimic::motoman {
+namespace {
+
+constexpr const char* kWriter = "motoman_inform";
+constexpr double kMaxTimer_s = 655.35;  // TIMER T= range 0.01-655.35 s
+constexpr size_t kHeaderLines = 20;     // /JOB ... NOP plus END, with margin
+
+// Lines are joined with CRLF: LF-only files give "ERROR 3200: NOP or END instruction not found"
+// on the controller.
+constexpr const char* kEol = "\r\n";
+
+std::string rconf_line(const std::vector<int>& flags) {
+  std::string s = "///RCONF ";
+  for (size_t i = 0; i < 24; ++i) {
+    if (i) s += ',';
+    s += std::to_string(i < flags.size() ? flags[i] : 0);
+  }
+  return s;
+}
+
+struct JobText {
+  std::string name;
+  std::vector<std::string> pos, inst;
+  size_t positions = 0;
+};
+
+std::string render(const JobText& job, const MotionPlan& plan, const Options& o,
+                   const std::string& date, bool calls_only) {
+  std::vector<std::string> l;
+  l.push_back("/JOB");
+  l.push_back("//NAME " + job.name);
+  l.push_back("//POS");
+  l.push_back("///NPOS " + std::to_string(job.positions) + ",0,0,0,0,0");
+  if (job.positions > 0) {
+    if (plan.in_user_frame) l.push_back("///USER " + std::to_string(o.user_frame));
+    l.push_back("///TOOL " + std::to_string(o.tool));
+    l.push_back(plan.in_user_frame ? "///POSTYPE USER" : "///POSTYPE BASE");
+    l.push_back("///RECTAN");
+    l.push_back(rconf_line(parse_rconf(o.rconf)));
+    l.insert(l.end(), job.pos.begin(), job.pos.end());
+  }
+  l.push_back("//INST");
+  l.push_back("///DATE " + date);
+  std::string comm = o.comment.substr(0, 32);
+  if (!comm.empty()) l.push_back("///COMM " + comm);
+  // RJ: a relative (cartesian) job; it needs the Relative Job function on the controller.
+  l.push_back(calls_only ? "///ATTR SC,RW" : "///ATTR SC,RW,RJ");
+  if (!calls_only)
+    l.push_back(plan.in_user_frame ? "///FRAME USER " + std::to_string(o.user_frame)
+                                   : "///FRAME BASE");
+  l.push_back("///GROUP1 RB1");
+  l.push_back("NOP");
+  l.insert(l.end(), job.inst.begin(), job.inst.end());
+  l.push_back("END");
+  return join_lines(l, kEol);
+}
+
+// What the steps of a program adjusted, for the notes.
+struct Counts {
+  size_t raised = 0, timers_split = 0;
+};
+
+// A move's C record and MOVL, a DOUT, or the TIMERs of a wait (several for a long one).
+void append_step(const PlanStep& st, size_t i, const MotionPlan& plan,
+                 const std::vector<double>& pl, JobText& job, Eigen::Vector3d& prev_euler,
+                 Counts& counts) {
+  if (st.kind == PlanStep::Kind::move) {
+    const auto& m = st.move;
+    const Eigen::Vector3d e = euler_xyz_deg_near(m.orientation, prev_euler);
+    prev_euler = e;
+    char label[32];
+    std::snprintf(label, sizeof label, "C%05zu", job.positions++);
+    job.pos.push_back(std::string(label) + "=" + format_fixed(m.position_mm.x(), 3) + "," +
+                      format_fixed(m.position_mm.y(), 3) + "," +
+                      format_fixed(m.position_mm.z(), 3) + "," + format_fixed(e.x(), 4) + "," +
+                      format_fixed(e.y(), 4) + "," + format_fixed(e.z(), 4));
+    // V= has 0.1 mm/s steps, and V=0 is an INFORM error
+    const double v = programmed_speed(plan, i, kWriter, 10, plan.max_tcp_speed_mm_s, counts.raised);
+    job.inst.push_back("MOVL " + std::string(label) + " V=" + format_fixed(v, 1) +
+                       " PL=" + std::to_string(pl_level(pl, m.blend_mm)));
+  } else if (st.kind == PlanStep::Kind::set_output) {
+    job.inst.push_back("DOUT OT#(" + std::to_string(st.set_output.output) + ") " +
+                       (st.set_output.on ? "ON" : "OFF"));
+  } else {
+    double rest = std::round(st.wait.duration_s * 100.0) / 100.0;
+    if (rest > kMaxTimer_s) ++counts.timers_split;
+    while (rest > 0.0) {
+      const double t = std::min(rest, kMaxTimer_s);
+      job.inst.push_back("TIMER T=" + format_fixed(t, 2));
+      rest = std::round((rest - t) * 100.0) / 100.0;
+    }
+  }
+}
+
+}  // namespace
+
+const std::vector<double>& default_pl_mm() {
+  static const std::vector<double> t = {0, 12.5, 25, 50, 100, 200, 400, 800, 1600};
+  return t;
+}
+
+std::vector<int> parse_rconf(const std::string& flags) {
+  std::vector<int> v;
+  std::stringstream in(flags);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (item != "0" && item != "1")
+      throw std::runtime_error(std::string(kWriter) + ": rconf '" + flags +
+                               "' must be comma-separated 0/1 flags (flip, lower arm, rear, "
+                               "R>=180, T>=180, S>=180, ...), got '" +
+                               item + "'");
+    v.push_back(item == "1");
+  }
+  if (v.size() > 24)
+    throw std::runtime_error(std::string(kWriter) + ": rconf has at most 24 fields, got " +
+                             std::to_string(v.size()));
+  return v;
+}
+
+int pl_level(const std::vector<double>& pl_mm, double blend_mm) {
+  int k = 0;
+  for (size_t i = 1; i < pl_mm.size() && i <= 8; ++i)
+    if (pl_mm[i] <= blend_mm + 1e-9) k = int(i);
+  return blend_mm <= 0 ? 0 : k;
+}
+
+RobotProgram write(const MotionPlan& plan, const Options& o) {
+  check_plan(plan, kWriter, 1);  // OT#(n) starts at 1
+  if (o.name_length < 4 || o.name_length > 32)
+    throw std::runtime_error(std::string(kWriter) + ": name_length must be 4-32 characters");
+  if (o.user_frame < 1 || o.user_frame > 63)
+    throw std::runtime_error(std::string(kWriter) + ": user frame must be 1-63");
+  if (o.tool < 0 || o.tool > 63)
+    throw std::runtime_error(std::string(kWriter) + ": tool must be 0-63");
+  parse_rconf(o.rconf);  // throws on a bad one before any text is made
+  const std::vector<double>& pl = !o.pl_mm.empty()      ? o.pl_mm
+                                  : !plan.pl_mm.empty() ? plan.pl_mm
+                                                        : default_pl_mm();
+  const std::string date = o.date.empty() ? utc_now("%Y/%m/%d %H:%M") : o.date;
+  const size_t L = size_t(o.name_length);
+  std::string base = safe_identifier(o.name.empty() ? plan.name : o.name, L, true);
+
+  RobotProgram prog;
+  prog.language = kWriter;
+  Counts counts;
+
+  const size_t budget = size_t(std::max(o.max_lines, 40)) - kHeaderLines;
+  const auto parts = split_steps(plan, budget, 2, 1);  // a move: C record + MOVL
+  const int width = std::max(2, decimal_digits(parts.size()));
+  if (parts.size() > 1 && L < size_t(width) + 2)
+    throw std::runtime_error(std::string(kWriter) + ": " + std::to_string(parts.size()) +
+                             " jobs do not get distinct names of " + std::to_string(L) +
+                             " characters; raise name_length or max_lines");
+  std::string part_base = base.substr(0, std::min(base.size(), L - size_t(width) - 1));
+
+  Eigen::Vector3d prev_euler(0, 0, 0);
+  std::vector<JobText> jobs;
+  for (size_t p = 0; p < parts.size(); ++p) {
+    JobText job;
+    if (parts.size() == 1) {
+      job.name = base;
+    } else {
+      std::string num = std::to_string(p + 1);
+      num.insert(0, size_t(width) - num.size(), '0');
+      job.name = part_base + "_" + num;
+    }
+    for (size_t i = parts[p].first; i < parts[p].second; ++i)
+      append_step(plan.steps[i], i, plan, pl, job, prev_euler, counts);
+    prog.positions += job.positions;
+    jobs.push_back(std::move(job));
+  }
+  for (const auto& job : jobs)
+    prog.files.push_back({job.name + ".JBI", render(job, plan, o, date, false)});
+  prog.parts = jobs.size();
+  if (jobs.size() > 1) {
+    JobText main;
+    main.name = base;
+    if (std::any_of(jobs.begin(), jobs.end(), [&](const JobText& j) { return j.name == base; }))
+      main.name.back() = main.name.back() == 'M' ? 'N' : 'M';
+    for (const auto& j : jobs) main.inst.push_back("CALL JOB:" + j.name);
+    prog.files.insert(prog.files.begin(), {main.name + ".JBI", render(main, plan, o, date, true)});
+    prog.main_file = main.name + ".JBI";
+    prog.notes.push_back("split into " + std::to_string(jobs.size()) + " jobs of at most " +
+                         std::to_string(o.max_lines) + " lines, called in order by " + main.name +
+                         " (blending does not carry across CALL JOB)");
+  } else {
+    prog.main_file = prog.files.front().name;
+  }
+  if (plan.in_user_frame)
+    prog.notes.push_back("positions are in user frame UF#(" + std::to_string(o.user_frame) +
+                         "); it must be taught as " + describe_frame(plan.base_from_user));
+  if (counts.raised)
+    prog.notes.push_back(std::to_string(counts.raised) + " speeds below 0.1 mm/s raised to V=0.1");
+  if (counts.timers_split)
+    prog.notes.push_back(std::to_string(counts.timers_split) +
+                         " waits longer than 655.35 s written as several TIMERs");
+  return prog;
+}
+
+}  // namespace mimic::motoman
