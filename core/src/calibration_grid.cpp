@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 
 #include "mimic/csv_table.hpp"
@@ -43,26 +44,34 @@ std::vector<GridNode> grid_nodes(const Eigen::Vector3d& min_mm, const Eigen::Vec
   return nodes;
 }
 
-std::vector<GridNode> parse_grid_csv(const std::string& text, const std::string& where) {
-  const csv::Table tab = csv::parse_table(text, where, {"frame", "x", "y", "z"});
+namespace {
+
+std::vector<GridNode> read_grid(std::istream& in, const std::string& where) {
   std::vector<GridNode> nodes;
   std::map<int, int> line_of_frame;
-  for (const auto& [line, f] : tab.rows) {
-    auto field = [&](const char* c) { return csv::number(f[tab.col.at(c)], where, line, c); };
-    const double frame = field("frame");
-    if (frame < 0 || frame != std::floor(frame) || frame > 1e9)
-      throw std::runtime_error(where + ":" + std::to_string(line) + ": frame '" +
-                               f[tab.col.at("frame")] + "' is not a 0-based image index");
-    GridNode n;
-    n.frame = static_cast<int>(frame);
-    n.position_mm = {field("x"), field("y"), field("z")};
-    auto [it, fresh] = line_of_frame.emplace(n.frame, line);
-    if (!fresh)
-      throw std::runtime_error(where + ":" + std::to_string(line) + ": frame " +
-                               std::to_string(n.frame) + " is listed twice (first on line " +
-                               std::to_string(it->second) + ")");
-    nodes.push_back(n);
-  }
+  csv::for_each_row(
+      in, where, {"frame", "x", "y", "z"},
+      [&](const std::map<std::string, size_t>& col, int line, const std::vector<std::string>& f) {
+        auto field = [&](const char* c) { return csv::number(f[col.at(c)], where, line, c); };
+        const double frame = field("frame");
+        if (frame < 0 || frame != std::floor(frame) || frame > 1e9)
+          throw std::runtime_error(where + ":" + std::to_string(line) + ": frame '" +
+                                   f[col.at("frame")] + "' is not a 0-based image index");
+        GridNode n;
+        n.frame = static_cast<int>(frame);
+        n.position_mm = {field("x"), field("y"), field("z")};
+        auto [it, fresh] = line_of_frame.emplace(n.frame, line);
+        if (!fresh)
+          throw std::runtime_error(where + ":" + std::to_string(line) + ": frame " +
+                                   std::to_string(n.frame) + " is listed twice (first on line " +
+                                   std::to_string(it->second) + ")");
+        nodes.push_back(n);
+      });
+  return nodes;
+}
+
+// Sorted by frame; two frames at one position are refused.
+std::vector<GridNode> sorted_unique(std::vector<GridNode> nodes, const std::string& where) {
   std::sort(nodes.begin(), nodes.end(),
             [](const GridNode& a, const GridNode& b) { return a.frame < b.frame; });
   // Two frames at one position are a capture mistake (a node recorded twice under two frames);
@@ -82,8 +91,16 @@ std::vector<GridNode> parse_grid_csv(const std::string& text, const std::string&
   return nodes;
 }
 
+}  // namespace
+
+std::vector<GridNode> parse_grid_csv(const std::string& text, const std::string& where) {
+  std::istringstream in(text);
+  return sorted_unique(read_grid(in, where), where);
+}
+
 std::vector<GridNode> read_grid_csv(const std::filesystem::path& file) {
-  return parse_grid_csv(csv::read_all(file, "calibration grid"), file.string());
+  auto in = csv::open_input(file, "calibration grid");
+  return sorted_unique(read_grid(in, file.string()), file.string());
 }
 
 std::string format_grid_csv(const std::vector<GridNode>& nodes) {

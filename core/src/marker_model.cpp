@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "builtin_resources.hpp"
+#include "text_limits.hpp"
 
 namespace mimic {
 
@@ -37,12 +38,18 @@ bool hue_in_interval(double hue_deg, double min_deg, double max_deg) {
 
 void validate_marker_model(const MarkerModel& m, const std::string& where) {
   auto bad = [&](const std::string& what) { throw std::runtime_error(where + ": " + what); };
-  if (!(m.radius_mm > 0.0) || !std::isfinite(m.radius_mm))
-    bad("radius_mm must be a positive number");
+  if (!(m.radius_mm >= kMinMarkerRadiusMm && m.radius_mm <= kMaxMarkerRadiusMm)) {
+    std::ostringstream s;
+    s << "radius_mm is " << m.radius_mm << ", expected a marker radius in [" << kMinMarkerRadiusMm
+      << ", " << kMaxMarkerRadiusMm << "] mm";
+    bad(s.str());
+  }
   if (!(m.emission_half_angle_deg > 0.0 && m.emission_half_angle_deg <= 180.0))
     bad("emission_half_angle_deg must be in (0, 180]");
-  if (!(m.led_radius_mm > 0.0) || !std::isfinite(m.led_radius_mm))
-    bad("led_radius_mm must be a positive number");
+  if (!(m.led_radius_mm > 0.0) || !(m.led_radius_mm <= m.radius_mm))
+    bad("led_radius_mm must be a positive number not above radius_mm");
+  if (m.leds.size() > kMaxMarkerLeds)
+    bad(std::to_string(m.leds.size()) + " LEDs, more than " + std::to_string(kMaxMarkerLeds));
   if (m.colours.empty()) bad("the colour set is empty");
   std::set<std::string> names;
   for (const auto& c : m.colours) {
@@ -79,6 +86,17 @@ void validate_marker_model(const MarkerModel& m, const std::string& where) {
       if (!by_id.count(n)) bad(who + " has neighbour " + std::to_string(n) + ", which is no LED");
     }
   }
+  // Two LEDs closer than kMinLedSpacingMm are one blob in every image (§4.3.1.1).
+  for (size_t i = 0; i < m.leds.size(); ++i)
+    for (size_t j = i + 1; j < m.leds.size(); ++j) {
+      const double d = (m.leds[i].position_mm - m.leds[j].position_mm).norm();
+      if (d < kMinLedSpacingMm) {
+        std::ostringstream s;
+        s << "LEDs " << m.leds[i].id << " and " << m.leds[j].id << " are " << d
+          << " mm apart, closer than " << kMinLedSpacingMm << " mm (they coincide)";
+        bad(s.str());
+      }
+    }
   for (const auto& led : m.leds) {
     for (int n : led.neighbours) {
       const auto& other = m.leds[by_id.at(n)].neighbours;
@@ -132,10 +150,11 @@ T scalar(const std::filesystem::path& file, const YAML::Node& parent, const std:
 }  // namespace
 
 MarkerModel read_marker_model(const std::filesystem::path& file) {
-  if (!std::filesystem::exists(file)) fail(file, "file not found");
+  // Size and nesting are checked before yaml-cpp's recursive parser sees the text.
+  const std::string text = read_limited_text(file, "marker model");
   YAML::Node root;
   try {
-    root = YAML::LoadFile(file.string());
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     fail(file, "is not valid YAML (" + e.msg + " at line " + std::to_string(e.mark.line + 1) + ")");
   }

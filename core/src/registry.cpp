@@ -1,73 +1,21 @@
 #include "mimic/registry.hpp"
 
 #include <dlfcn.h>
-#include <elf.h>
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 
 #include "mimic/plugin.hpp"
+#include "mimic/plugin_probe.hpp"
 
 namespace fs = std::filesystem;
 
 namespace mimic {
 
 namespace {
-
-// The first fields of the entry descriptor (struct_size, abi_major, abi_minor) are plain
-// integers, so they can be read straight from the ELF file. That lets the loader refuse a plugin
-// of another ABI before dlopen runs any of its code (static constructors included).
-struct ElfEntryHeader {
-  uint32_t struct_size = 0;
-  uint16_t abi_major = 0, abi_minor = 0;
-};
-
-enum class ElfProbe { ok, not_elf, no_symbol };
-
-ElfProbe probe_entry(const fs::path& file, ElfEntryHeader& out) {
-  std::ifstream in(file, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.size() < sizeof(Elf64_Ehdr) || std::memcmp(bytes.data(), ELFMAG, SELFMAG) != 0 ||
-      bytes[EI_CLASS] != ELFCLASS64)
-    return ElfProbe::not_elf;
-  Elf64_Ehdr eh;
-  std::memcpy(&eh, bytes.data(), sizeof eh);
-  if (eh.e_type != ET_DYN || eh.e_shoff == 0 || eh.e_shentsize != sizeof(Elf64_Shdr) ||
-      eh.e_shoff + uint64_t(eh.e_shnum) * sizeof(Elf64_Shdr) > bytes.size())
-    return ElfProbe::not_elf;
-  std::vector<Elf64_Shdr> sections(eh.e_shnum);
-  std::memcpy(sections.data(), bytes.data() + eh.e_shoff, eh.e_shnum * sizeof(Elf64_Shdr));
-  auto in_file = [&](uint64_t off, uint64_t len) { return off + len <= bytes.size(); };
-  for (const auto& sh : sections) {
-    if (sh.sh_type != SHT_DYNSYM || sh.sh_link >= sections.size()) continue;
-    const auto& strtab = sections[sh.sh_link];
-    if (!in_file(sh.sh_offset, sh.sh_size) || !in_file(strtab.sh_offset, strtab.sh_size))
-      return ElfProbe::not_elf;
-    for (uint64_t off = 0; off + sizeof(Elf64_Sym) <= sh.sh_size; off += sizeof(Elf64_Sym)) {
-      Elf64_Sym sym;
-      std::memcpy(&sym, bytes.data() + sh.sh_offset + off, sizeof sym);
-      if (sym.st_name >= strtab.sh_size || sym.st_shndx == SHN_UNDEF ||
-          sym.st_shndx >= sections.size())
-        continue;
-      const char* name = bytes.data() + strtab.sh_offset + sym.st_name;
-      if (std::strncmp(name, MIMIC_PLUGIN_ENTRY_SYMBOL, strtab.sh_size - sym.st_name) != 0)
-        continue;
-      const auto& home = sections[sym.st_shndx];
-      if (home.sh_type == SHT_NOBITS) return ElfProbe::no_symbol;
-      uint64_t file_off = sym.st_value - home.sh_addr + home.sh_offset;
-      if (!in_file(file_off, 8)) return ElfProbe::not_elf;
-      std::memcpy(&out.struct_size, bytes.data() + file_off, 4);
-      std::memcpy(&out.abi_major, bytes.data() + file_off + 4, 2);
-      std::memcpy(&out.abi_minor, bytes.data() + file_off + 6, 2);
-      return ElfProbe::ok;
-    }
-  }
-  return ElfProbe::no_symbol;
-}
 
 std::string version_text(unsigned major, unsigned minor) {
   return std::to_string(major) + "." + std::to_string(minor);
@@ -118,6 +66,31 @@ void Registry::load_builtins() {
   }
 }
 
+std::string open_plugin(const std::string& name, Registrar& registrar,
+                        const mimic_plugin_descriptor** out) {
+  // RTLD_NODELETE: a loaded plugin is never unloaded, so no code or destructor it provides can
+  // disappear under a live object (the class_loader / rcutils#564 lesson).
+  void* handle = dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
+  if (!handle) {
+    const char* err = dlerror();
+    return name + " could not be opened: " + (err ? err : "unknown dlopen error") + ".";
+  }
+  auto* entry =
+      static_cast<const mimic_plugin_descriptor*>(dlsym(handle, MIMIC_PLUGIN_ENTRY_SYMBOL));
+  if (!entry)
+    return name + " is not a mimic plugin: it exports no '" MIMIC_PLUGIN_ENTRY_SYMBOL "' symbol.";
+  if (!entry->toolchain || std::strcmp(entry->toolchain, MIMIC_TOOLCHAIN) != 0)
+    return name + " was built with toolchain '" + (entry->toolchain ? entry->toolchain : "?") +
+           "' but this mimic is '" + MIMIC_TOOLCHAIN "'; rebuild it against this mimic.";
+  if (!entry->init) return name + " has no init function in its plugin descriptor.";
+  char text[1024] = {0};
+  mimic_error_buffer error{text, sizeof text};
+  if (entry->init(&registrar, &error) != 0)
+    return name + " failed to register its stages: " + (text[0] ? text : "unknown error") + ".";
+  *out = entry;
+  return {};
+}
+
 bool Registry::load_file(const fs::path& path) {
   std::error_code ec;
   fs::path file = fs::weakly_canonical(path, ec);
@@ -134,14 +107,27 @@ bool Registry::load_file(const fs::path& path) {
   };
 
   if (!fs::is_regular_file(file, ec)) return refuse(name + " does not exist or is not a file.");
-  ElfEntryHeader header;
-  switch (probe_entry(file, header)) {
-    case ElfProbe::not_elf:
-      return refuse(name + " is not a shared library (no ELF 64-bit shared object header).");
-    case ElfProbe::no_symbol:
+  // The ABI is read from the file before any of its code runs (static constructors included).
+  using Status = PluginAbiProbe::Status;
+  const PluginAbiProbe header = probe_plugin_abi(file);
+  switch (header.status) {
+    case Status::unreadable:
+      return refuse(name + " cannot be read: " + header.detail + ".");
+    case Status::not_elf:
+      return refuse(name + " is not a shared library (no ELF header).");
+    case Status::wrong_class:
+      return refuse(name + " is a 32-bit ELF file; this mimic loads 64-bit plugins only.");
+    case Status::wrong_machine:
+      return refuse(name + " is built for another architecture (" + header.detail +
+                    "); rebuild it for this machine.");
+    case Status::not_shared:
+      return refuse(name + " is an ELF file but not a shared library.");
+    case Status::malformed:
+      return refuse(name + " is a damaged shared library: " + header.detail + ".");
+    case Status::no_symbol:
       return refuse(name + " is not a mimic plugin: it exports no '" MIMIC_PLUGIN_ENTRY_SYMBOL
                            "' symbol (define one with MIMIC_PLUGIN).");
-    case ElfProbe::ok:
+    case Status::ok:
       break;
   }
   // Same major, plugin minor not newer than ours (the rule GStreamer and OBS converged on).
@@ -154,30 +140,13 @@ bool Registry::load_file(const fs::path& path) {
     return refuse(name + " has a truncated plugin descriptor (" +
                   std::to_string(header.struct_size) + " bytes).");
 
-  // RTLD_NODELETE: a loaded plugin is never unloaded, so no code or destructor it provides can
-  // disappear under a live object (the class_loader / rcutils#564 lesson).
-  void* handle = dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
-  if (!handle) {
-    const char* err = dlerror();
-    return refuse(name + " could not be opened: " + (err ? err : "unknown dlopen error") + ".");
-  }
-  auto* entry =
-      static_cast<const mimic_plugin_descriptor*>(dlsym(handle, MIMIC_PLUGIN_ENTRY_SYMBOL));
-  if (!entry)
-    return refuse(name + " is not a mimic plugin: it exports no '" MIMIC_PLUGIN_ENTRY_SYMBOL
-                         "' symbol.");
-  if (!entry->toolchain || std::strcmp(entry->toolchain, MIMIC_TOOLCHAIN) != 0)
-    return refuse(name + " was built with toolchain '" +
-                  (entry->toolchain ? entry->toolchain : "?") + "' but this mimic is '" +
-                  MIMIC_TOOLCHAIN "'; rebuild it against this mimic.");
-  if (!entry->init) return refuse(name + " has no init function in its plugin descriptor.");
+  // Its code runs in a child process first; a crash there refuses the file, not this process.
+  const PluginScanVerdict verdict = scan_plugin(file);
+  if (verdict.kind != PluginScanVerdict::Kind::ok) return refuse(verdict.reason);
 
   Collector c;
-  char text[1024] = {0};
-  mimic_error_buffer error{text, sizeof text};
-  if (entry->init(&c, &error) != 0)
-    return refuse(name + " failed to register its stages: " + (text[0] ? text : "unknown error") +
-                  ".");
+  const mimic_plugin_descriptor* entry = nullptr;
+  if (std::string why = open_plugin(name, c, &entry); !why.empty()) return refuse(why);
   for (const auto& s : c.stages) {
     if (s.spec.name().empty()) return refuse(name + " registers a stage kind without a name.");
     auto it = stages_.find(s.spec.name());

@@ -5,9 +5,11 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <opencv2/core.hpp>
+#include <regex>
 #include <sstream>
 
 #include "builtin_resources.hpp"
+#include "text_limits.hpp"
 
 namespace mimic {
 
@@ -53,14 +55,32 @@ cv::Mat read_matrix(const cv::FileStorage& fs, const std::filesystem::path& file
   return d;
 }
 
-int read_positive_int(const cv::FileStorage& fs, const std::filesystem::path& file,
-                      const std::string& name) {
+// The number written for a top-level key, as text (YAML `key: v`, JSON `"key": v`, XML
+// `<key>v</key>`): FileStorage keeps integers as int and wraps larger ones silently, so the
+// range is checked on the text.
+std::string raw_value(const std::string& text, const std::string& name) {
+  const std::regex re("(^|[\\s{,\"<])" + name + "(\"?\\s*:|>)\\s*([^\\s,}<#]+)");
+  std::smatch m;
+  return std::regex_search(text, m, re) ? m[3].str() : std::string();
+}
+
+int read_int_in_range(const cv::FileStorage& fs, const std::string& text,
+                      const std::filesystem::path& file, const std::string& name, int lo, int hi) {
   const cv::FileNode node = fs[name];
   if (node.empty() || node.isNone()) fail(file, "key " + name + " is missing");
   if (!node.isInt()) fail(file, "key " + name + " is not an integer");
-  const int v = static_cast<int>(node);
-  if (v <= 0) fail(file, "key " + name + " is " + std::to_string(v) + ", expected > 0");
-  return v;
+  const std::string raw = raw_value(text, name);
+  double v = static_cast<int>(node);
+  if (!raw.empty()) {
+    char* end = nullptr;
+    v = std::strtod(raw.c_str(), &end);
+    if (end == raw.c_str()) fail(file, "key " + name + " is '" + raw + "', not an integer");
+  }
+  if (!(v >= lo && v <= hi) || v != std::floor(v))
+    fail(file, "key " + name + " is " + (raw.empty() ? std::to_string(v) : raw) +
+                   ", expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                   "]");
+  return static_cast<int>(node);
 }
 
 template <int R, int C>
@@ -88,9 +108,12 @@ const std::vector<HueClass>& RigCalibration::camera_hue_classes(size_t i) const 
 
 void validate_rig_calibration(const RigCalibration& rig, const std::string& where) {
   auto bad = [&](const std::string& what) { throw std::runtime_error(where + ": " + what); };
-  if (rig.image_width <= 0 || rig.image_height <= 0)
+  if (rig.image_width <= 0 || rig.image_height <= 0 || rig.image_width > kMaxImageSidePx ||
+      rig.image_height > kMaxImageSidePx)
     bad("image size " + std::to_string(rig.image_width) + "x" + std::to_string(rig.image_height) +
-        " is not positive");
+        " is outside [1, " + std::to_string(kMaxImageSidePx) + "] px");
+  if (rig.cameras.size() > size_t(kMaxCameras))
+    bad(std::to_string(rig.cameras.size()) + " cameras, more than " + std::to_string(kMaxCameras));
   if (rig.cameras.empty()) bad("camera_count is 0");
   for (size_t i = 0; i < rig.cameras.size(); ++i) {
     const CameraModel& c = rig.cameras[i];
@@ -105,13 +128,25 @@ void validate_rig_calibration(const RigCalibration& rig, const std::string& wher
         << K.format(Eigen::IOFormat(6, Eigen::DontAlignCols, ", ", "; ", "", "", "[", "]"));
       bad(s.str());
     }
+    if (K(0, 0) > kMaxFocalPx || K(1, 1) > kMaxFocalPx || std::abs(K(0, 1)) > kMaxFocalPx)
+      bad(key(i, "K") + " has a focal length or skew above " + std::to_string(kMaxFocalPx) + " px");
+    const double w = rig.image_width, h = rig.image_height;
+    if (K(0, 2) < -w || K(0, 2) > 2 * w || K(1, 2) < -h || K(1, 2) > 2 * h)
+      bad(key(i, "K") + " has its principal point (" + std::to_string(K(0, 2)) + ", " +
+          std::to_string(K(1, 2)) + ") more than an image size outside the image");
     if (!c.dist.allFinite()) bad(key(i, "dist") + " has a non-finite coefficient");
+    if (c.dist.cwiseAbs().maxCoeff() > kMaxDistortion)
+      bad(key(i, "dist") + " has a coefficient above " + std::to_string(kMaxDistortion) +
+          " in magnitude");
     const double ortho =
         (c.R * c.R.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
     if (!c.R.allFinite() || ortho > 1e-6)
       bad(key(i, "R") + " is not orthonormal (max |R R^T - I| = " + std::to_string(ortho) + ")");
     if (c.R.determinant() < 0.0) bad(key(i, "R") + " is a reflection (det R = -1), not a rotation");
     if (!c.t.allFinite()) bad(key(i, "t") + " has a non-finite element");
+    if (c.t.norm() > kMaxTranslationMm)
+      bad(key(i, "t") + " is " + std::to_string(c.t.norm()) + " mm long, more than " +
+          std::to_string(kMaxTranslationMm) + " mm");
   }
   if (!rig.hue_classes.empty() && rig.hue_classes.size() != rig.cameras.size())
     bad("hue classes are given for " + std::to_string(rig.hue_classes.size()) +
@@ -128,19 +163,19 @@ void validate_rig_calibration(const RigCalibration& rig, const std::string& wher
 }
 
 RigCalibration read_rig_calibration(const std::filesystem::path& file) {
-  if (!std::filesystem::exists(file)) fail(file, "file not found");
+  // Size and nesting are checked before FileStorage's recursive parser sees the text.
+  const std::string text = read_limited_text(file, "rig calibration");
   cv::FileStorage fs;
   try {
-    if (!fs.open(file.string(), cv::FileStorage::READ))
+    if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY))
       fail(file, "cannot be opened as OpenCV YAML");
   } catch (const cv::Exception& e) {
     fail(file, "is not a valid OpenCV FileStorage file (" + e.msg + ")");
   }
   RigCalibration rig;
-  rig.image_width = read_positive_int(fs, file, "image_width");
-  rig.image_height = read_positive_int(fs, file, "image_height");
-  const int count = read_positive_int(fs, file, "camera_count");
-  if (count > 64) fail(file, "camera_count is " + std::to_string(count) + ", expected at most 64");
+  rig.image_width = read_int_in_range(fs, text, file, "image_width", 1, kMaxImageSidePx);
+  rig.image_height = read_int_in_range(fs, text, file, "image_height", 1, kMaxImageSidePx);
+  const int count = read_int_in_range(fs, text, file, "camera_count", 1, kMaxCameras);
   bool any_hue = false;
   std::vector<std::vector<HueClass>> hue(static_cast<size_t>(count));
   for (size_t i = 0; i < static_cast<size_t>(count); ++i) {

@@ -15,65 +15,90 @@
 namespace mimic {
 
 using csv::number;
-using csv::parse_table;
-using csv::read_all;
-using csv::Table;
+using Columns = std::map<std::string, size_t>;
+using Fields = std::vector<std::string>;
+
+namespace {
+
+MarkerPose pose_row(const Columns& col, int ln, const Fields& f, const std::string& where) {
+  auto c = [&](const char* k) { return col.at(k); };
+  MarkerPose p;
+  const std::string& st = f[c("status")];
+  p.status = st == "ok" ? PoseStatus::ok : PoseStatus::lost;
+  if (st != "ok" && st != "lost") p.lost_reason = st;
+  const double frame = number(f[c("frame")], where, ln, "frame");
+  if (frame < -9e15 || frame > 9e15 || frame != std::floor(frame))
+    throw std::runtime_error(where + ":" + std::to_string(ln) + ": frame '" + f[c("frame")] +
+                             "' is not an integer frame index");
+  p.frame = int64_t(frame);
+  p.t_s = number(f[c("t")], where, ln, "t");
+  if (p.status == PoseStatus::ok) {
+    p.position_mm = {number(f[c("x")], where, ln, "x"), number(f[c("y")], where, ln, "y"),
+                     number(f[c("z")], where, ln, "z")};
+    Eigen::Quaterniond q(number(f[c("qw")], where, ln, "qw"), number(f[c("qx")], where, ln, "qx"),
+                         number(f[c("qy")], where, ln, "qy"), number(f[c("qz")], where, ln, "qz"));
+    if (std::abs(q.norm() - 1.0) > 1e-3)
+      throw std::runtime_error(where + ":" + std::to_string(ln) + ": quaternion norm " +
+                               std::to_string(q.norm()) + " is not 1");
+    p.orientation = q.normalized();
+  }
+  if (col.count("leds_used") && !f[c("leds_used")].empty()) {
+    const double leds = number(f[c("leds_used")], where, ln, "leds_used");
+    if (leds < 0 || leds > 1e6 || leds != std::floor(leds))
+      throw std::runtime_error(where + ":" + std::to_string(ln) + ": leds_used '" +
+                               f[c("leds_used")] + "' is not a count");
+    p.leds_used = int(leds);
+  }
+  if (col.count("rms_px") && !f[c("rms_px")].empty())
+    p.rms_px = number(f[c("rms_px")], where, ln, "rms_px");
+  return p;
+}
+
+std::vector<MarkerPose> read_poses(std::istream& in, const std::string& where) {
+  static const std::vector<std::string> req = {"frame", "t",  "x",  "y",  "z",
+                                               "qw",    "qx", "qy", "qz", "status"};
+  std::vector<MarkerPose> out;
+  csv::for_each_row(in, where, req, [&](const Columns& col, int ln, const Fields& f) {
+    out.push_back(pose_row(col, ln, f, where));
+  });
+  return out;
+}
+
+std::vector<IoEvent> read_events(std::istream& in, const std::string& where) {
+  std::vector<IoEvent> out;
+  csv::for_each_row(
+      in, where, {"t", "signal", "value"}, [&](const Columns& col, int ln, const Fields& f) {
+        IoEvent e;
+        e.t_s = number(f[col.at("t")], where, ln, "t");
+        e.signal = f[col.at("signal")];
+        if (e.signal.empty())
+          throw std::runtime_error(where + ":" + std::to_string(ln) + ": empty signal name");
+        e.value = number(f[col.at("value")], where, ln, "value");
+        out.push_back(std::move(e));
+      });
+  return out;
+}
+
+}  // namespace
 
 std::vector<MarkerPose> parse_pose_csv(const std::string& text, const std::string& where) {
-  const std::vector<std::string> req = {"frame", "t",  "x",  "y",  "z",
-                                        "qw",    "qx", "qy", "qz", "status"};
-  Table tab = parse_table(text, where, req);
-  std::vector<MarkerPose> out;
-  out.reserve(tab.rows.size());
-  auto c = [&](const char* k) { return tab.col.at(k); };
-  for (const auto& [ln, f] : tab.rows) {
-    MarkerPose p;
-    const std::string& st = f[c("status")];
-    p.status = st == "ok" ? PoseStatus::ok : PoseStatus::lost;
-    if (st != "ok" && st != "lost") p.lost_reason = st;
-    p.frame = int64_t(number(f[c("frame")], where, ln, "frame"));
-    p.t_s = number(f[c("t")], where, ln, "t");
-    if (p.status == PoseStatus::ok) {
-      p.position_mm = {number(f[c("x")], where, ln, "x"), number(f[c("y")], where, ln, "y"),
-                       number(f[c("z")], where, ln, "z")};
-      Eigen::Quaterniond q(number(f[c("qw")], where, ln, "qw"), number(f[c("qx")], where, ln, "qx"),
-                           number(f[c("qy")], where, ln, "qy"),
-                           number(f[c("qz")], where, ln, "qz"));
-      if (std::abs(q.norm() - 1.0) > 1e-3)
-        throw std::runtime_error(where + ":" + std::to_string(ln) + ": quaternion norm " +
-                                 std::to_string(q.norm()) + " is not 1");
-      p.orientation = q.normalized();
-    }
-    if (tab.col.count("leds_used") && !f[c("leds_used")].empty())
-      p.leds_used = int(number(f[c("leds_used")], where, ln, "leds_used"));
-    if (tab.col.count("rms_px") && !f[c("rms_px")].empty())
-      p.rms_px = number(f[c("rms_px")], where, ln, "rms_px");
-    out.push_back(std::move(p));
-  }
-  return out;
+  std::istringstream in(text);
+  return read_poses(in, where);
 }
 
 std::vector<MarkerPose> read_pose_csv(const std::filesystem::path& file) {
-  return parse_pose_csv(read_all(file, "pose CSV"), file.string());
+  auto in = csv::open_input(file, "pose CSV");
+  return read_poses(in, file.string());
 }
 
 std::vector<IoEvent> parse_io_csv(const std::string& text, const std::string& where) {
-  Table tab = parse_table(text, where, {"t", "signal", "value"});
-  std::vector<IoEvent> out;
-  for (const auto& [ln, f] : tab.rows) {
-    IoEvent e;
-    e.t_s = number(f[tab.col.at("t")], where, ln, "t");
-    e.signal = f[tab.col.at("signal")];
-    if (e.signal.empty())
-      throw std::runtime_error(where + ":" + std::to_string(ln) + ": empty signal name");
-    e.value = number(f[tab.col.at("value")], where, ln, "value");
-    out.push_back(std::move(e));
-  }
-  return out;
+  std::istringstream in(text);
+  return read_events(in, where);
 }
 
 std::vector<IoEvent> read_io_csv(const std::filesystem::path& file) {
-  return parse_io_csv(read_all(file, "I/O CSV"), file.string());
+  auto in = csv::open_input(file, "I/O CSV");
+  return read_events(in, file.string());
 }
 
 namespace {

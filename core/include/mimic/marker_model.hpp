@@ -15,14 +15,24 @@
 // The LED normal (emission axis) is the radial direction. Loading validates the marker: ids unique,
 // colours known, positions on the sphere, neighbours existing and symmetric, and every star (an LED
 // and its neighbours' colours) unique, so that one complete star fixes the orientation (§4.3.1.6).
+// Physical bounds, refused at load with a message naming the field or the LEDs: radius_mm in
+// [kMinMarkerRadiusMm, kMaxMarkerRadiusMm]; led_radius_mm in (0, radius_mm]; every two LEDs at
+// least kMinLedSpacingMm apart; at most kMaxMarkerLeds LEDs. The file is at most 16 MiB and nests
+// at most 64 levels (checked before yaml-cpp parses it).
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 namespace mimic {
+
+inline constexpr double kMinMarkerRadiusMm = 1.0;
+inline constexpr double kMaxMarkerRadiusMm = 1000.0;
+inline constexpr double kMinLedSpacingMm = 1.0;
+inline constexpr size_t kMaxMarkerLeds = 1024;
 
 struct MarkerLed {
   int id = 0;

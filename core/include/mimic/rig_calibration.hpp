@@ -7,6 +7,13 @@
 //   camera_<i>_hue_classes (optional) a sequence of maps {colour: red, min_deg: 340, max_deg: 20}
 // Written by OpenCV (Python: fs = cv2.FileStorage(f, cv2.FILE_STORAGE_WRITE);
 // fs.write("camera_0_K", K) ...) it reads here unchanged, and the other way round.
+//
+// Limits checked on reading (a value outside them is an error naming the key, never a silent
+// wrap): the file is at most 16 MiB and nests at most 64 levels (checked before OpenCV parses it);
+// image_width and image_height are integers in [1, kMaxImageSidePx]; camera_count in
+// [1, kMaxCameras]; focal lengths in (0, kMaxFocalPx] px; the principal point within one image
+// size of the image; distortion coefficients at most kMaxDistortion in magnitude; camera
+// translations at most kMaxTranslationMm.
 #pragma once
 
 #include <filesystem>
@@ -17,6 +24,12 @@
 #include "mimic/geometry/camera.hpp"
 
 namespace mimic {
+
+inline constexpr int kMaxImageSidePx = 65535;
+inline constexpr int kMaxCameras = 64;
+inline constexpr double kMaxFocalPx = 1e6;
+inline constexpr double kMaxDistortion = 1e4;
+inline constexpr double kMaxTranslationMm = 1e6;  // 1 km
 
 // A hue interval of one colour class as seen by one camera (thesis §5.2.2.1). Intervals may wrap
 // through 0 (red: 340..20).

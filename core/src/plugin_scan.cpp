@@ -1,0 +1,280 @@
+// The plugin scanner: foreign code runs in a child process first, and only a library that loaded
+// there is loaded into the caller (the design of GStreamer's gst-plugin-scanner and registry
+// cache).
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "mimic/plugin.hpp"
+#include "mimic/plugin_probe.hpp"
+#include "mimic/registry.hpp"
+
+namespace fs = std::filesystem;
+
+namespace mimic {
+
+namespace {
+
+// A plugin whose init has not finished after this long is taken as hung.
+constexpr int kScanTimeoutMs = 60'000;
+
+std::string signal_text(int sig) {
+  const char* abbrev = sigabbrev_np(sig);
+  const char* desc = sigdescr_np(sig);
+  std::string s = abbrev ? std::string("SIG") + abbrev : "signal " + std::to_string(sig);
+  if (desc) s += std::string(" (") + desc + ")";
+  return s;
+}
+
+// Registrations are dropped: the child only has to survive them.
+class NullRegistrar : public Registrar {
+ public:
+  void add_stage(StageFactory) override {}
+  void add_resource(ResourceFactory) override {}
+};
+
+void write_all(int fd, const std::string& s) {
+  size_t done = 0;
+  while (done < s.size()) {
+    ssize_t n = ::write(fd, s.data() + done, s.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return;
+    done += size_t(n);
+  }
+}
+
+// The child's work: load, init, report.
+void scan_into(const std::string& file, int fd) {
+  NullRegistrar r;
+  const mimic_plugin_descriptor* entry = nullptr;
+  std::string why = open_plugin(file, r, &entry);
+  write_all(fd, why.empty() ? std::string("ok\n") : "refused\n" + why);
+}
+
+// --- verdict cache ------------------------------------------------------------------------------
+
+struct CacheKey {
+  std::string path;
+  uint64_t size = 0;
+  int64_t mtime_ns = 0;
+};
+
+fs::path cache_file() {
+  fs::path dir;
+  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x == '/')
+    dir = fs::path(x) / "mimic";
+  else if (const char* h = std::getenv("HOME"); h && *h == '/')
+    dir = fs::path(h) / ".cache" / "mimic";
+  else
+    return {};
+  // One file per mimic build: another toolchain or core gives other verdicts.
+  std::ostringstream name;
+  name << "plugin-scan-" << std::hex
+       << std::hash<std::string>{}(std::string(MIMIC_TOOLCHAIN) + "|" + install_lib_dir().string())
+       << ".txt";
+  return dir / name.str();
+}
+
+std::string clean(std::string s) {
+  for (char& c : s)
+    if (c == '\t' || c == '\n' || c == '\r') c = ' ';
+  return s;
+}
+
+const char* kind_word(PluginScanVerdict::Kind k) {
+  switch (k) {
+    case PluginScanVerdict::Kind::ok:
+      return "ok";
+    case PluginScanVerdict::Kind::refused:
+      return "refused";
+    case PluginScanVerdict::Kind::crashed:
+      return "crashed";
+  }
+  return "?";
+}
+
+using CacheMap = std::map<std::string, std::pair<CacheKey, PluginScanVerdict>>;
+
+// Lines `v1 <tab> size <tab> mtime_ns <tab> kind <tab> reason <tab> path`; any other line is
+// ignored, so a corrupt or foreign cache costs only rescans.
+CacheMap read_cache(const fs::path& file) {
+  CacheMap m;
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    size_t start = 0;
+    for (int i = 0; i < 5; ++i) {
+      size_t tab = line.find('\t', start);
+      if (tab == std::string::npos) break;
+      f.push_back(line.substr(start, tab - start));
+      start = tab + 1;
+    }
+    if (f.size() != 5 || f[0] != "v1" || start >= line.size()) continue;
+    CacheKey k;
+    k.path = line.substr(start);
+    char* end = nullptr;
+    errno = 0;
+    k.size = std::strtoull(f[1].c_str(), &end, 10);
+    if (errno || *end) continue;
+    k.mtime_ns = std::strtoll(f[2].c_str(), &end, 10);
+    if (errno || *end) continue;
+    PluginScanVerdict v;
+    if (f[3] == "ok")
+      v.kind = PluginScanVerdict::Kind::ok;
+    else if (f[3] == "refused")
+      v.kind = PluginScanVerdict::Kind::refused;
+    else if (f[3] == "crashed")
+      v.kind = PluginScanVerdict::Kind::crashed;
+    else
+      continue;
+    v.reason = f[4];
+    m[k.path] = {k, v};
+  }
+  return m;
+}
+
+// Merges one verdict into the cache file, written beside it and renamed into place.
+void write_cache(const fs::path& file, const CacheKey& k, const PluginScanVerdict& v) {
+  if (file.empty() || k.path.find('\n') != std::string::npos) return;
+  std::error_code ec;
+  fs::create_directories(file.parent_path(), ec);
+  CacheMap m = read_cache(file);
+  m[k.path] = {k, v};
+  const fs::path part = file.string() + "." + std::to_string(::getpid()) + ".part";
+  {
+    std::ofstream out(part, std::ios::trunc);
+    if (!out) return;
+    for (const auto& [_, e] : m)
+      out << "v1\t" << e.first.size << '\t' << e.first.mtime_ns << '\t' << kind_word(e.second.kind)
+          << '\t' << clean(e.second.reason) << '\t' << e.first.path << '\n';
+    out.flush();
+    if (!out) {
+      fs::remove(part, ec);
+      return;
+    }
+  }
+  fs::rename(part, file, ec);
+  if (ec) fs::remove(part, ec);
+}
+
+// --- the child ----------------------------------------------------------------------------------
+
+PluginScanVerdict run_child(const std::string& file) {
+  const std::string name = file;
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0)
+    return {PluginScanVerdict::Kind::refused,
+            name + " could not be checked: " + std::strerror(errno) + "."};
+  const fs::path helper = install_lib_dir() / "mimic" / "mimic-plugin-scanner";
+  const bool exec_helper = ::access(helper.c_str(), X_OK) == 0;
+  const std::string fd_text = std::to_string(fds[1]);
+  pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return {PluginScanVerdict::Kind::refused,
+            name + " could not be checked: " + std::strerror(errno) + "."};
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    // The plugin's own output must not mix into the caller's stdout (a listing, a program).
+    int devnull = ::open("/dev/null", O_WRONLY);
+    if (devnull >= 0) ::dup2(devnull, STDOUT_FILENO);
+    if (exec_helper) {
+      ::fcntl(fds[1], F_SETFD, 0);
+      const char* argv[] = {helper.c_str(), "--fd", fd_text.c_str(), file.c_str(), nullptr};
+      ::execv(helper.c_str(), const_cast<char* const*>(argv));
+    }
+    scan_into(file, fds[1]);
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string reply;
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(kScanTimeoutMs);
+  bool timed_out = false;
+  for (;;) {
+    auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                    deadline - std::chrono::steady_clock::now())
+                    .count();
+    if (left <= 0) {
+      timed_out = true;
+      break;
+    }
+    pollfd p{fds[0], POLLIN, 0};
+    int r = ::poll(&p, 1, int(left));
+    if (r < 0 && errno == EINTR) continue;
+    if (r == 0) continue;
+    char buf[4096];
+    ssize_t n = ::read(fds[0], buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    reply.append(buf, size_t(n));
+  }
+  ::close(fds[0]);
+  if (timed_out) ::kill(pid, SIGKILL);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out)
+    return {PluginScanVerdict::Kind::crashed,
+            name + " did not finish loading within " + std::to_string(kScanTimeoutMs / 1000) +
+                " s (hung in its initialisation); it is skipped."};
+  if (WIFSIGNALED(status))
+    return {PluginScanVerdict::Kind::crashed, name + " crashed while being loaded (" +
+                                                  signal_text(WTERMSIG(status)) +
+                                                  "); it is skipped."};
+  if (reply.rfind("ok\n", 0) == 0) return {PluginScanVerdict::Kind::ok, {}};
+  if (reply.rfind("refused\n", 0) == 0) return {PluginScanVerdict::Kind::refused, reply.substr(8)};
+  return {PluginScanVerdict::Kind::crashed,
+          name + " ended the process while being loaded (exit status " +
+              std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + "); it is skipped."};
+}
+
+}  // namespace
+
+PluginScanVerdict scan_plugin(const fs::path& file) {
+  struct stat st {};
+  if (::stat(file.c_str(), &st) != 0)
+    return {PluginScanVerdict::Kind::refused,
+            file.string() + " cannot be read: " + std::strerror(errno) + "."};
+  CacheKey key{file.string(), uint64_t(st.st_size),
+               int64_t(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec};
+  static std::mutex mutex;
+  std::lock_guard lock(mutex);
+  const fs::path cache = cache_file();
+  if (!cache.empty()) {
+    CacheMap m = read_cache(cache);
+    auto it = m.find(key.path);
+    if (it != m.end() && it->second.first.size == key.size &&
+        it->second.first.mtime_ns == key.mtime_ns)
+      return it->second.second;
+  }
+  PluginScanVerdict v = run_child(key.path);
+  write_cache(cache, key, v);
+  return v;
+}
+
+int plugin_scanner_main(int argc, char** argv) {
+  if (argc != 4 || std::string(argv[1]) != "--fd") {
+    std::fprintf(stderr, "mimic-plugin-scanner is run by mimic: --fd N <plugin file>\n");
+    return 2;
+  }
+  scan_into(argv[3], std::atoi(argv[2]));
+  return 0;
+}
+
+}  // namespace mimic
