@@ -167,7 +167,13 @@ RigCalibration read_rig_calibration(const std::filesystem::path& file) {
   const std::string text = read_limited_text(file, "rig calibration");
   cv::FileStorage fs;
   try {
-    if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY))
+    // From memory OpenCV cannot see the file name, so the format follows the extension as it
+    // does for files (a YAML file needs no %YAML header).
+    const std::string ext = file.extension().string();
+    const int format = ext == ".json"  ? cv::FileStorage::FORMAT_JSON
+                       : ext == ".xml" ? cv::FileStorage::FORMAT_XML
+                                       : cv::FileStorage::FORMAT_YAML;
+    if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | format))
       fail(file, "cannot be opened as OpenCV YAML");
   } catch (const cv::Exception& e) {
     fail(file, "is not a valid OpenCV FileStorage file (" + e.msg + ")");

@@ -130,6 +130,6 @@ TEST(MarkerModel, BrokenFilesNameTheLed) {
 
   EXPECT_NE(error_for("radius_mm: [\n", "garbage.yaml").find("not valid YAML"), std::string::npos);
   EXPECT_NE(error_for(edit(good, R"(radius_mm: 50)", "radius_mm: -5"), "radius.yaml")
-                .find("radius_mm must be a positive number"),
+                .find("radius_mm is -5, expected a marker radius in [1, 1000] mm"),
             std::string::npos);
 }

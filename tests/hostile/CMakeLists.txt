@@ -1,0 +1,10 @@
+# Hostile and unlucky input, each case through the real `mimic` command: crafted and corrupted
+# plugin files, pose/I-O CSV, rig calibration and marker files (the corpus in corpus/, written by
+# make_corpus.py). Every case must end without a signal, with the exit status and a message that
+# names the file.
+mimic_add_test(hostile_tests SOURCES corpus_test.cpp plugin_files_test.cpp csv_dialect_test.cpp)
+add_dependencies(hostile_tests mimic_test_plugins mimic_cli mimic_plugin_scanner)
+target_compile_definitions(hostile_tests PRIVATE
+  MIMIC_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test-plugins"
+  MIMIC_CRASH_PLUGIN_DIR="${CMAKE_BINARY_DIR}/crash-plugins"
+  MIMIC_HOSTILE_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus")
