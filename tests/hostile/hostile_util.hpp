@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -17,11 +18,15 @@ inline std::string quoted(const std::string& s) {
   return q + "'";
 }
 
-// `mimic ARGS` with its own plugin-scan cache; killed after 300 s (exit 137 = a hang).
+// `mimic ARGS` with its own plugin-scan cache; killed after 900 s (exit 137 = a hang).
+// $MIMIC_HOSTILE_WRAPPER runs it under a checker, e.g. "valgrind -q --error-exitcode=99
+// --trace-children=yes" (a memory error then shows as exit 99).
 inline mimic_test::CommandResult mimic(const std::string& args) {
   static const std::filesystem::path cache = mimic_test::temp_dir("hostile-cache");
+  const char* wrapper = std::getenv("MIMIC_HOSTILE_WRAPPER");
   return mimic_test::run_command("env XDG_CACHE_HOME=" + quoted(cache.string()) +
-                                 " timeout -s KILL 300 " + MIMIC_CLI + " " + args);
+                                 " timeout -s KILL 900 " + (wrapper ? wrapper : "") + " " +
+                                 MIMIC_CLI + " " + args);
 }
 
 // The outcome of a refused case: no signal, exit 1 or 2, the file named.

@@ -199,6 +199,23 @@ TEST(ElfProbe, CraftedFilesGetTheirVerdict) {
   EXPECT_EQ(good.abi_major, 1);
 }
 
+// The fuzz seeds (tests/fuzz/make_elf_seeds.py) are built by an independent writer: the minimal
+// plugin is read as ABI 1.0 and each broken variant is refused.
+TEST(ElfProbe, FuzzSeedsGetTheirVerdict) {
+  const fs::path seeds = fs::path(MIMIC_SOURCE_DIR) / "tests/fuzz/elf_seeds";
+  const auto ok = mimic::probe_plugin_abi(seeds / "minimal_plugin.so");
+  ASSERT_EQ(int(ok.status), int(Status::ok)) << ok.detail;
+  EXPECT_EQ(ok.abi_major, 1);
+  EXPECT_EQ(ok.struct_size, 64u);
+  EXPECT_EQ(mimic::probe_plugin_abi(seeds / "abi_2_0.so").abi_major, 2);
+  for (const char* f : {"shoff_wraps.so", "shnum_huge.so", "sym_value_wraps.so",
+                        "sym_below_section.so", "dynstr_wraps.so", "home_offset_wraps.so"})
+    EXPECT_EQ(int(mimic::probe_plugin_abi(seeds / f).status), int(Status::malformed)) << f;
+  EXPECT_EQ(int(mimic::probe_plugin_abi(seeds / "aarch64.so").status), int(Status::wrong_machine));
+  EXPECT_EQ(int(mimic::probe_plugin_abi(seeds / "class32.so").status), int(Status::wrong_class));
+  EXPECT_EQ(int(mimic::probe_plugin_abi(seeds / "executable.so").status), int(Status::not_shared));
+}
+
 TEST(PluginFiles, CraftedFilesAreRefusedByTheCommand) {
   const auto dir = mimic_test::temp_dir("crafted-plugins");
   const auto cases = crafted();
