@@ -172,7 +172,7 @@ void write_cache(const fs::path& file, const CacheKey& k, const PluginScanVerdic
 
 // --- the child ----------------------------------------------------------------------------------
 
-PluginScanVerdict run_child(const std::string& file) {
+PluginScanVerdict run_child(const std::string& file, bool& timed_out) {
   const std::string name = file;
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0)
@@ -205,7 +205,7 @@ PluginScanVerdict run_child(const std::string& file) {
   std::string reply;
   const auto deadline =
       std::chrono::steady_clock::now() + std::chrono::milliseconds(kScanTimeoutMs);
-  bool timed_out = false;
+  timed_out = false;
   for (;;) {
     auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
                     deadline - std::chrono::steady_clock::now())
@@ -263,8 +263,10 @@ PluginScanVerdict scan_plugin(const fs::path& file) {
         it->second.first.mtime_ns == key.mtime_ns)
       return it->second.second;
   }
-  PluginScanVerdict v = run_child(key.path);
-  write_cache(cache, key, v);
+  bool timed_out = false;
+  PluginScanVerdict v = run_child(key.path, timed_out);
+  // A hang may be the machine's, not the plugin's: it is not remembered.
+  if (!timed_out) write_cache(cache, key, v);
   return v;
 }
 

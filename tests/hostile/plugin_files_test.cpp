@@ -325,3 +325,38 @@ TEST(PluginFiles, RandomlyCorruptedCopiesNeverCrashTheCommand) {
 }
 
 }  // namespace
+
+namespace {
+
+// The verdict cache: a corrupt file is ignored, an entry whose size or mtime no longer matches is
+// not trusted, and a verdict is written back.
+TEST(PluginFiles, CorruptOrStaleCacheIsIgnored) {
+  const auto dir = mimic_test::temp_dir("cache-plugins");
+  const auto cache = mimic_test::temp_dir("cache-home");
+  fs::copy_file(std::string(MIMIC_CRASH_PLUGIN_DIR) + "/init_segv.so", dir / "vendor.so");
+  const std::string cmd = "env XDG_CACHE_HOME=" + hostile::quoted(cache.string()) + " " +
+                          MIMIC_CLI + " plugins --broken --plugin-path " +
+                          hostile::quoted(dir.string());
+  auto r = mimic_test::run_command(cmd);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_NE(r.output.find("vendor.so crashed while being loaded (SIGSEGV"), std::string::npos);
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(cache / "mimic")) files.push_back(e.path());
+  ASSERT_EQ(files.size(), 1u);
+  // Garbage, and a forged "ok" for the broken file with another size: neither is believed.
+  const std::string canonical = fs::canonical(dir / "vendor.so").string();
+  std::ofstream(files[0], std::ios::trunc)
+      << "\x01\x02 garbage\nv1\tnot-a-number\t1\tok\t\t/x.so\nv1\t1\t1\tok\t\t" << canonical
+      << "\nv1\t5\n";
+  r = mimic_test::run_command(cmd);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("vendor.so crashed while being loaded (SIGSEGV"), std::string::npos)
+      << r.output;
+  const std::string text = mimic_test::read_file(files[0]);
+  EXPECT_NE(text.find("\tcrashed\t"), std::string::npos) << text;
+  EXPECT_EQ(text.find("garbage"), std::string::npos) << text;
+  fs::remove_all(dir);
+  fs::remove_all(cache);
+}
+
+}  // namespace
