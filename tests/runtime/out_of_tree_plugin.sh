@@ -10,6 +10,8 @@ prefix=$work/prefix
 
 cmake --install "$build_dir" --prefix "$prefix" > "$work/install.log"
 test -x "$prefix/bin/mimic"
+# The plugin scanner (the child process that loads a plugin first) is installed beside the plugins.
+test -x "$prefix/lib/mimic/mimic-plugin-scanner"
 test -f "$prefix/lib/cmake/mimic/mimicConfig.cmake"
 test -d "$prefix/share/mimic/pipelines"
 
