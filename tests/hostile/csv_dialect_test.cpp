@@ -112,6 +112,8 @@ TEST(CsvDialect, MillionRowsReadWithMemoryOfThePoses) {
   EXPECT_EQ(result[2], long((((kRows - 1) % 977) + 0.5) * 100));
   const double poses_bytes = double(kRows) * sizeof(mimic::MarkerPose);
   const double peak_bytes = double(result[1]) * 1024.0;
+  std::printf("1M rows: %.0f MB of text, peak RSS %.0f MB, poses %.0f MB\n", text_bytes / 1e6,
+              peak_bytes / 1e6, poses_bytes / 1e6);
   // The poses (with vector growth slack, up to 2x) plus the process's libraries, well under the
   // text's size on top.
   EXPECT_LT(peak_bytes, 2.0 * poses_bytes + 0.5 * double(text_bytes) + 100e6)
