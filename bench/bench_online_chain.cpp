@@ -24,8 +24,8 @@
 #include <string>
 #include <vector>
 
-#include "detectors/led_blobs/led_blobs.hpp"
-#include "matchers/epipolar_matcher/epipolar_matching.hpp"
+#include <mimic/led_blobs/led_blobs.hpp>
+#include <mimic/epipolar_matcher/epipolar_matching.hpp>
 #include "mimic/marker_model.hpp"
 #include "mimic/rig_calibration.hpp"
 #include "sources/synthetic_rig/render.hpp"
