@@ -15,6 +15,8 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <mimic/synthetic_rig/render.hpp>
+#include <mimic/synthetic_rig/scenario.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
@@ -23,8 +25,6 @@
 #include "detectors/led_blobs/led_blobs.hpp"
 #include "mimic/marker_model.hpp"
 #include "mimic/rig_calibration.hpp"
-#include "sources/synthetic_rig/render.hpp"
-#include "sources/synthetic_rig/scenario.hpp"
 
 using namespace mimic;
 

@@ -6,11 +6,10 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
+#include <mimic/synthetic_rig/render.hpp>
+#include <mimic/synthetic_rig/scenario.hpp>
 #include <opencv2/core.hpp>
 #include <string>
-
-#include "sources/synthetic_rig/render.hpp"
-#include "sources/synthetic_rig/scenario.hpp"
 
 namespace {
 

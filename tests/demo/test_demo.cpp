@@ -6,10 +6,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <mimic/synthetic_rig/scenario.hpp>
 #include <mimic/trajectory_io.hpp>
 #include <sstream>
 
-#include "sources/synthetic_rig/scenario.hpp"
 #include "writers/readers.hpp"
 
 namespace fs = std::filesystem;

@@ -5,12 +5,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <mimic/synthetic_rig/render.hpp>
+#include <mimic/synthetic_rig/scenario.hpp>
 #include <random>
 
 #include "calibration/colour_calibration/colour_calibration.hpp"
 #include "detectors/led_blobs/led_blobs.hpp"
-#include "sources/synthetic_rig/render.hpp"
-#include "sources/synthetic_rig/scenario.hpp"
 
 using namespace mimic;
 namespace cc = mimic::colour_calibration;

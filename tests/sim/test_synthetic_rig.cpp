@@ -7,13 +7,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <mimic/synthetic_rig/render.hpp>
+#include <mimic/synthetic_rig/scenario.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
 #include "mimic/marker_model.hpp"
 #include "mimic/rig_calibration.hpp"
-#include "sources/synthetic_rig/render.hpp"
-#include "sources/synthetic_rig/scenario.hpp"
 
 namespace fs = std::filesystem;
 using mimic::sim::Pose;
@@ -131,6 +131,13 @@ TEST(SyntheticRig, TruthPixelsAndSpotCentroids) {
           EXPECT_NEAR(t.pixel.x(), ref[k].x, 1e-6);
           EXPECT_NEAR(t.pixel.y(), ref[k].y, 1e-6);
           if (!t.visible || t.nearest_px < 6.0 * (t.sigma_px + 1.0)) continue;
+          // A dim LED just past its cone edge is drawn, not visible: it still shifts a centroid.
+          bool crowded = false;
+          for (const auto& o : out.truth.cameras[c])
+            if (o.led_index != t.led_index && o.drawn &&
+                (o.pixel - t.pixel).norm() < 6.0 * (t.sigma_px + 1.0))
+              crowded = true;
+          if (crowded) continue;
           const Eigen::Vector2d cen =
               centroid(out.frames.cameras[c].image, t.pixel,
                        static_cast<int>(std::ceil(4 * t.sigma_px)) + 2, 0.0);

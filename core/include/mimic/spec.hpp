@@ -161,9 +161,12 @@ class ParamListSpec {
   ParamRef bind(std::string name, M O::*member) {
     return bind_as(std::move(name), member, ParamType::real, /*explicit_type=*/false);
   }
-  // The same for a string member that holds a path (resolved like `path`) or one of `choices`.
-  template <typename O>
-  ParamRef bind_path(std::string name, std::string O::*member) {
+  // The same for a string member that holds a path (resolved like `path`) or one of `choices`;
+  // a std::optional<std::string> member is an optional path.
+  template <typename O, typename M>
+  ParamRef bind_path(std::string name, M O::*member) {
+    static_assert(std::is_same_v<typename detail::is_optional<M>::value_type, std::string>,
+                  "mimic: bind_path binds a std::string or std::optional<std::string> member");
     return bind_as(std::move(name), member, ParamType::path, true);
   }
   template <typename O>

@@ -20,6 +20,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <mimic/synthetic_rig/render.hpp>
+#include <mimic/synthetic_rig/scenario.hpp>
 #include <string>
 #include <vector>
 
@@ -27,8 +29,6 @@
 #include "led_blobs.hpp"
 #include "mimic/marker_model.hpp"
 #include "mimic/rig_calibration.hpp"
-#include "sources/synthetic_rig/render.hpp"
-#include "sources/synthetic_rig/scenario.hpp"
 
 #ifndef MIMIC_SOURCE_DIR
 #define MIMIC_SOURCE_DIR "."

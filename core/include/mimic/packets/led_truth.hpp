@@ -24,8 +24,9 @@ struct LedTruthPoint {
   bool facing = false;    // inside its emission cone and not hidden by the marker body
   bool occluded = false;  // an occlusion interval hides the marker from this camera
   bool in_image = false;  // the spot centre lies inside the image
-  // lit && facing && !occluded && in_image, at mid-exposure and at least half as bright as a
-  // fully open LED (the housing rim dims an LED over the last degree of its cone).
+  // lit && facing && !occluded && in_image, at mid-exposure: inside the marker file's emission
+  // half-angle (the housing rim dims an LED over the degree around the cone's edge, to half at
+  // the edge itself).
   bool visible = false;
   bool drawn = false;  // any light of this LED reached the image (visible, or dimmed at the rim)
   bool overlapping = false;        // another visible spot is closer than 2.5 (sigma_a + sigma_b)

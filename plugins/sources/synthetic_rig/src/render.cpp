@@ -1,5 +1,5 @@
 // Synthetic sincrovision image formation. See render.hpp for the model.
-#include "render.hpp"
+#include "mimic/synthetic_rig/render.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +13,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kRefDistanceMm = 3000.0;
-constexpr double kRimDeg = 1.0;  // the housing rim dims an LED over the last degree of its cone
+constexpr double kRimDeg = 1.0;  // the housing rim dims an LED over the degree around its cone edge
 
 uint64_t splitmix(uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
@@ -67,6 +67,19 @@ inline int bayer_channel(int x, int y) { return (y & 1) ? ((x & 1) ? 2 : 1) : ((
 inline double phi(double z) { return 0.5 * std::erfc(-z * 0.70710678118654752); }
 
 }  // namespace
+
+MarkerModel calibration_led(const std::string& colour, double led_radius_mm) {
+  MarkerModel m;
+  m.name = "calibration_led";
+  m.radius_mm = 0.0;
+  m.emission_half_angle_deg = 180.0;
+  m.led_radius_mm = led_radius_mm;
+  m.colours.push_back({colour, 0.0, 360.0});
+  MarkerLed led;
+  led.id = 1;
+  m.leds.push_back(led);
+  return m;
+}
 
 Occlusion parse_occlusion(const std::string& text) {
   Occlusion o;
@@ -310,11 +323,17 @@ void Renderer::render(int64_t frame, double t_s, const Pose& mid, const std::vec
                         double& dist_mm) {
       const Eigen::Vector3d& x_marker = led_position_[i];
       x_world = p.orientation * x_marker + p.position_mm;
-      const Eigen::Vector3d normal = p.orientation * marker_.leds[i].position_mm.normalized();
       const Eigen::Vector3d to_cam = centre - x_world;
       dist_mm = to_cam.norm();
+      if (cfg_.point_source) {
+        angle_deg = 0.0;
+        return 1.0;
+      }
+      const Eigen::Vector3d normal = p.orientation * marker_.leds[i].position_mm.normalized();
       angle_deg = std::acos(std::clamp(normal.dot(to_cam) / dist_mm, -1.0, 1.0)) * 180.0 / kPi;
-      double rim = std::clamp((half_angle - angle_deg) / kRimDeg, 0.0, 1.0);
+      // The cone of the marker file: half brightness at emission_half_angle_deg, none beyond
+      // half a degree past it.
+      double rim = std::clamp((half_angle - angle_deg) / kRimDeg + 0.5, 0.0, 1.0);
       if (rim > 0.0 && body_r > 0.0) {
         // Line of sight against the body sphere.
         const double tau =
@@ -352,7 +371,7 @@ void Renderer::render(int64_t frame, double t_s, const Pose& mid, const std::vec
       const double rim = geometry(mid, i, xw, angle, dist);
       t.viewing_angle_deg = angle;
       t.distance_mm = dist;
-      t.facing = rim >= 0.5;
+      t.facing = cfg_.point_source || (angle < half_angle && rim > 0.0);
       t.sigma_px = sigma_at(dist);
       if (auto px = project(cam, xw)) {
         t.projected = true;

@@ -1,9 +1,10 @@
-// The synthetic rig's image formation (issue 3 point 3): LED spots on a dark sincrovision frame,
+// The synthetic rig's image formation: LED spots on a dark sincrovision frame,
 // honest enough that detector and pose figures measured on it mean something.
 //
 // Per camera and LED, at each of `blur_samples` instants spread over the exposure:
 //  - visibility: the LED is lit, the camera lies inside its emission cone (viewing angle to the
-//    LED axis below the marker's emission half-angle), the line of sight does not cross the
+//    LED axis below the marker file's emission_half_angle_deg; the housing rim dims the LED over
+//    the degree around that edge, to half at the edge itself), the line of sight does not cross the
 //    marker body (a sphere of body_radius_ratio x the LED sphere radius; the LEDs sit on the flat
 //    faces of the housing, so for cones up to 90 deg the cone test already implies this, but a
 //    marker with wider cones relies on it), and no occlusion interval hides the camera;
@@ -18,6 +19,8 @@
 // chip dominating (hue ~10 deg, reads as red) for a seeded `yellow_as_red_rate` share of
 // (frame, camera, LED) triples (thesis Table 5.3: 4.5 % of yellow clusters). Optional fluorescent
 // lamp streaks (100 Hz flicker), hot pixels and occlusion intervals.
+// A point source (`point_source`, the calibration LED of thesis §4.2) radiates equally in every
+// direction and has no body: it is visible whenever it projects into the image.
 // Only windows around spots are computed; the background comes from a pre-drawn noise table.
 #pragma once
 
@@ -32,7 +35,7 @@
 #include "mimic/packets/frames.hpp"
 #include "mimic/packets/led_truth.hpp"
 #include "mimic/rig_calibration.hpp"
-#include "scenario.hpp"
+#include "mimic/synthetic_rig/scenario.hpp"
 
 namespace mimic::sim {
 
@@ -64,7 +67,12 @@ struct RenderConfig {
   int hot_pixels = 0;  // per camera
   std::vector<Occlusion> occlusions;
   uint64_t seed = 1;
+  bool point_source = false;  // LEDs radiate in every direction, no body (a calibration LED)
 };
+
+// The calibration grid's "marker": one LED of the given colour (white, red, green, blue, ...) at
+// the origin of the tool, led_radius_mm its emitting radius; render it with point_source = true.
+MarkerModel calibration_led(const std::string& colour, double led_radius_mm);
 
 class Renderer {
  public:

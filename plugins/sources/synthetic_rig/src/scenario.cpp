@@ -1,5 +1,5 @@
 // Scripted demonstrations for the synthetic rig. See scenario.hpp.
-#include "scenario.hpp"
+#include "mimic/synthetic_rig/scenario.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -195,6 +195,52 @@ Scenario orientations_scenario(const ScenarioOptions& o) {
   return still_poses("orientations", std::move(poses), o.samples_per_pose, o.fps);
 }
 
+Scenario calibration_grid_scenario(const ScenarioOptions& o) {
+  if (!(o.robot_noise_mm >= 0.0) || !std::isfinite(o.robot_noise_mm))
+    throw std::runtime_error("calibration grid: robot noise must be a finite number >= 0 mm");
+  const auto box = [&] {
+    auto v = [](const Eigen::Vector3d& x) {
+      std::ostringstream ss;
+      ss << "[" << x.x() << ", " << x.y() << ", " << x.z() << "]";
+      return ss.str();
+    };
+    std::ostringstream ss;
+    ss << "calibration grid from " << v(o.grid_min_mm) << " to " << v(o.grid_max_mm) << " mm at "
+       << o.grid_spacing_mm << " mm spacing";
+    return ss.str();
+  };
+  // A capture has one image per node: refuse a box that would be millions of images before
+  // allocating them.
+  if (o.grid_spacing_mm > 0.0 && std::isfinite(o.grid_spacing_mm)) {
+    double count = 1.0;
+    for (int k = 0; k < 3; ++k)
+      count *= std::max(
+          0.0, std::floor((o.grid_max_mm[k] - o.grid_min_mm[k]) / o.grid_spacing_mm + 1e-9) + 1.0);
+    if (!(count <= 1e6))
+      throw std::runtime_error(box() + ": more than a million nodes; use a larger spacing");
+  }
+  std::vector<GridNode> nodes;
+  try {
+    nodes = grid_nodes(o.grid_min_mm, o.grid_max_mm, o.grid_spacing_mm);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(box() + ": " + e.what());
+  }
+  // The robot's positioning error at each stop: where the LED really is, drawn once per node.
+  std::mt19937_64 rng(o.seed * 0x9E3779B97F4A7C15ull + 0xCA1B);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::vector<Pose> poses;
+  poses.reserve(nodes.size());
+  for (const auto& n : nodes) {
+    Pose p;
+    const Eigen::Vector3d e(gauss(rng), gauss(rng), gauss(rng));
+    p.position_mm = n.position_mm + o.robot_noise_mm * e;
+    poses.push_back(p);
+  }
+  Scenario s = still_poses("calibration_grid", std::move(poses), 1, o.fps);
+  s.grid = std::move(nodes);
+  return s;
+}
+
 Scenario colour_calibration_scenario(const ScenarioOptions& o) {
   constexpr double kPerColour = 12.0;
   const int colours = std::max(1, o.colour_count);
@@ -291,13 +337,15 @@ Scenario make_scenario(const std::string& name, const ScenarioOptions& o,
   if (name == "grid") return grid_scenario(o);
   if (name == "orientations") return orientations_scenario(o);
   if (name == "colour_calibration") return colour_calibration_scenario(o);
+  if (name == "calibration_grid") return calibration_grid_scenario(o);
   if (name == "csv") {
     if (csv.empty())
       throw std::runtime_error("scenario csv needs the parameter 'poses' (a CSV file)");
     return csv_scenario(csv);
   }
-  throw std::runtime_error("unknown scenario '" + name +
-                           "' (spray, grid, orientations, colour_calibration, csv)");
+  throw std::runtime_error(
+      "unknown scenario '" + name +
+      "' (spray, grid, orientations, colour_calibration, calibration_grid, csv)");
 }
 
 }  // namespace mimic::sim

@@ -1,5 +1,5 @@
-// Scripted demonstrations for the synthetic rig (issue 3 point 3): the marker pose as a function
-// of time, which LEDs are lit, the frame instants and the I/O events.
+// Scripted demonstrations for the synthetic rig: the marker pose as a function of time, which LEDs
+// are lit, the frame instants and the I/O events.
 #pragma once
 
 #include <Eigen/Core>
@@ -10,7 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "mimic/calibration_grid.hpp"
 #include "mimic/packets/io_event.hpp"
+#include "mimic/robot_cell.hpp"
 
 namespace mimic::sim {
 
@@ -28,6 +30,9 @@ struct Scenario {
   // The colour index lit at time t, or -1 when every LED is lit.
   std::function<int(double t_s)> lit_colour = [](double) { return -1; };
   std::vector<IoEvent> events;  // sorted by time
+  // calibration_grid: the nodes as the robot reports them (grid.csv), frame k at node k; the pose
+  // of frame k is the node plus the robot's positioning error.
+  std::vector<GridNode> grid;
 };
 
 struct ScenarioOptions {
@@ -35,6 +40,13 @@ struct ScenarioOptions {
   uint64_t seed = 1;
   int samples_per_pose = 10;  // grid and orientations: frames at each still pose
   int colour_count = 5;       // colour_calibration: colours lit one after the other
+  // calibration_grid: the box and spacing of the nodes (mimic::grid_nodes) and the robot's
+  // positioning error (per axis, standard deviation, seeded).
+  // By default the workspace of the `robot` resource's defaults (11 x 11 x 5 = 605 nodes).
+  Eigen::Vector3d grid_min_mm = RobotCell{}.workspace_min_mm;
+  Eigen::Vector3d grid_max_mm = RobotCell{}.workspace_max_mm;
+  double grid_spacing_mm = 100.0;
+  double robot_noise_mm = 0.1;
 };
 
 // Thesis §5.2.4, Fig. 5.20: a spray-painting demonstration over an 800 x 800 mm baking tray on a
@@ -53,6 +65,13 @@ Scenario orientations_scenario(const ScenarioOptions& o);
 // Thesis §5.2.2.1: one colour lit at a time while the marker sweeps the workspace and spins;
 // 12 s per colour. An IoEvent "lit_colour" (value = colour index) marks each change.
 Scenario colour_calibration_scenario(const ScenarioOptions& o);
+// Thesis §4.2, §5.2.1: the robot carries a single calibration LED through the nodes of
+// mimic::grid_nodes(grid_min_mm, grid_max_mm, grid_spacing_mm) (serpentine order), stops at each
+// and flashes it once: one frame per node, frame k at node k, 1 s of travel between nodes. The LED
+// is where the robot really is: the node plus a seeded normal error of robot_noise_mm per axis;
+// `grid` keeps the nominal nodes the robot reports. Orientation: identity (a point LED has none).
+// Throws std::runtime_error on an empty box, a non-positive spacing or a negative noise.
+Scenario calibration_grid_scenario(const ScenarioOptions& o);
 // Poses from a CSV file with header `frame,t,x,y,z,qw,qx,qy,qz` (t in s, x y z in mm, quaternion
 // x_world = q * x_marker + p); between rows the pose is interpolated (linear / slerp). Throws
 // std::runtime_error naming the file and line on bad input.
