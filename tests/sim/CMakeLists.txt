@@ -6,3 +6,9 @@ mimic_add_test(sim_synthetic_rig SOURCES test_synthetic_rig.cpp LIBRARIES synthe
 mimic_add_test(sim_image_files SOURCES test_image_files.cpp LIBRARIES image_files_algo ${OpenCV_LIBS})
 # The plugins these tests load through the harness.
 add_dependencies(sim_image_files image_files image_writer synthetic_rig)
+# The calibration grid capture and the emission cone, checked by Python/OpenCV references through
+# the mimic command.
+mimic_add_test(sim_calibration_grid SOURCES test_calibration_grid.cpp LIBRARIES synthetic_rig_algo)
+add_dependencies(sim_calibration_grid mimic_cli synthetic_rig image_writer poses_csv)
+mimic_add_test(sim_emission_cone SOURCES test_emission_cone.cpp)
+add_dependencies(sim_emission_cone mimic_cli synthetic_rig image_writer poses_csv)
