@@ -1,4 +1,4 @@
-// Synthetic rig rendering speed (issue 3 point 3: a 1500-frame stereo run well under a minute).
+// Synthetic rig rendering speed (a 1500-frame stereo run well under a minute).
 // The renderer computes only windows around the spots and copies the background from a
 // pre-drawn noise table; the baseline, in the same run, renders the same frame the direct way:
 // Gaussian read noise drawn for every pixel of a float image (cv::randn), the same spots added,

@@ -1,4 +1,4 @@
-// Synthetic rig renderer and scenarios (issue 3 point 3), tested on the algorithm library:
+// Synthetic rig renderer and scenarios, tested on the algorithm library:
 // ground-truth pixels against OpenCV's projectPoints, centroids of noise-free spots, the
 // visibility model against closed forms, determinism, crosstalk rate and hue, occlusion.
 #include <gtest/gtest.h>
