@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -324,4 +325,35 @@ TEST(CalibrationGridCapture, NoiseFreeSpotsAndTheRobotErrorSeenByTriangulation) 
   }
   std::printf("noise-free: spot vs cv2.projectPoints mean %.4f px, max %.4f px\n",
               kv["err_mean_px"], kv["err_max_px"]);
+}
+
+TEST(CalibrationGridPlugin, NodesOutOfViewGiveDarkImagesNotErrors) {
+  // A row of nodes running out of the cameras' view to the side (x up to 5700 mm).
+  StageHarness h("synthetic_rig",
+                 "{scenario: calibration_grid, noise: false, grid_min_mm: [700, 0, 200], "
+                 "grid_max_mm: [5700, 0, 200], grid_spacing_mm: 1000}");
+  h.resource("rig", "rig_calibration",
+             "calibration: " + (kSource / "pipelines/rigs/cell-true.yaml").string());
+  h.resource("marker", "marker_model",
+             "file: " + (kSource / "pipelines/markers/dodecahedron20.yaml").string());
+  h.run_source();
+  const auto truth = h.outputs<mimic::LedTruth>("led_truth");
+  const auto frames = h.outputs<mimic::FrameSet>("frames");
+  ASSERT_EQ(frames.size(), 6u);
+  size_t dark = 0, lit = 0;
+  for (size_t f = 0; f < frames.size(); ++f)
+    for (size_t c = 0; c < 2; ++c) {
+      const auto& t = truth[f].cameras[c][0];
+      const auto& px = frames[f].cameras[c].image.pixels;
+      const int peak = *std::max_element(px.begin(), px.end());
+      if (t.in_image) {
+        EXPECT_GT(peak, 40) << "frame " << f << " camera " << c;
+        ++lit;
+      } else {
+        EXPECT_LE(peak, 3) << "frame " << f << " camera " << c;  // the black level only
+        ++dark;
+      }
+    }
+  EXPECT_GT(dark, 2u);
+  EXPECT_GT(lit, 2u);
 }
