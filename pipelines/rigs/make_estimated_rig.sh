@@ -37,6 +37,8 @@ estimate() {
   done
   "$mimic" run "$pipelines/calibrate-grid.yaml" --quiet --set "source.paths=$globs" \
     --set "grid.path=$cap/grid.csv" --set "out.path=$out/$2.yaml"
+  # The report names the capture it read; the capture is temporary, its name here is not.
+  sed -i "s|$work/||g" "$out/$2.report.txt"
   echo "wrote $out/$2.yaml from the grid capture of $1"
 }
 
