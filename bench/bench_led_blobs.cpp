@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "detectors/led_blobs/led_blobs.hpp"
+#include "mimic/led_blobs/led_blobs.hpp"
 #include "mimic/marker_model.hpp"
 #include "mimic/rig_calibration.hpp"
 

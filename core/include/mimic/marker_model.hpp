@@ -20,7 +20,11 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "mimic/hue.hpp"  // the colour classes are hue intervals
+#include "mimic/resource_kind.hpp"
 
 namespace mimic {
 
@@ -51,6 +55,7 @@ struct MarkerModel {
   // Unit emission axis of LED i in the marker frame (the radial direction).
   Eigen::Vector3d normal(size_t i) const { return leds[i].position_mm.normalized(); }
 };
+MIMIC_RESOURCE_KIND(MarkerModel, "marker_model");
 
 // Throws std::runtime_error naming the file and the LED for every violation (stars not unique,
 // neighbours not symmetric, a position off the sphere).
@@ -59,8 +64,12 @@ MarkerModel read_marker_model(const std::filesystem::path& file);
 // The checks of read_marker_model on a model in memory; `where` prefixes every message.
 void validate_marker_model(const MarkerModel& model, const std::string& where);
 
-// True when `hue_deg` lies in [min, max], where the interval may wrap through 0 (min > max).
-bool hue_in_interval(double hue_deg, double min_deg, double max_deg);
+// Colour pairs TRUE:READ_AS by name ("yellow:red": a yellow LED whose red chip dominates reads as
+// red, thesis Table 5.3) as pairs of indices into `model.colours`. Throws std::runtime_error
+// starting with `where` for an entry that is not TRUE:READ_AS or names an unknown colour.
+std::vector<std::pair<int, int>> confusable_colour_pairs(const MarkerModel& model,
+                                                         const std::vector<std::string>& pairs,
+                                                         const std::string& where);
 
 // The resource kind `marker_model` (field `file`) loads a std::shared_ptr<const MarkerModel>; it is
 // registered by core (builtin_resources.hpp).
