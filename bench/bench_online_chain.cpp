@@ -26,8 +26,8 @@
 #include <string>
 #include <vector>
 
-#include "detectors/led_blobs/led_blobs.hpp"
-#include "matchers/epipolar_matcher/epipolar_matching.hpp"
+#include "mimic/epipolar_matcher/epipolar_matching.hpp"
+#include "mimic/led_blobs/led_blobs.hpp"
 #include "mimic/marker_model.hpp"
 #include "mimic/rig_calibration.hpp"
 
