@@ -17,6 +17,8 @@
 #include <cstdio>
 #include <map>
 #include <mimic/marker_pose/pose_estimator.hpp>
+#include <mimic/synthetic_rig/render.hpp>
+#include <mimic/synthetic_rig/scenario.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -24,12 +26,10 @@
 #include <string>
 #include <vector>
 
-#include <mimic/led_blobs/led_blobs.hpp>
-#include <mimic/epipolar_matcher/epipolar_matching.hpp>
+#include "mimic/epipolar_matcher/epipolar_matching.hpp"
+#include "mimic/led_blobs/led_blobs.hpp"
 #include "mimic/marker_model.hpp"
 #include "mimic/rig_calibration.hpp"
-#include "sources/synthetic_rig/render.hpp"
-#include "sources/synthetic_rig/scenario.hpp"
 
 using namespace mimic;
 
