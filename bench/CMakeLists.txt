@@ -7,7 +7,6 @@ foreach(src ${MIMIC_BENCH_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE mimic benchmark::benchmark ${OpenCV_LIBS} yaml-cpp
     ${MIMIC_ALGO_LIBRARIES})
-  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/plugins)
   target_compile_definitions(${name} PRIVATE MIMIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endforeach()
 # Ceres, for bench_pose's comparison of the pose refinement with a general solver.

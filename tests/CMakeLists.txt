@@ -11,7 +11,7 @@ function(mimic_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE mimic GTest::gtest GTest::gtest_main ${ARG_LIBRARIES})
-  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/plugins ${CMAKE_SOURCE_DIR}/tests)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     MIMIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     MIMIC_BINARY_DIR="${CMAKE_BINARY_DIR}"

@@ -3,8 +3,4 @@
 add_executable(led_blobs_figures main.cpp)
 target_link_libraries(led_blobs_figures PRIVATE led_blobs_algo synthetic_rig_algo
   colour_calibration_algo)
-# synthetic_rig's headers are not yet a public include/ of synthetic_rig_algo.
-if(NOT EXISTS ${CMAKE_SOURCE_DIR}/plugins/sources/synthetic_rig/include)
-  target_include_directories(led_blobs_figures PRIVATE ${CMAKE_SOURCE_DIR}/plugins)
-endif()
 target_compile_definitions(led_blobs_figures PRIVATE MIMIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

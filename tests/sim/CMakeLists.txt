@@ -1,4 +1,4 @@
-# Synthetic rig, camera model, calibration and marker files, image files (issue 3).
+# Synthetic rig, camera model, calibration and marker files, image files.
 mimic_add_test(sim_camera SOURCES test_camera.cpp LIBRARIES ${OpenCV_LIBS})
 mimic_add_test(sim_rig_calibration SOURCES test_rig_calibration.cpp)
 mimic_add_test(sim_marker_model SOURCES test_marker_model.cpp)

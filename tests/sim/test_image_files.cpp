@@ -1,4 +1,4 @@
-// image_files source and image_writer sink through their real plugins (issue 3 point 4), and the
+// image_files source and image_writer sink through their real plugins, and the
 // synthetic_rig plugin end to end: good sequences, our glob, and bad inputs (missing file, corrupt
 // PNG, wrong size, wrong channel count) with both on_bad_frame policies.
 #include <gtest/gtest.h>
