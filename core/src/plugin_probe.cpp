@@ -142,6 +142,37 @@ std::optional<PluginAbiProbe> find_entry(const ByteSource& src, const Sections& 
   return std::nullopt;
 }
 
+// The dynamic linker reads the names in the dynamic section (needed libraries, run paths) before
+// any code runs, and trusts them: a damaged entry crashes dlopen itself, in the calling process.
+// Every such name must start inside the string table the section links to, and end there, and
+// the table the entries name (DT_STRTAB, DT_STRSZ) must be that table.
+std::optional<PluginAbiProbe> check_dynamic(const ByteSource& src, const Sections& s,
+                                            const Elf64_Shdr& dynamic) {
+  if (dynamic.sh_link >= s.headers.size())
+    return fail(Status::malformed, "its dynamic section links to a missing string table");
+  const Elf64_Shdr& strtab = s.headers[dynamic.sh_link];
+  auto dyn = read_section(src, dynamic);
+  auto strs = read_section(src, strtab);
+  if (!dyn || !strs) return fail(Status::malformed, "its dynamic section lies outside the file");
+  for (size_t off = 0; off + sizeof(Elf64_Dyn) <= dyn->size(); off += sizeof(Elf64_Dyn)) {
+    Elf64_Dyn d;
+    std::memcpy(&d, dyn->data() + off, sizeof d);
+    if (d.d_tag == DT_NULL) break;
+    if (d.d_tag == DT_STRTAB && d.d_un.d_ptr != strtab.sh_addr)
+      return fail(Status::malformed, "its dynamic string table is not where its sections say");
+    if (d.d_tag == DT_STRSZ && d.d_un.d_val > strtab.sh_size)
+      return fail(Status::malformed, "its dynamic string table is larger than its section");
+    if (d.d_tag != DT_NEEDED && d.d_tag != DT_RPATH && d.d_tag != DT_RUNPATH &&
+        d.d_tag != DT_SONAME)
+      continue;
+    if (d.d_un.d_val >= strs->size() ||
+        std::memchr(strs->data() + d.d_un.d_val, '\0', strs->size() - d.d_un.d_val) == nullptr)
+      return fail(Status::malformed,
+                  "a library name or run path of its dynamic section is damaged");
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 PluginAbiProbe probe_plugin_abi(const ByteSource& src) {
@@ -163,6 +194,9 @@ PluginAbiProbe probe_plugin_abi(const ByteSource& src) {
     return fail(Status::malformed, "its section headers have an unexpected size");
   auto sections = read_sections(src, eh);
   if (!sections) return fail(Status::malformed, "its section headers lie outside the file");
+  for (const auto& sh : sections->headers)
+    if (sh.sh_type == SHT_DYNAMIC)
+      if (auto damaged = check_dynamic(src, *sections, sh)) return *damaged;
   for (const auto& sh : sections->headers) {
     if (sh.sh_type != SHT_DYNSYM) continue;
     if (auto found = find_entry(src, *sections, sh)) return *found;

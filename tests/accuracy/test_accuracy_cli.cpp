@@ -71,7 +71,7 @@ TEST(AccuracyCli, KnownErrorsGiveTheirFigures) {
   EXPECT_NE(o.find("11 true frames, 11 with a pose row"), std::string::npos) << o;
   EXPECT_NE(o.find("success 10 (90.909 %), failure (lost) 1 (9.091 %)"), std::string::npos) << o;
   EXPECT_NE(o.find("gross errors (status ok, > 10 mm or > 10 deg): 1"), std::string::npos) << o;
-  EXPECT_NE(o.find("lost     1  lost: # leds"), std::string::npos) << o;
+  EXPECT_NE(o.find("lost     1  # leds"), std::string::npos) << o;
   // Table 5.5: x has five 1s and five 0s; y nine 0s and a 50; Rz five 0s, four 2s and a 0.
   //   x: mean 0.5, std sqrt(10 * 0.25 / 9) = 0.527; y: mean 5, std sqrt(250) = 15.811;
   //   Rz: mean 0.8, std sqrt((6 * 0.64 + 4 * 1.44) / 9) = 1.033.
@@ -109,7 +109,7 @@ TEST(AccuracyCli, BadFileIsAClearError) {
   const auto r = mimic_test::run_command(std::string(MIMIC_ACCURACY) + " " + f.truth.string() +
                                          " " + f.poses.string());
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("poses.csv:1: expected the header"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("poses.csv:1: the header has no column"), std::string::npos) << r.output;
 }
 
 }  // namespace
