@@ -1,5 +1,5 @@
 // led_blobs against the usual OpenCV pipeline on the same rendered 1024x768 frames (synthetic rig,
-// spray demonstration, thesis demonstrator rig), Bayer RGGB and RGB. Issue 3 goal: <= 0.3 ms per
+// spray demonstration, thesis demonstrator rig), Bayer RGGB and RGB. The goal: <= 0.3 ms per
 // frame on one core and >= 5x faster than OpenCV.
 //
 // The OpenCV reference does the same job the usual way: (Bayer: cvtColor BayerBG2BGR, i.e. RGGB)
