@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "mimic/led_blobs/led_blobs.hpp"
 #include "mimic/marker_model.hpp"
 #include "mimic/rig_calibration.hpp"
@@ -38,19 +39,11 @@ struct Data {
   led_blobs::DetectorParams params;
 };
 
-// The benchmarks get no source-dir definition: $MIMIC_SOURCE_DIR, else this file's own path.
-std::string source_dir() {
-  if (const char* s = std::getenv("MIMIC_SOURCE_DIR")) return s;
-  const std::string f = __FILE__;
-  return f.substr(0, f.rfind("/bench/"));
-}
-
 const Data& data() {
   static Data d = [] {
     Data d;
-    const std::string dir = source_dir();
-    const RigCalibration rig = read_rig_calibration(dir + "/pipelines/rigs/demonstrator.yaml");
-    const MarkerModel marker = read_marker_model(dir + "/pipelines/markers/dodecahedron20.yaml");
+    const RigCalibration rig = bench::demonstrator_rig();
+    const MarkerModel marker = bench::demonstrator_marker();
     d.classes = led_blobs::classes_for_camera(marker, &rig, 0);
     for (PixelFormat f : {PixelFormat::bayer_rggb8, PixelFormat::rgb8}) {
       sim::RenderConfig cfg;

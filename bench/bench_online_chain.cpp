@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "mimic/epipolar_matcher/epipolar_matching.hpp"
 #include "mimic/led_blobs/led_blobs.hpp"
 #include "mimic/marker_model.hpp"
@@ -47,18 +48,11 @@ struct Data {
   std::vector<sim::Pose> poses;
 };
 
-std::string source_dir() {
-  if (const char* s = std::getenv("MIMIC_SOURCE_DIR")) return s;
-  const std::string f = __FILE__;
-  return f.substr(0, f.rfind("/bench/"));
-}
-
 const Data& data() {
   static Data d = [] {
     Data d;
-    const std::string dir = source_dir();
-    d.rig = read_rig_calibration(dir + "/pipelines/rigs/demonstrator.yaml");
-    d.marker = read_marker_model(dir + "/pipelines/markers/dodecahedron20.yaml");
+    d.rig = bench::demonstrator_rig();
+    d.marker = bench::demonstrator_marker();
     for (size_t c = 0; c < d.rig.cameras.size(); ++c)
       d.classes.push_back(led_blobs::classes_for_camera(d.marker, &d.rig, static_cast<int>(c)));
     sim::RenderConfig cfg;

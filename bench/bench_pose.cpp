@@ -16,24 +16,15 @@
 #include <random>
 #include <string>
 
+#include "bench_support.hpp"
 #include "mimic/epipolar_matcher/epipolar_matching.hpp"
 #include "mimic/geometry/sphere_fit.hpp"
 
 namespace {
 
-// The source tree: bench/CMakeLists.txt passes no folder, so it is derived from this file's path
-// (absolute under CMake + Ninja), or taken from $MIMIC_SOURCE_DIR.
-const std::string kSource = [] {
-  if (const char* env = std::getenv("MIMIC_SOURCE_DIR")) return std::string(env);
-  std::string f = __FILE__;
-  return f.substr(0, f.rfind("/bench/"));
-}();
-
 struct Fixture {
-  mimic::RigCalibration rig =
-      mimic::read_rig_calibration(kSource + "/pipelines/rigs/demonstrator.yaml");
-  mimic::MarkerModel marker =
-      mimic::read_marker_model(kSource + "/pipelines/markers/dodecahedron20.yaml");
+  mimic::RigCalibration rig = mimic::bench::demonstrator_rig();
+  mimic::MarkerModel marker = mimic::bench::demonstrator_marker();
   std::vector<mimic::BlobSet> frames;
   Fixture() {
     std::mt19937 rng(7);

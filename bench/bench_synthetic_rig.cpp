@@ -11,20 +11,13 @@
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "bench_support.hpp"
+
 namespace {
 
-// The benchmarks get no source-dir definition: $MIMIC_SOURCE_DIR, else this file's own path.
-std::string source_dir() {
-  if (const char* s = std::getenv("MIMIC_SOURCE_DIR")) return s;
-  const std::string f = __FILE__;
-  return f.substr(0, f.rfind("/bench/"));
-}
-
 struct Fixture {
-  mimic::RigCalibration rig =
-      mimic::read_rig_calibration(source_dir() + "/pipelines/rigs/demonstrator.yaml");
-  mimic::MarkerModel marker =
-      mimic::read_marker_model(source_dir() + "/pipelines/markers/dodecahedron20.yaml");
+  mimic::RigCalibration rig = mimic::bench::demonstrator_rig();
+  mimic::MarkerModel marker = mimic::bench::demonstrator_marker();
   mimic::sim::Scenario spray = mimic::sim::spray_scenario({});
 };
 
@@ -41,9 +34,7 @@ void render_frames(benchmark::State& state, mimic::PixelFormat format) {
   size_t i = 0;
   for (auto _ : state) {
     const double t = f.spray.frame_t_s[i % f.spray.frame_t_s.size()];
-    std::vector<mimic::sim::Pose> samples;
-    for (int k = 0; k < cfg.blur_samples; ++k)
-      samples.push_back(f.spray.pose_at(t + (k + 0.5) / cfg.blur_samples * cfg.exposure_s));
+    const auto samples = mimic::sim::exposure_poses(f.spray, t, cfg.exposure_s, cfg.blur_samples);
     mimic::FrameSet frames;
     mimic::LedTruth truth;
     r.render(static_cast<int64_t>(i), t, f.spray.pose_at(t + 0.0015), samples, -1, frames, truth);
@@ -66,9 +57,7 @@ void full_frame_baseline(benchmark::State& state, int channels) {
   size_t i = 0;
   for (auto _ : state) {
     const double t = f.spray.frame_t_s[i % f.spray.frame_t_s.size()];
-    std::vector<mimic::sim::Pose> samples;
-    for (int k = 0; k < cfg.blur_samples; ++k)
-      samples.push_back(f.spray.pose_at(t + (k + 0.5) / cfg.blur_samples * cfg.exposure_s));
+    const auto samples = mimic::sim::exposure_poses(f.spray, t, cfg.exposure_s, cfg.blur_samples);
     mimic::FrameSet frames;
     mimic::LedTruth truth;
     spots.render(static_cast<int64_t>(i), t, f.spray.pose_at(t + 0.0015), samples, -1, frames,

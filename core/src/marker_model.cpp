@@ -28,57 +28,78 @@ int MarkerModel::colour_index(const std::string& n) const {
   return -1;
 }
 
-void validate_marker_model(const MarkerModel& m, const std::string& where) {
-  auto bad = [&](const std::string& what) { throw std::runtime_error(where + ": " + what); };
+namespace {
+
+[[noreturn]] void refuse(const std::string& where, const std::string& what) {
+  throw std::runtime_error(where + ": " + what);
+}
+
+void check_sizes(const MarkerModel& m, const std::string& where) {
   if (!(m.radius_mm >= kMinMarkerRadiusMm && m.radius_mm <= kMaxMarkerRadiusMm)) {
     std::ostringstream s;
     s << "radius_mm is " << m.radius_mm << ", expected a marker radius in [" << kMinMarkerRadiusMm
       << ", " << kMaxMarkerRadiusMm << "] mm";
-    bad(s.str());
+    refuse(where, s.str());
   }
   if (!(m.emission_half_angle_deg > 0.0 && m.emission_half_angle_deg <= 180.0))
-    bad("emission_half_angle_deg must be in (0, 180]");
+    refuse(where, "emission_half_angle_deg must be in (0, 180]");
   if (!(m.led_radius_mm > 0.0) || !(m.led_radius_mm <= m.radius_mm))
-    bad("led_radius_mm must be a positive number not above radius_mm");
+    refuse(where, "led_radius_mm must be a positive number not above radius_mm");
   if (m.leds.size() > kMaxMarkerLeds)
-    bad(std::to_string(m.leds.size()) + " LEDs, more than " + std::to_string(kMaxMarkerLeds));
-  if (m.colours.empty()) bad("the colour set is empty");
+    refuse(where,
+           std::to_string(m.leds.size()) + " LEDs, more than " + std::to_string(kMaxMarkerLeds));
+}
+
+void check_colours(const MarkerModel& m, const std::string& where) {
+  if (m.colours.empty()) refuse(where, "the colour set is empty");
   std::set<std::string> names;
   for (const auto& c : m.colours) {
-    if (c.name.empty()) bad("a colour has no name");
-    if (!names.insert(c.name).second) bad("colour " + c.name + " is listed twice");
+    if (c.name.empty()) refuse(where, "a colour has no name");
+    if (!names.insert(c.name).second) refuse(where, "colour " + c.name + " is listed twice");
     if (!std::isfinite(c.hue_min_deg) || !std::isfinite(c.hue_max_deg))
-      bad("colour " + c.name + " has a non-finite hue interval");
+      refuse(where, "colour " + c.name + " has a non-finite hue interval");
   }
-  if (m.leds.empty()) bad("the marker has no LEDs");
+}
+
+// LED index by id; refuses a marker without LEDs and an id listed twice.
+std::map<int, size_t> leds_by_id(const MarkerModel& m, const std::string& where) {
+  if (m.leds.empty()) refuse(where, "the marker has no LEDs");
   std::map<int, size_t> by_id;
-  for (size_t i = 0; i < m.leds.size(); ++i) {
-    const auto& led = m.leds[i];
-    if (!by_id.emplace(led.id, i).second) bad("LED " + std::to_string(led.id) + " is listed twice");
-  }
+  for (size_t i = 0; i < m.leds.size(); ++i)
+    if (!by_id.emplace(m.leds[i].id, i).second)
+      refuse(where, "LED " + std::to_string(m.leds[i].id) + " is listed twice");
+  return by_id;
+}
+
+void check_led(const MarkerModel& m, const MarkerLed& led, const std::map<int, size_t>& by_id,
+               const std::string& where) {
+  const std::string who = "LED " + std::to_string(led.id);
+  if (led.colour < 0 || led.colour >= static_cast<int>(m.colours.size()))
+    refuse(where,
+           who + " has colour index " + std::to_string(led.colour) + " outside the colour set");
+  if (!led.position_mm.allFinite()) refuse(where, who + " has a non-finite position");
   // Positions on the sphere: sphere fitting recovers the centre (§4.3.1.5), so an LED off the
   // sphere would bias every position. Tolerance: 0.1 % of the radius, at least 0.01 mm.
   const double tol_mm = std::max(0.01, 1e-3 * m.radius_mm);
-  for (const auto& led : m.leds) {
-    const std::string who = "LED " + std::to_string(led.id);
-    if (led.colour < 0 || led.colour >= static_cast<int>(m.colours.size()))
-      bad(who + " has colour index " + std::to_string(led.colour) + " outside the colour set");
-    if (!led.position_mm.allFinite()) bad(who + " has a non-finite position");
-    const double r = led.position_mm.norm();
-    if (std::abs(r - m.radius_mm) > tol_mm) {
-      std::ostringstream s;
-      s << who << " is " << r << " mm from the centre, not on the sphere of radius_mm "
-        << m.radius_mm << " (tolerance " << tol_mm << " mm)";
-      bad(s.str());
-    }
-    std::set<int> seen;
-    for (int n : led.neighbours) {
-      if (n == led.id) bad(who + " lists itself as a neighbour");
-      if (!seen.insert(n).second) bad(who + " lists neighbour " + std::to_string(n) + " twice");
-      if (!by_id.count(n)) bad(who + " has neighbour " + std::to_string(n) + ", which is no LED");
-    }
+  const double r = led.position_mm.norm();
+  if (std::abs(r - m.radius_mm) > tol_mm) {
+    std::ostringstream s;
+    s << who << " is " << r << " mm from the centre, not on the sphere of radius_mm " << m.radius_mm
+      << " (tolerance " << tol_mm << " mm)";
+    refuse(where, s.str());
   }
-  // Two LEDs closer than kMinLedSpacingMm are one blob in every image (§4.3.1.1).
+  std::set<int> seen;
+  for (int n : led.neighbours) {
+    if (n == led.id) refuse(where, who + " lists itself as a neighbour");
+    if (!seen.insert(n).second)
+      refuse(where, who + " lists neighbour " + std::to_string(n) + " twice");
+    if (!by_id.count(n))
+      refuse(where, who + " has neighbour " + std::to_string(n) + ", which is no LED");
+  }
+}
+
+// Two LEDs closer than kMinLedSpacingMm are one blob in every image (§4.3.1.1).
+void check_spacing(const MarkerModel& m, const std::string& where) {
   for (size_t i = 0; i < m.leds.size(); ++i)
     for (size_t j = i + 1; j < m.leds.size(); ++j) {
       const double d = (m.leds[i].position_mm - m.leds[j].position_mm).norm();
@@ -86,20 +107,27 @@ void validate_marker_model(const MarkerModel& m, const std::string& where) {
         std::ostringstream s;
         s << "LEDs " << m.leds[i].id << " and " << m.leds[j].id << " are " << d
           << " mm apart, closer than " << kMinLedSpacingMm << " mm (they coincide)";
-        bad(s.str());
+        refuse(where, s.str());
       }
     }
-  for (const auto& led : m.leds) {
+}
+
+void check_neighbours_symmetric(const MarkerModel& m, const std::map<int, size_t>& by_id,
+                                const std::string& where) {
+  for (const auto& led : m.leds)
     for (int n : led.neighbours) {
       const auto& other = m.leds[by_id.at(n)].neighbours;
       if (std::find(other.begin(), other.end(), led.id) == other.end())
-        bad("LED " + std::to_string(led.id) + " has neighbour " + std::to_string(n) + ", but LED " +
-            std::to_string(n) + " does not list " + std::to_string(led.id) +
-            " (neighbours must be symmetric)");
+        refuse(where, "LED " + std::to_string(led.id) + " has neighbour " + std::to_string(n) +
+                          ", but LED " + std::to_string(n) + " does not list " +
+                          std::to_string(led.id) + " (neighbours must be symmetric)");
     }
-  }
-  // Stars (§4.3.1.6): an LED's colour with the multiset of its neighbours' colours. Two equal
-  // stars would make one observed Y match two orientations.
+}
+
+// Stars (§4.3.1.6): an LED's colour with the multiset of its neighbours' colours. Two equal stars
+// would make one observed Y match two orientations.
+void check_stars_unique(const MarkerModel& m, const std::map<int, size_t>& by_id,
+                        const std::string& where) {
   std::map<std::pair<int, std::vector<int>>, int> stars;
   for (const auto& led : m.leds) {
     std::vector<int> around;
@@ -109,11 +137,23 @@ void validate_marker_model(const MarkerModel& m, const std::string& where) {
     if (!fresh) {
       std::string list;
       for (int c : around) list += (list.empty() ? "" : ", ") + m.colours[c].name;
-      bad("LED " + std::to_string(led.id) + " has the same star as LED " +
-          std::to_string(it->second) + " (" + m.colours[led.colour].name + " with neighbours " +
-          list + "): every star must be unique");
+      refuse(where, "LED " + std::to_string(led.id) + " has the same star as LED " +
+                        std::to_string(it->second) + " (" + m.colours[led.colour].name +
+                        " with neighbours " + list + "): every star must be unique");
     }
   }
+}
+
+}  // namespace
+
+void validate_marker_model(const MarkerModel& m, const std::string& where) {
+  check_sizes(m, where);
+  check_colours(m, where);
+  const std::map<int, size_t> by_id = leds_by_id(m, where);
+  for (const auto& led : m.leds) check_led(m, led, by_id, where);
+  check_spacing(m, where);
+  check_neighbours_symmetric(m, by_id, where);
+  check_stars_unique(m, by_id, where);
 }
 
 namespace {

@@ -11,7 +11,7 @@
 #include <sstream>
 #include <string>
 
-#include "runtime/test_util.hpp"
+#include "support/command.hpp"
 
 namespace {
 

@@ -17,25 +17,20 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "support/command.hpp"
+
 namespace fs = std::filesystem;
 namespace gc = mimic::grid_calibration;
 
 namespace {
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 // A capture rendered once per build tree and argument set (the tests run as separate processes;
 // each renders into a private folder and renames it into place).
 fs::path render(const std::string& name, const std::string& args) {
   const fs::path script = fs::path(MIMIC_SOURCE_DIR) / "tests/calibration/render_grid.py";
   const fs::path dir = fs::path(MIMIC_BINARY_DIR) / "tests/calibration/renders" / name;
-  const std::string stamp = args + "\n" + slurp(script);
-  if (fs::exists(dir / "stamp") && slurp(dir / "stamp") == stamp) return dir;
+  const std::string stamp = args + "\n" + mimic_test::read_file(script);
+  if (fs::exists(dir / "stamp") && mimic_test::read_file(dir / "stamp") == stamp) return dir;
   const fs::path tmp = dir.string() + ".tmp" + std::to_string(::getpid());
   fs::remove_all(tmp);
   const std::string cmd = std::string(MIMIC_REFERENCE_PYTHON) + " " + script.string() + " --out " +
@@ -49,20 +44,11 @@ fs::path render(const std::string& name, const std::string& args) {
   return dir;
 }
 
-struct CliRun {
-  int status = -1;
-  std::string output;
-};
+using CliRun = mimic_test::CommandResult;
 
 CliRun mimic_run(const std::string& args) {
-  const std::string cmd = std::string(MIMIC_CLI) + " run " + MIMIC_SOURCE_DIR +
-                          "/pipelines/calibrate-grid.yaml " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (p && fgets(buf, sizeof buf, p)) r.output += buf;
-  r.status = p ? pclose(p) : -1;
-  return r;
+  return mimic_test::run_command(std::string(MIMIC_CLI) + " run " + MIMIC_SOURCE_DIR +
+                                 "/pipelines/calibrate-grid.yaml " + args);
 }
 
 std::string globs(const fs::path& d, int cameras, const std::string& pattern = "*.png") {
@@ -72,14 +58,6 @@ std::string globs(const fs::path& d, int cameras, const std::string& pattern = "
     s += (d / ("cam" + std::to_string(c)) / pattern).string();
   }
   return s;
-}
-
-fs::path scratch(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("mimic_calib_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
 }
 
 // The "|P - P~| mean" figure of each evaluation of the report, in report order.
@@ -135,10 +113,10 @@ Comparison compare(const fs::path& truth_file, const fs::path& estimate_file,
 
 TEST(CalibrateGrid, TwoColourCamerasMatchTheTruth) {
   const fs::path d = render("colour2", "--cameras 2 --spacing 200");
-  const fs::path out = scratch("colour2");
+  const fs::path out = mimic_test::temp_dir("colour2");
   const CliRun r = mimic_run(globs(d, 2) + " --set grid.path=" + (d / "grid.csv").string() +
                              " --set out.path=" + (out / "calib.yaml").string());
-  ASSERT_EQ(r.status, 0) << r.output;
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   const Comparison c = compare(d / "true.yaml", out / "calib.yaml", d / "grid.csv");
   EXPECT_LT(c.centre_max_mm, 3.0);
   EXPECT_LT(c.focal_max_px, 2.0);
@@ -169,7 +147,7 @@ TEST(CalibrateGrid, TwoColourCamerasMatchTheTruth) {
       ++out_of_view[std::stoi(line.substr(line.find(',') + 1))];
   EXPECT_GE(static_cast<int>(fs["camera_1_nodes_skipped"]), out_of_view[1]);
   // The report beside it: Tables 5.1/5.2 for every model, ours at least as good as OpenCV's.
-  const std::string report = slurp(out / "calib.report.txt");
+  const std::string report = mimic_test::read_file(out / "calib.report.txt");
   EXPECT_NE(report.find("epipolar residual, cameras 0-1"), std::string::npos) << report;
   const auto means = report_means(report);  // thesis DLT, normalised DLT, OpenCV, bundle
   ASSERT_EQ(means.size(), 4u) << report;
@@ -181,10 +159,10 @@ TEST(CalibrateGrid, TwoColourCamerasMatchTheTruth) {
 TEST(CalibrateGrid, ThreeBayerCamerasWithReflections) {
   const fs::path d =
       render("bayer3", "--cameras 3 --bayer --spacing 200 --reflection-every 9 --seed 11");
-  const fs::path out = scratch("bayer3");
+  const fs::path out = mimic_test::temp_dir("bayer3");
   const CliRun r = mimic_run(globs(d, 3) + " --set grid.path=" + (d / "grid.csv").string() +
                              " --set out.path=" + (out / "calib.yaml").string());
-  ASSERT_EQ(r.status, 0) << r.output;
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   const Comparison c = compare(d / "true.yaml", out / "calib.yaml", d / "grid.csv");
   EXPECT_LT(c.centre_max_mm, 3.0);
   EXPECT_LT(c.focal_max_px, 2.0);
@@ -193,7 +171,7 @@ TEST(CalibrateGrid, ThreeBayerCamerasWithReflections) {
   EXPECT_LT(c.pure.distance_max_mm, 0.3);
   // Camera 0 saw a reflection as bright as the LED in frames 1, 10, 19, ...: skipped as two
   // candidates, by frame number, never guessed.
-  const std::string report = slurp(out / "calib.report.txt");
+  const std::string report = mimic_test::read_file(out / "calib.report.txt");
   const size_t at = report.find("skipped (two candidates): ");
   ASSERT_NE(at, std::string::npos) << report;
   EXPECT_EQ(report.substr(at + 26, 10), "1, 10, 19,") << report;
@@ -202,11 +180,11 @@ TEST(CalibrateGrid, ThreeBayerCamerasWithReflections) {
 
 TEST(CalibrateGrid, ThesisDltForComparison) {
   const fs::path d = render("colour2", "--cameras 2 --spacing 200");
-  const fs::path out = scratch("dlt");
+  const fs::path out = mimic_test::temp_dir("dlt");
   const CliRun r =
       mimic_run(globs(d, 2) + " --set grid.path=" + (d / "grid.csv").string() +
                 " --set out.path=" + (out / "dlt.yaml").string() + " --set grid.model=dlt");
-  ASSERT_EQ(r.status, 0) << r.output;
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   cv::FileStorage fs((out / "dlt.yaml").string(), cv::FileStorage::READ);
   EXPECT_EQ(static_cast<std::string>(fs["calibration_model"]), "dlt");
   const auto est = mimic::read_rig_calibration(out / "dlt.yaml");
@@ -222,7 +200,7 @@ class CalibrateGridBadInput : public ::testing::Test {
  protected:
   void SetUp() override {
     d_ = render("colour2", "--cameras 2 --spacing 200");
-    out_ = scratch(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    out_ = mimic_test::temp_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::ofstream(out_ / "calib.yaml") << "a good calibration from before\n";
     nodes_ = mimic::read_grid_csv(d_ / "grid.csv");
   }
@@ -239,10 +217,10 @@ class CalibrateGridBadInput : public ::testing::Test {
                      " --set out.path=" + (out_ / "calib.yaml").string());
   }
   void expect_failed(const CliRun& r, std::vector<std::string> words) {
-    EXPECT_NE(r.status, 0) << r.output;
+    EXPECT_NE(r.exit_code, 0) << r.output;
     for (const auto& w : words)
       EXPECT_NE(r.output.find(w), std::string::npos) << w << "\n" << r.output;
-    EXPECT_EQ(slurp(out_ / "calib.yaml"), "a good calibration from before\n");
+    EXPECT_EQ(mimic_test::read_file(out_ / "calib.yaml"), "a good calibration from before\n");
     EXPECT_FALSE(fs::exists(out_ / "calib.yaml.part"));
   }
   fs::path d_, out_;

@@ -10,29 +10,19 @@
 #include <mimic/trajectory_io.hpp>
 #include <sstream>
 
+#include "support/command.hpp"
 #include "writers/readers.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct DemoRun {
-  int exit_code = -1;
-  std::string output;
-};
+using DemoRun = mimic_test::CommandResult;
 
 DemoRun run_demo(const fs::path& out, const std::string& extra = "") {
-  const std::string cmd = std::string(MIMIC_CLI) + " run " + MIMIC_SOURCE_DIR +
-                          "/pipelines/demo.yaml --quiet --set out.dir=" + out.string() + " " +
-                          extra + " 2>&1";
-  DemoRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
-  int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return mimic_test::run_command(std::string(MIMIC_CLI) + " run " + MIMIC_SOURCE_DIR +
+                                 "/pipelines/demo.yaml --quiet --set out.dir=" + out.string() +
+                                 " " + extra);
 }
 
 mimic::RobotProgram program_from(const fs::path& dir, const std::string& language,
@@ -42,10 +32,7 @@ mimic::RobotProgram program_from(const fs::path& dir, const std::string& languag
   p.main_file = main;
   for (const auto& e : fs::directory_iterator(dir)) {
     if (e.path().extension() != ext) continue;
-    std::ifstream in(e.path(), std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    p.files.push_back({e.path().filename().string(), ss.str()});
+    p.files.push_back({e.path().filename().string(), mimic_test::read_file(e.path())});
   }
   return p;
 }

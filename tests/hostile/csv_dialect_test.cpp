@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "runtime/test_util.hpp"
+#include "support/command.hpp"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <string>
 
-#include "runtime/test_util.hpp"
+#include "support/command.hpp"
 
 namespace hostile {
 

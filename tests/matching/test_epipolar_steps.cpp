@@ -63,14 +63,14 @@ TEST(EpipolarSteps, ConfusableEntriesByName) {
   mimic::MarkerModel m;
   m.name = "m";
   m.colours = {{"red", 340, 20}, {"green", 90, 160}, {"yellow", 30, 80}};
-  const auto c = ep::parse_confusable({"yellow:red", "green:red"}, m);
+  const auto c = mimic::confusable_colour_pairs(m, {"yellow:red", "green:red"}, "stage");
   ASSERT_EQ(c.size(), 2u);
   EXPECT_EQ(c[0], std::make_pair(2, 0));
   EXPECT_EQ(c[1], std::make_pair(1, 0));
-  EXPECT_TRUE(ep::parse_confusable({}, m).empty());
+  EXPECT_TRUE(mimic::confusable_colour_pairs(m, {}, "stage").empty());
   for (const char* bad : {"yellow", "yellow:blue", ":red", "yellow-red"}) {
     try {
-      ep::parse_confusable({bad}, m);
+      mimic::confusable_colour_pairs(m, {bad}, "stage");
       ADD_FAILURE() << bad << " was accepted";
     } catch (const std::runtime_error& e) {
       EXPECT_NE(std::string(e.what()).find(std::string("'") + bad + "'"), std::string::npos)

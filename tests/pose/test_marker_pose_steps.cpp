@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <mimic/epipolar_matcher/epipolar_matching.hpp>
 #include <mimic/marker_pose/hypotheses.hpp>
 #include <mimic/marker_pose/pose_estimator.hpp>
 #include <mimic/marker_pose/refinement.hpp>
@@ -20,7 +21,6 @@
 #include <random>
 #include <string>
 
-#include <mimic/epipolar_matcher/epipolar_matching.hpp>
 #include "mimic/csv_table.hpp"
 #include "mimic/marker_model.hpp"
 #include "mimic/rig_calibration.hpp"
@@ -71,6 +71,25 @@ double angle_deg(const Matrix3d& a, const Matrix3d& b) { return mp::rotation_ang
 
 const Quaterniond kQ(Eigen::AngleAxisd(0.7, Vector3d(0.3, -1, 0.5).normalized()));
 const Vector3d kX(1150, 60, 220);
+
+// The angle every orientation check rests on, pinned to rotations of known angle about known axes,
+// including the quaternion's double cover (q and -q are one orientation) and the half turn.
+TEST(OrientationError, IsTheAngleOfTheRelativeRotation) {
+  for (const double turn_deg : {0.5, 2.0, 37.0, 90.0, 179.0, 180.0}) {
+    for (const Vector3d& axis :
+         {Vector3d(Vector3d::UnitX()), Vector3d(Vector3d(0.3, -1, 0.5).normalized())}) {
+      const Quaterniond turn(Eigen::AngleAxisd(turn_deg * M_PI / 180.0, axis));
+      const Quaterniond b = kQ * turn;
+      EXPECT_NEAR(mp::orientation_error_deg(kQ, b), turn_deg, 1e-9) << turn_deg;
+      EXPECT_NEAR(mp::orientation_error_deg(kQ, Quaterniond(-b.coeffs())), turn_deg, 1e-9);
+      EXPECT_NEAR(angle_deg(kQ.toRotationMatrix(), b.toRotationMatrix()), turn_deg, 1e-7);
+    }
+  }
+  // Beyond a half turn the shortest path is the other way round.
+  const Quaterniond b =
+      kQ * Quaterniond(Eigen::AngleAxisd(250.0 * M_PI / 180.0, Vector3d::UnitZ()));
+  EXPECT_NEAR(mp::orientation_error_deg(kQ, b), 110.0, 1e-9);
+}
 
 // ---- refinement: the cost against numerical derivatives, the solver against the truth ----
 

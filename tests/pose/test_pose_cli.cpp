@@ -8,6 +8,7 @@
 #include <string>
 
 #include "mimic/trajectory_io.hpp"
+#include "support/command.hpp"
 
 namespace {
 
@@ -15,22 +16,12 @@ namespace fs = std::filesystem;
 const fs::path kSource = MIMIC_SOURCE_DIR;
 const fs::path kAccuracy = fs::path(MIMIC_BINARY_DIR) / "bin" / "mimic-accuracy";
 
-int run(const std::string& cmd, std::string* output) {
-  FILE* f = popen((cmd + " 2>&1").c_str(), "r");
-  if (!f) return -1;
-  char buf[4096];
-  output->clear();
-  while (fgets(buf, sizeof buf, f)) *output += buf;
-  const int rc = pclose(f);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+using mimic_test::temp_dir;
 
-fs::path temp_dir(const std::string& tag) {
-  const fs::path d =
-      fs::temp_directory_path() / ("mimic_pose_" + tag + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+int run(const std::string& cmd, std::string* output) {
+  const auto r = mimic_test::run_command(cmd);
+  *output = r.output;
+  return r.exit_code;
 }
 
 TEST(PoseCli, TrackFilesContractCommandOnRenderedImages) {

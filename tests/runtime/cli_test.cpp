@@ -1,7 +1,7 @@
 // The `mimic` command's introspection: describe, plugins, --broken, --help, --version.
 #include <gtest/gtest.h>
 
-#include "runtime/test_util.hpp"
+#include "support/command.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <mimic/pipeline.hpp>
 #include <regex>
 
-#include "runtime/test_util.hpp"
+#include "support/command.hpp"
 
 namespace fs = std::filesystem;
 

@@ -8,7 +8,7 @@
 #include <mimic/runtime.hpp>
 #include <thread>
 
-#include "runtime/test_util.hpp"
+#include "support/command.hpp"
 
 namespace fs = std::filesystem;
 

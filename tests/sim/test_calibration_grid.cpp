@@ -22,61 +22,31 @@
 #include <mimic/synthetic_rig/scenario.hpp>
 #include <sstream>
 
+#include "support/command.hpp"
+
 namespace fs = std::filesystem;
 using mimic::testing::StageHarness;
+
+using namespace mimic_test;
 
 namespace {
 
 const fs::path kSource(MIMIC_SOURCE_DIR);
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("mimic_calib_grid_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-struct CommandRun {
-  int exit_code = -1;
-  std::string output;
-};
-
-CommandRun run(const std::string& cmd) {
-  CommandRun r;
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-// `key value` lines of the Python reference.
-std::map<std::string, double> key_values(const std::string& text) {
-  std::map<std::string, double> out;
-  std::istringstream in(text);
-  std::string key;
-  double v;
-  while (in >> key >> v) out[key] = v;
-  return out;
-}
-
 // Renders the grid capture into `dir` through the real pipeline and command.
-CommandRun render_capture(const fs::path& dir, const std::string& extra) {
-  return run(std::string(MIMIC_CLI) + " run " +
-             (kSource / "pipelines/render-calibration-grid.yaml").string() +
-             " --quiet --set frames.dir=" + dir.string() +
-             " --set source.write_grid=" + (dir / "grid.csv").string() +
-             " --set source.write_calibration=" + (dir / "calibration-true.yaml").string() +
-             " --set truth.path=" + (dir / "truth.csv").string() + " " + extra);
+CommandResult render_capture(const fs::path& dir, const std::string& extra) {
+  return run_command(std::string(MIMIC_CLI) + " run " +
+                     (kSource / "pipelines/render-calibration-grid.yaml").string() +
+                     " --quiet --set frames.dir=" + dir.string() +
+                     " --set source.write_grid=" + (dir / "grid.csv").string() +
+                     " --set source.write_calibration=" + (dir / "calibration-true.yaml").string() +
+                     " --set truth.path=" + (dir / "truth.csv").string() + " " + extra);
 }
 
 std::map<std::string, double> reference(const fs::path& dir, double threshold_dn) {
-  const CommandRun r = run(std::string(MIMIC_REFERENCE_PYTHON) + " " +
-                           (kSource / "tests/sim/reference_grid_capture.py").string() + " " +
-                           dir.string() + " " + std::to_string(threshold_dn));
+  const CommandResult r = run_command(std::string(MIMIC_REFERENCE_PYTHON) + " " +
+                                      (kSource / "tests/sim/reference_grid_capture.py").string() +
+                                      " " + dir.string() + " " + std::to_string(threshold_dn));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return key_values(r.output);
 }
@@ -198,7 +168,7 @@ TEST(CalibrationGridPlugin, BadParametersAreClearErrors) {
   EXPECT_NE(empty.find("empty"), std::string::npos) << empty;
   const std::string spacing = with("{scenario: calibration_grid, grid_spacing_mm: 0}");
   EXPECT_NE(spacing.find("grid_spacing_mm"), std::string::npos) << spacing;  // range check
-  const fs::path d = fresh_dir("plugin");
+  const fs::path d = temp_dir("plugin");
   const std::string not_grid =
       with("{scenario: spray, write_grid: " + (d / "g.csv").string() + "}");
   EXPECT_NE(not_grid.find("write_grid needs scenario calibration_grid"), std::string::npos)
@@ -211,9 +181,9 @@ TEST(CalibrationGridPlugin, BadParametersAreClearErrors) {
                           " --set source.write_grid=" + (d / "cli/grid.csv").string() +
                           " --set source.write_calibration=" + (d / "cli/c.yaml").string() +
                           " --set truth.path=" + (d / "cli/truth.csv").string();
-  const CommandRun r2 = run(cmd + " --set source.grid_spacing_mm=-5");
+  const CommandResult r2 = run_command(cmd + " --set source.grid_spacing_mm=-5");
   EXPECT_EQ(r2.exit_code, 2) << r2.output;
-  const CommandRun r1 = run(cmd + " --set source.grid_max_mm=[1700,500,-1]");
+  const CommandResult r1 = run_command(cmd + " --set source.grid_max_mm=[1700,500,-1]");
   EXPECT_EQ(r1.exit_code, 1) << r1.output;
   EXPECT_NE(r1.output.find("calibration grid from [700, -500, 0] to [1700, 500, -1]"),
             std::string::npos)
@@ -222,7 +192,7 @@ TEST(CalibrationGridPlugin, BadParametersAreClearErrors) {
 }
 
 TEST(CalibrationGridPlugin, OneLitLedSeenFromEveryDirectionAndGridCsvOfTheFrames) {
-  const fs::path d = fresh_dir("led");
+  const fs::path d = temp_dir("led");
   StageHarness h("synthetic_rig",
                  "{scenario: calibration_grid, frame_count: 30, noise: false, "
                  "calibration_led: red, write_grid: " +
@@ -262,8 +232,8 @@ TEST(CalibrationGridPlugin, OneLitLedSeenFromEveryDirectionAndGridCsvOfTheFrames
 
 // The capture as the calibration reads it, checked by the Python/OpenCV reference.
 TEST(CalibrationGridCapture, SpotsLandWhereOpenCvProjectsTheTrueLed) {
-  const fs::path d = fresh_dir("capture");
-  const CommandRun r = render_capture(d, "");
+  const fs::path d = temp_dir("capture");
+  const CommandResult r = render_capture(d, "");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // grid.csv: every node of grid_nodes over the robot's workspace, frame k = node k.
   const auto grid = mimic::read_grid_csv(d / "grid.csv");
@@ -308,10 +278,11 @@ TEST(CalibrationGridCapture, SpotsLandWhereOpenCvProjectsTheTrueLed) {
 TEST(CalibrationGridCapture, NoiseFreeSpotsAndTheRobotErrorSeenByTriangulation) {
   // No image noise, 2 mm of robot error: the LED triangulated from the images (by OpenCV) lies
   // off the grid.csv node by the robot's error, not by the image's.
-  const fs::path d = fresh_dir("robot_noise");
-  const CommandRun r = render_capture(d,
-                                      "--set source.noise=false --set source.pixel_format=rgb8 "
-                                      "--set source.robot_noise_mm=2 --set source.frame_count=300");
+  const fs::path d = temp_dir("robot_noise");
+  const CommandResult r =
+      render_capture(d,
+                     "--set source.noise=false --set source.pixel_format=rgb8 "
+                     "--set source.robot_noise_mm=2 --set source.frame_count=300");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   auto kv = reference(d, 5.0);
   ASSERT_EQ(kv["triangulated"], 300);

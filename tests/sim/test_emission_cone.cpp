@@ -10,36 +10,15 @@
 #include <map>
 #include <sstream>
 
+#include "support/command.hpp"
+
 namespace fs = std::filesystem;
+
+using namespace mimic_test;
 
 namespace {
 
 const fs::path kSource(MIMIC_SOURCE_DIR);
-
-struct CommandRun {
-  int exit_code = -1;
-  std::string output;
-};
-
-CommandRun run(const std::string& cmd) {
-  CommandRun r;
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::map<std::string, double> key_values(const std::string& text) {
-  std::map<std::string, double> out;
-  std::istringstream in(text);
-  std::string key;
-  double v;
-  while (in >> key >> v) out[key] = v;
-  return out;
-}
 
 // The orientations scenario (5 positions x 60 orientations, one frame each, no motion blur, no
 // noise) with `marker`, checked by the reference.
@@ -48,19 +27,21 @@ std::map<std::string, double> render_and_check(const std::string& marker) {
       fs::temp_directory_path() / ("mimic_cone_" + std::to_string(::getpid())) / marker;
   fs::remove_all(d);
   const fs::path file = kSource / "pipelines/markers" / (marker + ".yaml");
-  const CommandRun r = run(std::string(MIMIC_CLI) + " run " +
-                           (kSource / "pipelines/render-synthetic-frames.yaml").string() +
-                           " --quiet --set frames.dir=" + d.string() +
-                           " --set source.write_calibration=" + (d / "calibration.yaml").string() +
-                           " --set truth.path=" + (d / "truth.csv").string() +
-                           " --set source.scenario=orientations --set source.samples_per_pose=1"
-                           " --set source.blur_samples=1 --set source.noise=false"
-                           " --set source.pixel_format=rgb8 --set marker.file=" +
-                           file.string());
+  const CommandResult r =
+      run_command(std::string(MIMIC_CLI) + " run " +
+                  (kSource / "pipelines/render-synthetic-frames.yaml").string() +
+                  " --quiet --set frames.dir=" + d.string() +
+                  " --set source.write_calibration=" + (d / "calibration.yaml").string() +
+                  " --set truth.path=" + (d / "truth.csv").string() +
+                  " --set source.scenario=orientations --set source.samples_per_pose=1"
+                  " --set source.blur_samples=1 --set source.noise=false"
+                  " --set source.pixel_format=rgb8 --set marker.file=" +
+                  file.string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  const CommandRun ref = run(std::string(MIMIC_REFERENCE_PYTHON) + " " +
-                             (kSource / "tests/sim/reference_emission_cone.py").string() + " " +
-                             d.string() + " " + file.string());
+  const CommandResult ref =
+      run_command(std::string(MIMIC_REFERENCE_PYTHON) + " " +
+                  (kSource / "tests/sim/reference_emission_cone.py").string() + " " + d.string() +
+                  " " + file.string());
   EXPECT_EQ(ref.exit_code, 0) << ref.output;
   fs::remove_all(d);
   return key_values(ref.output);

@@ -14,21 +14,16 @@
 #include "mimic/packets/led_truth.hpp"
 #include "mimic/packets/pose.hpp"
 #include "mimic/rig_calibration.hpp"
+#include "support/command.hpp"
 
 namespace fs = std::filesystem;
 using mimic::testing::StageHarness;
 
+using namespace mimic_test;
+
 namespace {
 
 const fs::path kSource(MIMIC_SOURCE_DIR);
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("mimic_sim_io_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 // A grey image whose pixels encode camera, frame and position.
 cv::Mat grey(int camera, int frame, int w = 64, int h = 48) {
@@ -67,7 +62,7 @@ std::string run_error(StageHarness& h) {
 }  // namespace
 
 TEST(ImageFiles, GlobSortsAndMatchesLikeTheShell) {
-  const fs::path d = fresh_dir("glob");
+  const fs::path d = temp_dir("glob");
   for (const char* n : {"b.png", "a.png", "c.txt", ".hidden.png", "a10.png"})
     std::ofstream(d / n) << "x";
   fs::create_directories(d / "sub1");
@@ -90,7 +85,7 @@ TEST(ImageFiles, GlobSortsAndMatchesLikeTheShell) {
 }
 
 TEST(ImageFiles, ReadsASequence) {
-  const fs::path d = fresh_dir("good");
+  const fs::path d = temp_dir("good");
   write_sequence(d, 4);
   StageHarness h("image_files", params(d, ", fps: 10"));
   EXPECT_EQ(h.run_source(), 5u);
@@ -115,7 +110,7 @@ TEST(ImageFiles, ReadsASequence) {
 }
 
 TEST(ImageFiles, ColourFilesAsRgbAndTimestamps) {
-  const fs::path d = fresh_dir("colour");
+  const fs::path d = temp_dir("colour");
   fs::create_directories(d / "cam0");
   cv::Mat bgr(8, 8, CV_8UC3, cv::Scalar(10, 20, 30));  // OpenCV's B, G, R
   cv::imwrite((d / "cam0/0.png").string(), bgr);
@@ -151,7 +146,7 @@ TEST(ImageFiles, ColourFilesAsRgbAndTimestamps) {
 }
 
 TEST(ImageFiles, BadFramesFailOrSkip) {
-  const fs::path d = fresh_dir("bad");
+  const fs::path d = temp_dir("bad");
   write_sequence(d, 5);
   const fs::path corrupt = d / "cam0/0002.png", small = d / "cam1/0003.png";
   std::ofstream(corrupt, std::ios::trunc) << "\x89PNG\r\n\x1a\n this is not a PNG body";
@@ -210,7 +205,7 @@ TEST(ImageFiles, BadFramesFailOrSkip) {
 }
 
 TEST(ImageWriter, RoundTripThroughImageFiles) {
-  const fs::path d = fresh_dir("writer");
+  const fs::path d = temp_dir("writer");
   // Frames from the synthetic rig, in both formats, written and read back unchanged.
   for (const std::string format : {"bayer_rggb8", "rgb8"}) {
     StageHarness src(
@@ -243,7 +238,7 @@ TEST(ImageWriter, RoundTripThroughImageFiles) {
 }
 
 TEST(SyntheticRigPlugin, EmitsFramesTruthAndEvents) {
-  const fs::path d = fresh_dir("plugin");
+  const fs::path d = temp_dir("plugin");
   const fs::path written = d / "true_rig.yaml";
   StageHarness h("synthetic_rig",
                  "{scenario: spray, frame_count: 40, write_calibration: " + written.string() + "}");
@@ -292,7 +287,7 @@ TEST(SyntheticRigPlugin, EmitsFramesTruthAndEvents) {
 // The files say what they hold: colour files come out as rgb8, 1-channel files as raw Bayer in
 // the pattern parameter, without a pixel_format; a parameter contradicting a file names it.
 TEST(ImageFiles, FormatFromTheFile) {
-  const fs::path d = fresh_dir("auto");
+  const fs::path d = temp_dir("auto");
   fs::create_directories(d / "colour");
   fs::create_directories(d / "raw");
   cv::Mat bgr(6, 8, CV_8UC3, cv::Scalar(10, 20, 30));  // OpenCV's B, G, R

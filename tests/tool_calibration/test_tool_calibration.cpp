@@ -17,17 +17,11 @@
 
 #include "mimic/pivot_calibration/pivot_fit.hpp"
 #include "mimic/tool_calibration.hpp"
+#include "support/command.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Every .mod file of a folder, in name order, with its name.
 std::string dir_text(const fs::path& dir) {
@@ -36,7 +30,7 @@ std::string dir_text(const fs::path& dir) {
     if (e.path().extension() == ".mod") files.push_back(e.path());
   std::sort(files.begin(), files.end());
   std::string s;
-  for (const auto& f : files) s += f.filename().string() + "\n" + slurp(f);
+  for (const auto& f : files) s += f.filename().string() + "\n" + mimic_test::read_file(f);
   return s;
 }
 
@@ -85,7 +79,7 @@ CommandRun calibrate(const std::string& name, const std::vector<std::string>& ex
   const fs::path log = scratch() / (name + ".log");
   cmd += " > " + log.string() + " 2>&1";
   r.rc = std::system(cmd.c_str());
-  r.log = cmd + "\n" + slurp(log);
+  r.log = cmd + "\n" + mimic_test::read_file(log);
   return r;
 }
 
@@ -224,7 +218,7 @@ TEST(ToolCalibration, DegenerateRotationIsAnErrorAndKeepsTheOldFile) {
     const CommandRun run = calibrate(name);
     expect_failure(run, "pivot calibration is degenerate");
     expect_failure(run, name == "one_axis" ? "turn about one axis only" : "turn too little");
-    EXPECT_EQ(slurp(out), "tip_mm: [1, 2, 3]\n");
+    EXPECT_EQ(mimic_test::read_file(out), "tip_mm: [1, 2, 3]\n");
     EXPECT_FALSE(fs::exists(out.string() + ".part"));
   }
 }
@@ -272,7 +266,7 @@ TEST(ToolCalibration, RobotToolFileIsTheToolListsTranslation) {
                       " --set out.dir=" + r.out.string() + " " + tool_set;
     cmd += " > " + (scratch() / (name + ".log")).string() + " 2>&1";
     r.rc = std::system(cmd.c_str());
-    r.log = cmd + "\n" + slurp(scratch() / (name + ".log"));
+    r.log = cmd + "\n" + mimic_test::read_file(scratch() / (name + ".log"));
     return r;
   };
   const CommandRun listed = program("listed", "--set 'robot.tool=[12.5,-7.25,-150,1,0,0,0]'");

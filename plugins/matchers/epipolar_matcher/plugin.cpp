@@ -61,7 +61,7 @@ class EpipolarMatcherStage : public mimic::Stage {
     c.threshold_px = o.threshold_px;
     c.max_blobs_per_camera = o.max_blobs_per_camera;
     c.max_candidates = o.max_candidates;
-    c.confusable = epipolar::parse_confusable(o.confusable, marker);
+    c.confusable = mimic::confusable_colour_pairs(marker, o.confusable, "epipolar_matcher");
     return c;
   }
   epipolar::Matcher matcher_;

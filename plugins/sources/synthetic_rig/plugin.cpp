@@ -264,10 +264,9 @@ class SyntheticRig : public mimic::Source {
     }
     // The truth is the pose at mid-exposure, where the centroid of a motion-blurred spot lies.
     const mimic::sim::Pose mid = scenario_.pose_at(t + 0.5 * exposure_s_);
-    std::vector<mimic::sim::Pose> samples;
-    if (blur_ > 1)
-      for (int k = 0; k < blur_; ++k)
-        samples.push_back(scenario_.pose_at(t + (k + 0.5) / blur_ * exposure_s_));
+    const std::vector<mimic::sim::Pose> samples =
+        blur_ > 1 ? mimic::sim::exposure_poses(scenario_, t, exposure_s_, blur_)
+                  : std::vector<mimic::sim::Pose>{};
     mimic::FrameSet frames;
     mimic::LedTruth truth;
     renderer_.render(frame, t, mid, samples, scenario_.lit_colour(t + 0.5 * exposure_s_), frames,

@@ -194,6 +194,72 @@ std::string make_report(const GridCapture& cap, const CalibrationOptions& o,
   return r;
 }
 
+// Every holdout_every-th node is held out of the fit, to judge it (Tables 5.1/5.2).
+void split_holdout(const GridCapture& cap, const CalibrationOptions& o, GridCalibration& g,
+                   std::vector<Observation>& fit, std::vector<Observation>& out) {
+  std::vector<bool> held(cap.nodes.size(), false);
+  if (o.holdout_every > 1)
+    for (size_t i = 0; i < cap.nodes.size(); ++i)
+      if (i % o.holdout_every == static_cast<size_t>(o.holdout_every - 1)) {
+        held[i] = true;
+        g.holdout_nodes.push_back(static_cast<int>(i));
+      }
+  for (const auto& ob : cap.observations) (held[ob.node] ? out : fit).push_back(ob);
+}
+
+// The closed-form models per camera: the thesis' DLT (eq. 4.1), the normalised DLT that starts
+// the adjustment, and OpenCV's calibrateCamera seeded by it (the peer).
+struct StartingModels {
+  std::vector<CameraModel> thesis, normalised, peer;
+  bool peer_ok = false;
+};
+
+StartingModels starting_models(const GridCapture& cap, const std::vector<Observation>& fit,
+                               const CalibrationOptions& o) {
+  StartingModels m;
+  m.peer_ok = o.compare_opencv;
+  for (int c = 0; c < cap.camera_count; ++c) {
+    const CameraData d = camera_data(cap, fit, c);
+    m.thesis.push_back(dlt_camera(cap, d, c, DltNormalisation::none));
+    m.normalised.push_back(dlt_camera(cap, d, c, DltNormalisation::hartley));
+    m.normalised.back().K(0, 1) = 0.0;  // the adjusted model has no skew (as OpenCV's)
+    if (o.compare_opencv) {
+      const auto cv = calibrate_camera_opencv(m.normalised.back(), d.world, d.pixels);
+      m.peer_ok = m.peer_ok && cv.ok;
+      m.peer.push_back(cv.ok ? cv.camera : m.normalised.back());
+    }
+  }
+  return m;
+}
+
+void fill_result(const GridCapture& cap, const CalibrationOptions& o,
+                 const std::vector<CameraModel>& cameras,
+                 const std::vector<CameraResiduals>& residuals,
+                 const std::vector<Observation>& held_out, GridCalibration& g) {
+  for (int c = 0; c < cap.camera_count; ++c)
+    if (residuals[c].used < o.min_nodes)
+      throw std::runtime_error("camera " + std::to_string(c) + ": only " +
+                               std::to_string(residuals[c].used) + " nodes of " + cap.grid_file +
+                               " remain after outlier rejection, at least " +
+                               std::to_string(o.min_nodes) + " are needed");
+  RigCalibrationResult& res = g.result;
+  res.model = o.model;
+  res.rig.image_width = cap.image_width;
+  res.rig.image_height = cap.image_height;
+  res.rig.cameras = cameras;
+  res.fit.assign(cap.camera_count, {});
+  for (int c = 0; c < cap.camera_count; ++c) {
+    auto& f = res.fit[c];
+    f.nodes_used = residuals[c].used;
+    f.rms_px = residuals[c].rms_px;
+    f.max_px = residuals[c].max_px;
+  }
+  for (const auto& s : cap.skips) ++res.fit[s.camera].nodes_skipped;
+  for (const auto& ob : held_out) ++res.fit[ob.camera].nodes_held_out;
+  for (const auto& ob : g.rejected) ++res.fit[ob.camera].nodes_rejected;
+  res.report = make_report(cap, o, g);
+}
+
 }  // namespace
 
 GridCalibration calibrate_grid(const GridCapture& cap, const CalibrationOptions& o) {
@@ -207,83 +273,35 @@ GridCalibration calibrate_grid(const GridCapture& cap, const CalibrationOptions&
     throw std::runtime_error(cap.grid_file + ": all " + std::to_string(cap.nodes.size()) +
                              " nodes lie in one plane; a DLT needs depth (thesis §3.3.3): add "
                              "grid layers");
-  std::vector<bool> held(cap.nodes.size(), false);
-  if (o.holdout_every > 1)
-    for (size_t i = 0; i < cap.nodes.size(); ++i)
-      if (i % o.holdout_every == static_cast<size_t>(o.holdout_every - 1)) {
-        held[i] = true;
-        g.holdout_nodes.push_back(static_cast<int>(i));
-      }
   std::vector<Observation> fit, out;
-  for (const auto& ob : cap.observations) (held[ob.node] ? out : fit).push_back(ob);
+  split_holdout(cap, o, g, fit, out);
   check_cameras(cap, fit, o);
 
-  std::vector<CameraModel> thesis, normalised, peer;
-  bool peer_ok = o.compare_opencv;
-  for (int c = 0; c < cap.camera_count; ++c) {
-    const CameraData d = camera_data(cap, fit, c);
-    thesis.push_back(dlt_camera(cap, d, c, DltNormalisation::none));
-    normalised.push_back(dlt_camera(cap, d, c, DltNormalisation::hartley));
-    normalised.back().K(0, 1) = 0.0;  // the adjusted model has no skew (as OpenCV's)
-    if (o.compare_opencv) {
-      const auto cv = calibrate_camera_opencv(normalised.back(), d.world, d.pixels);
-      peer_ok = peer_ok && cv.ok;
-      peer.push_back(cv.ok ? cv.camera : normalised.back());
-    }
+  const StartingModels start = starting_models(cap, fit, o);
+  const auto judge = [&](const std::string& name, const std::vector<CameraModel>& cams) {
+    return evaluate(name, cams, cap, reported, fit, out, g.holdout_nodes);
+  };
+  g.evaluations.push_back(
+      judge("thesis DLT (eq. 4.1, no normalisation, no distortion)", start.thesis));
+  if (o.model == "dlt") {
+    fill_result(cap, o, start.thesis, g.evaluations.front().fit, out, g);
+    return g;
   }
-  g.evaluations.push_back(evaluate("thesis DLT (eq. 4.1, no normalisation, no distortion)", thesis,
-                                   cap, reported, fit, out, g.holdout_nodes));
-  if (o.model == "bundle") {
-    g.evaluations.push_back(evaluate("normalised DLT (Hartley; the adjustment's start)", normalised,
-                                     cap, reported, fit, out, g.holdout_nodes));
-    if (o.compare_opencv) {
-      g.evaluations.push_back(
-          evaluate("OpenCV calibrateCamera per camera (peer, seeded by the DLT)", peer, cap,
-                   reported, fit, out, g.holdout_nodes));
-      g.evaluations.back().ok = peer_ok;
-    }
+  g.evaluations.push_back(
+      judge("normalised DLT (Hartley; the adjustment's start)", start.normalised));
+  if (o.compare_opencv) {
+    g.evaluations.push_back(
+        judge("OpenCV calibrateCamera per camera (peer, seeded by the DLT)", start.peer));
+    g.evaluations.back().ok = start.peer_ok;
   }
-
-  std::vector<CameraModel> final_cams = thesis;
-  std::vector<CameraResiduals> final_fit = g.evaluations.front().fit;
-  std::vector<bool> inlier(fit.size(), true);
-  if (o.model == "bundle") {
-    const BundleResult ba = bundle_adjust(normalised, reported, fit, o.bundle);
-    if (!ba.ok)
-      throw std::runtime_error(cap.grid_file + ": bundle adjustment failed: " + ba.reason);
-    inlier = ba.inlier;
-    final_cams = ba.cameras;
-    final_fit = ba.residuals;
-    for (size_t i = 0; i < fit.size(); ++i)
-      if (!inlier[i]) g.rejected.push_back(fit[i]);
-    ModelEvaluation e = evaluate("bundle adjustment (final: K, k1 k2 p1 p2 k3, R, t)", final_cams,
-                                 cap, reported, fit, out, g.holdout_nodes);
-    e.fit = final_fit;
-    g.evaluations.push_back(e);
-  }
-  for (int c = 0; c < cap.camera_count; ++c)
-    if (final_fit[c].used < o.min_nodes)
-      throw std::runtime_error("camera " + std::to_string(c) + ": only " +
-                               std::to_string(final_fit[c].used) + " nodes of " + cap.grid_file +
-                               " remain after outlier rejection, at least " +
-                               std::to_string(o.min_nodes) + " are needed");
-
-  RigCalibrationResult& res = g.result;
-  res.model = o.model;
-  res.rig.image_width = cap.image_width;
-  res.rig.image_height = cap.image_height;
-  res.rig.cameras = final_cams;
-  res.fit.assign(cap.camera_count, {});
-  for (int c = 0; c < cap.camera_count; ++c) {
-    auto& f = res.fit[c];
-    f.nodes_used = final_fit[c].used;
-    f.rms_px = final_fit[c].rms_px;
-    f.max_px = final_fit[c].max_px;
-  }
-  for (const auto& s : cap.skips) ++res.fit[s.camera].nodes_skipped;
-  for (const auto& ob : out) ++res.fit[ob.camera].nodes_held_out;
-  for (const auto& ob : g.rejected) ++res.fit[ob.camera].nodes_rejected;
-  res.report = make_report(cap, o, g);
+  const BundleResult ba = bundle_adjust(start.normalised, reported, fit, o.bundle);
+  if (!ba.ok) throw std::runtime_error(cap.grid_file + ": bundle adjustment failed: " + ba.reason);
+  for (size_t i = 0; i < fit.size(); ++i)
+    if (!ba.inlier[i]) g.rejected.push_back(fit[i]);
+  ModelEvaluation e = judge("bundle adjustment (final: K, k1 k2 p1 p2 k3, R, t)", ba.cameras);
+  e.fit = ba.residuals;
+  g.evaluations.push_back(e);
+  fill_result(cap, o, ba.cameras, ba.residuals, out, g);
   return g;
 }
 

@@ -27,25 +27,6 @@ bool inside_image(const CameraModel& cam, const Blob& blob) {
 
 }  // namespace
 
-Confusions parse_confusable(const std::vector<std::string>& entries, const MarkerModel& marker) {
-  Confusions out;
-  for (const std::string& pair : entries) {
-    const auto colon = pair.find(':');
-    if (colon == std::string::npos) {
-      throw std::runtime_error("epipolar_matcher: confusable entry '" + pair +
-                               "' is not TRUE:READ_AS (e.g. yellow:red)");
-    }
-    const int truth = marker.colour_index(pair.substr(0, colon));
-    const int read_as = marker.colour_index(pair.substr(colon + 1));
-    if (truth < 0 || read_as < 0) {
-      throw std::runtime_error("epipolar_matcher: confusable entry '" + pair +
-                               "' names a colour the marker '" + marker.name + "' does not have");
-    }
-    out.emplace_back(truth, read_as);
-  }
-  return out;
-}
-
 bool compatible(const Confusions& confusable, int a, int b, int* colour, int* alt_colour) {
   if (a < 0 || b < 0) return false;
   if (a == b) {

@@ -7,8 +7,12 @@
 
 namespace mimic::marker_pose {
 
+double orientation_error_deg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return rotation_angle_between(a, b) * 180.0 / M_PI;
+}
+
 double rotation_angle_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
-  return rotation_angle_between(Eigen::Quaterniond(a), Eigen::Quaterniond(b)) * 180.0 / M_PI;
+  return orientation_error_deg(Eigen::Quaterniond(a), Eigen::Quaterniond(b));
 }
 
 MarkerGeometry MarkerGeometry::from(const MarkerModel& model,

@@ -32,10 +32,6 @@ const char* lost_reason_text(LostReason r) {
   return "unknown";
 }
 
-double orientation_error_deg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
-  return rotation_angle_between(a, b) * 180.0 / M_PI;
-}
-
 const char* PoseEstimator::minimum_text() {
   return "identification from scratch needs 3 LEDs seen by two or more cameras and 4 LEDs in "
          "all (the 4th may be seen by one camera); while tracking, 4 LEDs in any cameras";

@@ -5,17 +5,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mimic/geometry/rotation.hpp"
+
 namespace mimic::marker_pose {
-
-namespace {
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
-  Eigen::Matrix3d m;
-  m << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
-  return m;
-}
-
-}  // namespace
 
 Eigen::Matrix3d exp_so3(const Eigen::Vector3d& w) {
   const double th = w.norm();

@@ -284,6 +284,29 @@ void star_seeds(const StarContext& s, const std::vector<std::vector<int>>& nb, s
   }
 }
 
+// The hypothesis explaining the most LEDs (ties: the smaller residual), and the most LEDs that a
+// hypothesis of another pose (beyond 5 deg or 10 mm) explains, -1 when there is none: equal counts
+// make the frame ambiguous.
+std::pair<const StarHypothesis*, int> best_and_rival(const std::vector<StarHypothesis>& kept) {
+  const StarHypothesis* best = &kept[0];
+  for (const auto& h : kept)
+    if (h.score > best->score || (h.score == best->score && h.rms_mm < best->rms_mm)) best = &h;
+  int rival = -1;
+  for (const auto& h : kept)
+    if (rotation_angle_deg(h.pose.R, best->pose.R) > 5.0 || (h.pose.t - best->pose.t).norm() > 10.0)
+      rival = std::max(rival, h.score);
+  return {best, rival};
+}
+
+// Why no star hypothesis survived.
+std::string no_star_text(bool any_complete_star, bool partial_stars, int points) {
+  if (!any_complete_star && !partial_stars)
+    return "no complete star (an LED and its three neighbours) among " + std::to_string(points) +
+           " points on the sphere";
+  return "no identification of the " + std::to_string(points) +
+         " points on the sphere is consistent with the marker";
+}
+
 }  // namespace
 
 ThesisIdentification identify_thesis(const CandidateSet& set, const MarkerGeometry& marker,
@@ -335,21 +358,9 @@ ThesisIdentification identify_thesis(const CandidateSet& set, const MarkerGeomet
   bool any_complete_star = false, any_partial = false;
   star_seeds(s, nb, 3, &kept, &out.hypotheses, &any_complete_star);
   if (kept.empty() && o.partial_stars) star_seeds(s, nb, 2, &kept, &out.hypotheses, &any_partial);
-  if (kept.empty()) {
-    if (!any_complete_star && !o.partial_stars)
-      return lost(LostReason::no_match,
-                  "no complete star (an LED and its three neighbours) among " + std::to_string(m) +
-                      " points on the sphere");
-    return lost(LostReason::no_match, "no identification of the " + std::to_string(m) +
-                                          " points on the sphere is consistent with the marker");
-  }
-  const StarHypothesis* best = &kept[0];
-  for (const auto& h : kept)
-    if (h.score > best->score || (h.score == best->score && h.rms_mm < best->rms_mm)) best = &h;
-  int rival = -1;
-  for (const auto& h : kept)
-    if (rotation_angle_deg(h.pose.R, best->pose.R) > 5.0 || (h.pose.t - best->pose.t).norm() > 10.0)
-      rival = std::max(rival, h.score);
+  if (kept.empty())
+    return lost(LostReason::no_match, no_star_text(any_complete_star, o.partial_stars, m));
+  const auto [best, rival] = best_and_rival(kept);
   if (best->score < min_leds)
     return lost(LostReason::few_leds, "only " + std::to_string(best->score) +
                                           " LEDs identified, at least " + std::to_string(min_leds) +
@@ -358,7 +369,7 @@ ThesisIdentification identify_thesis(const CandidateSet& set, const MarkerGeomet
     return lost(LostReason::ambiguous,
                 "two orientations explain " + std::to_string(best->score) + " LEDs each");
 
-  // --- the thesis pose: sphere centre of the identified LEDs, Kabsch rotation ---
+  // The thesis pose: sphere centre of the identified LEDs, Kabsch rotation.
   std::vector<Eigen::Vector3d> idp;
   for (int p = 0; p < m; ++p)
     if (best->led_of[p] >= 0) {

@@ -281,12 +281,132 @@ void Renderer::finish(CameraState& cs, int cam, Image& img, std::mt19937_64& rng
   }
 }
 
+Renderer::CameraView Renderer::view_of(size_t c) const {
+  CameraView v;
+  v.index = static_cast<int>(c);
+  v.cam = &rig_.cameras[c];
+  v.centre = v.cam->centre_world_mm();
+  v.f_px = 0.5 * (v.cam->K(0, 0) + v.cam->K(1, 1));
+  // Flux of a frontal primary LED at 3000 mm: its peak is brightness_dn.
+  const double sigma_ref = sigma_at(v, kRefDistanceMm);
+  v.flux_ref = cfg_.brightness_dn * 2.0 * kPi * sigma_ref * sigma_ref;
+  return v;
+}
+
+Renderer::LedSight Renderer::sight(const CameraView& v, const Pose& p, size_t i) const {
+  LedSight s;
+  s.x_world = p.orientation * led_position_[i] + p.position_mm;
+  const Eigen::Vector3d to_cam = v.centre - s.x_world;
+  s.dist_mm = to_cam.norm();
+  if (cfg_.point_source) {
+    s.rim = 1.0;
+    return s;
+  }
+  const Eigen::Vector3d normal = p.orientation * marker_.leds[i].position_mm.normalized();
+  s.angle_deg = std::acos(std::clamp(normal.dot(to_cam) / s.dist_mm, -1.0, 1.0)) * 180.0 / kPi;
+  // The cone of the marker file: half brightness at emission_half_angle_deg, none beyond half a
+  // degree past it.
+  s.rim = std::clamp((marker_.emission_half_angle_deg - s.angle_deg) / kRimDeg + 0.5, 0.0, 1.0);
+  const double body_r = cfg_.body_radius_ratio * marker_.radius_mm;
+  if (s.rim > 0.0 && body_r > 0.0) {
+    // Line of sight against the body sphere.
+    const double tau =
+        std::clamp((p.position_mm - s.x_world).dot(to_cam) / (s.dist_mm * s.dist_mm), 0.0, 1.0);
+    if ((s.x_world + tau * to_cam - p.position_mm).norm() < body_r) s.rim = 0.0;
+  }
+  return s;
+}
+
+double Renderer::sigma_at(const CameraView& v, double dist_mm) const {
+  const double emitter_px = v.f_px * marker_.led_radius_mm / dist_mm;
+  return std::sqrt(cfg_.psf_sigma_px * cfg_.psf_sigma_px + 0.25 * emitter_px * emitter_px);
+}
+
+double Renderer::flux_at(const CameraView& v, size_t i, const LedSight& s) const {
+  // Radiation pattern cos(angle)^m; a cone wider than 90 deg (an LED standing proud of the body)
+  // stretches it so that it still reaches zero at the cone's edge. Inverse square in distance.
+  const double stretch = 90.0 / std::max(90.0, marker_.emission_half_angle_deg);
+  const double pattern = std::pow(std::max(0.0, std::cos(s.angle_deg * stretch * kPi / 180.0)),
+                                  cfg_.emission_exponent);
+  return v.flux_ref * led_gain_[i] * pattern * s.rim * (kRefDistanceMm / s.dist_mm) *
+         (kRefDistanceMm / s.dist_mm);
+}
+
+void Renderer::fill_background(Image& img, std::mt19937_64& rng) const {
+  const int ch = channels(cfg_.format);
+  img.width = rig_.image_width;
+  img.height = rig_.image_height;
+  img.format = cfg_.format;
+  img.stride_bytes = img.width * ch;
+  // A random slice of the noise table (one copy, no zero-fill first).
+  const size_t bytes = static_cast<size_t>(img.stride_bytes) * img.height;
+  const size_t offset = rng() % (noise_table_.size() - bytes);
+  img.pixels.assign(noise_table_.begin() + static_cast<std::ptrdiff_t>(offset),
+                    noise_table_.begin() + static_cast<std::ptrdiff_t>(offset + bytes));
+}
+
+void Renderer::render_led(const CameraView& v, const LedFrame& f, size_t i, LedTruthPoint& t) {
+  const MarkerLed& led = marker_.leds[i];
+  const int w = rig_.image_width, h = rig_.image_height;
+  t.led_id = led.id;
+  t.led_index = static_cast<int>(i);
+  t.colour = led.colour;
+  t.lit = f.lit_colour < 0 || led.colour == f.lit_colour;
+  t.occluded = f.occluded;
+  const LedSight mid = sight(v, f.mid, i);
+  t.viewing_angle_deg = mid.angle_deg;
+  t.distance_mm = mid.dist_mm;
+  t.facing =
+      cfg_.point_source || (mid.angle_deg < marker_.emission_half_angle_deg && mid.rim > 0.0);
+  t.sigma_px = sigma_at(v, mid.dist_mm);
+  if (auto px = project(*v.cam, mid.x_world)) {
+    t.projected = true;
+    t.pixel = *px;
+    t.in_image = px->x() >= -0.5 && px->y() >= -0.5 && px->x() < w - 0.5 && px->y() < h - 0.5;
+  }
+  t.crosstalk = static_cast<int>(led.colour) == yellow_ &&
+                uniform_hash(0xC505, static_cast<uint64_t>(f.frame), static_cast<uint64_t>(v.index),
+                             i) < cfg_.yellow_as_red_rate;
+  t.visible = t.lit && t.facing && !t.occluded && t.in_image && t.projected;
+  const Eigen::Vector3f rgb =
+      colour_response(led.colour, t.crosstalk).cwiseProduct(cams_[v.index].white_balance);
+  t.peak_dn = flux_at(v, i, mid) * rgb.maxCoeff() / (2.0 * kPi * t.sigma_px * t.sigma_px);
+  t.nearest_px = std::numeric_limits<double>::infinity();
+  if (!t.lit || f.occluded) return;
+  // Motion blur: the exposure's instants, each with its share of the light.
+  for (const Pose& p : *f.poses) {
+    const LedSight at = sight(v, p, i);
+    if (at.rim <= 0.0) continue;
+    const auto px = project(*v.cam, at.x_world);
+    if (!px) continue;
+    Spot s;
+    s.centre = *px;
+    s.sigma = sigma_at(v, at.dist_mm);
+    s.rgb = rgb;
+    s.flux_dn = flux_at(v, i, at) / f.poses->size();
+    add_spot(cams_[v.index], v.index, s);
+    if (s.centre.x() > -4 * s.sigma && s.centre.y() > -4 * s.sigma &&
+        s.centre.x() < w + 4 * s.sigma && s.centre.y() < h + 4 * s.sigma)
+      t.drawn = true;
+  }
+}
+
+void Renderer::mark_neighbours(std::vector<LedTruthPoint>& tr) {
+  // Spots closer than 2.5 (sigma_a + sigma_b) merge into one cluster for any detector.
+  for (size_t i = 0; i < tr.size(); ++i) {
+    if (!tr[i].visible) continue;
+    for (size_t j = 0; j < tr.size(); ++j) {
+      if (i == j || !tr[j].drawn) continue;
+      const double d = (tr[i].pixel - tr[j].pixel).norm();
+      if (tr[j].visible) tr[i].nearest_px = std::min(tr[i].nearest_px, d);
+      if (d < 2.5 * (tr[i].sigma_px + tr[j].sigma_px)) tr[i].overlapping = true;
+    }
+  }
+}
+
 void Renderer::render(int64_t frame, double t_s, const Pose& mid, const std::vector<Pose>& samples,
                       int lit_colour, FrameSet& frames, LedTruth& truth) {
-  const int w = rig_.image_width, h = rig_.image_height, ch = channels(cfg_.format);
   const size_t n_led = marker_.leds.size();
-  const double half_angle = marker_.emission_half_angle_deg;
-  const double body_r = cfg_.body_radius_ratio * marker_.radius_mm;
   frames.frame = frame;
   frames.t_s = t_s;
   frames.cameras.assign(rig_.cameras.size(), CameraFrame{});
@@ -294,131 +414,21 @@ void Renderer::render(int64_t frame, double t_s, const Pose& mid, const std::vec
   truth.t_s = t_s;
   truth.cameras.assign(rig_.cameras.size(), std::vector<LedTruthPoint>(n_led));
   const std::vector<Pose> mid_only{mid};
-  const std::vector<Pose>& poses = samples.empty() ? mid_only : samples;
+  LedFrame f{frame, mid, samples.empty() ? &mid_only : &samples, lit_colour, false};
 
   for (size_t c = 0; c < rig_.cameras.size(); ++c) {
-    const CameraModel& cam = rig_.cameras[c];
-    const Eigen::Vector3d centre = cam.centre_world_mm();
-    const double f_px = 0.5 * (cam.K(0, 0) + cam.K(1, 1));
-    auto& cs = cams_[c];
+    const CameraView v = view_of(c);
     std::mt19937_64 rng(mix(cfg_.seed, 0xF7A3E, static_cast<uint64_t>(frame), c));
-
     Image& img = frames.cameras[c].image;
-    img.width = w;
-    img.height = h;
-    img.format = cfg_.format;
-    img.stride_bytes = w * ch;
-    // The background is a random slice of the noise table (one copy, no zero-fill first).
-    const size_t bytes = static_cast<size_t>(img.stride_bytes) * h;
-    const size_t offset = rng() % (noise_table_.size() - bytes);
-    img.pixels.assign(noise_table_.begin() + static_cast<std::ptrdiff_t>(offset),
-                      noise_table_.begin() + static_cast<std::ptrdiff_t>(offset + bytes));
-
-    bool occluded = false;
+    fill_background(img, rng);
+    f.occluded = false;
     for (const auto& o : cfg_.occlusions)
-      if (o.camera == static_cast<int>(c) && t_s >= o.t0_s && t_s <= o.t1_s) occluded = true;
-
-    // Visibility and radiometry of LED i at one pose: returns the rim factor (0 = hidden).
-    auto geometry = [&](const Pose& p, size_t i, Eigen::Vector3d& x_world, double& angle_deg,
-                        double& dist_mm) {
-      const Eigen::Vector3d& x_marker = led_position_[i];
-      x_world = p.orientation * x_marker + p.position_mm;
-      const Eigen::Vector3d to_cam = centre - x_world;
-      dist_mm = to_cam.norm();
-      if (cfg_.point_source) {
-        angle_deg = 0.0;
-        return 1.0;
-      }
-      const Eigen::Vector3d normal = p.orientation * marker_.leds[i].position_mm.normalized();
-      angle_deg = std::acos(std::clamp(normal.dot(to_cam) / dist_mm, -1.0, 1.0)) * 180.0 / kPi;
-      // The cone of the marker file: half brightness at emission_half_angle_deg, none beyond
-      // half a degree past it.
-      double rim = std::clamp((half_angle - angle_deg) / kRimDeg + 0.5, 0.0, 1.0);
-      if (rim > 0.0 && body_r > 0.0) {
-        // Line of sight against the body sphere.
-        const double tau =
-            std::clamp((p.position_mm - x_world).dot(to_cam) / (dist_mm * dist_mm), 0.0, 1.0);
-        if ((x_world + tau * to_cam - p.position_mm).norm() < body_r) rim = 0.0;
-      }
-      return rim;
-    };
-    // Radiation pattern cos(angle)^m; a cone wider than 90 deg (an LED standing proud of the
-    // body) stretches it so that it still reaches zero at the cone's edge.
-    const double stretch = 90.0 / std::max(90.0, half_angle);
-    auto pattern = [&](double angle_deg) {
-      return std::pow(std::max(0.0, std::cos(angle_deg * stretch * kPi / 180.0)),
-                      cfg_.emission_exponent);
-    };
-    auto sigma_at = [&](double dist_mm) {
-      const double emitter_px = f_px * marker_.led_radius_mm / dist_mm;
-      return std::sqrt(cfg_.psf_sigma_px * cfg_.psf_sigma_px + 0.25 * emitter_px * emitter_px);
-    };
-    // Flux of a frontal primary LED at 3000 mm: its peak is brightness_dn.
-    const double sigma_ref = sigma_at(kRefDistanceMm);
-    const double flux_ref = cfg_.brightness_dn * 2.0 * kPi * sigma_ref * sigma_ref;
-
-    auto& tr = truth.cameras[c];
-    for (size_t i = 0; i < n_led; ++i) {
-      const MarkerLed& led = marker_.leds[i];
-      LedTruthPoint& t = tr[i];
-      t.led_id = led.id;
-      t.led_index = static_cast<int>(i);
-      t.colour = led.colour;
-      t.lit = lit_colour < 0 || led.colour == lit_colour;
-      t.occluded = occluded;
-      Eigen::Vector3d xw;
-      double angle = 0, dist = 0;
-      const double rim = geometry(mid, i, xw, angle, dist);
-      t.viewing_angle_deg = angle;
-      t.distance_mm = dist;
-      t.facing = cfg_.point_source || (angle < half_angle && rim > 0.0);
-      t.sigma_px = sigma_at(dist);
-      if (auto px = project(cam, xw)) {
-        t.projected = true;
-        t.pixel = *px;
-        t.in_image = px->x() >= -0.5 && px->y() >= -0.5 && px->x() < w - 0.5 && px->y() < h - 0.5;
-      }
-      t.crosstalk =
-          static_cast<int>(led.colour) == yellow_ &&
-          uniform_hash(0xC505, static_cast<uint64_t>(frame), c, i) < cfg_.yellow_as_red_rate;
-      t.visible = t.lit && t.facing && !t.occluded && t.in_image && t.projected;
-      const Eigen::Vector3f rgb =
-          colour_response(led.colour, t.crosstalk).cwiseProduct(cs.white_balance);
-      t.peak_dn = flux_ref * led_gain_[i] * pattern(angle) * rim * (kRefDistanceMm / dist) *
-                  (kRefDistanceMm / dist) * rgb.maxCoeff() / (2.0 * kPi * t.sigma_px * t.sigma_px);
-      t.nearest_px = std::numeric_limits<double>::infinity();
-      if (!t.lit || occluded) continue;
-      // Motion blur: the exposure's instants, each with its share of the light.
-      for (const Pose& p : poses) {
-        const double r = geometry(p, i, xw, angle, dist);
-        if (r <= 0.0) continue;
-        const auto px = project(cam, xw);
-        if (!px) continue;
-        Spot s;
-        s.centre = *px;
-        s.sigma = sigma_at(dist);
-        s.rgb = rgb;
-        s.flux_dn = flux_ref * led_gain_[i] * pattern(angle) * r * (kRefDistanceMm / dist) *
-                    (kRefDistanceMm / dist) / poses.size();
-        add_spot(cs, static_cast<int>(c), s);
-        if (s.centre.x() > -4 * s.sigma && s.centre.y() > -4 * s.sigma &&
-            s.centre.x() < w + 4 * s.sigma && s.centre.y() < h + 4 * s.sigma)
-          t.drawn = true;
-      }
-    }
-    // Spots closer than 2.5 (sigma_a + sigma_b) merge into one cluster for any detector.
-    for (size_t i = 0; i < n_led; ++i) {
-      if (!tr[i].visible) continue;
-      for (size_t j = 0; j < n_led; ++j) {
-        if (i == j || !tr[j].drawn) continue;
-        const double d = (tr[i].pixel - tr[j].pixel).norm();
-        if (tr[j].visible) tr[i].nearest_px = std::min(tr[i].nearest_px, d);
-        if (d < 2.5 * (tr[i].sigma_px + tr[j].sigma_px)) tr[i].overlapping = true;
-      }
-    }
-    for (const auto& l : cs.lamps)
-      add_lamp(cs, static_cast<int>(c), l, t_s + 0.5 * cfg_.exposure_s);
-    finish(cs, static_cast<int>(c), img, rng);
+      if (o.camera == static_cast<int>(c) && t_s >= o.t0_s && t_s <= o.t1_s) f.occluded = true;
+    for (size_t i = 0; i < n_led; ++i) render_led(v, f, i, truth.cameras[c][i]);
+    mark_neighbours(truth.cameras[c]);
+    for (const auto& l : cams_[c].lamps)
+      add_lamp(cams_[c], static_cast<int>(c), l, t_s + 0.5 * cfg_.exposure_s);
+    finish(cams_[c], static_cast<int>(c), img, rng);
   }
 }
 

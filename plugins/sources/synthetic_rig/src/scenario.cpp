@@ -331,6 +331,14 @@ Scenario csv_scenario(const std::filesystem::path& file) {
   return s;
 }
 
+std::vector<Pose> exposure_poses(const Scenario& s, double t_s, double exposure_s, int samples) {
+  std::vector<Pose> out;
+  out.reserve(static_cast<size_t>(std::max(samples, 0)));
+  for (int k = 0; k < samples; ++k)
+    out.push_back(s.pose_at(t_s + (k + 0.5) / samples * exposure_s));
+  return out;
+}
+
 Scenario make_scenario(const std::string& name, const ScenarioOptions& o,
                        const std::filesystem::path& csv) {
   if (name == "spray") return spray_scenario(o);

@@ -31,10 +31,6 @@ struct MatcherConfig {
   int max_candidates = 400;        // more: the worst residuals are dropped
 };
 
-// "TRUE:READ_AS" entries by colour name ("yellow:red") as colour index pairs of `marker`. Throws
-// std::runtime_error naming the entry when it is malformed or names a colour the marker lacks.
-Confusions parse_confusable(const std::vector<std::string>& entries, const MarkerModel& marker);
-
 // Colour of a match between blob colours a and b, and the alternative colour (-1: none); false
 // when the colours cannot belong to one LED.
 bool compatible(const Confusions& confusable, int a, int b, int* colour, int* alt_colour);

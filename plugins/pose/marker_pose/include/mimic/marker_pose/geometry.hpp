@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <span>
 #include <utility>
 #include <vector>
@@ -19,8 +20,9 @@ struct RigidPose {
   Eigen::Vector3d t = Eigen::Vector3d::Zero();
 };
 
-// Rotation angle between two poses' orientations (degrees, 0..180), via core's
-// rotation_angle_between (no acos of a trace near 1).
+// The rotation angle between two orientations (shortest path, degrees, 0..180; thesis Table 5.6),
+// via core's rotation_angle_between (no acos of a trace near 1).
+double orientation_error_deg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
 double rotation_angle_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b);
 
 // The marker as the steps use it: LED positions, emission axes, colours, pair distances and which

@@ -148,7 +148,4 @@ class PoseEstimator {
   RunSummary summary_;
 };
 
-// The rotation angle between two orientations (shortest path, degrees), thesis Table 5.6.
-double orientation_error_deg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
-
 }  // namespace mimic::marker_pose

@@ -104,6 +104,35 @@ class Renderer {
     Eigen::Vector3f white_balance = Eigen::Vector3f::Ones();  // per-channel gain of this camera
   };
 
+  // One camera as the radiometry sees it.
+  struct CameraView {
+    int index = 0;
+    const CameraModel* cam = nullptr;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // world, mm
+    double f_px = 0.0;
+    double flux_ref = 0.0;  // total flux of a frontal primary LED at 3000 mm
+  };
+  // One LED seen from a camera at one pose; rim 0 = hidden (outside its cone, behind the body).
+  struct LedSight {
+    Eigen::Vector3d x_world = Eigen::Vector3d::Zero();
+    double angle_deg = 0.0, dist_mm = 0.0, rim = 0.0;
+  };
+  // What every LED of one frame set shares.
+  struct LedFrame {
+    int64_t frame = 0;
+    Pose mid;
+    const std::vector<Pose>* poses = nullptr;  // the exposure's instants
+    int lit_colour = -1;
+    bool occluded = false;  // the camera being rendered
+  };
+
+  CameraView view_of(size_t camera) const;
+  LedSight sight(const CameraView& v, const Pose& p, size_t led) const;
+  double sigma_at(const CameraView& v, double dist_mm) const;
+  double flux_at(const CameraView& v, size_t led, const LedSight& s) const;
+  void fill_background(Image& img, std::mt19937_64& rng) const;
+  void render_led(const CameraView& v, const LedFrame& f, size_t led, LedTruthPoint& t);
+  static void mark_neighbours(std::vector<LedTruthPoint>& truth);
   void add_spot(CameraState& cs, int cam, const Spot& s);
   void add_lamp(CameraState& cs, int cam, const Lamp& l, double t_s);
   void finish(CameraState& cs, int cam, Image& img, std::mt19937_64& rng);
@@ -120,7 +149,6 @@ class Renderer {
   Eigen::Vector3f yellow_crosstalk_;
   std::vector<CameraState> cams_;
   std::vector<uint8_t> noise_table_;
-  double flux_ref_ = 0.0;  // total flux of a frontal primary LED at 3000 mm
 };
 
 }  // namespace mimic::sim

@@ -35,6 +35,10 @@ struct Scenario {
   std::vector<GridNode> grid;
 };
 
+// The poses at `samples` instants spread evenly over the exposure that opens at t_s: the motion
+// the sensor integrates into one frame (thesis §5.2.2.2, 3 ms exposure).
+std::vector<Pose> exposure_poses(const Scenario& s, double t_s, double exposure_s, int samples);
+
 struct ScenarioOptions {
   double fps = 25.0;
   uint64_t seed = 1;

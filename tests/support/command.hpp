@@ -1,4 +1,5 @@
-// Helpers shared by the runtime tests: running the mimic command and reading files.
+// Helpers shared by the tests: running a command (mimic, the reference Python) and reading its
+// output and files.
 #pragma once
 
 #include <sys/wait.h>
@@ -7,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -42,6 +44,16 @@ inline std::filesystem::path temp_dir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+// `key value` lines, as the reference scripts print them.
+inline std::map<std::string, double> key_values(const std::string& text) {
+  std::map<std::string, double> out;
+  std::istringstream in(text);
+  std::string key;
+  double v;
+  while (in >> key >> v) out[key] = v;
+  return out;
 }
 
 }  // namespace mimic_test
