@@ -52,6 +52,7 @@ endif()
 include(cmake/MimicPlugin.cmake)
 
 add_subdirectory(core)
+add_subdirectory(firmware)
 add_subdirectory(apps)
 add_subdirectory(plugins)
 
