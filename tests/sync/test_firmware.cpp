@@ -2,8 +2,12 @@
 // and the operator on its inputs. Every time is in simulated cycles (16 MHz).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <map>
 #include <mimic/sync_board/avr_board.hpp>
 #include <mimic/sync_serial/protocol.hpp>
+#include <random>
 
 using mimic::sync_board::AvrBoard;
 using mimic::sync_board::kCyclesPerTimerTick;
@@ -90,4 +94,186 @@ TEST(SyncFirmware, TriggerPeriodAndStrobeWidthWithinOneTick) {
     EXPECT_LE(std::llabs(w - static_cast<int64_t>(3 * kMs)),
               static_cast<int64_t>(kCyclesPerTimerTick));
   }
+}
+
+namespace {
+
+// Rising edges of a recorded pin.
+std::vector<uint64_t> rises(const std::vector<mimic::sync_board::PinChange>& pin) {
+  std::vector<uint64_t> r;
+  for (const auto& c : pin)
+    if (c.level == 1) r.push_back(c.cycle);
+  return r;
+}
+
+void start(Host& h, const std::vector<std::string>& settings = {}) {
+  h.run_ms(3);
+  ASSERT_EQ(h.command("HELLO 1").rfind("OK HELLO 1 ", 0), 0u);
+  for (const auto& s : settings) ASSERT_EQ(h.command(s).rfind("OK ", 0), 0u) << s;
+  ASSERT_EQ(h.command("START"), "OK START");
+}
+
+}  // namespace
+
+TEST(SyncFirmware, DelayedStrobeRisesAfterTheTrigger) {
+  Host h;
+  start(h, {"RATE 50", "WIDTH 2000", "DELAY 1200"});
+  for (int i = 0; i < 10; ++i) {
+    h.run_ms(40);
+    h.command("PING");
+  }
+  const auto trig = rises(h.board.trigger()), strobe = rises(h.board.strobe());
+  ASSERT_GE(trig.size(), 15u);
+  ASSERT_GE(strobe.size(), 15u);
+  // The first edge on either line after START is a trigger, and each strobe follows its trigger.
+  ASSERT_LT(trig[0], strobe[0]);
+  const int64_t tick = kCyclesPerTimerTick;
+  for (size_t i = 0; i + 1 < std::min(trig.size(), strobe.size()); ++i) {
+    EXPECT_LE(std::llabs(static_cast<int64_t>(strobe[i] - trig[i]) - 1200 * 16), tick);
+    EXPECT_LE(std::llabs(static_cast<int64_t>(trig[i + 1] - trig[i]) - 16'000'000 / 50), tick);
+  }
+  const auto& s = h.board.strobe();
+  for (size_t i = 0; i + 1 < s.size(); i += 2)
+    EXPECT_LE(std::llabs(static_cast<int64_t>(s[i + 1].cycle - s[i].cycle) - 2000 * 16), tick);
+}
+
+// Inputs change at instants drawn at random (with contact bounce, and glitches shorter than the
+// debounce time); each edge must come back with the frame whose trigger precedes it and the
+// offset from that trigger, both measured on the simulated pins, within one timer tick.
+TEST(SyncFirmware, InputEdgesCarryFrameAndOffset) {
+  Host h;
+  start(h, {"TICKS 0"});
+  std::mt19937 rng(20261215);
+  struct Truth {
+    int input, level;
+    uint64_t cycle;
+  };
+  std::vector<Truth> truth;
+  int level[4] = {0, 0, 0, 0};
+  std::vector<ss::DeviceEdge> got;
+  std::map<int, bool> seen;
+  auto collect = [&] {
+    for (auto it = h.lines.begin(); it != h.lines.end();) {
+      auto e = ss::parse_edge(ss::split_words(*it));
+      if (e) {
+        if (!seen[e->seq]) got.push_back(*e);
+        seen[e->seq] = true;
+        h.board.send(ss::frame_line("ACK " + std::to_string(e->seq)));
+        it = h.lines.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  };
+  for (int k = 0; k < 40; ++k) {
+    h.run_ms(std::uniform_real_distribution<double>(8, 90)(rng));
+    const int input = static_cast<int>(rng() % 4);
+    if (rng() % 5 == 0) {  // a glitch of 0.3 ms: shorter than the 2 ms debounce, not an edge
+      h.board.set_input(input, !level[input]);
+      h.run_ms(0.3);
+      h.board.set_input(input, level[input]);
+    } else {
+      level[input] = !level[input];
+      h.board.set_input(input, level[input]);
+      truth.push_back({input, level[input], h.board.cycle()});
+      for (int b = 0; b < 3; ++b) {  // contact bounce within the first millisecond
+        h.run_ms(0.15);
+        h.board.set_input(input, !level[input]);
+        h.run_ms(0.1);
+        h.board.set_input(input, level[input]);
+      }
+    }
+    h.command("PING");
+    collect();
+  }
+  h.run_ms(50);
+  collect();
+  const auto trig = rises(h.board.trigger());
+  ASSERT_EQ(got.size(), truth.size());
+  double worst_us = 0;
+  for (size_t i = 0; i < truth.size(); ++i) {
+    const auto after = std::upper_bound(trig.begin(), trig.end(), truth[i].cycle);
+    ASSERT_NE(after, trig.begin());
+    const int64_t frame = (after - trig.begin()) - 1;
+    const double offset_us = static_cast<double>(truth[i].cycle - *(after - 1)) / 16.0;
+    EXPECT_EQ(got[i].seq, i + 1);
+    EXPECT_EQ(got[i].input, truth[i].input);
+    EXPECT_EQ(got[i].level, truth[i].level);
+    EXPECT_EQ(got[i].frame, frame) << "edge " << i;
+    worst_us = std::max(worst_us, std::abs(got[i].offset_us - offset_us));
+    EXPECT_LE(std::abs(got[i].offset_us - offset_us), 4.0) << "edge " << i;
+  }
+  std::printf("edge time stamps: %zu edges, worst error %.2f us (one timer tick: 4 us)\n",
+              truth.size(), worst_us);
+}
+
+TEST(SyncFirmware, WatchdogStopsTheStrobeWhenTheHostGoesSilent) {
+  Host h;
+  start(h, {"WATCHDOG 300"});
+  h.run_ms(100);
+  ASSERT_EQ(h.command("PING").rfind("OK PING", 0), 0u);
+  const uint64_t last_line = h.board.cycle();
+  h.run_ms(1000);  // silence
+  EXPECT_EQ(h.wait_for({"ERR watchdog"}, 1).rfind("ERR watchdog 300 ms", 0), 0u);
+  ASSERT_FALSE(h.board.strobe().empty());
+  EXPECT_EQ(h.board.strobe_level(), 0);
+  EXPECT_EQ(h.board.trigger_level(), 0);
+  // Stopped within one frame (40 ms) after the watchdog time.
+  const uint64_t last_change =
+      std::max(h.board.strobe().back().cycle, h.board.trigger().back().cycle);
+  EXPECT_LT(last_change, last_line + (300 + 41) * kMs);
+  EXPECT_GT(last_change, last_line + 250 * kMs);
+  EXPECT_EQ(h.command("QUERY").rfind("STATE 0 ", 0), 0u);
+}
+
+TEST(SyncFirmware, MalformedCommandsAreAnsweredWithErrors) {
+  Host h;
+  start(h);
+  const size_t strobes_before = h.board.strobe().size();
+  h.board.send("START*0000\n");  // wrong checksum
+  EXPECT_EQ(h.wait_for({"ERR"}, 20), "ERR checksum does not match the line");
+  h.board.send("START\n");  // none
+  EXPECT_EQ(h.wait_for({"ERR"}, 20), "ERR checksum missing or damaged");
+  h.board.send(std::string(100, 'A') + "\n");
+  EXPECT_EQ(h.wait_for({"ERR"}, 40), "ERR overflow line longer than 63 characters");
+  h.board.send(std::string("\x01\xff\x80 junk*12G4\n"));
+  EXPECT_EQ(h.wait_for({"ERR"}, 20), "ERR checksum missing or damaged");
+  EXPECT_EQ(h.command("FLY 3"), "ERR syntax FLY unknown command or arguments");
+  EXPECT_EQ(h.command("WIDTH 99999"), "ERR range WIDTH 100..20000 us");
+  EXPECT_EQ(h.command("WIDTH abc"), "ERR syntax WIDTH needs one whole number");
+  EXPECT_EQ(h.command("RATE 30"), "ERR state RATE stop first");
+  EXPECT_EQ(h.command("HELLO 2"), "ERR version HELLO device speaks 1");
+  // The wrong version leaves the device safe: strobe and trigger off, not running.
+  EXPECT_EQ(h.board.strobe_level(), 0);
+  EXPECT_EQ(h.command("QUERY").rfind("STATE 0 ", 0), 0u);
+  EXPECT_GT(h.board.strobe().size(), strobes_before);  // it did run until then
+  EXPECT_EQ(h.command("HELLO 1"), "OK HELLO 1 2");
+  EXPECT_EQ(h.command("WIDTH 15000"),
+            "ERR range WIDTH strobe over 1/4 period or into next trigger");
+  EXPECT_EQ(h.command("DELAY 38000"), "ERR range DELAY 0..20000 us");
+  EXPECT_EQ(h.command("RATE 251"), "ERR range RATE 5..250 Hz");
+}
+
+// A host that crashed and comes back (or a second host) says HELLO: the device stops first, then
+// a fresh START counts frames from 0 again.
+TEST(SyncFirmware, HostReconnectStartsAFreshSession) {
+  Host h;
+  start(h);
+  h.run_ms(200);
+  auto ping = ss::split_words(h.command("PING"));
+  ASSERT_EQ(ping.size(), 3u);
+  EXPECT_GE(std::stoi(ping[2]), 4);
+  EXPECT_EQ(h.command("HELLO 1"), "OK HELLO 1 2");
+  EXPECT_EQ(h.board.strobe_level(), 0);
+  const size_t changes = h.board.trigger().size();
+  h.run_ms(100);
+  EXPECT_EQ(h.board.trigger().size(), changes);  // nothing fires before START
+  EXPECT_EQ(h.command("PING"), "OK PING 0");
+  ASSERT_EQ(h.command("START"), "OK START");
+  h.run_ms(100);  // the first trigger comes one period after START (40 ms), then every 40 ms
+  EXPECT_EQ(h.command("PING"), "OK PING 2");
+  h.lines.clear();
+  h.run_ms(45);
+  EXPECT_EQ(h.wait_for({"TICK"}, 1).rfind("TICK ", 0), 0u);
+  EXPECT_EQ(h.command("STOP").rfind("OK STOP ", 0), 0u);
 }

@@ -69,8 +69,17 @@ struct input_state {
   uint32_t offset_ticks;
   uint32_t last_change;  // tick clock of the latest transition
 };
-static volatile struct input_state inputs[INPUT_COUNT];
-static volatile uint8_t raw_levels;
+static struct input_state inputs[INPUT_COUNT];
+static uint8_t raw_levels;  // levels after the latest processed capture (1 = active)
+
+struct capture {
+  uint16_t tau;
+  uint32_t n;
+  uint8_t levels;  // PIND as read
+};
+#define CAPTURES 16
+static volatile struct capture captures[CAPTURES];
+static volatile uint8_t cap_head, cap_tail, cap_lost;
 
 #define EDGE_QUEUE 8
 struct edge {
@@ -146,24 +155,23 @@ ISR(TIMER1_COMPB_vect) {
 
 ISR(TIMER1_COMPA_vect) {}  // only wakes the main loop for the tick report
 
+// Captures the instant of an input change and nothing else, so that the prologue is short and the
+// time stamp is taken a few cycles after the edge; the main loop debounces (poll_captures).
 ISR(PCINT2_vect) {
-  uint8_t now = (uint8_t)(~PIND & INPUT_MASK) >> INPUT_SHIFT;  // active low
-  uint8_t changed = now ^ raw_levels;
-  raw_levels = now;
-  if (!changed) return;
-  uint32_t n;
-  uint16_t tau;
-  timer_now(&n, &tau);
-  uint32_t clock = tick_clock(n, tau);
-  for (uint8_t i = 0; i < INPUT_COUNT; ++i) {
-    if (!(changed & (1 << i))) continue;
-    volatile struct input_state* in = &inputs[i];
-    in->last_change = clock;
-    if (!in->pending && ((now >> i) & 1) != in->stable) {
-      in->pending = 1;
-      frame_of(n, tau, (int32_t*)&in->frame, (uint32_t*)&in->offset_ticks);
-    }
+  uint16_t tau = TCNT1;
+  uint8_t levels = PIND;
+  uint32_t n = periods;
+  // An overflow flagged but not yet serviced counts when the counter was read after the wrap.
+  if ((TIFR1 & (1 << TOV1)) && tau < (period_ticks >> 1)) ++n;
+  uint8_t next = (uint8_t)((cap_head + 1) % CAPTURES);
+  if (next == cap_tail) {
+    cap_lost = 1;
+    return;
   }
+  captures[cap_head].tau = tau;
+  captures[cap_head].n = n;
+  captures[cap_head].levels = levels;
+  cap_head = next;
 }
 
 ISR(USART_RX_vect) {
@@ -375,7 +383,7 @@ static uint8_t setting(const char* name, const char* cmd, const char* args, uint
   if (!strcmp(name, "WIDTH")) w = (uint16_t)((v + US_PER_TICK / 2) / US_PER_TICK);
   if (!strcmp(name, "DELAY")) d = (uint16_t)((v + US_PER_TICK / 2) / US_PER_TICK);
   if (timing && !config_fits(p, w, d)) {
-    send_error("range", name, "strobe over 1/4 of the period or past the next trigger");
+    send_error("range", name, "strobe over 1/4 period or into next trigger");
     return 1;
   }
   if (!strcmp(name, "RATE")) rate_hz = (uint16_t)v;
@@ -419,10 +427,8 @@ static void execute(char* body) {
       next_tick_frame = 0;
       edge_count = 0;
       edge_seq = 0;  // the first edge of a run is 1
-      ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
-        for (uint8_t i = 0; i < INPUT_COUNT; ++i) inputs[i].pending = 0;
-        start_pending = 1;
-      }
+      for (uint8_t i = 0; i < INPUT_COUNT; ++i) inputs[i].pending = 0;
+      start_pending = 1;
     }
     reply_ok("START");
   } else if (!strcmp(cmd, "STOP") && at_end(args)) {
@@ -527,6 +533,33 @@ static void send_edge(struct edge* e, uint32_t now_period) {
   if (send_line(out, 1)) e->sent_period = now_period;
 }
 
+// Applies the captured input changes in order (ISR above).
+static void poll_captures(void) {
+  for (;;) {
+    struct capture c;
+    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+      if (cap_tail == cap_head) return;
+      c.tau = captures[cap_tail].tau;
+      c.n = captures[cap_tail].n;
+      c.levels = captures[cap_tail].levels;
+      cap_tail = (uint8_t)((cap_tail + 1) % CAPTURES);
+    }
+    uint8_t now = (uint8_t)(~c.levels & INPUT_MASK) >> INPUT_SHIFT;  // active low
+    uint8_t changed = now ^ raw_levels;
+    raw_levels = now;
+    uint32_t clock = tick_clock(c.n, c.tau);
+    for (uint8_t i = 0; i < INPUT_COUNT; ++i) {
+      if (!(changed & (1 << i))) continue;
+      struct input_state* in = &inputs[i];
+      in->last_change = clock;
+      if (!in->pending && ((now >> i) & 1) != in->stable) {
+        in->pending = 1;
+        frame_of(c.n, c.tau, &in->frame, &in->offset_ticks);
+      }
+    }
+  }
+}
+
 // Debounce: a change counts once the input has been steady for debounce_ticks; it is time-stamped
 // at its first transition (ISR above).
 static void poll_inputs(uint32_t now_clock, uint32_t now_period) {
@@ -534,17 +567,15 @@ static void poll_inputs(uint32_t now_clock, uint32_t now_period) {
     uint8_t ready = 0, level = 0;
     int32_t frame = 0;
     uint32_t off = 0;
-    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
-      volatile struct input_state* in = &inputs[i];
-      if (in->pending && now_clock - in->last_change >= debounce_ticks) {
-        level = (raw_levels >> i) & 1;
-        in->pending = 0;
-        if (level != in->stable) {
-          in->stable = level;
-          ready = 1;
-          frame = in->frame;
-          off = in->offset_ticks;
-        }
+    struct input_state* in = &inputs[i];
+    if (in->pending && now_clock - in->last_change >= debounce_ticks) {
+      level = (raw_levels >> i) & 1;
+      in->pending = 0;
+      if (level != in->stable) {
+        in->stable = level;
+        ready = 1;
+        frame = in->frame;
+        off = in->offset_ticks;
       }
     }
     if (!ready || !running) continue;
@@ -557,12 +588,15 @@ static void poll_inputs(uint32_t now_clock, uint32_t now_period) {
     e->input = i;
     e->level = level;
     e->frame = frame;
+    // The ISR reads the counter about 30 cycles (2 us: response and prologue) after the edge,
+    // which about centres the truncation to whole 4 us ticks.
     e->offset_us = off * US_PER_TICK;
     send_edge(e, now_period);
   }
 }
 
 static uint8_t inputs_pending(void) {
+  if (cap_head != cap_tail) return 1;
   for (uint8_t i = 0; i < INPUT_COUNT; ++i)
     if (inputs[i].pending) return 1;
   return 0;
@@ -575,6 +609,11 @@ static void poll_timing(void) {
   ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
     timer_now(&n, &tau);
     frames = frames_triggered_locked();
+  }
+  poll_captures();
+  if (cap_lost) {
+    cap_lost = 0;
+    send_error("overflow", "EDGE", "inputs change faster than they can be time-stamped");
   }
   poll_inputs(tick_clock(n, tau), n);
   if (!running) return;
