@@ -81,13 +81,24 @@ TEST(SyncFirmware, TriggerPeriodAndStrobeWidthWithinOneTick) {
   const auto& strobe = h.board.strobe();
   ASSERT_GE(trig.size(), 40u);
   ASSERT_GE(strobe.size(), 40u);
-  const uint64_t period = 16'000'000 / 25;
+  const int64_t period = 16'000'000 / 25;
+  int64_t worst = 0, lo = INT64_MAX, hi = INT64_MIN;
+  double sum = 0;
+  int n = 0;
   for (size_t i = 0; i + 2 < trig.size(); i += 2) {
     ASSERT_EQ(trig[i].level, 1);
     const int64_t p = static_cast<int64_t>(trig[i + 2].cycle - trig[i].cycle);
-    EXPECT_LE(std::llabs(p - static_cast<int64_t>(period)),
-              static_cast<int64_t>(kCyclesPerTimerTick));
+    EXPECT_LE(std::llabs(p - period), static_cast<int64_t>(kCyclesPerTimerTick));
+    worst = std::max(worst, std::llabs(p - period));
+    lo = std::min(lo, p);
+    hi = std::max(hi, p);
+    sum += static_cast<double>(p - period);
+    ++n;
   }
+  std::printf(
+      "trigger period: %d periods, mean error %.2f cycles, worst %lld cycles, jitter "
+      "(max - min) %lld cycles; one timer tick = 64 cycles\n",
+      n, sum / n, static_cast<long long>(worst), static_cast<long long>(hi - lo));
   for (size_t i = 0; i + 1 < strobe.size(); i += 2) {
     ASSERT_EQ(strobe[i].level, 1);
     const int64_t w = static_cast<int64_t>(strobe[i + 1].cycle - strobe[i].cycle);
