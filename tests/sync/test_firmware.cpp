@@ -89,7 +89,7 @@ TEST(SyncFirmware, TriggerPeriodAndStrobeWidthWithinOneTick) {
     ASSERT_EQ(trig[i].level, 1);
     const int64_t p = static_cast<int64_t>(trig[i + 2].cycle - trig[i].cycle);
     EXPECT_LE(std::llabs(p - period), static_cast<int64_t>(kCyclesPerTimerTick));
-    worst = std::max(worst, std::llabs(p - period));
+    worst = std::max<int64_t>(worst, std::llabs(p - period));
     lo = std::min(lo, p);
     hi = std::max(hi, p);
     sum += static_cast<double>(p - period);
