@@ -52,6 +52,7 @@ static volatile uint8_t start_pending;
 static volatile uint32_t start_period;  // `periods` when the outputs were connected
 static uint32_t host_seen_period;       // `periods` at the last valid host line
 static uint32_t next_tick_frame;
+static uint32_t stopped_frames;  // frames of the last run, repeated to a STOP sent again
 
 // ---- serial ----
 #define RX_SIZE 64
@@ -425,6 +426,7 @@ static void execute(char* body) {
     if (!running && !start_pending) {
       timer_program();
       next_tick_frame = 0;
+      stopped_frames = 0;
       edge_count = 0;
       edge_seq = 0;  // the first edge of a run is 1
       for (uint8_t i = 0; i < INPUT_COUNT; ++i) inputs[i].pending = 0;
@@ -432,10 +434,10 @@ static void execute(char* body) {
     }
     reply_ok("START");
   } else if (!strcmp(cmd, "STOP") && at_end(args)) {
-    uint32_t frames = frames_triggered();
+    if (running) stopped_frames = frames_triggered();
     outputs_off();
     begin("OK STOP");
-    sp_u32(frames);
+    sp_u32(stopped_frames);
     send_line(out, 0);
   } else if (!strcmp(cmd, "QUERY") && at_end(args)) {
     send_state();
@@ -620,6 +622,7 @@ static void poll_timing(void) {
   uint32_t watchdog_periods =
       ((uint32_t)watchdog_ms * (TICKS_PER_S / 1000) + period_ticks - 1) / period_ticks;
   if (n - host_seen_period >= watchdog_periods) {
+    stopped_frames = frames;
     outputs_off();
     begin("ERR watchdog ");
     put_u32(watchdog_ms);

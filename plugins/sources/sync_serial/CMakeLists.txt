@@ -1,1 +1,1 @@
-mimic_add_algo_library(sync_serial_algo SOURCES src/protocol.cpp)
+mimic_add_algo_library(sync_serial_algo SOURCES src/protocol.cpp src/link.cpp)

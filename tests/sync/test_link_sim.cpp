@@ -1,0 +1,131 @@
+// The host link against the built firmware in simavr, on the simulated clock: a long run on a
+// noisy cable (1 % of the bytes in each direction replaced), the operator's inputs switching at
+// random instants. Ground truth is the simulated board itself: its trigger pin and the instants
+// the test switched the inputs.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <mimic/sync_board/avr_board.hpp>
+#include <mimic/sync_serial/link.hpp>
+#include <random>
+
+using mimic::sync_board::AvrBoard;
+namespace ss = mimic::sync_serial;
+
+namespace {
+
+struct Truth {
+  int input, level;
+  uint64_t cycle;
+};
+
+struct LinkRun {
+  AvrBoard board;
+  ss::SyncLink link;
+  std::vector<Truth> truth;
+  std::vector<ss::DeviceEdge> edges;
+  int64_t worst_lag_frames = 0;
+  int64_t ahead = 0;  // host counts beyond the pin: must stay 0
+
+  explicit LinkRun(ss::LinkSettings s) : link(s, "simulated board") {}
+  double now_s() const { return static_cast<double>(board.cycle()) / 16e6; }
+  // Rising edges of the trigger pin so far, counted as the record grows.
+  int64_t rises() {
+    const auto& pin = board.trigger();
+    for (; counted_ < pin.size(); ++counted_)
+      if (pin[counted_].level == 1) ++rises_;
+    return rises_;
+  }
+  size_t counted_ = 0;
+  int64_t rises_ = 0;
+  void step(double ms) {
+    board.send(link.transmit(now_s()));
+    board.run_until(board.cycle() + static_cast<uint64_t>(ms * 16000));
+    std::string bytes;
+    for (const auto& b : board.take_output()) bytes.push_back(b.byte);
+    link.receive(bytes, now_s());
+    for (const auto& e : link.take_edges()) edges.push_back(e);
+  }
+};
+
+}  // namespace
+
+TEST(SyncLinkSim, NoisyCableTenMinutesNothingMismatched) {
+  const char* env = std::getenv("MIMIC_SYNC_SIM_SECONDS");  // the figure uses the full 600 s
+  const double seconds = env ? std::atof(env) : 600.0;
+  LinkRun r(ss::LinkSettings{});
+  r.board.corrupt_bytes(0.01, 7);
+  std::mt19937 rng(99);
+  int level[4] = {};
+  double next_toggle_s = 0.5;
+  while (r.now_s() < seconds) {
+    r.step(1.0);
+    ASSERT_NE(r.link.state(), ss::LinkState::failed) << r.link.error();
+    if (r.link.state() != ss::LinkState::running) continue;
+    // The host never counts a frame the pin has not triggered.
+    const int64_t rises = r.rises();
+    r.ahead = std::max(r.ahead, r.link.frames_triggered() - rises);
+    r.worst_lag_frames = std::max(r.worst_lag_frames, rises - r.link.frames_triggered());
+    if (r.now_s() >= next_toggle_s) {
+      const int input = static_cast<int>(rng() % 4);
+      level[input] = !level[input];
+      r.board.set_input(input, level[input]);
+      r.truth.push_back({input, level[input], r.board.cycle()});
+      next_toggle_s = r.now_s() + std::uniform_real_distribution<double>(0.05, 2.0)(rng);
+    }
+  }
+  r.link.request_stop();
+  for (int i = 0; i < 3000 && r.link.state() != ss::LinkState::stopped; ++i) {
+    r.step(1.0);
+    ASSERT_NE(r.link.state(), ss::LinkState::failed) << r.link.error();
+  }
+  ASSERT_EQ(r.link.state(), ss::LinkState::stopped);
+  const int64_t rises = r.rises();
+  ASSERT_TRUE(r.link.final_frames());
+  EXPECT_EQ(*r.link.final_frames(), rises);
+  EXPECT_EQ(r.ahead, 0);
+
+  // Every edge once, in order, with the frame whose trigger precedes it and the offset from it.
+  std::vector<uint64_t> trig;
+  for (const auto& c : r.board.trigger())
+    if (c.level == 1) trig.push_back(c.cycle);
+  ASSERT_EQ(r.edges.size(), r.truth.size());
+  int mismatched = 0;
+  double worst_us = 0;
+  for (size_t i = 0; i < r.truth.size(); ++i) {
+    const auto after = std::upper_bound(trig.begin(), trig.end(), r.truth[i].cycle);
+    const int64_t frame = (after - trig.begin()) - 1;
+    // Before the first trigger the device counts from where frame -1's trigger would have been.
+    const double trigger_cycle = frame < 0 ? static_cast<double>(trig[0]) - 16e6 * r.link.period_s()
+                                           : static_cast<double>(*(after - 1));
+    const double offset_us = (static_cast<double>(r.truth[i].cycle) - trigger_cycle) / 16.0;
+    const auto& e = r.edges[i];
+    const double err = std::abs(e.offset_us - offset_us);
+    worst_us = std::max(worst_us, err);
+    if (e.input != r.truth[i].input || e.level != r.truth[i].level || e.frame != frame ||
+        err > 4.0) {
+      ++mismatched;
+      std::printf("mismatch %zu: input %d/%d level %d/%d frame %lld/%lld offset %u/%.1f us\n", i,
+                  e.input, r.truth[i].input, e.level, r.truth[i].level,
+                  static_cast<long long>(e.frame), static_cast<long long>(frame), e.offset_us,
+                  offset_us);
+    }
+  }
+  EXPECT_EQ(mismatched, 0);
+  const auto& c = r.link.counters();
+  EXPECT_GT(c.corrupt_lines, 0u);
+  std::printf(
+      "noisy cable, %.0f s simulated: %lld triggers on the pin, device's count %lld, host never "
+      "ahead, at most %lld frames behind; %zu edges, %d mismatched, worst offset error %.2f us; "
+      "%llu bytes corrupted, %llu corrupt device lines counted, %llu damaged commands reported "
+      "by the device, %llu commands resent, %llu duplicate edges dropped\n",
+      seconds, static_cast<long long>(rises), static_cast<long long>(*r.link.final_frames()),
+      static_cast<long long>(r.worst_lag_frames), r.edges.size(), mismatched, worst_us,
+      static_cast<unsigned long long>(r.board.corrupted_bytes()),
+      static_cast<unsigned long long>(c.corrupt_lines),
+      static_cast<unsigned long long>(c.damaged_commands),
+      static_cast<unsigned long long>(c.resent_commands),
+      static_cast<unsigned long long>(c.duplicate_edges));
+}
