@@ -122,22 +122,32 @@ static void frame_of(uint32_t n, uint16_t tau, int32_t* frame, uint32_t* offset_
   *offset_ticks = off;
 }
 
-static uint32_t frames_triggered_locked(void) {
-  if (!running) return 0;
+// The instant now, taken with interrupts off for a few cycles only (an input edge waiting for its
+// ISR meanwhile is time-stamped that much later); the arithmetic runs with interrupts on.
+struct instant {
   uint32_t n;
   uint16_t tau;
+  uint8_t running;
+};
+static struct instant snapshot(void) {
+  struct instant s;
+  ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+    timer_now(&s.n, &s.tau);
+    s.running = running;
+  }
+  return s;
+}
+
+// start_period is written once, before `running` becomes 1, so it is stable when read here.
+static uint32_t frames_at(struct instant s) {
+  if (!s.running) return 0;
   int32_t frame;
   uint32_t off;
-  timer_now(&n, &tau);
-  frame_of(n, tau, &frame, &off);
+  frame_of(s.n, s.tau, &frame, &off);
   return frame < 0 ? 0 : (uint32_t)frame + 1;
 }
 
-static uint32_t frames_triggered(void) {
-  uint32_t f;
-  ATOMIC_BLOCK(ATOMIC_RESTORESTATE) { f = frames_triggered_locked(); }
-  return f;
-}
+static uint32_t frames_triggered(void) { return frames_at(snapshot()); }
 
 ISR(TIMER1_OVF_vect) { ++periods; }
 
@@ -153,8 +163,6 @@ ISR(TIMER1_COMPB_vect) {
     PORTB |= (1 << PIN_RUNNING);
   }
 }
-
-ISR(TIMER1_COMPA_vect) {}  // only wakes the main loop for the tick report
 
 // Captures the instant of an input change and nothing else, so that the prologue is short and the
 // time stamp is taken a few cycles after the edge; the main loop debounces (poll_captures).
@@ -299,7 +307,7 @@ static void timer_program(void) {
     TCNT1 = 0;
     periods = 0;
     TIFR1 = (1 << TOV1) | (1 << OCF1A) | (1 << OCF1B);
-    TIMSK1 = (1 << TOIE1) | (1 << OCIE1A) | (1 << OCIE1B);
+    TIMSK1 = (1 << TOIE1) | (1 << OCIE1B);
     GTCCR = (1 << PSRSYNC);  // restart the prescaler: the first tick is a whole one
     TCCR1B = (1 << WGM13) | (1 << WGM12) | (1 << CS11) | (1 << CS10);
     host_seen_period = 0;
@@ -605,18 +613,16 @@ static uint8_t inputs_pending(void) {
 }
 
 static void poll_timing(void) {
-  uint32_t n;
-  uint16_t tau;
-  uint32_t frames;
-  ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
-    timer_now(&n, &tau);
-    frames = frames_triggered_locked();
-  }
+  // Captures first: the instant below is then later than every change applied.
   poll_captures();
   if (cap_lost) {
     cap_lost = 0;
     send_error("overflow", "EDGE", "inputs change faster than they can be time-stamped");
   }
+  struct instant now = snapshot();
+  uint32_t n = now.n;
+  uint16_t tau = now.tau;
+  uint32_t frames = frames_at(now);
   poll_inputs(tick_clock(n, tau), n);
   if (!running) return;
   uint32_t watchdog_periods =

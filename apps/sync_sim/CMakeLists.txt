@@ -1,0 +1,8 @@
+# mimic-sync-sim: the synchronisation firmware in simavr behind a pseudo-terminal, paced to the
+# wall clock, for demonstrations and tests without the board.
+if(TARGET sync_board)
+  add_executable(mimic_sync_sim main.cpp)
+  set_target_properties(mimic_sync_sim PROPERTIES OUTPUT_NAME mimic-sync-sim)
+  target_link_libraries(mimic_sync_sim PRIVATE sync_board)
+  install(TARGETS mimic_sync_sim RUNTIME DESTINATION ${MIMIC_BIN_DIR})
+endif()

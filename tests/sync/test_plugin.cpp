@@ -1,0 +1,266 @@
+// `sync_serial` and `sync_frames` through their real .so files. The device is mimic-sync-sim (the
+// built firmware in simavr behind a pseudo-terminal), started by the test; its ground truth (the
+// simulated trigger pin and the instants it pressed the inputs) comes back in a CSV.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <mimic/harness.hpp>
+#include <mimic/packets/frames.hpp>
+#include <mimic/packets/io_event.hpp>
+#include <mimic/sync_serial/protocol.hpp>
+#include <mimic/sync_serial/ticks.hpp>
+#include <sstream>
+#include <thread>
+
+namespace fs = std::filesystem;
+namespace ss = mimic::sync_serial;
+using mimic::testing::StageHarness;
+
+namespace {
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("mimic_sync_" + std::to_string(::getpid())) / name;
+  fs::create_directories(d);
+  return d;
+}
+
+// mimic-sync-sim as a child process; the test fails when it does not come up.
+struct Simulator {
+  pid_t pid = -1;
+  fs::path link, truth;
+  Simulator(const fs::path& dir, std::vector<std::string> extra) {
+    link = dir / "ttySYNC";
+    truth = dir / "truth.csv";
+    std::vector<std::string> args = {MIMIC_BINARY_DIR "/bin/mimic-sync-sim", "--link",
+                                     link.string(), "--truth", truth.string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    pid = ::fork();
+    if (pid == 0) {
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+    for (int i = 0; i < 500 && !fs::exists(link); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  bool up() const { return fs::exists(link); }
+  void kill(int sig = SIGTERM) {
+    if (pid > 0) {
+      ::kill(pid, sig);
+      ::waitpid(pid, nullptr, 0);
+      pid = -1;
+    }
+  }
+  ~Simulator() { kill(); }
+};
+
+struct Truth {
+  std::vector<double> triggers_s;
+  struct Edge {
+    double t_s;
+    int input, level;
+  };
+  std::vector<Edge> edges;
+};
+
+Truth read_truth(const fs::path& file) {
+  Truth t;
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::stringstream s(line);
+    std::string kind, a, b, c;
+    std::getline(s, kind, ',');
+    std::getline(s, a, ',');
+    if (kind == "trigger") t.triggers_s.push_back(std::stod(a));
+    if (kind == "edge") {
+      std::getline(s, b, ',');
+      std::getline(s, c, ',');
+      t.edges.push_back({std::stod(a), std::stoi(b), std::stoi(c)});
+    }
+  }
+  return t;
+}
+
+std::string run_error(StageHarness& h) {
+  try {
+    h.run_source();
+    h.end();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace
+
+// The operator presses input 0 for 0.2 s every 0.7 s and input 2 for 0.1 s every 0.45 s; each
+// edge must arrive once, as the named signal, at its time on the tracker's clock (frame k at
+// k * period after the first trigger), within one timer tick plus the simulator's stepping.
+TEST(SyncSerialPlugin, EdgesFromTheSimulatedDeviceOnTheTrackersClock) {
+  Simulator sim(temp_dir("edges"), {"--press", "0:0.7:0.2", "--press", "2:0.45:0.1"});
+  ASSERT_TRUE(sim.up()) << "mimic-sync-sim did not start";
+  StageHarness h("sync_serial", "{port: " + sim.link.string() +
+                                    ", duration_s: 3, signals: [spray, pedal, gun, unused]}");
+  h.run_source();
+  h.end();
+  sim.kill();
+  const auto events = h.outputs<mimic::IoEvent>("events");
+  const auto ticks = h.outputs<ss::SyncTicks>("ticks");
+  const Truth truth = read_truth(sim.truth);
+  ASSERT_FALSE(ticks.empty());
+  ASSERT_TRUE(ticks.back().final);
+  // The device's final count is the number of trigger pulses on the simulated pin.
+  EXPECT_EQ(ticks.back().frames_triggered, static_cast<int64_t>(truth.triggers_s.size()));
+  ASSERT_FALSE(truth.triggers_s.empty());
+  const double t0 = truth.triggers_s.front();
+  const char* names[] = {"spray", "pedal", "gun", "unused"};
+  // Every event is one of the simulator's edges, at its instant on the tracker's clock; the
+  // simulator switches inputs between 2 ms steps of simulated time and logs them exactly.
+  std::vector<bool> used(truth.edges.size(), false);
+  for (const auto& ev : events) {
+    bool found = false;
+    for (size_t j = 0; j < truth.edges.size() && !found; ++j) {
+      const auto& t = truth.edges[j];
+      if (!used[j] && names[t.input] == ev.signal && t.level == ev.value &&
+          std::abs(ev.t_s - (t.t_s - t0)) <= 8e-6)
+        used[j] = found = true;
+    }
+    EXPECT_TRUE(found) << ev.signal << " " << ev.value << " at " << ev.t_s;
+  }
+  // And every edge while the device ran came back.
+  int inside = 0;
+  for (size_t j = 0; j < truth.edges.size(); ++j)
+    if (truth.edges[j].t_s >= t0 && truth.edges[j].t_s < truth.triggers_s.back() - 0.01) {
+      ++inside;
+      EXPECT_TRUE(used[j]) << "edge at " << truth.edges[j].t_s << " s was not reported";
+    }
+  EXPECT_GE(inside, 8);
+}
+
+TEST(SyncSerialPlugin, MissingPortIsAClearError) {
+  StageHarness h("sync_serial", "{port: /nonexistent/ttyUSB9}");
+  const std::string err = run_error(h);
+  EXPECT_NE(err.find("serial port /nonexistent/ttyUSB9: does not exist"), std::string::npos) << err;
+}
+
+// A terminal on which nothing answers: the device is unplugged or this is not the device.
+TEST(SyncSerialPlugin, NeverAnsweringDeviceIsAClearError) {
+  const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(::grantpt(master), 0);
+  ASSERT_EQ(::unlockpt(master), 0);
+  const std::string slave = ::ptsname(master);
+  StageHarness h("sync_serial", "{port: " + slave + ", reply_timeout_s: 0.02}");
+  const std::string err = run_error(h);
+  ::close(master);
+  EXPECT_NE(err.find("no answer from a synchronisation device on " + slave), std::string::npos)
+      << err;
+}
+
+// A device that speaks another protocol version answers HELLO with an error.
+TEST(SyncSerialPlugin, WrongProtocolVersionIsAClearError) {
+  const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(::grantpt(master), 0);
+  ASSERT_EQ(::unlockpt(master), 0);
+  const std::string slave = ::ptsname(master);
+  std::thread device([master] {
+    std::string got;
+    char buf[128];
+    for (int i = 0; i < 300 && got.find('\n') == std::string::npos; ++i) {
+      const ssize_t n = ::read(master, buf, sizeof buf);
+      if (n > 0)
+        got.append(buf, static_cast<size_t>(n));
+      else
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    const std::string reply = ss::frame_line("ERR version HELLO device speaks 2");
+    (void)!::write(master, reply.data(), reply.size());
+  });
+  ::fcntl(master, F_SETFL, O_NONBLOCK);
+  StageHarness h("sync_serial", "{port: " + slave + "}");
+  const std::string err = run_error(h);
+  device.join();
+  ::close(master);
+  EXPECT_NE(err.find("speaks another protocol"), std::string::npos) << err;
+  EXPECT_NE(err.find("device speaks 2"), std::string::npos) << err;
+}
+
+TEST(SyncSerialPlugin, TwoHostsOnOnePortIsAClearError) {
+  Simulator sim(temp_dir("two"), {});
+  ASSERT_TRUE(sim.up());
+  StageHarness first("sync_serial", "{port: " + sim.link.string() + ", duration_s: 0.5}");
+  ASSERT_TRUE(first.produce());  // holds the port
+  StageHarness second("sync_serial", "{port: " + sim.link.string() + "}");
+  const std::string err = run_error(second);
+  EXPECT_NE(err.find("in use by another program"), std::string::npos) << err;
+  first.run_source();
+  first.end();
+}
+
+// The device goes away in the middle of a run (cable pulled: here the simulator is killed).
+TEST(SyncSerialPlugin, UnpluggedDeviceIsAClearError) {
+  Simulator sim(temp_dir("unplug"), {});
+  ASSERT_TRUE(sim.up());
+  StageHarness h("sync_serial", "{port: " + sim.link.string() + ", reply_timeout_s: 0.05}");
+  for (int i = 0; i < 100; ++i) ASSERT_TRUE(h.produce());
+  sim.kill(SIGKILL);
+  std::string err;
+  try {
+    for (int i = 0; i < 1000 && h.produce(); ++i) {
+    }
+  } catch (const std::exception& e) {
+    err = e.what();
+  }
+  EXPECT_TRUE(err.find("closed by the device") != std::string::npos ||
+              err.find("stopped answering") != std::string::npos)
+      << err;
+}
+
+TEST(SyncSerialPlugin, OutOfRangeSettingsAreRefusedBeforeAnythingRuns) {
+  EXPECT_THROW(StageHarness("sync_serial", "{rate_hz: 400}"), std::exception);
+  StageHarness h("sync_serial", "{rate_hz: 100, strobe_width_s: 0.005}");
+  const std::string err = run_error(h);
+  EXPECT_NE(err.find("over a quarter of the period"), std::string::npos) << err;
+}
+
+// sync_frames against hand-made input: frames 0..99 with 3 missing, one frame beyond the device's
+// count, the device's count 102, and an edge in frame 50 whose frame set came 1.5 ms late.
+TEST(SyncFramesPlugin, CountsAndRetiming) {
+  StageHarness h("sync_frames", "{}");
+  for (int64_t k = 0; k < 103; ++k) {
+    if (k == 10 || k == 11 || k == 77) continue;
+    if (k == 101) continue;
+    mimic::FrameSet f;
+    f.frame = k;
+    f.t_s = 0.04 * static_cast<double>(k) + (k == 50 ? 0.0015 : 0.0);
+    h.push("frames", mimic::Packet::make(f, k, f.t_s));
+  }
+  h.push("ticks", mimic::Packet::make(ss::SyncTicks{102, true, 0.04}, 101, 4.08));
+  mimic::IoEvent e{50 * 0.04 + 0.0123, "spray", 1};
+  h.push("events", mimic::Packet::make(e, 50, e.t_s));
+  mimic::IoEvent g{78 * 0.04 + 0.002, "spray", 0};  // in frame 78
+  h.push("events", mimic::Packet::make(g, 78, g.t_s));
+  h.end();
+  // 0..102 minus 4 missing = 99 frame sets; 102 is beyond the count; 0..101 minus 10, 11, 77, 101.
+  ASSERT_EQ(h.warnings().size(), 1u);
+  EXPECT_EQ(h.warnings()[0],
+            "98 frames matched to device triggers; 1 frames without a trigger, 4 triggers without "
+            "a frame, 0 frames off their trigger's time");
+  const auto out = h.outputs<mimic::IoEvent>("events");
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_NEAR(out[0].t_s, 50 * 0.04 + 0.0015 + 0.0123, 1e-9);
+  EXPECT_NEAR(out[1].t_s, 78 * 0.04 + 0.002, 1e-9);
+}
