@@ -288,3 +288,35 @@ TEST(SyncFirmware, HostReconnectStartsAFreshSession) {
   EXPECT_EQ(h.wait_for({"TICK"}, 1).rfind("TICK ", 0), 0u);
   EXPECT_EQ(h.command("STOP").rfind("OK STOP ", 0), 0u);
 }
+
+// Host round trip of a command, in simulated cycles: from the first bit of `PING*XXXX\n` on the
+// wire to the newline of the reply, with the device running (ticks share the line).
+TEST(SyncFirmware, CommandRoundTrip) {
+  Host h;
+  start(h);
+  std::vector<double> rt_ms;
+  for (int i = 0; i < 100; ++i) {
+    h.run_ms(7.3);
+    h.board.take_output();
+    h.lines.clear();
+    const uint64_t sent = h.board.cycle();
+    h.board.send(ss::frame_line("PING"));
+    std::string got;
+    uint64_t done = 0;
+    while (!done && h.board.cycle() < sent + 50 * kMs) {
+      h.board.run_until(h.board.cycle() + 160);
+      for (const auto& b : h.board.take_output()) {
+        got.push_back(b.byte);
+        if (b.byte == '\n' && got.find("OK PING") != std::string::npos) done = b.cycle;
+        if (b.byte == '\n' && !done) got.clear();
+      }
+    }
+    ASSERT_NE(done, 0u) << "no reply to PING " << i;
+    rt_ms.push_back(static_cast<double>(done - sent) / kMs);
+  }
+  std::sort(rt_ms.begin(), rt_ms.end());
+  // Wire time alone: 10 + ~14 characters at 10 bits each, 115200 baud = ~2.1 ms.
+  EXPECT_LT(rt_ms.back(), 10.0);
+  std::printf("command round trip (PING, simulated): median %.2f ms, worst %.2f ms over %zu\n",
+              rt_ms[rt_ms.size() / 2], rt_ms.back(), rt_ms.size());
+}

@@ -27,6 +27,7 @@ struct SyncSerialOptions {
   double debounce_s = 0.002;
   std::vector<std::string> signals = {"spray", "input1", "input2", "input3"};
   double duration_s = 0.0;
+  double start_delay_s = 0.0;
   double reply_timeout_s = 0.2;
 };
 
@@ -68,6 +69,12 @@ class SyncSerial : public mimic::Source {
         .range(0.0, 1e6)
         .unit("s")
         .doc("stop after this long running (0: when the pipeline stops)");
+    s.bind("start_delay_s", &Options::start_delay_s)
+        .range(0.0, 60.0)
+        .unit("s")
+        .doc(
+            "wait this long before START, so that the cameras are armed for trigger 0 (frame k "
+            "of the tracker is trigger k)");
     s.bind("reply_timeout_s", &Options::reply_timeout_s)
         .range(0.01, 10.0)
         .unit("s")
@@ -146,6 +153,7 @@ class SyncSerial : public mimic::Source {
     s.debounce_us = static_cast<int>(std::lround(o.debounce_s * 1e6));
     s.reply_timeout_s = o.reply_timeout_s;
     s.ping_interval_s = std::min(0.2, o.watchdog_s / 4);
+    s.start_at_s = o.start_delay_s;
     return s;
   }
 

@@ -76,7 +76,7 @@ std::string SyncLink::transmit(double now_s) {
     }
   }
   if (!pending_ && state_ != LinkState::failed) {
-    if (!plan_.empty()) {
+    if (!plan_.empty() && !(plan_.front() == "START" && now_s < settings_.start_at_s)) {
       const std::string next = plan_.front();
       plan_.pop_front();
       send(next, now_s);

@@ -30,6 +30,7 @@ struct LinkSettings {
   double reply_timeout_s = 0.2;
   int max_tries = 10;
   double ping_interval_s = 0.2;
+  double start_at_s = 0.0;  // START waits until this time (the cameras arm meanwhile)
 };
 
 enum class LinkState { greeting, configuring, running, stopping, stopped, failed };
