@@ -10,6 +10,11 @@
 # be the one of these cameras (rigs/demonstrator.yaml is the simulated demonstrator's).
 # Without a camera, Aravis's simulator can stand in (it shows a ramp, not the marker):
 #   --set cameras.fake=true --set cameras.trigger=software
+# The synchronisation device (docs/sync-device.md) on `io.port` triggers the cameras and flashes the
+# marker; its inputs (the spray gun's trigger) are the demonstration's I/O, written to io.csv on
+# the frames' clock. Without the board, `build/bin/mimic-sync-sim --link /tmp/ttySYNC` stands in:
+#   --set io.port=/tmp/ttySYNC
+# Frames without a device trigger, and triggers without a frame, are counted and reported.
 # Stop with Ctrl-C: the source ends, every stage finishes and the CSV is complete.
 version: 1
 description: real cameras (Aravis) -> LED blobs -> epipolar matching -> marker pose -> CSV
@@ -37,3 +42,8 @@ stages:
   candidates: {plugin: epipolar_matcher, inputs: {blobs: blobs.blobs}, rig: rig, marker: marker}
   pose: {plugin: marker_pose, inputs: {candidates: candidates.candidates}, rig: rig, marker: marker}
   poses: {plugin: poses_csv, inputs: {pose: pose.pose}, path: poses.csv}
+  io: {plugin: sync_serial, port: /dev/ttyACM0, rate_hz: 25, strobe_width_s: 0.003, start_delay_s: 2}
+  sync:
+    plugin: sync_frames
+    inputs: {frames: cameras.frames, ticks: io.ticks, events: io.events}
+    path: io.csv
