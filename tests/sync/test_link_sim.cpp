@@ -68,7 +68,7 @@ TEST(SyncLinkSim, NoisyCableTenMinutesNothingMismatched) {
     const int64_t rises = r.rises();
     r.ahead = std::max(r.ahead, r.link.frames_triggered() - rises);
     r.worst_lag_frames = std::max(r.worst_lag_frames, rises - r.link.frames_triggered());
-    if (r.now_s() >= next_toggle_s) {
+    if (r.now_s() >= next_toggle_s && r.now_s() < seconds - 0.05) {
       const int input = static_cast<int>(rng() % 4);
       level[input] = !level[input];
       r.board.set_input(input, level[input]);
@@ -85,6 +85,7 @@ TEST(SyncLinkSim, NoisyCableTenMinutesNothingMismatched) {
   const int64_t rises = r.rises();
   ASSERT_TRUE(r.link.final_frames());
   EXPECT_EQ(*r.link.final_frames(), rises);
+  EXPECT_EQ(r.link.counters().lost_edges, 0u);
   EXPECT_EQ(r.ahead, 0);
 
   // Every edge once, in order, with the frame whose trigger precedes it and the offset from it.
@@ -128,4 +129,65 @@ TEST(SyncLinkSim, NoisyCableTenMinutesNothingMismatched) {
       static_cast<unsigned long long>(c.damaged_commands),
       static_cast<unsigned long long>(c.resent_commands),
       static_cast<unsigned long long>(c.duplicate_edges));
+}
+
+// A host that freezes (no line for longer than the watchdog): the device stops its strobe, and the
+// host, when it comes back, stops with the device's reason.
+TEST(SyncLinkSim, FrozenHostGetsTheWatchdogsReason) {
+  ss::LinkSettings s;
+  s.watchdog_ms = 300;
+  LinkRun r(s);
+  while (r.link.state() != ss::LinkState::running && r.now_s() < 2) r.step(1.0);
+  ASSERT_EQ(r.link.state(), ss::LinkState::running);
+  r.step(100);
+  r.board.run_until(r.board.cycle() + 600 * 16000);  // 600 ms without the host
+  EXPECT_EQ(r.board.strobe_level(), 0);
+  const uint64_t stopped = r.board.strobe().back().cycle;
+  r.step(1.0);
+  ASSERT_EQ(r.link.state(), ss::LinkState::failed);
+  EXPECT_NE(r.link.error().find("stopped its strobe: watchdog 300 ms without a valid line"),
+            std::string::npos)
+      << r.link.error();
+  r.board.run_until(r.board.cycle() + 200 * 16000);
+  EXPECT_EQ(r.board.strobe().back().cycle, stopped);  // and it stays off
+}
+
+// Two hosts on one device (a second program reaching the same board): the second one's HELLO
+// stops the strobe, and the first is told another host took over.
+TEST(SyncLinkSim, SecondHostIsReportedToTheFirst) {
+  LinkRun r{ss::LinkSettings{}};
+  while (r.link.state() != ss::LinkState::running && r.now_s() < 2) r.step(1.0);
+  ASSERT_EQ(r.link.state(), ss::LinkState::running);
+  r.step(200);
+  ss::SyncLink second(ss::LinkSettings{}, "simulated board");
+  r.board.send(second.transmit(r.now_s()));  // its HELLO
+  for (int i = 0; i < 20 && r.link.state() != ss::LinkState::failed; ++i) r.step(1.0);
+  ASSERT_EQ(r.link.state(), ss::LinkState::failed);
+  EXPECT_NE(r.link.error().find("another host opened a session"), std::string::npos)
+      << r.link.error();
+  EXPECT_EQ(r.board.strobe_level(), 0);
+}
+
+// The device resets in the middle of a run (power dip): its BOOT line ends the run clearly.
+TEST(SyncLinkSim, DeviceResetDuringTheRunIsReported) {
+  ss::SyncLink link(ss::LinkSettings{}, "/dev/ttyACM0");
+  link.receive(ss::frame_line("OK HELLO 1 7"), 0.0);  // before our HELLO: stale, ignored
+  std::string out = link.transmit(0.0);
+  ASSERT_EQ(out, ss::frame_line("HELLO 1"));
+  link.receive(ss::frame_line("OK HELLO 1 1"), 0.01);
+  const char* replies[] = {"OK DELAY 0",       "OK WIDTH 100",     "OK RATE 25",
+                           "OK WIDTH 3000",    "OK DELAY 0",       "OK TICKS 1",
+                           "OK WATCHDOG 1000", "OK DEBOUNCE 2000", "OK START"};
+  double t = 0.02;
+  for (const char* reply : replies) {
+    link.transmit(t);
+    link.receive(ss::frame_line(reply), t + 0.001);
+    t += 0.01;
+  }
+  ASSERT_EQ(link.state(), ss::LinkState::running);
+  link.receive(ss::frame_line("TICK 4"), t);
+  EXPECT_EQ(link.frames_triggered(), 5);
+  link.receive(ss::frame_line("BOOT mimic-sync 1 4"), t + 0.01);
+  ASSERT_EQ(link.state(), ss::LinkState::failed);
+  EXPECT_NE(link.error().find("restarted during the run"), std::string::npos) << link.error();
 }

@@ -46,7 +46,7 @@ static uint16_t debounce_ticks = 500;  // 2 ms
 static uint16_t session = 0;
 
 // ---- timer state ----
-static volatile uint32_t periods;  // Timer1 overflows since it was (re)programmed
+volatile uint32_t periods;  // Timer1 overflows since it was (re)programmed (named in asm below)
 static volatile uint8_t running;
 static volatile uint8_t start_pending;
 static volatile uint32_t start_period;  // `periods` when the outputs were connected
@@ -149,11 +149,38 @@ static uint32_t frames_at(struct instant s) {
 
 static uint32_t frames_triggered(void) { return frames_at(snapshot()); }
 
-ISR(TIMER1_OVF_vect) { ++periods; }
+// Input edges are time-stamped by their interrupt, so every other interrupt is kept short or lets
+// it in early: an edge waits at most for the longest stretch with interrupts off (about 40 cycles,
+// 2.5 us) plus its own 8 cycles before the counter is read.
+
+// periods += 1 in 36 cycles; no register but r24 and SREG is touched.
+ISR(TIMER1_OVF_vect, ISR_NAKED) {
+  __asm__ __volatile__(
+      "push r24\n\t"
+      "in r24, __SREG__\n\t"
+      "push r24\n\t"
+      "lds r24, periods\n\t"
+      "subi r24, 0xFF\n\t"  // + 1; the carry chain below adds the overflow
+      "sts periods, r24\n\t"
+      "lds r24, periods+1\n\t"
+      "sbci r24, 0xFF\n\t"
+      "sts periods+1, r24\n\t"
+      "lds r24, periods+2\n\t"
+      "sbci r24, 0xFF\n\t"
+      "sts periods+2, r24\n\t"
+      "lds r24, periods+3\n\t"
+      "sbci r24, 0xFF\n\t"
+      "sts periods+3, r24\n\t"
+      "pop r24\n\t"
+      "out __SREG__, r24\n\t"
+      "pop r24\n\t"
+      "reti\n\t");
+}
 
 // The strobe has just ended: a START connects the outputs here, so that the first edge on either
-// line is a whole trigger (the next one) and never a cut pulse.
-ISR(TIMER1_COMPB_vect) {
+// line is a whole trigger (the next one) and never a cut pulse. Interruptible: the overflow is
+// half a period away.
+ISR(TIMER1_COMPB_vect, ISR_NOBLOCK) {
   if (start_pending) {
     uint8_t com_a = delay_ticks ? ((1 << COM1A1) | (1 << COM1A0)) : (1 << COM1A1);
     TCCR1A = (1 << WGM11) | com_a | (1 << COM1B1);
@@ -164,10 +191,24 @@ ISR(TIMER1_COMPB_vect) {
   }
 }
 
-// Captures the instant of an input change and nothing else, so that the prologue is short and the
-// time stamp is taken a few cycles after the edge; the main loop debounces (poll_captures).
-ISR(PCINT2_vect) {
-  uint16_t tau = TCNT1;
+// An input change: the counter is read by the first instructions of the vector (8 cycles after
+// the edge when nothing else runs), then pcint_capture() stores the instant and the pin levels;
+// the main loop debounces (poll_captures).
+volatile uint16_t pcint_tau;
+void __vector_pcint_capture(void) __attribute__((signal, used, externally_visible));
+ISR(PCINT2_vect, ISR_NAKED) {
+  __asm__ __volatile__(
+      "push r24\n\t"
+      "lds r24, %[tl]\n\t"  // the low byte first: it latches the high byte
+      "sts pcint_tau, r24\n\t"
+      "lds r24, %[th]\n\t"
+      "sts pcint_tau+1, r24\n\t"
+      "pop r24\n\t"
+      "rjmp __vector_pcint_capture\n\t" ::[tl] "i"(_SFR_MEM_ADDR(TCNT1L)),
+      [th] "i"(_SFR_MEM_ADDR(TCNT1H)));
+}
+void __vector_pcint_capture(void) {
+  uint16_t tau = pcint_tau;
   uint8_t levels = PIND;
   uint32_t n = periods;
   // An overflow flagged but not yet serviced counts when the counter was read after the wrap.
@@ -183,24 +224,33 @@ ISR(PCINT2_vect) {
   cap_head = next;
 }
 
+// The serial interrupts mask themselves, then let other interrupts in while they work.
 ISR(USART_RX_vect) {
   uint8_t status = UCSR0A;
   uint8_t c = UDR0;
+  UCSR0B &= ~(1 << RXCIE0);
+  sei();
   if (status & ((1 << FE0) | (1 << DOR0))) c = 0x01;  // a framing error spoils the line
   uint8_t next = (uint8_t)((rx_head + 1) % RX_SIZE);
   if (next != rx_tail) {
     rx_buf[rx_head] = c;
     rx_head = next;
   }
+  cli();
+  UCSR0B |= (1 << RXCIE0);
 }
 
 ISR(USART_UDRE_vect) {
-  if (tx_head == tx_tail) {
-    UCSR0B &= ~(1 << UDRIE0);
-    return;
+  UCSR0B &= ~(1 << UDRIE0);
+  sei();
+  uint8_t more = 0;
+  if (tx_head != tx_tail) {
+    UDR0 = tx_buf[tx_tail];
+    tx_tail = (uint8_t)((tx_tail + 1) % TX_SIZE);
+    more = 1;
   }
-  UDR0 = tx_buf[tx_tail];
-  tx_tail = (uint8_t)((tx_tail + 1) % TX_SIZE);
+  cli();
+  if (more) UCSR0B |= (1 << UDRIE0);
 }
 
 static uint8_t tx_free(void) {
@@ -446,6 +496,7 @@ static void execute(char* body) {
     outputs_off();
     begin("OK STOP");
     sp_u32(stopped_frames);
+    sp_u32(edge_seq);  // the host waits for every edge up to this one
     send_line(out, 0);
   } else if (!strcmp(cmd, "QUERY") && at_end(args)) {
     send_state();
@@ -598,8 +649,8 @@ static void poll_inputs(uint32_t now_clock, uint32_t now_period) {
     e->input = i;
     e->level = level;
     e->frame = frame;
-    // The ISR reads the counter about 30 cycles (2 us: response and prologue) after the edge,
-    // which about centres the truncation to whole 4 us ticks.
+    // The counter is read 8 cycles after the edge (up to about 45 when another interrupt holds
+    // it off) and truncated to whole ticks: the offset is 0..4 us early, or up to 3 us late.
     e->offset_us = off * US_PER_TICK;
     send_edge(e, now_period);
   }
@@ -624,6 +675,10 @@ static void poll_timing(void) {
   uint16_t tau = now.tau;
   uint32_t frames = frames_at(now);
   poll_inputs(tick_clock(n, tau), n);
+  // Unacknowledged edges go out again, also after STOP, until the host has them all.
+  uint32_t retransmit_periods = (RETRANSMIT_US / US_PER_TICK + period_ticks - 1) / period_ticks;
+  for (uint8_t i = 0; i < edge_count; ++i)
+    if (n - edges[i].sent_period >= retransmit_periods) send_edge(&edges[i], n);
   if (!running) return;
   uint32_t watchdog_periods =
       ((uint32_t)watchdog_ms * (TICKS_PER_S / 1000) + period_ticks - 1) / period_ticks;
@@ -643,9 +698,6 @@ static void poll_timing(void) {
     sp_u32(latest);
     if (send_line(out, 1)) next_tick_frame = (latest / tick_every + 1) * tick_every;
   }
-  uint32_t retransmit_periods = (RETRANSMIT_US / US_PER_TICK + period_ticks - 1) / period_ticks;
-  for (uint8_t i = 0; i < edge_count; ++i)
-    if (n - edges[i].sent_period >= retransmit_periods) send_edge(&edges[i], n);
 }
 
 int main(void) {

@@ -136,6 +136,9 @@ class SyncSerial : public mimic::Source {
                  std::to_string(options_.watchdog_s) + " s");
     }
     const auto& c = link_.counters();
+    if (c.lost_edges)
+      out.warn("the device announced " + std::to_string(c.lost_edges) +
+               " input edges at STOP that never arrived");
     if (c.corrupt_lines || c.resent_commands || c.overflow_reports)
       out.warn("link to " + options_.port + ": " + std::to_string(c.corrupt_lines) +
                " corrupt lines from the device, " + std::to_string(c.resent_commands) +

@@ -55,6 +55,7 @@ void SyncLink::request_stop() {
 }
 
 std::string SyncLink::transmit(double now_s) {
+  finish_stop(now_s);
   if (state_ == LinkState::failed || state_ == LinkState::stopped) {
     std::string out;
     out.swap(out_);
@@ -106,6 +107,7 @@ void SyncLink::receive(std::string_view bytes, double now_s) {
     heard_ = true;
     on_line(*body, now_s);
   }
+  finish_stop(now_s);
 }
 
 void SyncLink::on_line(const std::string& body, double now_s) {
@@ -143,7 +145,8 @@ void SyncLink::on_line(const std::string& body, double now_s) {
 
 void SyncLink::on_reply(const std::vector<std::string>& words, double now_s) {
   const std::string command = words[0] == "STATE" ? "QUERY" : words.size() > 1 ? words[1] : "";
-  if (command == "HELLO" && !(pending_ && pending_->command == "HELLO")) {
+  if (command == "HELLO" && !(pending_ && pending_->command == "HELLO") &&
+      state_ != LinkState::greeting) {
     fail("another host opened a session on the synchronisation device on " + device_ +
          " (a second program on this port?): the device has stopped its strobe");
     return;
@@ -162,12 +165,16 @@ void SyncLink::on_reply(const std::vector<std::string>& words, double now_s) {
   } else if (command == "PING" && words.size() == 3) {
     if (auto f = parse_integer(words[2])) frames_triggered_ = std::max(frames_triggered_, *f);
   } else if (command == "STOP") {
-    if (words.size() == 3)
+    if (words.size() >= 3)
       if (auto f = parse_integer(words[2])) {
         final_frames_ = *f;
         frames_triggered_ = std::max(frames_triggered_, *f);
       }
-    state_ = LinkState::stopped;
+    // The last edge of the run: the device sends unacknowledged edges again until we have them.
+    if (words.size() >= 4)
+      if (auto last = parse_integer(words[3])) last_edge_seq_ = *last;
+    stop_reply_s_ = now_s;
+    finish_stop(now_s);
   }
 }
 
@@ -201,6 +208,15 @@ void SyncLink::on_error(const std::vector<std::string>& words, const std::string
     return;
   }
   ++counters_.unknown_lines;  // an error about a command no longer in flight
+}
+
+void SyncLink::finish_stop(double now_s) {
+  if (!stop_reply_s_ || state_ == LinkState::failed) return;
+  const bool complete = static_cast<int64_t>(next_seq_) - 1 >= last_edge_seq_;
+  if (complete || now_s - *stop_reply_s_ > settings_.edge_wait_s) {
+    if (!complete) counters_.lost_edges = static_cast<uint64_t>(last_edge_seq_ - (next_seq_ - 1));
+    state_ = LinkState::stopped;
+  }
 }
 
 void SyncLink::on_edge(const DeviceEdge& e) {

@@ -30,7 +30,8 @@ struct LinkSettings {
   double reply_timeout_s = 0.2;
   int max_tries = 10;
   double ping_interval_s = 0.2;
-  double start_at_s = 0.0;  // START waits until this time (the cameras arm meanwhile)
+  double start_at_s = 0.0;   // START waits until this time (the cameras arm meanwhile)
+  double edge_wait_s = 1.0;  // after STOP, how long to wait for edges still in flight
 };
 
 enum class LinkState { greeting, configuring, running, stopping, stopped, failed };
@@ -42,6 +43,7 @@ struct LinkCounters {
   uint64_t duplicate_edges = 0;   // retransmissions of edges we already had
   uint64_t overflow_reports = 0;  // the device's edge queue or time stamps overflowed
   uint64_t unknown_lines = 0;     // checksum good, content not understood
+  uint64_t lost_edges = 0;        // announced by STOP but not received within edge_wait_s
 };
 
 class SyncLink {
@@ -81,6 +83,7 @@ class SyncLink {
   void on_error(const std::vector<std::string>& words, const std::string& body);
   void on_edge(const DeviceEdge& e);
   void fail(const std::string& message);
+  void finish_stop(double now_s);
 
   LinkSettings settings_;
   std::string device_;
@@ -99,6 +102,8 @@ class SyncLink {
   std::vector<DeviceEdge> edges_;
   int64_t frames_triggered_ = 0;
   std::optional<int64_t> final_frames_;
+  int64_t last_edge_seq_ = 0;
+  std::optional<double> stop_reply_s_;
   LinkCounters counters_;
   std::vector<double> round_trips_s_;
 };
