@@ -17,6 +17,7 @@
 #include <mimic/packets/io_event.hpp>
 #include <mimic/sync_serial/protocol.hpp>
 #include <mimic/sync_serial/ticks.hpp>
+#include <mimic/trajectory_io.hpp>
 #include <sstream>
 #include <thread>
 
@@ -263,4 +264,57 @@ TEST(SyncFramesPlugin, CountsAndRetiming) {
   ASSERT_EQ(out.size(), 2u);
   EXPECT_NEAR(out[0].t_s, 50 * 0.04 + 0.0015 + 0.0123, 1e-9);
   EXPECT_NEAR(out[1].t_s, 78 * 0.04 + 0.002, 1e-9);
+}
+
+// Through the `mimic` command: 40 rendered frame sets, the simulated device running 3 s with the
+// spray trigger pressed every second, sync_frames matching them. The device triggers about 75
+// frames, so about 35 triggers have no frame and must be reported; the I/O CSV holds the presses.
+TEST(SyncSerialPipeline, RunsThroughTheCommandAndReportsUnmatchedTriggers) {
+  const fs::path dir = temp_dir("pipeline");
+  Simulator sim(dir, {"--press", "0:1:0.3"});
+  ASSERT_TRUE(sim.up());
+  const fs::path pipeline = dir / "sync.yaml";
+  {
+    std::ofstream f(pipeline);
+    f << "version: 1\n"
+         "resources:\n"
+         "  rig: {kind: rig_calibration, calibration: " MIMIC_SOURCE_DIR
+         "/pipelines/rigs/cell-true.yaml}\n"
+         "  marker: {kind: marker_model, file: " MIMIC_SOURCE_DIR
+         "/pipelines/markers/dodecahedron20.yaml}\n"
+         "stages:\n"
+         "  cameras: {plugin: synthetic_rig, scenario: spray, frame_count: 40, rig: rig, marker: "
+         "marker}\n"
+         "  io: {plugin: sync_serial, port: "
+      << sim.link.string()
+      << ", duration_s: 3}\n"
+         "  sync:\n"
+         "    plugin: sync_frames\n"
+         "    inputs: {frames: cameras.frames, ticks: io.ticks, events: io.events}\n"
+         "    path: "
+      << (dir / "io.csv").string() << "\n";
+  }
+  const std::string cmd = std::string(MIMIC_CLI) + " run " + pipeline.string() + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string output;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) output += buf;
+  const int status = ::pclose(p);
+  sim.kill();
+  ASSERT_EQ(WEXITSTATUS(status), 0) << output;
+  const Truth truth = read_truth(sim.truth);
+  const int64_t triggers = static_cast<int64_t>(truth.triggers_s.size());
+  ASSERT_GT(triggers, 40);
+  const std::string want = "40 frames matched to device triggers; 0 frames without a trigger, " +
+                           std::to_string(triggers - 40) + " triggers without a frame";
+  EXPECT_NE(output.find(want), std::string::npos) << output;
+  const auto events = mimic::read_io_csv(dir / "io.csv");
+  ASSERT_GE(events.size(), 4u);
+  for (size_t i = 0; i + 1 < events.size(); i += 2) {
+    EXPECT_EQ(events[i].signal, "spray");
+    EXPECT_EQ(events[i].value, 1);
+    EXPECT_EQ(events[i + 1].value, 0);
+    EXPECT_NEAR(events[i + 1].t_s - events[i].t_s, 0.3, 0.003);  // the simulator's 2 ms steps
+  }
 }

@@ -204,7 +204,7 @@ ISR(PCINT2_vect, ISR_NAKED) {
       "lds r24, %[th]\n\t"
       "sts pcint_tau+1, r24\n\t"
       "pop r24\n\t"
-      "rjmp __vector_pcint_capture\n\t" ::[tl] "i"(_SFR_MEM_ADDR(TCNT1L)),
+      "jmp __vector_pcint_capture\n\t" ::[tl] "i"(_SFR_MEM_ADDR(TCNT1L)),
       [th] "i"(_SFR_MEM_ADDR(TCNT1H)));
 }
 void __vector_pcint_capture(void) {

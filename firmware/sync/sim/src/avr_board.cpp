@@ -1,5 +1,7 @@
 #include "mimic/sync_board/avr_board.hpp"
 
+#include <cstdarg>
+#include <cstdio>
 #include <stdexcept>
 
 extern "C" {
@@ -48,6 +50,12 @@ struct Callbacks {
   // The simulation runs as fast as it can: a sleeping core skips to its next event instead of
   // waiting for the wall clock (simavr's default).
   static void no_sleep(avr_t*, avr_cycle_count_t) {}
+  // simavr's notes and warnings ("Loaded 6100 .text", the timer reprogrammed while stopped) are not
+  // news for a test or a user.
+  static void quiet_log(avr_t*, const int level, const char* format, va_list ap) {
+    if (level > LOG_ERROR) return;
+    std::vfprintf(stderr, format, ap);
+  }
   // Bounds a sleeping core's jump to its next event, so that run_until() stops on time.
   static avr_cycle_count_t stop_here(avr_t*, avr_cycle_count_t, void*) { return 0; }
 };
@@ -61,6 +69,7 @@ std::string AvrBoard::default_elf() {
 }
 
 AvrBoard::AvrBoard(const std::string& elf_path) : impl_(std::make_unique<Impl>()), rng_(1) {
+  avr_global_logger_set(Callbacks::quiet_log);
   elf_firmware_t fw{};
   if (elf_read_firmware(elf_path.c_str(), &fw) != 0)
     throw std::runtime_error("sync board: cannot read the firmware ELF " + elf_path);
