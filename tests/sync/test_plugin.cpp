@@ -216,7 +216,7 @@ TEST(SyncSerialPlugin, UnpluggedDeviceIsAClearError) {
   Simulator sim(temp_dir("unplug"), {});
   ASSERT_TRUE(sim.up());
   StageHarness h("sync_serial", "{port: " + sim.link.string() + ", reply_timeout_s: 0.05}");
-  for (int i = 0; i < 100; ++i) ASSERT_TRUE(h.produce());
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(h.produce());  // ten frames triggered
   sim.kill(SIGKILL);
   std::string err;
   try {

@@ -3,6 +3,7 @@
 // operator's input edges as I/O events (thesis Fig. 4.16) on the tracker's clock: frame k is the
 // device's trigger k, so an edge in frame k at offset o is at t = k * period + o.
 // `sync_frames` (sync_frames.cpp) matches the cameras' frame sets to the device's triggers.
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -82,8 +83,10 @@ class SyncSerial : public mimic::Source {
   }
 
   SyncSerial(const mimic::StageContext& ctx, const Options& o)
-      : options_(o), link_(settings(o), o.port), t0_(std::chrono::steady_clock::now()) {
-    (void)ctx;
+      : options_(o),
+        link_(settings(o), o.port),
+        t0_(std::chrono::steady_clock::now()),
+        stop_(ctx.stop_requested) {
     if (o.signals.size() != 4)
       throw std::runtime_error("sync_serial: signals names inputs 0..3 and needs 4 entries, got " +
                                std::to_string(o.signals.size()));
@@ -102,18 +105,23 @@ class SyncSerial : public mimic::Source {
     }
   }
 
+  // Returns once something was emitted (a tick every frame by default), so that the runtime's
+  // count of produce() calls follows the frames; also when a stop is requested.
   bool produce(mimic::Emitter& out) override {
     if (!port_) port_ = std::make_unique<ss::SerialPort>(options_.port);
-    step(out, 0.01);
-    if (options_.duration_s > 0 && link_.state() == ss::LinkState::running) {
-      if (!running_since_) running_since_ = now();
-      if (now() - *running_since_ >= options_.duration_s) link_.request_stop();
+    const uint64_t before = emitted_;
+    for (;;) {
+      step(out, 0.01);
+      if (options_.duration_s > 0 && link_.state() == ss::LinkState::running) {
+        if (!running_since_) running_since_ = now();
+        if (now() - *running_since_ >= options_.duration_s) link_.request_stop();
+      }
+      if (link_.state() == ss::LinkState::stopped) {
+        emit_ticks(out, true);
+        return false;
+      }
+      if (emitted_ != before || (stop_ && stop_->load())) return true;
     }
-    if (link_.state() == ss::LinkState::stopped) {
-      emit_ticks(out, true);
-      return false;
-    }
-    return true;
   }
 
   void finish(mimic::Emitter& out) override {
@@ -178,6 +186,7 @@ class SyncSerial : public mimic::Source {
       ev.signal = name;
       ev.value = e.level;
       out.emit("events", mimic::Packet::make(ev, e.frame, ev.t_s));
+      ++emitted_;
     }
     emit_ticks(out, false);
   }
@@ -191,6 +200,7 @@ class SyncSerial : public mimic::Source {
     final_sent_ = final_count;
     ss::SyncTicks t{n, final_count, link_.period_s()};
     out.emit("ticks", mimic::Packet::make(t, n - 1, static_cast<double>(n) * link_.period_s()));
+    ++emitted_;
   }
 
   Options options_;
@@ -198,6 +208,8 @@ class SyncSerial : public mimic::Source {
   std::chrono::steady_clock::time_point t0_;
   std::unique_ptr<ss::SerialPort> port_;
   std::optional<double> running_since_;
+  const std::atomic<bool>* stop_ = nullptr;
+  uint64_t emitted_ = 0;
   int64_t last_ticks_ = -1;
   bool final_sent_ = false;
 };
