@@ -15,7 +15,8 @@ mimic_add_test(aravis_tests SOURCES frame_sync_test.cpp aravis_camera_test.cpp
 add_dependencies(aravis_tests aravis_camera)
 
 # pipelines/track-cameras.yaml end to end, when every stage kind it names is part of the build.
-set(_track_stages led_blobs epipolar_matcher marker_pose poses_csv)
+set(_track_stages led_blobs epipolar_matcher marker_pose poses_csv sync_serial sync_frames
+  mimic_sync_sim)
 set(_track_ok TRUE)
 foreach(t ${_track_stages})
   if(NOT TARGET ${t})

@@ -2,11 +2,16 @@
 // of the real ones: the pipeline validates, runs to max_frames and writes one pose row per frame
 // set (the simulator shows a ramp, not the marker, so every pose is lost; the rows still come).
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace {
@@ -22,6 +27,27 @@ int run(const std::string& cmd, std::string& output) {
 
 const std::string kPipeline = std::string(MIMIC_SOURCE_DIR) + "/pipelines/track-cameras.yaml";
 
+// The pipeline's synchronisation device (stage `io`): the firmware in simavr behind a pty.
+struct SyncDevice {
+  pid_t pid = -1;
+  std::filesystem::path link;
+  explicit SyncDevice(const std::filesystem::path& dir) : link(dir / "ttySYNC") {
+    std::filesystem::remove(link);
+    pid = fork();
+    if (pid == 0) {
+      const std::string sim = std::string(MIMIC_BINARY_DIR) + "/bin/mimic-sync-sim";
+      execl(sim.c_str(), sim.c_str(), "--link", link.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    for (int i = 0; i < 500 && !std::filesystem::exists(link); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ~SyncDevice() {
+    kill(pid, SIGTERM);
+    waitpid(pid, nullptr, 0);
+  }
+};
+
 TEST(TrackCamerasPipeline, Validates) {
   std::string out;
   EXPECT_EQ(run(std::string(MIMIC_CLI) + " validate " + kPipeline, out), 0) << out;
@@ -32,14 +58,18 @@ TEST(TrackCamerasPipeline, RunsWithSimulatedCameras) {
   std::filesystem::create_directories(dir);
   const auto csv = dir / "poses.csv";
   std::filesystem::remove(csv);
+  SyncDevice device(dir);
+  ASSERT_TRUE(std::filesystem::exists(device.link)) << "mimic-sync-sim did not start";
   std::string out;
-  const int rc = run(std::string(MIMIC_CLI) + " run " + kPipeline +
-                         " --quiet --set cameras.fake=true --set cameras.trigger=software"
-                         " --set cameras.width=320 --set cameras.height=240"
-                         " --set cameras.sync_tolerance_s=0.019 --set cameras.max_frames=6"
-                         " --set poses.path=" +
-                         csv.string(),
-                     out);
+  const int rc =
+      run(std::string(MIMIC_CLI) + " run " + kPipeline +
+              " --quiet --set cameras.fake=true --set cameras.trigger=software"
+              " --set cameras.width=320 --set cameras.height=240"
+              " --set cameras.sync_tolerance_s=0.019 --set cameras.max_frames=6"
+              " --set io.port=" +
+              device.link.string() + " --set io.start_delay_s=0 --set io.duration_s=1" +
+              " --set sync.path=" + (dir / "io.csv").string() + " --set poses.path=" + csv.string(),
+          out);
   ASSERT_EQ(rc, 0) << out;
   std::ifstream in(csv);
   ASSERT_TRUE(in) << "no " << csv;
