@@ -8,6 +8,7 @@
 #include <mimic/sync_board/avr_board.hpp>
 #include <mimic/sync_serial/protocol.hpp>
 #include <random>
+#include <set>
 
 using mimic::sync_board::AvrBoard;
 using mimic::sync_board::kCyclesPerTimerTick;
@@ -319,4 +320,48 @@ TEST(SyncFirmware, CommandRoundTrip) {
   EXPECT_LT(rt_ms.back(), 10.0);
   std::printf("command round trip (PING, simulated): median %.2f ms, worst %.2f ms over %zu\n",
               rt_ms[rt_ms.size() / 2], rt_ms.back(), rt_ms.size());
+}
+
+// From power-on until a host says START, neither output moves: a board plugged in (or reset)
+// never flashes the overdriven LEDs on its own.
+TEST(SyncFirmware, OutputsStayLowUntilStart) {
+  Host h;
+  h.run_ms(500);
+  EXPECT_TRUE(h.board.trigger().empty());
+  EXPECT_TRUE(h.board.strobe().empty());
+  ASSERT_EQ(h.command("HELLO 1"), "OK HELLO 1 1");
+  ASSERT_EQ(h.command("RATE 50"), "OK RATE 50");
+  h.run_ms(300);
+  EXPECT_TRUE(h.board.strobe().empty());
+}
+
+// A host that never acknowledges: the device keeps 8 edges, repeats them, and reports the
+// overflow instead of silently dropping the ninth.
+TEST(SyncFirmware, UnacknowledgedEdgesOverflowWithAnError) {
+  Host h;
+  start(h, {"TICKS 0"});
+  for (int i = 0; i < 10; ++i) {
+    h.board.set_input(1, i % 2 == 0);
+    h.run_ms(30);
+    h.board.send(ss::frame_line("PING"));  // keeps the watchdog fed; the reply is not awaited
+  }
+  h.run_ms(20);
+  std::set<int> seqs;
+  int overflow = 0;
+  for (const auto& l : h.lines) {
+    if (auto e = ss::parse_edge(ss::split_words(l))) seqs.insert(e->seq);
+    if (l == "ERR overflow EDGE host does not acknowledge edges") ++overflow;
+  }
+  EXPECT_EQ(seqs, (std::set<int>{1, 2, 3, 4, 5, 6, 7, 8}));
+  EXPECT_EQ(overflow, 2);
+  // Acknowledged, the queue drains and the next edge gets the next number.
+  h.board.send(ss::frame_line("ACK 8"));
+  h.run_ms(5);  // the acknowledgement on the wire; repeats already under way still arrive
+  h.lines.clear();
+  h.board.set_input(1, true);
+  h.run_ms(200);
+  std::set<int> after;
+  for (const auto& l : h.lines)
+    if (auto e = ss::parse_edge(ss::split_words(l))) after.insert(e->seq);
+  EXPECT_EQ(after, (std::set<int>{9}));
 }

@@ -1,6 +1,7 @@
 #include "mimic/sync_serial/link.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace mimic::sync_serial {
 
@@ -63,15 +64,15 @@ std::string SyncLink::transmit(double now_s) {
   }
   if (pending_ && now_s - pending_->sent_s >= settings_.reply_timeout_s) {
     if (pending_->tries >= settings_.max_tries) {
-      const double waited = settings_.reply_timeout_s * pending_->tries;
+      char waited[32];
+      std::snprintf(waited, sizeof waited, "%.1f s", settings_.reply_timeout_s * pending_->tries);
+      const std::string tries = std::to_string(pending_->tries);
       fail(heard_ ? "the synchronisation device on " + device_ +
-                        " stopped answering (no reply to " + pending_->command + " after " +
-                        std::to_string(pending_->tries) + " tries over " +
-                        std::to_string(waited).substr(0, 4) + " s): unplugged or hung?"
-                  : "no answer from a synchronisation device on " + device_ + " (" +
-                        std::to_string(pending_->tries) + " tries of " + pending_->command +
-                        " over " + std::to_string(waited).substr(0, 4) +
-                        " s): unplugged, the wrong port, or not a mimic-sync device");
+                        " stopped answering (no reply to " + pending_->command + " after " + tries +
+                        " tries over " + waited + "): unplugged or hung?"
+                  : "no answer from a synchronisation device on " + device_ + " (" + tries +
+                        " tries of " + pending_->command + " over " + waited +
+                        "): unplugged, the wrong port, or not a mimic-sync device");
     } else {
       send(pending_->body, now_s);
     }
