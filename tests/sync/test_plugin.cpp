@@ -109,8 +109,11 @@ std::string run_error(StageHarness& h) {
 // The operator presses input 0 for 0.2 s every 0.7 s and input 2 for 0.1 s every 0.45 s; each
 // edge must arrive once, as the named signal, at its time on the tracker's clock (frame k at
 // k * period after the first trigger), within one timer tick plus the simulator's stepping.
-TEST(SyncSerialPlugin, EdgesFromTheSimulatedDeviceOnTheTrackersClock) {
-  Simulator sim(temp_dir("edges"), {"--press", "0:0.7:0.2", "--press", "2:0.45:0.1"});
+static void check_edges_on_the_trackers_clock(const std::string& name,
+                                              std::vector<std::string> noise) {
+  std::vector<std::string> args = {"--press", "0:0.7:0.2", "--press", "2:0.45:0.1"};
+  args.insert(args.end(), noise.begin(), noise.end());
+  Simulator sim(temp_dir(name), args);
   ASSERT_TRUE(sim.up()) << "mimic-sync-sim did not start";
   StageHarness h("sync_serial", "{port: " + sim.link.string() +
                                     ", duration_s: 3, signals: [spray, pedal, gun, unused]}");
@@ -148,6 +151,34 @@ TEST(SyncSerialPlugin, EdgesFromTheSimulatedDeviceOnTheTrackersClock) {
       EXPECT_TRUE(used[j]) << "edge at " << truth.edges[j].t_s << " s was not reported";
     }
   EXPECT_GE(inside, 8);
+}
+
+TEST(SyncSerialPlugin, EdgesFromTheSimulatedDeviceOnTheTrackersClock) {
+  check_edges_on_the_trackers_clock("edges", {});
+}
+
+// The same through a noisy cable: 1 % of the bytes replaced in each direction.
+TEST(SyncSerialPlugin, EdgesThroughANoisyCable) {
+  check_edges_on_the_trackers_clock("noisy", {"--corrupt", "0.01", "--seed", "3"});
+}
+
+// mimic-sync-sim refuses what it cannot do, with the reason.
+TEST(SyncSimTool, BadArgumentsAndMissingFirmware) {
+  std::string out;
+  auto run = [&](const std::string& args) {
+    out.clear();
+    FILE* p = ::popen((MIMIC_BINARY_DIR "/bin/mimic-sync-sim " + args + " 2>&1").c_str(), "r");
+    char buf[256];
+    while (std::fgets(buf, sizeof buf, p)) out += buf;
+    return WEXITSTATUS(::pclose(p));
+  };
+  EXPECT_EQ(run("--press 5:1:0.2"), 2);
+  EXPECT_NE(out.find("--press: input 0..3"), std::string::npos) << out;
+  EXPECT_EQ(run("--corrupt lots"), 2);
+  EXPECT_NE(out.find("--corrupt needs a number, got 'lots'"), std::string::npos) << out;
+  EXPECT_EQ(run("--firmware /nonexistent/sync.elf --seconds 1"), 1);
+  EXPECT_NE(out.find("cannot read the firmware ELF /nonexistent/sync.elf"), std::string::npos)
+      << out;
 }
 
 TEST(SyncSerialPlugin, MissingPortIsAClearError) {
