@@ -115,6 +115,28 @@ TEST(SyncLinkSim, NoisyCableTenMinutesNothingMismatched) {
     }
   }
   EXPECT_EQ(mismatched, 0);
+  // The outputs under the load of the whole run (serial traffic both ways, input edges): every
+  // period and every strobe within one timer tick of nominal.
+  const int64_t period = 16'000'000 / 25, width = 3 * 16'000;
+  int64_t worst_period = 0, worst_width = 0, lo = INT64_MAX, hi = INT64_MIN;
+  for (size_t i = 1; i < trig.size(); ++i) {
+    const int64_t p = static_cast<int64_t>(trig[i] - trig[i - 1]);
+    worst_period = std::max<int64_t>(worst_period, std::llabs(p - period));
+    lo = std::min(lo, p);
+    hi = std::max(hi, p);
+  }
+  const auto& strobe = r.board.strobe();
+  for (size_t i = 0; i + 1 < strobe.size(); i += 2)
+    worst_width = std::max<int64_t>(
+        worst_width,
+        std::llabs(static_cast<int64_t>(strobe[i + 1].cycle - strobe[i].cycle) - width));
+  EXPECT_LE(worst_period, 64);
+  EXPECT_LE(worst_width, 64);
+  std::printf(
+      "outputs under load: %zu periods, worst period error %lld cycles, jitter (max - min) "
+      "%lld cycles, worst strobe width error %lld cycles (one tick = 64 cycles)\n",
+      trig.size() - 1, static_cast<long long>(worst_period), static_cast<long long>(hi - lo),
+      static_cast<long long>(worst_width));
   const auto& c = r.link.counters();
   EXPECT_GT(c.corrupt_lines, 0u);
   std::printf(
