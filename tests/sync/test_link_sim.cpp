@@ -70,6 +70,7 @@ TEST(SyncLinkSim, NoisyCableTenMinutesNothingMismatched) {
     r.worst_lag_frames = std::max(r.worst_lag_frames, rises - r.link.frames_triggered());
     if (r.now_s() >= next_toggle_s && r.now_s() < seconds - 0.05) {
       const int input = static_cast<int>(rng() % 4);
+      r.board.run_until(r.board.cycle() + rng() % 16000);  // anywhere in the millisecond
       level[input] = !level[input];
       r.board.set_input(input, level[input]);
       r.truth.push_back({input, level[input], r.board.cycle()});
@@ -103,10 +104,19 @@ TEST(SyncLinkSim, NoisyCableTenMinutesNothingMismatched) {
                                            : static_cast<double>(*(after - 1));
     const double offset_us = (static_cast<double>(r.truth[i].cycle) - trigger_cycle) / 16.0;
     const auto& e = r.edges[i];
-    const double err = std::abs(e.offset_us - offset_us);
+    // The error is that of the instant (frame's trigger + offset), so that an edge within a tick
+    // of a trigger may fall on either side of it; the frame must match everywhere else.
+    const double device_cycle =
+        (e.frame >= 0 && e.frame < static_cast<int64_t>(trig.size())
+             ? static_cast<double>(trig[static_cast<size_t>(e.frame)])
+             : static_cast<double>(trig[0]) +
+                   16e6 * r.link.period_s() * static_cast<double>(e.frame)) +
+        16.0 * e.offset_us;
+    const double err = std::abs(device_cycle - static_cast<double>(r.truth[i].cycle)) / 16.0;
+    const bool at_boundary = std::min(offset_us, 1e6 * r.link.period_s() - offset_us) <= 4.0;
     worst_us = std::max(worst_us, err);
-    if (e.input != r.truth[i].input || e.level != r.truth[i].level || e.frame != frame ||
-        err > 4.0) {
+    if (e.input != r.truth[i].input || e.level != r.truth[i].level ||
+        (e.frame != frame && !at_boundary) || err > 4.0) {
       ++mismatched;
       std::printf("mismatch %zu: input %d/%d level %d/%d frame %lld/%lld offset %u/%.1f us\n", i,
                   e.input, r.truth[i].input, e.level, r.truth[i].level,

@@ -194,7 +194,8 @@ TEST(SyncSerialPlugin, NeverAnsweringDeviceIsAClearError) {
   ASSERT_EQ(::grantpt(master), 0);
   ASSERT_EQ(::unlockpt(master), 0);
   const std::string slave = ::ptsname(master);
-  StageHarness h("sync_serial", "{port: " + slave + ", reply_timeout_s: 0.02}");
+  StageHarness h("sync_serial",
+                 "{port: " + slave + ", reply_timeout_s: 0.02, connect_timeout_s: 0.3}");
   const std::string err = run_error(h);
   ::close(master);
   EXPECT_NE(err.find("no answer from a synchronisation device on " + slave), std::string::npos)

@@ -30,6 +30,7 @@ struct SyncSerialOptions {
   double duration_s = 0.0;
   double start_delay_s = 0.0;
   double reply_timeout_s = 0.2;
+  double connect_timeout_s = 3.0;
 };
 
 class SyncSerial : public mimic::Source {
@@ -80,6 +81,12 @@ class SyncSerial : public mimic::Source {
         .range(0.01, 10.0)
         .unit("s")
         .doc("a command without a reply after this long is sent again (10 tries)");
+    s.bind("connect_timeout_s", &Options::connect_timeout_s)
+        .range(0.05, 60.0)
+        .unit("s")
+        .doc(
+            "how long HELLO is repeated before the device counts as absent (opening the port "
+            "resets an Arduino-class board; its bootloader takes a second or two)");
   }
 
   SyncSerial(const mimic::StageContext& ctx, const Options& o)
@@ -165,6 +172,7 @@ class SyncSerial : public mimic::Source {
     s.reply_timeout_s = o.reply_timeout_s;
     s.ping_interval_s = std::min(0.2, o.watchdog_s / 4);
     s.start_at_s = o.start_delay_s;
+    s.connect_timeout_s = o.connect_timeout_s;
     return s;
   }
 

@@ -38,7 +38,7 @@ void SyncLink::send(const std::string& body, double now_s) {
     ++pending_->tries;
     ++counters_.resent_commands;
   } else {
-    pending_ = Pending{body, body.substr(0, space), now_s, 1};
+    pending_ = Pending{body, body.substr(0, space), now_s, now_s, 1};
   }
   pending_->sent_s = now_s;
 }
@@ -63,9 +63,11 @@ std::string SyncLink::transmit(double now_s) {
     return out;
   }
   if (pending_ && now_s - pending_->sent_s >= settings_.reply_timeout_s) {
-    if (pending_->tries >= settings_.max_tries) {
+    const bool greeting = pending_->command == "HELLO";
+    if (greeting ? now_s - pending_->first_sent_s >= settings_.connect_timeout_s
+                 : pending_->tries >= settings_.max_tries) {
       char waited[32];
-      std::snprintf(waited, sizeof waited, "%.1f s", settings_.reply_timeout_s * pending_->tries);
+      std::snprintf(waited, sizeof waited, "%.1f s", now_s - pending_->first_sent_s);
       const std::string tries = std::to_string(pending_->tries);
       fail(heard_ ? "the synchronisation device on " + device_ +
                         " stopped answering (no reply to " + pending_->command + " after " + tries +
@@ -119,6 +121,8 @@ void SyncLink::on_line(const std::string& body, double now_s) {
   }
   const std::string& kind = words[0];
   if (kind == "BOOT") {
+    // The firmware has just started (after the reset that opening the port causes): greet now.
+    if (state_ == LinkState::greeting && pending_) pending_->sent_s = -1e9;
     if (state_ == LinkState::running || state_ == LinkState::stopping)
       fail("the synchronisation device on " + device_ +
            " restarted during the run (power or reset): its strobe is off");
@@ -146,8 +150,10 @@ void SyncLink::on_line(const std::string& body, double now_s) {
 
 void SyncLink::on_reply(const std::vector<std::string>& words, double now_s) {
   const std::string command = words[0] == "STATE" ? "QUERY" : words.size() > 1 ? words[1] : "";
+  // A HELLO reply nobody here asked for: another host on the line. (A late reply to one of our
+  // own repeated HELLOs comes before the reply to the next command.)
   if (command == "HELLO" && !(pending_ && pending_->command == "HELLO") &&
-      state_ != LinkState::greeting) {
+      state_ != LinkState::greeting && replies_since_hello_ > 0) {
     fail("another host opened a session on the synchronisation device on " + device_ +
          " (a second program on this port?): the device has stopped its strobe");
     return;
@@ -155,6 +161,7 @@ void SyncLink::on_reply(const std::vector<std::string>& words, double now_s) {
   if (!pending_ || pending_->command != command) return;  // a late reply to a resent command
   round_trips_s_.push_back(now_s - pending_->sent_s);
   pending_.reset();
+  replies_since_hello_ = command == "HELLO" ? 0 : replies_since_hello_ + 1;
   if (command == "HELLO") {
     if (words.size() < 3 || words[2] != std::to_string(kProtocolVersion)) {
       fail("the synchronisation device on " + device_ + " answered HELLO with another version");

@@ -32,6 +32,9 @@ struct LinkSettings {
   double ping_interval_s = 0.2;
   double start_at_s = 0.0;   // START waits until this time (the cameras arm meanwhile)
   double edge_wait_s = 1.0;  // after STOP, how long to wait for edges still in flight
+  // HELLO is repeated for this long: opening the port resets an Arduino-class board (DTR), and
+  // its bootloader runs for a second or two before the firmware answers.
+  double connect_timeout_s = 3.0;
 };
 
 enum class LinkState { greeting, configuring, running, stopping, stopped, failed };
@@ -75,6 +78,7 @@ class SyncLink {
   struct Pending {
     std::string body, command;
     double sent_s = 0;
+    double first_sent_s = 0;
     int tries = 0;
   };
   void send(const std::string& body, double now_s);
@@ -103,6 +107,7 @@ class SyncLink {
   int64_t frames_triggered_ = 0;
   std::optional<int64_t> final_frames_;
   int64_t last_edge_seq_ = 0;
+  int64_t replies_since_hello_ = 0;
   std::optional<double> stop_reply_s_;
   LinkCounters counters_;
   std::vector<double> round_trips_s_;
