@@ -350,3 +350,19 @@ TEST(SyncSerialPipeline, RunsThroughTheCommandAndReportsUnmatchedTriggers) {
     EXPECT_NEAR(events[i + 1].t_s - events[i].t_s, 0.3, 0.003);  // the simulator's 2 ms steps
   }
 }
+
+// A combination only the device can judge (the delayed strobe would run into the next trigger):
+// its refusal reaches the user naming the command, and the device stays stopped.
+TEST(SyncSerialPlugin, SettingTheDeviceRefusesIsAClearError) {
+  Simulator sim(temp_dir("refused"), {});
+  ASSERT_TRUE(sim.up());
+  StageHarness h("sync_serial", "{port: " + sim.link.string() +
+                                    ", rate_hz: 50, strobe_delay_s: 0.018, strobe_width_s: 0.003}");
+  const std::string err = run_error(h);
+  sim.kill();
+  EXPECT_NE(err.find("refuses 'DELAY 18000': range DELAY strobe over 1/4 period or into next "
+                     "trigger"),
+            std::string::npos)
+      << err;
+  EXPECT_TRUE(read_truth(sim.truth).triggers_s.empty());
+}
