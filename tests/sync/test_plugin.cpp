@@ -272,7 +272,8 @@ TEST(SyncSerialPlugin, OutOfRangeSettingsAreRefusedBeforeAnythingRuns) {
 // sync_frames against hand-made input: frames 0..99 with 3 missing, one frame beyond the device's
 // count, the device's count 102, and an edge in frame 50 whose frame set came 1.5 ms late.
 TEST(SyncFramesPlugin, CountsAndRetiming) {
-  StageHarness h("sync_frames", "{}");
+  const fs::path csv = temp_dir("frames") / "io.csv";
+  StageHarness h("sync_frames", "{path: " + csv.string() + "}");
   for (int64_t k = 0; k < 103; ++k) {
     if (k == 10 || k == 11 || k == 77) continue;
     if (k == 101) continue;
@@ -296,6 +297,16 @@ TEST(SyncFramesPlugin, CountsAndRetiming) {
   ASSERT_EQ(out.size(), 2u);
   EXPECT_NEAR(out[0].t_s, 50 * 0.04 + 0.0015 + 0.0123, 1e-9);
   EXPECT_NEAR(out[1].t_s, 78 * 0.04 + 0.002, 1e-9);
+  // The file is the I/O CSV that io_csv reads: the accumulator gets the same events either way.
+  StageHarness replay("io_csv", "{path: " + csv.string() + "}");
+  replay.run_source();
+  const auto back = replay.outputs<mimic::IoEvent>("events");
+  ASSERT_EQ(back.size(), out.size());
+  for (size_t i = 0; i < out.size(); ++i) {
+    EXPECT_EQ(back[i].signal, out[i].signal);
+    EXPECT_EQ(back[i].value, out[i].value);
+    EXPECT_NEAR(back[i].t_s, out[i].t_s, 1e-6);
+  }
 }
 
 // Through the `mimic` command: 40 rendered frame sets, the simulated device running 3 s with the
