@@ -8,6 +8,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -15,7 +16,9 @@
 #include <mimic/harness.hpp>
 #include <mimic/packets/frames.hpp>
 #include <mimic/packets/io_event.hpp>
+#include <mimic/sync_serial/link.hpp>
 #include <mimic/sync_serial/protocol.hpp>
+#include <mimic/sync_serial/serial_port.hpp>
 #include <mimic/sync_serial/ticks.hpp>
 #include <mimic/trajectory_io.hpp>
 #include <sstream>
@@ -376,4 +379,39 @@ TEST(SyncSerialPlugin, SettingTheDeviceRefusesIsAClearError) {
             std::string::npos)
       << err;
   EXPECT_TRUE(read_truth(sim.truth).triggers_s.empty());
+}
+
+// Host round trip of a command on the real host path: SyncLink over the termios port, through
+// the pseudo-terminal, to the firmware in simavr paced to the wall clock (which adds up to a
+// millisecond of stepping each way), measured on the host's clock.
+TEST(SyncSerialLink, CommandRoundTripThroughThePty) {
+  Simulator sim(temp_dir("rtt"), {});
+  ASSERT_TRUE(sim.up());
+  ss::SerialPort port(sim.link.string());
+  ss::LinkSettings settings;
+  settings.ping_interval_s = 0.05;
+  ss::SyncLink link(settings, sim.link.string());
+  const auto t0 = std::chrono::steady_clock::now();
+  auto now = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  while (now() < 3.0 && link.state() != ss::LinkState::failed) {
+    port.write(link.transmit(now()));
+    link.receive(port.read(0.001), now());
+  }
+  ASSERT_NE(link.state(), ss::LinkState::failed) << link.error();
+  auto rt = link.round_trips_s();
+  ASSERT_GE(rt.size(), 30u);
+  std::sort(rt.begin(), rt.end());
+  EXPECT_LT(rt[rt.size() / 2], 0.05);
+  std::printf(
+      "command round trip through the pty: %zu replies, median %.2f ms, 95th percentile "
+      "%.2f ms, worst %.2f ms\n",
+      rt.size(), 1e3 * rt[rt.size() / 2], 1e3 * rt[rt.size() * 95 / 100], 1e3 * rt.back());
+  link.request_stop();
+  while (now() < 5.0 && link.state() != ss::LinkState::stopped) {
+    port.write(link.transmit(now()));
+    link.receive(port.read(0.001), now());
+  }
+  EXPECT_EQ(link.state(), ss::LinkState::stopped);
 }
