@@ -415,3 +415,22 @@ TEST(SyncSerialLink, CommandRoundTripThroughThePty) {
   }
   EXPECT_EQ(link.state(), ss::LinkState::stopped);
 }
+
+// Ctrl-C: the runtime stops calling produce() and finishes the stage, which stops the device and
+// reports its final count; nothing fires after that.
+TEST(SyncSerialPlugin, StopRequestStopsTheDevice) {
+  Simulator sim(temp_dir("ctrlc"), {});
+  ASSERT_TRUE(sim.up());
+  StageHarness h("sync_serial", "{port: " + sim.link.string() + "}");
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(h.produce());
+  h.request_stop();
+  h.end();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  sim.kill();
+  const auto ticks = h.outputs<ss::SyncTicks>("ticks");
+  ASSERT_FALSE(ticks.empty());
+  EXPECT_TRUE(ticks.back().final);
+  EXPECT_EQ(ticks.back().frames_triggered,
+            static_cast<int64_t>(read_truth(sim.truth).triggers_s.size()));
+  EXPECT_GE(ticks.back().frames_triggered, 10);
+}

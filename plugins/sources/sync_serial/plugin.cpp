@@ -202,7 +202,7 @@ class SyncSerial : public mimic::Source {
   void emit_ticks(mimic::Emitter& out, bool final_count) {
     const int64_t n =
         final_count && link_.final_frames() ? *link_.final_frames() : link_.frames_triggered();
-    if (n == last_ticks_ && !final_count) return;
+    if ((n == last_ticks_ || n == 0) && !final_count) return;
     if (final_count && final_sent_) return;
     last_ticks_ = n;
     final_sent_ = final_count;
