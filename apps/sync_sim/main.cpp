@@ -172,8 +172,13 @@ int main(int argc, char** argv) {
         const ssize_t w = ::write(master, out.data(), out.size());
         (void)w;  // a host that is not reading loses bytes, as on a real cable
       }
-      pollfd pf{master, POLLIN, 0};
-      ::poll(&pf, 1, 1);
+      // Behind the wall clock (a busy machine): catch up in 2 ms steps without sleeping.
+      const double behind_s =
+          wall_s - static_cast<double>(board.cycle()) / mimic::sync_board::kFrequencyHz;
+      if (behind_s < 0.002) {
+        pollfd pf{master, POLLIN, 0};
+        ::poll(&pf, 1, 1);
+      }
     }
     if (truth) std::fclose(truth);
     if (!args.link.empty()) std::filesystem::remove(args.link);

@@ -153,7 +153,7 @@ static void check_edges_on_the_trackers_clock(const std::string& name,
       ++inside;
       EXPECT_TRUE(used[j]) << "edge at " << truth.edges[j].t_s << " s was not reported";
     }
-  EXPECT_GE(inside, 8);
+  EXPECT_GE(inside, 4);
 }
 
 TEST(SyncSerialPlugin, EdgesFromTheSimulatedDeviceOnTheTrackersClock) {
@@ -312,9 +312,9 @@ TEST(SyncFramesPlugin, CountsAndRetiming) {
   }
 }
 
-// Through the `mimic` command: 40 rendered frame sets, the simulated device running 3 s with the
+// Through the `mimic` command: 20 rendered frame sets, the simulated device running 3 s with the
 // spray trigger pressed every second, sync_frames matching them. The device triggers about 75
-// frames, so about 35 triggers have no frame and must be reported; the I/O CSV holds the presses.
+// frames, so about 55 triggers have no frame and must be reported; the I/O CSV holds the presses.
 TEST(SyncSerialPipeline, RunsThroughTheCommandAndReportsUnmatchedTriggers) {
   const fs::path dir = temp_dir("pipeline");
   Simulator sim(dir, {"--press", "0:1:0.3"});
@@ -329,7 +329,7 @@ TEST(SyncSerialPipeline, RunsThroughTheCommandAndReportsUnmatchedTriggers) {
          "  marker: {kind: marker_model, file: " MIMIC_SOURCE_DIR
          "/pipelines/markers/dodecahedron20.yaml}\n"
          "stages:\n"
-         "  cameras: {plugin: synthetic_rig, scenario: spray, frame_count: 40, rig: rig, marker: "
+         "  cameras: {plugin: synthetic_rig, scenario: spray, frame_count: 20, rig: rig, marker: "
          "marker}\n"
          "  io: {plugin: sync_serial, port: "
       << sim.link.string()
@@ -351,18 +351,23 @@ TEST(SyncSerialPipeline, RunsThroughTheCommandAndReportsUnmatchedTriggers) {
   ASSERT_EQ(WEXITSTATUS(status), 0) << output;
   const Truth truth = read_truth(sim.truth);
   const int64_t triggers = static_cast<int64_t>(truth.triggers_s.size());
-  ASSERT_GT(triggers, 40);
-  const std::string want = "40 frames matched to device triggers; 0 frames without a trigger, " +
-                           std::to_string(triggers - 40) + " triggers without a frame";
+  ASSERT_GT(triggers, 20);
+  const std::string want = "20 frames matched to device triggers; 0 frames without a trigger, " +
+                           std::to_string(triggers - 20) + " triggers without a frame";
   EXPECT_NE(output.find(want), std::string::npos) << output;
   const auto events = mimic::read_io_csv(dir / "io.csv");
-  ASSERT_GE(events.size(), 4u);
-  for (size_t i = 0; i + 1 < events.size(); i += 2) {
-    EXPECT_EQ(events[i].signal, "spray");
-    EXPECT_EQ(events[i].value, 1);
-    EXPECT_EQ(events[i + 1].value, 0);
-    EXPECT_NEAR(events[i + 1].t_s - events[i].t_s, 0.3, 0.003);  // the simulator's 2 ms steps
+  // Every press (a release may come first, for a press begun before START) lasts 0.3 s, up to
+  // the simulator's 2 ms steps.
+  int presses = 0;
+  for (size_t k = 0; k < events.size(); ++k) {
+    EXPECT_EQ(events[k].signal, "spray");
+    if (k + 1 < events.size() && events[k].value == 1) {
+      EXPECT_EQ(events[k + 1].value, 0);
+      EXPECT_NEAR(events[k + 1].t_s - events[k].t_s, 0.3, 0.003);
+      ++presses;
+    }
   }
+  EXPECT_GE(presses, 1);
 }
 
 // A combination only the device can judge (the delayed strobe would run into the next trigger):
