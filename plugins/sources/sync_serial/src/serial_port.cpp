@@ -79,6 +79,8 @@ void SerialPort::write(std::string_view bytes) {
         ::poll(&p, 1, 50);
         continue;
       }
+      if (errno == EIO || errno == ENXIO || errno == EPIPE || errno == ENODEV)
+        throw port_error(path_, "closed by the device (unplugged, or the simulator ended)");
       throw port_error(path_, std::string("write failed: ") + std::strerror(errno));
     }
     bytes.remove_prefix(static_cast<size_t>(n));
