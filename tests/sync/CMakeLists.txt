@@ -1,0 +1,12 @@
+# The synchronisation device: the built firmware in simavr, and the host side.
+if(TARGET sync_board)
+  mimic_add_test(sync_firmware_sim SOURCES test_firmware.cpp LIBRARIES sync_board sync_serial_algo)
+endif()
+if(TARGET sync_board)
+  mimic_add_test(sync_link_sim SOURCES test_link_sim.cpp LIBRARIES sync_board sync_serial_algo)
+endif()
+if(TARGET mimic_sync_sim)
+  mimic_add_test(sync_plugins SOURCES test_plugin.cpp LIBRARIES sync_serial_algo)
+  add_dependencies(sync_plugins sync_serial sync_frames mimic_sync_sim mimic_cli synthetic_rig io_csv)
+endif()
+mimic_add_test(sync_protocol SOURCES test_protocol.cpp LIBRARIES sync_serial_algo)
