@@ -241,7 +241,7 @@ void build_graph(const Pipeline& pipeline, Shared& shared) {
 
 // Builds every stage before any runs, so that a stage that cannot start (a file it cannot open)
 // stops the run before a single frame is produced. Returns the error, empty on success.
-std::string create_stages(Shared& shared, const Resources& resources) {
+std::string create_stages(Shared& shared, const Resources& resources, const Pipeline& pipeline) {
   for (auto& node : shared.nodes) {
     StageContext ctx;
     ctx.name = node->stage->name;
@@ -249,6 +249,7 @@ std::string create_stages(Shared& shared, const Resources& resources) {
     ctx.params = node->stage->params;
     ctx.resources = &resources;
     ctx.stop_requested = &g_stop;
+    ctx.pipeline = &pipeline;
     try {
       node->instance = node->stage->factory->create(ctx);
     } catch (const std::exception& e) {
@@ -371,7 +372,7 @@ RunResult run_pipeline(const Pipeline& pipeline, const RunOptions& options) {
   Resources resources;
   for (const auto& r : pipeline.resources) resources.add(r.name, r.kind, r.value);
   build_graph(pipeline, shared);
-  result.error = create_stages(shared, resources);
+  result.error = create_stages(shared, resources, pipeline);
   if (!result.error.empty()) {
     result.ok = false;
     return result;

@@ -19,6 +19,8 @@
 
 namespace mimic {
 
+struct Pipeline;
+
 // Where a stage's emitted packets go. Emitting on an undeclared port is a plugin bug and throws.
 class Emitter {
  public:
@@ -70,6 +72,9 @@ struct StageContext {
   Params params;
   const Resources* resources = nullptr;
   const std::atomic<bool>* stop_requested = nullptr;  // set on SIGINT / SIGTERM / a failure
+  // The validated pipeline the stage runs in (its file, resources and stages), for stages that
+  // record what ran (the recorder); null when a stage is built alone (the test harness).
+  const Pipeline* pipeline = nullptr;
 
   // The resource named by a `resource` parameter: ctx.resource<RigCalibration>("rig"). Throws
   // std::logic_error when the stage did not declare `param` as a resource of T's kind (a plugin
