@@ -22,7 +22,6 @@ namespace {
 
 namespace rec = mimic::recorder;
 
-constexpr size_t kMaxRecordedFileBytes = 64u << 20;
 
 struct RecorderOptions {
   std::optional<std::string> path;
@@ -65,24 +64,6 @@ std::string command_line() {
     arg.clear();
   }
   return out;
-}
-
-// Every file a resource of the pipeline names (rig calibration, marker model, tool file), whole,
-// with its hash: the take then carries what its poses were computed with.
-std::vector<rec::TakeFile> resource_files(const mimic::Pipeline& pipeline) {
-  std::vector<rec::TakeFile> files;
-  for (const auto& r : pipeline.resources) {
-    if (!r.factory) continue;
-    for (const auto& spec : r.factory->spec.params()) {
-      if (spec.type != mimic::ParamType::path || !r.fields.has(spec.name)) continue;
-      const std::string& path = r.fields.string(spec.name);
-      if (path.empty()) continue;
-      rec::TakeFile f{r.kind, path, {}, read_file(path, kMaxRecordedFileBytes)};
-      f.sha256 = rec::sha256_hex(f.content);
-      files.push_back(std::move(f));
-    }
-  }
-  return files;
 }
 
 std::string default_take_name() {
@@ -130,8 +111,8 @@ class Recorder : public mimic::Stage {
     meta.start_unix_s = unix_now_s();
     if (ctx.pipeline) {
       meta.pipeline_file = ctx.pipeline->file.string();
-      meta.pipeline_text = read_file(ctx.pipeline->file, kMaxRecordedFileBytes);
-      meta.files = resource_files(*ctx.pipeline);
+      meta.pipeline_text = read_file(ctx.pipeline->file, rec::kMaxRecordedFileBytes);
+      meta.files = rec::pipeline_files(*ctx.pipeline);
     }
     rec::WriterOptions w;
     w.commit_period_s = o.commit_period_s;

@@ -5,6 +5,9 @@
 #include <cstring>
 #include <stdexcept>
 
+#include <fstream>
+#include <mimic/pipeline.hpp>
+
 #include "mimic/recorder/take.hpp"
 
 namespace mimic::recorder {
@@ -24,6 +27,29 @@ std::string sha256_hex(const std::string& bytes) {
     out += hex[digest[i] & 15];
   }
   return out;
+}
+
+std::vector<TakeFile> pipeline_files(const Pipeline& pipeline) {
+  std::vector<TakeFile> files;
+  for (const auto& r : pipeline.resources) {
+    if (!r.factory) continue;
+    for (const auto& spec : r.factory->spec.params()) {
+      if (spec.type != ParamType::path || !r.fields.has(spec.name)) continue;
+      const std::string& path = r.fields.string(spec.name);
+      if (path.empty()) continue;
+      std::ifstream in(path, std::ios::binary);
+      if (!in) throw std::runtime_error(path + ": cannot read it to record it into the take");
+      std::string content(kMaxRecordedFileBytes + 1, '\0');
+      in.read(content.data(), static_cast<std::streamsize>(content.size()));
+      content.resize(static_cast<size_t>(in.gcount()));
+      if (content.size() > kMaxRecordedFileBytes)
+        throw std::runtime_error(path + ": larger than " + std::to_string(kMaxRecordedFileBytes >> 20) +
+                                 " MiB, too large to record into the take");
+      TakeFile f{r.kind, path, sha256_hex(content), std::move(content)};
+      files.push_back(std::move(f));
+    }
+  }
+  return files;
 }
 
 namespace {

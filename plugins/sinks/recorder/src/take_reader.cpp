@@ -114,9 +114,10 @@ TakeReader::~TakeReader() = default;
 
 const TakeMeta& TakeReader::meta() const { return impl_->meta; }
 
-std::vector<int64_t> TakeReader::frame_numbers(std::vector<std::string>& damage) {
+std::vector<int64_t> TakeReader::frame_numbers(bool images, std::vector<std::string>& damage) {
   auto& m = *impl_;
-  sql::Stmt s(*m.db, "SELECT frame FROM frames ORDER BY frame");
+  sql::Stmt s(*m.db, images ? "SELECT DISTINCT frame FROM images ORDER BY frame"
+                            : "SELECT DISTINCT frame FROM blobs ORDER BY frame");
   std::vector<int64_t> out;
   while (s.step()) out.push_back(s.col_int(0));
   if (s.failed())

@@ -17,6 +17,10 @@
 #include "mimic/packets/io_event.hpp"
 #include "mimic/packets/pose.hpp"
 
+namespace mimic {
+struct Pipeline;
+}
+
 namespace mimic::recorder {
 
 // PRAGMA user_version of the schema this code writes and reads.
@@ -46,6 +50,13 @@ struct TakeMeta {
   std::string stop_reason;            // "end of stream", "stop request", ...
   std::vector<TakeFile> files;
 };
+
+// Largest file the recorder keeps inside a take.
+constexpr size_t kMaxRecordedFileBytes = 64u << 20;
+
+// Every file a resource of the pipeline names by a path field (rig calibration, marker model,
+// tool file), whole, with its hash: a take carries what its poses were computed with.
+std::vector<TakeFile> pipeline_files(const Pipeline& pipeline);
 
 // Lower-case hex SHA-256 of `bytes`.
 std::string sha256_hex(const std::string& bytes);
@@ -124,9 +135,9 @@ class TakeReader {
 
   const TakeMeta& meta() const;
   TakeSummary summary();
-  // The frame sets in frame order, with blobs and (when `with_images`) images. A damaged file
+  // The frame sets that have blobs (or, with `images`, images), in frame order. A damaged file
   // ends the sequence early and says where in `damage`.
-  std::vector<int64_t> frame_numbers(std::vector<std::string>& damage);
+  std::vector<int64_t> frame_numbers(bool images, std::vector<std::string>& damage);
   std::optional<TakeFrame> read_frame(int64_t frame, bool with_images, std::string& damage);
   std::vector<MarkerPose> poses(std::vector<std::string>& damage);
   std::vector<IoEvent> io_events(std::vector<std::string>& damage);

@@ -1,0 +1,24 @@
+# A recorded take (pipelines/record.yaml, docs/recording.md) -> robot program. The command shape
+# is a contract:
+#   mimic run pipelines/program-from-recording.yaml --set source.path=TAKE.sqlite \
+#     --set writer.plugin=motoman_inform --set out.dir=DIR
+# The take's blobs are matched and posed again (detection skipped): with the rig and marker the
+# take was recorded with, the poses are bit-identical to the live run's. Give the cell's rig with
+# --set rig.calibration=cell.yaml (the replay warns when the rig is not the recorded one).
+# The program files go to DIR, the filtered trajectory to DIR/filtered.csv.
+version: 1
+description: recorded take (blobs) -> matching -> pose -> filtering -> segmentation -> program
+resources:
+  rig: {kind: rig_calibration, calibration: rigs/demonstrator-estimated.yaml}
+  marker: {kind: marker_model, file: markers/dodecahedron20.yaml}
+  robot: {kind: robot}
+stages:
+  source: {plugin: recording, path: take.sqlite, feed: blobs}
+  match: {plugin: epipolar_matcher, inputs: {blobs: source.blobs}, rig: rig, marker: marker}
+  pose: {plugin: marker_pose, inputs: {candidates: match.candidates}, rig: rig, marker: marker}
+  collect: {plugin: trajectory_accumulator, inputs: {poses: pose.pose, io: source.io}}
+  fill: {plugin: gap_filler, inputs: {trajectory: collect.trajectory}, max_gap_s: 0.5}
+  smooth: {plugin: smoother, inputs: {trajectory: fill.trajectory}, oversample: 1, noise_mm: 0.1}
+  segment: {plugin: segmenter, inputs: {trajectory: smooth.trajectory}, robot: robot, mode: free_hand, tolerance_mm: 10}
+  writer: {plugin: motoman_inform, inputs: {plan: segment.plan}}
+  out: {plugin: program_files, inputs: {program: writer.program, trajectory: smooth.trajectory}, dir: out}
