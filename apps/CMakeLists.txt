@@ -1,6 +1,6 @@
-add_executable(mimic_cli mimic/main.cpp)
+add_executable(mimic_cli mimic/main.cpp mimic/takes.cpp)
 set_target_properties(mimic_cli PROPERTIES OUTPUT_NAME mimic INSTALL_RPATH "$ORIGIN/../lib")
-target_link_libraries(mimic_cli PRIVATE mimic)
+target_link_libraries(mimic_cli PRIVATE mimic recorder_algo)
 install(TARGETS mimic_cli RUNTIME DESTINATION ${MIMIC_BIN_DIR})
 
 # Further tools, one folder each (apps/<tool>/CMakeLists.txt).

@@ -16,6 +16,8 @@
 
 namespace fs = std::filesystem;
 
+int cmd_takes(const std::vector<std::string>& args);  // takes.cpp
+
 namespace {
 
 constexpr int kExitOk = 0;
@@ -30,6 +32,7 @@ usage:
   mimic plugins [--broken]                             list plugins and their stage kinds
   mimic describe KIND                                  ports and parameters of a stage kind
                                                        (or the fields of a resource kind)
+  mimic takes DIR|FILE...                              list recorded takes (docs/recording.md)
   mimic --help | --version
 
 options:
@@ -281,5 +284,6 @@ int main(int argc, char** argv) {
   if (a.command == "validate") return cmd_validate_or_run(a, false);
   if (a.command == "plugins") return cmd_plugins(a);
   if (a.command == "describe") return cmd_describe(a);
+  if (a.command == "takes") return cmd_takes(a.positional);
   return usage_error("unknown command '" + a.command + "'");
 }

@@ -237,12 +237,14 @@ TakeSummary TakeReader::summary() {
     else if (q.failed())
       s.damage.push_back(damage_text(*m.db, "in " + what));
   };
-  one_row("SELECT count(*), min(t_s), max(t_s), max(recv_unix_s) FROM frames", "the frames",
+  one_row("SELECT count(*), min(t_s), max(t_s), max(recv_unix_s), min(recv_unix_s) FROM frames",
+          "the frames",
           [&](sql::Stmt& q) {
             s.frames = q.col_int(0);
             s.first_t_s = s.frames ? q.col_real(1) : 0.0;
             s.last_t_s = s.frames ? q.col_real(2) : 0.0;
             s.last_recv_unix_s = s.frames ? q.col_real(3) : 0.0;
+            s.first_recv_unix_s = s.frames ? q.col_real(4) : 0.0;
           });
   one_row("SELECT count(*), coalesce(sum(status='ok'),0) FROM poses", "the poses",
           [&](sql::Stmt& q) {

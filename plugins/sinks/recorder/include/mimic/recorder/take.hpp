@@ -110,7 +110,8 @@ struct TakeSummary {
   int64_t frames = 0;  // frame sets (blobs or images)
   int64_t poses = 0, poses_ok = 0, io_events = 0, images = 0;
   double first_t_s = 0.0, last_t_s = 0.0;  // frame times
-  double last_recv_unix_s = 0.0;           // when the last committed frame set reached the recorder
+  double first_recv_unix_s = 0.0;  // when the first committed frame set reached the recorder
+  double last_recv_unix_s = 0.0;   // and the last
   double duration_s() const { return frames ? last_t_s - first_t_s : 0.0; }
   double tracked_percent() const { return poses ? 100.0 * poses_ok / poses : 0.0; }
   std::vector<std::string> damage;  // reading stopped early (a cut or damaged file), and where

@@ -1,0 +1,254 @@
+// The live pose stream through a real Mosquitto broker and an independent subscriber
+// (mosquitto_sub); the JSON is decoded by Python's json module. The broker goes away and comes
+// back, refuses a client, asks for credentials; record.yaml is stopped from the control topic.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <mimic/harness.hpp>
+#include <mimic/packets/pose.hpp>
+#include <mimic/recorder/take.hpp>
+
+#include "mqtt/broker.hpp"
+
+namespace {
+
+using namespace mqtt_test;
+using take_test::fresh_dir;
+using take_test::write_text;
+
+// One line per pose message: frame, then t, position, quaternion, rms as float.hex(), status,
+// leds, lost_reason; and the status events with their counts.
+const char* kPythonDecoder = R"(
+import json, sys
+for line in open(sys.argv[1]):
+    topic, _, payload = line.rstrip('\n').partition(' ')
+    if topic == 'mimic/poses':
+        m = json.loads(payload)
+        h = lambda v: 'nan' if v is None else float(v).hex()
+        print(m['frame'], h(m['t']), *[h(v) for v in m['position_mm']],
+              *[h(v) for v in m['quaternion']], h(m['rms_px']), m['status'], m['leds'],
+              m.get('lost_reason', '-'))
+    elif topic == 'mimic/status':
+        m = json.loads(payload)
+        print('status', m['event'], m.get('published', '-'), m.get('dropped', '-'))
+)";
+
+// Python's float.hex() of the value, through Python (the reference for the decoder's form).
+std::string py_hex(const std::vector<double>& values) {
+  std::string list;
+  for (double v : values) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "float.fromhex('%a'),", v);
+    list += std::isnan(v) ? std::string("float('nan'),") : std::string(buf);
+  }
+  const auto r = mimic_test::run_command(std::string(MIMIC_REFERENCE_PYTHON) +
+                                         " -c \"print(*[('nan' if v != v else v.hex()) for v in [" +
+                                         list + "]])\"");
+  return r.output.substr(0, r.output.size() - 1);
+}
+
+std::vector<mimic::MarkerPose> some_poses(int n) {
+  std::vector<mimic::MarkerPose> out;
+  for (int f = 0; f < n; ++f) {
+    mimic::MarkerPose p;
+    p.frame = 100 + f;
+    p.t_s = 4.0 + f / 25.0;
+    p.position_mm = {1200.0 + std::sin(f) * 123.456789, -300.125 + f / 3.0, 250.0 / (f + 1)};
+    p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * f, Eigen::Vector3d(0.3, -1, 2).normalized()));
+    p.status = f % 7 == 3 ? mimic::PoseStatus::lost : mimic::PoseStatus::ok;
+    p.leds_used = p.status == mimic::PoseStatus::ok ? 6 + f % 4 : 0;
+    p.rms_px = p.status == mimic::PoseStatus::ok ? 0.05 + f / 1000.0 : std::numeric_limits<double>::quiet_NaN();
+    if (p.status == mimic::PoseStatus::lost) p.lost_reason = "fewer than 4 \"LEDs\" seen";
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::string decode(const fs::path& dir, const fs::path& log) {
+  write_text(dir / "decode.py", kPythonDecoder);
+  const auto r = mimic_test::run_command(std::string(MIMIC_REFERENCE_PYTHON) + " " +
+                                         (dir / "decode.py").string() + " " + log.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return r.output;
+}
+
+std::string mqtt_params(int port, const std::string& extra = "") {
+  return "{port: " + std::to_string(port) + ", qos: 1" + extra + "}";
+}
+
+TEST(MqttPoses, EveryPoseArrivesAsJsonWithExactNumbers) {
+  const auto dir = fresh_dir("mqtt-json");
+  Broker broker(dir);
+  ASSERT_TRUE(broker.start()) << "mosquitto did not start: " << broker.log();
+  Subscriber sub(dir / "sub.log", broker.port());
+  ASSERT_TRUE(sub.ready()) << mimic_test::read_file(sub.log());
+  const auto poses = some_poses(25);
+  {
+    mimic::testing::StageHarness h("mqtt_poses", mqtt_params(broker.port()));
+    for (const auto& p : poses) h.push("pose", mimic::Packet::make(p, p.frame, p.t_s));
+    h.end();
+  }
+  ASSERT_TRUE(sub.wait_for("mimic/status", 2, 10)) << mimic_test::read_file(sub.log());
+  ASSERT_TRUE(sub.wait_for("mimic/poses", 25, 10)) << mimic_test::read_file(sub.log());
+  std::string want = "status start - -\n";
+  for (const auto& p : poses) {
+    const auto& q = p.orientation;
+    want += std::to_string(p.frame) + " " +
+            py_hex({p.t_s, p.position_mm.x(), p.position_mm.y(), p.position_mm.z(), q.w(), q.x(),
+                    q.y(), q.z(), p.rms_px}) +
+            " " + (p.status == mimic::PoseStatus::ok ? "ok" : "lost") + " " +
+            std::to_string(p.leds_used) + " " + (p.lost_reason.empty() ? "-" : p.lost_reason) + "\n";
+  }
+  want += "status stop 25 0\n";
+  EXPECT_EQ(decode(dir, sub.log()), want);
+}
+
+TEST(MqttPoses, BrokerGoneTrackingGoesOnDropsAreCountedAndTheSinkReconnects) {
+  const auto dir = fresh_dir("mqtt-gone");
+  Broker broker(dir);
+  ASSERT_TRUE(broker.start()) << broker.log();
+  auto poses = some_poses(400);
+  mimic::testing::StageHarness h("mqtt_poses", mqtt_params(broker.port()));
+  size_t next = 0;
+  auto push = [&] {
+    const auto& p = poses[next++ % poses.size()];
+    h.push("pose", mimic::Packet::make(p, p.frame, p.t_s));
+  };
+  {
+    Subscriber sub(dir / "sub-before.log", broker.port());
+    ASSERT_TRUE(sub.ready());
+    for (int i = 0; i < 10; ++i) push();
+    ASSERT_TRUE(sub.wait_for("mimic/poses", 10, 10)) << mimic_test::read_file(sub.log());
+  }
+  broker.stop();
+  // The broker is gone: every push returns (the tracking thread is never held), poses are dropped.
+  for (int i = 0; i < 100; ++i) {
+    push();
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_TRUE(broker.start()) << broker.log();
+  Subscriber sub(dir / "sub-after.log", broker.port());
+  ASSERT_TRUE(sub.ready());
+  bool back = false;
+  for (int i = 0; i < 600 && !back; ++i) {  // up to 30 s: libmosquitto retries every 1-2 s
+    push();
+    back = !sub.messages("mimic/poses").empty();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_TRUE(back) << "the sink did not reconnect to the restarted broker";
+  h.end();
+  std::string all;
+  for (const auto& w : h.warnings()) all += w + "\n";
+  EXPECT_NE(all.find("unreachable: dropping poses"), std::string::npos) << all;
+  EXPECT_NE(all.find("back: publishing again"), std::string::npos) << all;
+  // The final count: everything pushed is either published or dropped, and ≥ the 100 pushed
+  // while the broker was down were dropped.
+  const auto at = all.find(" messages published, ");
+  ASSERT_NE(at, std::string::npos) << all;
+  const auto start = all.rfind(": ", at) + 2;
+  const uint64_t published = std::stoull(all.substr(start, at - start));
+  const uint64_t dropped = std::stoull(all.substr(at + 21));
+  EXPECT_GE(dropped, 100u) << all;
+  // + the start and the stop status messages
+  EXPECT_EQ(published + dropped, next + 2) << all;
+  EXPECT_NE(all.find("1 disconnects"), std::string::npos) << all;
+}
+
+TEST(MqttPoses, RefusedAndUnreachableBrokersAreClearErrors) {
+  const auto dir = fresh_dir("mqtt-refused");
+  const auto pw = dir / "passwords";
+  const auto made = mimic_test::run_command(tool("mosquitto_passwd") + " -b -c " + pw.string() +
+                                            " operator s3cret");
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  Broker broker(dir, "password_file " + pw.string() + "\n", 0, /*anonymous=*/false);
+  ASSERT_TRUE(broker.start()) << broker.log();
+  try {
+    mimic::testing::StageHarness h("mqtt_poses", mqtt_params(broker.port()));
+    ADD_FAILURE() << "an anonymous client was let in";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("MQTT broker 127.0.0.1:" + std::to_string(broker.port()) +
+                                         ": refused the connection"),
+              std::string::npos)
+        << e.what();
+  }
+  // The right credentials, from a file: accepted, and the password is in no pipeline text.
+  write_text(dir / "cred", "operator\ns3cret\n");
+  {
+    mimic::testing::StageHarness h("mqtt_poses",
+                                   mqtt_params(broker.port(), ", credentials_file: '" +
+                                                                  (dir / "cred").string() + "'"));
+    for (const auto& p : some_poses(3)) h.push("pose", mimic::Packet::make(p, p.frame, p.t_s));
+    h.end();
+    for (const auto& w : h.warnings()) ADD_FAILURE() << w;
+  }
+  // ... and from the environment.
+  setenv("MIMIC_MQTT_USERNAME", "operator", 1);
+  setenv("MIMIC_MQTT_PASSWORD", "s3cret", 1);
+  EXPECT_NO_THROW(mimic::testing::StageHarness("mqtt_poses", mqtt_params(broker.port())));
+  setenv("MIMIC_MQTT_PASSWORD", "wrong", 1);
+  EXPECT_THROW(mimic::testing::StageHarness("mqtt_poses", mqtt_params(broker.port())), std::exception);
+  unsetenv("MIMIC_MQTT_USERNAME");
+  unsetenv("MIMIC_MQTT_PASSWORD");
+  // Nothing listening.
+  const int closed = free_port();
+  try {
+    mimic::testing::StageHarness h("mqtt_poses", "{port: " + std::to_string(closed) + ", connect_timeout_s: 1}");
+    ADD_FAILURE() << "connected to a port where nothing listens";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("MQTT broker 127.0.0.1:" + std::to_string(closed)),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// pipelines/record.yaml with the synthetic rig standing in for the cameras: the take is recorded
+// and streamed, and ends cleanly on a stop message on the control topic, or on Ctrl-C.
+void record_and_stop(bool by_mqtt) {
+  const auto dir = fresh_dir(by_mqtt ? "record-mqtt" : "record-sigint");
+  Broker broker(dir);
+  ASSERT_TRUE(broker.start()) << broker.log();
+  Subscriber sub(dir / "sub.log", broker.port());
+  ASSERT_TRUE(sub.ready());
+  const auto take = dir / "take.sqlite";
+  Child run({MIMIC_CLI, "run", "--quiet", take_test::src("pipelines/record.yaml"), "--set",
+             "cameras.plugin=synthetic_rig", "--set", "live.port=" + std::to_string(broker.port()),
+             "--set", "recorder.path=" + take.string(), "--set", "recorder.note=stop test"},
+            dir / "run.log");
+  ASSERT_TRUE(sub.wait_for("mimic/poses", 20, 120)) << mimic_test::read_file(run.log);
+  if (by_mqtt) {
+    const auto r = mimic_test::run_command(tool("mosquitto_pub") + " -h 127.0.0.1 -p " +
+                                           std::to_string(broker.port()) + " -t mimic/control -m stop");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  } else {
+    run.signal(SIGINT);
+  }
+  ASSERT_EQ(run.wait(60), 0) << mimic_test::read_file(run.log);
+  ASSERT_TRUE(sub.wait_for("mimic/status", 2, 10));
+  EXPECT_NE(sub.messages("mimic/status").back().find(by_mqtt ? "\"stop requested\"" : "\"stop\""),
+            std::string::npos);
+  mimic::recorder::TakeReader reader(take);
+  const auto s = reader.summary();
+  EXPECT_EQ(s.meta.stop_reason, "stop request");
+  EXPECT_EQ(s.meta.note, "stop test");
+  EXPECT_GT(s.poses_ok, 10);
+  std::vector<std::string> damage;
+  const auto poses = reader.poses(damage);
+  // Every pose streamed live is in the take, with the same numbers (17 digits on the wire).
+  const auto streamed = sub.messages("mimic/poses");
+  EXPECT_EQ(streamed.size(), poses.size());
+  for (size_t i = 0; i < std::min(streamed.size(), poses.size()); ++i) {
+    char frame[48];
+    std::snprintf(frame, sizeof frame, "\"frame\":%lld,", static_cast<long long>(poses[i].frame));
+    EXPECT_NE(streamed[i].find(frame), std::string::npos) << streamed[i];
+    char x[64];
+    std::snprintf(x, sizeof x, "\"position_mm\":[%.17g,", poses[i].position_mm.x());
+    if (poses[i].status == mimic::PoseStatus::ok)
+      EXPECT_NE(streamed[i].find(x), std::string::npos) << streamed[i] << " vs " << x;
+  }
+}
+
+TEST(RecordPipeline, StopMessageOnTheControlTopicEndsTheTakeCleanly) { record_and_stop(true); }
+TEST(RecordPipeline, CtrlCEndsTheTakeCleanly) { record_and_stop(false); }
+
+}  // namespace

@@ -1,0 +1,145 @@
+// Bad takes and misuse: a file that is not SQLite, a SQLite file that is not a take, another
+// schema version, a take locked by a live run, two runs recording into one file. Each gets a
+// clear error naming the file, and committed data is never lost.
+#include <gtest/gtest.h>
+
+#include <mimic/harness.hpp>
+#include <mimic/packets/blobs.hpp>
+#include <mimic/recorder/take.hpp>
+
+#include "recording/take_test_util.hpp"
+
+namespace {
+
+using namespace take_test;
+namespace rec = mimic::recorder;
+
+std::string replay_pipeline(const fs::path& take) {
+  return "version: 1\n"
+         "resources:\n"
+         "  rig: {kind: rig_calibration, calibration: " + src("pipelines/rigs/demonstrator.yaml") + "}\n"
+         "  marker: {kind: marker_model, file: " + src("pipelines/markers/dodecahedron20.yaml") + "}\n"
+         "stages:\n"
+         "  source: {plugin: recording, path: " + take.string() + "}\n"
+         "  match: {plugin: epipolar_matcher, inputs: {blobs: source.blobs}}\n"
+         "  pose: {plugin: marker_pose, inputs: {candidates: match.candidates}}\n"
+         "  out: {plugin: poses_csv, inputs: {pose: pose.pose}, path: " + (take.parent_path() / "poses.csv").string() + "}\n";
+}
+
+mimic_test::CommandResult replay(const fs::path& dir, const fs::path& take) {
+  return mimic("run --quiet " + write_text(dir / "replay.yaml", replay_pipeline(take)).string());
+}
+
+void record(const fs::path& take, int frames) {
+  mimic::testing::StageHarness h("recorder", "{path: '" + take.string() + "'}");
+  for (int f = 0; f < frames; ++f) {
+    mimic::BlobSet s{f, f * 0.04, {mimic::CameraBlobs{{{1.0 * f, 2.0, 3, 4, 5.0, 6.0, 1}}, true, ""}}};
+    h.push("blobs", mimic::Packet::make(s, f, s.t_s));
+  }
+  h.end();
+}
+
+void python_sql(const fs::path& file, const std::string& statements) {
+  const auto r = mimic_test::run_command(std::string(MIMIC_REFERENCE_PYTHON) +
+                                         " -c \"import sqlite3,sys; db=sqlite3.connect(sys.argv[1]); "
+                                         "db.executescript(sys.argv[2]); db.commit()\" " +
+                                         file.string() + " '" + statements + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+}
+
+TEST(BadTake, NotSqlite) {
+  const auto dir = fresh_dir("bad-notsqlite");
+  const auto f = write_text(dir / "take.sqlite", "frame,t,x,y,z\n0,0,1,2,3\n");
+  const auto r = replay(dir, f);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find(f.string() + ": not a SQLite file"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "poses.csv"));
+}
+
+TEST(BadTake, EmptyFileAndMissingFile) {
+  const auto dir = fresh_dir("bad-empty");
+  const auto f = write_text(dir / "take.sqlite", "");
+  EXPECT_NE(replay(dir, f).output.find("empty file, not a mimic take"), std::string::npos);
+  const auto r = replay(dir, dir / "nothing.sqlite");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("no such take file"), std::string::npos) << r.output;
+}
+
+TEST(BadTake, SqliteButNotATake) {
+  const auto dir = fresh_dir("bad-othersqlite");
+  const auto f = dir / "take.sqlite";
+  python_sql(f, "CREATE TABLE t(x); INSERT INTO t VALUES(1);");
+  const auto r = replay(dir, f);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("a SQLite file, but not a mimic take"), std::string::npos) << r.output;
+}
+
+TEST(BadTake, OtherSchemaVersion) {
+  const auto dir = fresh_dir("bad-version");
+  const auto f = dir / "take.sqlite";
+  record(f, 5);
+  python_sql(f, "PRAGMA user_version=7;");
+  const auto r = replay(dir, f);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("take schema version 7; this mimic reads version 1"), std::string::npos)
+      << r.output;
+  python_sql(f, "PRAGMA user_version=1;");
+  EXPECT_EQ(replay(dir, f).exit_code, 0) << "the refusal changed nothing in the take";
+}
+
+TEST(BadTake, LockedByALiveRunAndTheRunKeepsRecording) {
+  const auto dir = fresh_dir("bad-locked");
+  const auto f = dir / "take.sqlite";
+  rec::TakeMeta meta;
+  meta.note = "live";
+  rec::TakeWriter live(f, meta, {});
+  mimic::BlobSet s{0, 0.0, {mimic::CameraBlobs{{{1.0, 2.0, 3, 4, 5.0, 6.0, 1}}, true, ""}}};
+  live.add_blobs(s, unix_now_s());
+  live.commit();
+  const auto r = replay(dir, f);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find(f.string() + ": locked: a live run is recording this take"), std::string::npos)
+      << r.output;
+  const auto list = mimic("takes " + dir.string());
+  EXPECT_EQ(list.exit_code, 0);
+  EXPECT_NE(list.output.find("locked"), std::string::npos) << list.output;
+  s.frame = 1;
+  live.add_blobs(s, unix_now_s());
+  live.close("end of stream");
+  rec::TakeReader reader(f);
+  EXPECT_EQ(reader.summary().frames, 2);
+}
+
+TEST(BadTake, TwoRunsIntoOneFile) {
+  const auto dir = fresh_dir("bad-twice");
+  const auto f = dir / "take.sqlite";
+  record(f, 12);
+  EXPECT_THROW(record(f, 3), std::exception);
+  try {
+    rec::TakeWriter again(f, {}, {});
+    ADD_FAILURE() << "a second writer opened a take";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("a take is never overwritten"), std::string::npos) << e.what();
+  }
+  rec::TakeReader reader(f);
+  EXPECT_EQ(reader.summary().frames, 12) << "the first take is intact";
+  // Both at once: the second run is refused while the first records.
+  const auto g = dir / "both.sqlite";
+  rec::TakeWriter first(g, {}, {});
+  EXPECT_THROW(rec::TakeWriter(g, {}, {}), std::runtime_error);
+  first.close("end of stream");
+}
+
+TEST(BadTake, ImagesAskedOfATakeWithout) {
+  const auto dir = fresh_dir("bad-noimages");
+  const auto f = dir / "take.sqlite";
+  record(f, 3);
+  try {
+    mimic::testing::StageHarness h("recording", "{path: '" + f.string() + "', feed: images}");
+    ADD_FAILURE() << "replaying images of a take without them";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("has no images"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace

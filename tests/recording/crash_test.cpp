@@ -1,0 +1,164 @@
+// Takes survive: a real `mimic run` killed with SIGKILL at 20 random moments loses at most the
+// last 100 ms of what reached the recorder, and every killed take opens and replays; a take cut
+// anywhere (its WAL or, once finished, the file itself) opens at its last intact commit or says
+// clearly that it cannot, and never crashes the reader.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <mimic/harness.hpp>
+#include <mimic/packets/blobs.hpp>
+#include <mimic/recorder/take.hpp>
+#include <random>
+
+#include "recording/take_test_util.hpp"
+
+namespace {
+
+using namespace take_test;
+namespace rec = mimic::recorder;
+
+// A cheap rendering (no motion blur, no noise) so that frame sets reach the recorder densely and
+// the loss window measures the recorder, not the renderer.
+std::string kill_pipeline(const fs::path& take) {
+  return "version: 1\n"
+         "resources:\n"
+         "  rig: {kind: rig_calibration, calibration: " + src("pipelines/rigs/demonstrator.yaml") + "}\n"
+         "  marker: {kind: marker_model, file: " + src("pipelines/markers/dodecahedron20.yaml") + "}\n"
+         "stages:\n"
+         "  source: {plugin: synthetic_rig, scenario: spray, policy: block, blur_samples: 1, noise: false}\n"
+         "  detect: {plugin: led_blobs, inputs: {frames: source.frames}}\n"
+         "  match: {plugin: epipolar_matcher, inputs: {blobs: detect.blobs}}\n"
+         "  pose: {plugin: marker_pose, inputs: {candidates: match.candidates}}\n"
+         "  rec: {plugin: recorder, inputs: {blobs: detect.blobs, pose: pose.pose, io: source.io}, path: " +
+         take.string() + "}\n";
+}
+
+// Replays a take's blobs through the recording source; returns the frame numbers it emitted.
+std::vector<int64_t> replayed_frames(const fs::path& take, std::vector<std::string>* warnings = nullptr) {
+  mimic::testing::StageHarness h("recording", "{path: '" + take.string() + "', feed: blobs}");
+  h.run_source();
+  std::vector<int64_t> frames;
+  for (const auto& b : h.outputs<mimic::BlobSet>("blobs")) frames.push_back(b.frame);
+  if (warnings) *warnings = h.warnings();
+  return frames;
+}
+
+bool is_prefix_of(const std::vector<int64_t>& a, const std::vector<int64_t>& b) {
+  return a.size() <= b.size() && std::equal(a.begin(), a.end(), b.begin());
+}
+
+void copy_take(const fs::path& from, const fs::path& to) {
+  fs::copy_file(from, to, fs::copy_options::overwrite_existing);
+  if (fs::exists(from.string() + "-wal"))
+    fs::copy_file(from.string() + "-wal", to.string() + "-wal", fs::copy_options::overwrite_existing);
+}
+
+TEST(KilledRun, LosesAtMost100msAndEveryTakeReplays) {
+  const auto dir = fresh_dir("kill");
+  std::mt19937 rng(20261215);
+  std::uniform_real_distribution<double> delay_s(0.4, 2.5);
+  std::vector<double> windows_ms;
+  for (int i = 0; i < 20; ++i) {
+    const fs::path take = dir / ("kill-" + std::to_string(i) + ".sqlite");
+    const auto yaml = write_text(dir / "kill.yaml", kill_pipeline(take));
+    Child run({MIMIC_CLI, "run", "--quiet", yaml.string()}, dir / ("kill-" + std::to_string(i) + ".log"));
+    ASSERT_GT(run.pid, 0);
+    ASSERT_TRUE(run.wait_for_log("recording the take into", 120))
+        << mimic_test::read_file(run.log);
+    std::this_thread::sleep_for(std::chrono::duration<double>(delay_s(rng)));
+    const double kill_unix_s = unix_now_s();
+    run.signal(SIGKILL);
+    ASSERT_EQ(run.wait(30), 128 + SIGKILL);
+    // The file as the killed run left it, kept for the WAL cuts below.
+    copy_take(take, dir / ("left-" + std::to_string(i) + ".sqlite"));
+
+    rec::TakeReader reader(take);
+    const auto s = reader.summary();
+    EXPECT_TRUE(s.damage.empty());
+    EXPECT_FALSE(s.meta.stop_unix_s.has_value()) << "a killed run cannot have written its stop";
+    ASSERT_GT(s.frames, 0) << "kill " << i << ": no frame set committed";
+    // Nothing reached the recorder after the kill, so what it lost lies between its last
+    // committed frame set and the kill.
+    const double window_ms = 1000.0 * (kill_unix_s - s.last_recv_unix_s);
+    const double interval_ms =
+        s.frames > 1 ? 1000.0 * (s.last_recv_unix_s - s.first_recv_unix_s) / (s.frames - 1) : 0;
+    windows_ms.push_back(window_ms);
+    EXPECT_LE(window_ms, 100.0) << "kill " << i << ": frame sets every " << interval_ms << " ms";
+    std::vector<std::string> warnings;
+    const auto frames = replayed_frames(take, &warnings);
+    EXPECT_EQ(static_cast<int64_t>(frames.size()), s.frames);
+    for (size_t k = 0; k < frames.size(); ++k) EXPECT_EQ(frames[k], static_cast<int64_t>(k));
+    EXPECT_FALSE(warnings.empty()) << "a replay of a killed take says it was not ended";
+  }
+  std::sort(windows_ms.begin(), windows_ms.end());
+  std::printf("kill -9 x20: loss window median %.1f ms, max %.1f ms\n", windows_ms[10],
+              windows_ms.back());
+
+  // Every WAL cut anywhere replays a prefix of the take it was cut from.
+  std::uniform_real_distribution<double> where(0.0, 1.0);
+  int cuts = 0;
+  for (int i = 0; i < 20; ++i) {
+    const fs::path left = dir / ("left-" + std::to_string(i) + ".sqlite");
+    if (!fs::exists(left.string() + "-wal")) continue;
+    const auto full = replayed_frames(dir / ("kill-" + std::to_string(i) + ".sqlite"));
+    const fs::path cut = dir / ("cut-" + std::to_string(i) + ".sqlite");
+    copy_take(left, cut);
+    const auto wal_bytes = fs::file_size(left.string() + "-wal");
+    fs::resize_file(cut.string() + "-wal", static_cast<uintmax_t>(where(rng) * wal_bytes));
+    ++cuts;
+    try {
+      const auto got = replayed_frames(cut);
+      EXPECT_TRUE(is_prefix_of(got, full)) << "cut " << i;
+    } catch (const std::exception& e) {
+      // Cut inside the very first commit (the schema): no take yet, and the reader says so.
+      EXPECT_NE(std::string(e.what()).find(cut.string()), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GE(cuts, 15);
+}
+
+TEST(CutFile, FinishedTakeCutAnywhereReplaysAPrefixOrSaysWhy) {
+  const auto dir = fresh_dir("cut");
+  const fs::path take = dir / "whole.sqlite";
+  {
+    // 400 frame sets of 3 cameras with 20 blobs each: a file of many pages.
+    mimic::testing::StageHarness h("recorder", "{path: '" + take.string() + "'}");
+    for (int f = 0; f < 400; ++f) {
+      mimic::BlobSet s{f, f * 0.04, {}};
+      for (int c = 0; c < 3; ++c) {
+        mimic::CameraBlobs cb;
+        for (int b = 0; b < 20; ++b) cb.blobs.push_back({f + 0.5 * b, c + 0.25 * b, b, 200, 1.5 * b, 10.0 * b, b % 5});
+        s.cameras.push_back(cb);
+      }
+      h.push("blobs", mimic::Packet::make(s, f, s.t_s));
+    }
+    h.end();
+  }
+  ASSERT_FALSE(fs::exists(take.string() + "-wal")) << "a finished take is one file";
+  const auto full = replayed_frames(take);
+  ASSERT_EQ(full.size(), 400u);
+  const auto bytes = fs::file_size(take);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<uintmax_t> where(1, bytes - 1);
+  int prefixes = 0;
+  for (int i = 0; i < 20; ++i) {
+    const fs::path cut = dir / ("cut-" + std::to_string(i) + ".sqlite");
+    fs::copy_file(take, cut);
+    fs::resize_file(cut, where(rng));
+    try {
+      std::vector<std::string> warnings;
+      const auto got = replayed_frames(cut, &warnings);
+      EXPECT_TRUE(is_prefix_of(got, full)) << "cut " << i;
+      if (got.size() < full.size()) {
+        EXPECT_FALSE(warnings.empty()) << "cut " << i << ": a short replay must say so";
+      }
+      ++prefixes;
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(cut.string()), std::string::npos) << e.what();
+    }
+  }
+  std::printf("finished take cut at 20 random bytes: %d replayed a prefix, %d refused clearly\n",
+              prefixes, 20 - prefixes);
+}
+
+}  // namespace

@@ -1,0 +1,178 @@
+// A live take replayed: from its blobs (detection skipped), its images and its poses. The live
+// run's poses are the reference; a replay must give the same numbers bit for bit, and the
+// program made from the take with the contract command must be the live chain's, byte for byte.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <mimic/recorder/take.hpp>
+
+#include "recording/take_test_util.hpp"
+
+namespace {
+
+using namespace take_test;
+namespace rec = mimic::recorder;
+
+std::string resources() {
+  return "resources:\n"
+         "  rig: {kind: rig_calibration, calibration: " + src("pipelines/rigs/demonstrator-estimated.yaml") + "}\n"
+         "  true_rig: {kind: rig_calibration, calibration: " + src("pipelines/rigs/cell-true.yaml") + "}\n"
+         "  marker: {kind: marker_model, file: " + src("pipelines/markers/dodecahedron20.yaml") + "}\n"
+         "  robot: {kind: robot}\n";
+}
+
+// The chain of pipelines/program-from-recording.yaml after the pose stage, on `poses`.
+std::string program_chain(const std::string& poses, const std::string& io, const fs::path& out) {
+  return "  collect: {plugin: trajectory_accumulator, inputs: {poses: " + poses + ", io: " + io + "}}\n"
+         "  fill: {plugin: gap_filler, inputs: {trajectory: collect.trajectory}, max_gap_s: 0.5}\n"
+         "  smooth: {plugin: smoother, inputs: {trajectory: fill.trajectory}, oversample: 1, noise_mm: 0.1}\n"
+         "  segment: {plugin: segmenter, inputs: {trajectory: smooth.trajectory}, robot: robot, mode: free_hand, tolerance_mm: 10}\n"
+         "  writer: {plugin: motoman_inform, inputs: {plan: segment.plan}}\n"
+         "  out: {plugin: program_files, inputs: {program: writer.program, trajectory: smooth.trajectory}, dir: " + out.string() + "}\n";
+}
+
+std::vector<mimic::MarkerPose> poses_of(const fs::path& take) {
+  rec::TakeReader r(take);
+  std::vector<std::string> damage;
+  auto p = r.poses(damage);
+  EXPECT_TRUE(damage.empty());
+  return p;
+}
+
+std::map<std::string, std::string> files_in(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    out[e.path().filename().string()] = mimic_test::read_file(e.path());
+  return out;
+}
+
+class Replay : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fresh_dir("replay"));
+    live_take_ = new fs::path(*dir_ / "live.sqlite");
+    // A spray pass unlike the demonstration's defaults (other seed, 4 % more LED spread).
+    const std::string live =
+        "version: 1\n" + resources() +
+        "stages:\n"
+        "  source: {plugin: synthetic_rig, scenario: spray, policy: block, rig: true_rig, frame_count: 50, seed: 23, led_spread: 0.12}\n"
+        "  detect: {plugin: led_blobs, inputs: {frames: source.frames}}\n"
+        "  match: {plugin: epipolar_matcher, inputs: {blobs: detect.blobs}}\n"
+        "  pose: {plugin: marker_pose, inputs: {candidates: match.candidates}}\n"
+        "  rec: {plugin: recorder, inputs: {frames: source.frames, blobs: detect.blobs, pose: pose.pose, io: source.io}, path: " +
+        live_take_->string() + ", images: true, note: replay test}\n" +
+        program_chain("pose.pose", "source.io", *dir_ / "live-program");
+    const auto r = mimic("run --quiet " + write_text(*dir_ / "live.yaml", live).string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+    delete live_take_;
+  }
+  // Replays the live take with `feed` into a new take; returns its path.
+  static fs::path replay(const std::string& feed, const std::string& chain) {
+    const fs::path out = *dir_ / ("replay-" + feed + ".sqlite");
+    const std::string text =
+        "version: 1\n" + resources() + "stages:\n  source: {plugin: recording, path: " +
+        live_take_->string() + ", feed: " + feed + "}\n" + chain +
+        "  rec: {plugin: recorder, inputs: {pose: " +
+        (feed == "poses" ? std::string("source.poses") : std::string("pose.pose")) +
+        ", io: source.io}, path: " + out.string() + "}\n";
+    const auto r = mimic("run --quiet " + write_text(*dir_ / ("replay-" + feed + ".yaml"), text).string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return out;
+  }
+  static void expect_same_poses(const fs::path& replayed) {
+    const auto live = poses_of(*live_take_);
+    const auto again = poses_of(replayed);
+    ASSERT_EQ(live.size(), 50u);
+    ASSERT_EQ(again.size(), live.size());
+    size_t ok = 0;
+    for (size_t i = 0; i < live.size(); ++i) {
+      EXPECT_TRUE(identical(live[i], again[i])) << "pose " << i << " (frame " << live[i].frame << ")";
+      ok += live[i].status == mimic::PoseStatus::ok;
+    }
+    EXPECT_GT(ok, 40u) << "the live run hardly tracked: the comparison would prove little";
+  }
+  static fs::path* dir_;
+  static fs::path* live_take_;
+};
+fs::path* Replay::dir_ = nullptr;
+fs::path* Replay::live_take_ = nullptr;
+
+TEST_F(Replay, BlobsGiveBitIdenticalPoses) {
+  expect_same_poses(replay("blobs",
+                           "  match: {plugin: epipolar_matcher, inputs: {blobs: source.blobs}}\n"
+                           "  pose: {plugin: marker_pose, inputs: {candidates: match.candidates}}\n"));
+}
+
+TEST_F(Replay, ImagesGiveBitIdenticalPoses) {
+  expect_same_poses(replay("images",
+                           "  detect: {plugin: led_blobs, inputs: {frames: source.frames}}\n"
+                           "  match: {plugin: epipolar_matcher, inputs: {blobs: detect.blobs}}\n"
+                           "  pose: {plugin: marker_pose, inputs: {candidates: match.candidates}}\n"));
+}
+
+TEST_F(Replay, PosesComeBackAsRecorded) { expect_same_poses(replay("poses", "")); }
+
+TEST_F(Replay, IoEventsComeBackInOrder) {
+  rec::TakeReader live(*live_take_);
+  std::vector<std::string> damage;
+  const auto want = live.io_events(damage);
+  ASSERT_FALSE(want.empty()) << "the spray scenario switches the spray trigger";
+  const auto path = replay("poses", "");
+  rec::TakeReader again(path);
+  const auto got = again.io_events(damage);
+  ASSERT_EQ(got.size(), want.size());
+  for (size_t i = 0; i < got.size(); ++i) {
+    EXPECT_TRUE(same_bits(got[i].t_s, want[i].t_s));
+    EXPECT_EQ(got[i].signal, want[i].signal);
+    EXPECT_EQ(got[i].value, want[i].value);
+  }
+}
+
+TEST_F(Replay, ContractCommandWritesTheLiveProgram) {
+  const fs::path out = *dir_ / "program";
+  const auto r = mimic("run " + src("pipelines/program-from-recording.yaml") + " --quiet --set source.path=" +
+                       live_take_->string() + " --set writer.plugin=motoman_inform --set out.dir=" +
+                       out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto want = files_in(*dir_ / "live-program");
+  const auto got = files_in(out);
+  ASSERT_FALSE(want.empty());
+  ASSERT_EQ(got.size(), want.size());
+  for (const auto& [name, text] : want) {
+    ASSERT_TRUE(got.count(name)) << name;
+    EXPECT_EQ(got.at(name), text) << name;
+  }
+  EXPECT_NE(want.begin()->second.find("MOVL"), std::string::npos);
+}
+
+TEST_F(Replay, TakeKeepsWhatRan) {
+  rec::TakeReader r(*live_take_);
+  const auto s = r.summary();
+  EXPECT_EQ(s.frames, 50);
+  EXPECT_EQ(s.images, 100);  // two cameras
+  EXPECT_EQ(s.meta.note, "replay test");
+  EXPECT_TRUE(s.meta.stop_unix_s.has_value());
+  EXPECT_EQ(s.meta.stop_reason, "end of stream");
+  EXPECT_NE(s.meta.pipeline_text.find("frame_count: 50"), std::string::npos);
+  EXPECT_NE(s.meta.command.find(" run "), std::string::npos);
+  int rigs = 0, markers = 0;
+  for (const auto& f : s.meta.files) {
+    EXPECT_EQ(f.content, mimic_test::read_file(f.path)) << f.path;
+    const auto sum = mimic_test::run_command("sha256sum " + f.path);
+    EXPECT_EQ(sum.output.substr(0, 64), f.sha256) << f.path;
+    rigs += f.role == "rig_calibration";
+    markers += f.role == "marker_model";
+  }
+  EXPECT_EQ(rigs, 2);
+  EXPECT_EQ(markers, 1);
+  const auto list = mimic("takes " + dir_->string());
+  EXPECT_EQ(list.exit_code, 0) << list.output;
+  EXPECT_NE(list.output.find("live.sqlite"), std::string::npos) << list.output;
+  EXPECT_NE(list.output.find("replay test"), std::string::npos) << list.output;
+}
+
+}  // namespace
