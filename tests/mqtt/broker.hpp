@@ -90,7 +90,8 @@ class Broker {
 class Subscriber {
  public:
   Subscriber(const fs::path& log, int port, const std::string& topic = "mimic/#")
-      : proc_({tool("mosquitto_sub"), "-d", "-v", "-h", "127.0.0.1", "-p", std::to_string(port),
+      // stdbuf: mosquitto_sub's stdout is a file here, and its lines must arrive as they come.
+      : proc_({tool("stdbuf"), "-oL", tool("mosquitto_sub"), "-d", "-v", "-h", "127.0.0.1", "-p", std::to_string(port),
                "-t", topic},
               log) {}
   bool ready() { return proc_.wait_for_log("SUBACK", 10); }

@@ -142,16 +142,15 @@ TEST(MqttPoses, BrokerGoneTrackingGoesOnDropsAreCountedAndTheSinkReconnects) {
   for (const auto& w : h.warnings()) all += w + "\n";
   EXPECT_NE(all.find("unreachable: dropping poses"), std::string::npos) << all;
   EXPECT_NE(all.find("back: publishing again"), std::string::npos) << all;
-  // The final count: everything pushed is either published or dropped, and ≥ the 100 pushed
-  // while the broker was down were dropped.
-  const auto at = all.find(" messages published, ");
+  // The final count: every pose pushed is either published or dropped, and at least the 100
+  // pushed while the broker was down were dropped.
+  const auto at = all.find(" poses published, ");
   ASSERT_NE(at, std::string::npos) << all;
   const auto start = all.rfind(": ", at) + 2;
   const uint64_t published = std::stoull(all.substr(start, at - start));
-  const uint64_t dropped = std::stoull(all.substr(at + 21));
+  const uint64_t dropped = std::stoull(all.substr(at + 18));
   EXPECT_GE(dropped, 100u) << all;
-  // + the start and the stop status messages
-  EXPECT_EQ(published + dropped, next + 2) << all;
+  EXPECT_EQ(published + dropped, next) << all;
   EXPECT_NE(all.find("1 disconnects"), std::string::npos) << all;
 }
 
@@ -165,6 +164,7 @@ TEST(MqttPoses, RefusedAndUnreachableBrokersAreClearErrors) {
   ASSERT_TRUE(broker.start()) << broker.log();
   try {
     mimic::testing::StageHarness h("mqtt_poses", mqtt_params(broker.port()));
+    h.end();  // the harness builds the stage at its first use
     ADD_FAILURE() << "an anonymous client was let in";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("MQTT broker 127.0.0.1:" + std::to_string(broker.port()) +
@@ -185,15 +185,17 @@ TEST(MqttPoses, RefusedAndUnreachableBrokersAreClearErrors) {
   // ... and from the environment.
   setenv("MIMIC_MQTT_USERNAME", "operator", 1);
   setenv("MIMIC_MQTT_PASSWORD", "s3cret", 1);
-  EXPECT_NO_THROW(mimic::testing::StageHarness("mqtt_poses", mqtt_params(broker.port())));
+  EXPECT_NO_THROW(mimic::testing::StageHarness("mqtt_poses", mqtt_params(broker.port())).end());
   setenv("MIMIC_MQTT_PASSWORD", "wrong", 1);
-  EXPECT_THROW(mimic::testing::StageHarness("mqtt_poses", mqtt_params(broker.port())), std::exception);
+  EXPECT_THROW(mimic::testing::StageHarness("mqtt_poses", mqtt_params(broker.port())).end(),
+               std::exception);
   unsetenv("MIMIC_MQTT_USERNAME");
   unsetenv("MIMIC_MQTT_PASSWORD");
   // Nothing listening.
   const int closed = free_port();
   try {
     mimic::testing::StageHarness h("mqtt_poses", "{port: " + std::to_string(closed) + ", connect_timeout_s: 1}");
+    h.end();
     ADD_FAILURE() << "connected to a port where nothing listens";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("MQTT broker 127.0.0.1:" + std::to_string(closed)),
@@ -243,8 +245,9 @@ void record_and_stop(bool by_mqtt) {
     EXPECT_NE(streamed[i].find(frame), std::string::npos) << streamed[i];
     char x[64];
     std::snprintf(x, sizeof x, "\"position_mm\":[%.17g,", poses[i].position_mm.x());
-    if (poses[i].status == mimic::PoseStatus::ok)
+    if (poses[i].status == mimic::PoseStatus::ok) {
       EXPECT_NE(streamed[i].find(x), std::string::npos) << streamed[i] << " vs " << x;
+    }
   }
 }
 

@@ -27,13 +27,14 @@ std::string replay_pipeline(const fs::path& take) {
 }
 
 mimic_test::CommandResult replay(const fs::path& dir, const fs::path& take) {
-  return mimic("run --quiet " + write_text(dir / "replay.yaml", replay_pipeline(take)).string());
+  return run_mimic("run --quiet " + write_text(dir / "replay.yaml", replay_pipeline(take)).string());
 }
 
 void record(const fs::path& take, int frames) {
   mimic::testing::StageHarness h("recorder", "{path: '" + take.string() + "'}");
   for (int f = 0; f < frames; ++f) {
-    mimic::BlobSet s{f, f * 0.04, {mimic::CameraBlobs{{{1.0 * f, 2.0, 3, 4, 5.0, 6.0, 1}}, true, ""}}};
+    const mimic::CameraBlobs cb{{{1.0 * f, 2.0, 3, 4, 5.0, 6.0, 1}}, true, ""};
+    mimic::BlobSet s{f, f * 0.04, {cb, cb}};  // two cameras, as the rig
     h.push("blobs", mimic::Packet::make(s, f, s.t_s));
   }
   h.end();
@@ -100,7 +101,7 @@ TEST(BadTake, LockedByALiveRunAndTheRunKeepsRecording) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find(f.string() + ": locked: a live run is recording this take"), std::string::npos)
       << r.output;
-  const auto list = mimic("takes " + dir.string());
+  const auto list = run_mimic("takes " + dir.string());
   EXPECT_EQ(list.exit_code, 0);
   EXPECT_NE(list.output.find("locked"), std::string::npos) << list.output;
   s.frame = 1;
@@ -136,6 +137,7 @@ TEST(BadTake, ImagesAskedOfATakeWithout) {
   record(f, 3);
   try {
     mimic::testing::StageHarness h("recording", "{path: '" + f.string() + "', feed: images}");
+    h.produce();  // the harness builds the stage at its first use
     ADD_FAILURE() << "replaying images of a take without them";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("has no images"), std::string::npos) << e.what();

@@ -62,7 +62,7 @@ class Replay : public ::testing::Test {
         "  rec: {plugin: recorder, inputs: {frames: source.frames, blobs: detect.blobs, pose: pose.pose, io: source.io}, path: " +
         live_take_->string() + ", images: true, note: replay test}\n" +
         program_chain("pose.pose", "source.io", *dir_ / "live-program");
-    const auto r = mimic("run --quiet " + write_text(*dir_ / "live.yaml", live).string());
+    const auto r = run_mimic("run --quiet " + write_text(*dir_ / "live.yaml", live).string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
   static void TearDownTestSuite() {
@@ -71,15 +71,17 @@ class Replay : public ::testing::Test {
     delete live_take_;
   }
   // Replays the live take with `feed` into a new take; returns its path.
-  static fs::path replay(const std::string& feed, const std::string& chain) {
-    const fs::path out = *dir_ / ("replay-" + feed + ".sqlite");
+  static fs::path replay(const std::string& feed, const std::string& chain,
+                         const std::string& name = "") {
+    const std::string stem = "replay-" + feed + name;
+    const fs::path out = *dir_ / (stem + ".sqlite");
     const std::string text =
         "version: 1\n" + resources() + "stages:\n  source: {plugin: recording, path: " +
         live_take_->string() + ", feed: " + feed + "}\n" + chain +
         "  rec: {plugin: recorder, inputs: {pose: " +
         (feed == "poses" ? std::string("source.poses") : std::string("pose.pose")) +
         ", io: source.io}, path: " + out.string() + "}\n";
-    const auto r = mimic("run --quiet " + write_text(*dir_ / ("replay-" + feed + ".yaml"), text).string());
+    const auto r = run_mimic("run --quiet " + write_text(*dir_ / (stem + ".yaml"), text).string());
     EXPECT_EQ(r.exit_code, 0) << r.output;
     return out;
   }
@@ -121,7 +123,7 @@ TEST_F(Replay, IoEventsComeBackInOrder) {
   std::vector<std::string> damage;
   const auto want = live.io_events(damage);
   ASSERT_FALSE(want.empty()) << "the spray scenario switches the spray trigger";
-  const auto path = replay("poses", "");
+  const auto path = replay("poses", "", "-io");
   rec::TakeReader again(path);
   const auto got = again.io_events(damage);
   ASSERT_EQ(got.size(), want.size());
@@ -134,7 +136,7 @@ TEST_F(Replay, IoEventsComeBackInOrder) {
 
 TEST_F(Replay, ContractCommandWritesTheLiveProgram) {
   const fs::path out = *dir_ / "program";
-  const auto r = mimic("run " + src("pipelines/program-from-recording.yaml") + " --quiet --set source.path=" +
+  const auto r = run_mimic("run " + src("pipelines/program-from-recording.yaml") + " --quiet --set source.path=" +
                        live_take_->string() + " --set writer.plugin=motoman_inform --set out.dir=" +
                        out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -169,7 +171,7 @@ TEST_F(Replay, TakeKeepsWhatRan) {
   }
   EXPECT_EQ(rigs, 2);
   EXPECT_EQ(markers, 1);
-  const auto list = mimic("takes " + dir_->string());
+  const auto list = run_mimic("takes " + dir_->string());
   EXPECT_EQ(list.exit_code, 0) << list.output;
   EXPECT_NE(list.output.find("live.sqlite"), std::string::npos) << list.output;
   EXPECT_NE(list.output.find("replay test"), std::string::npos) << list.output;

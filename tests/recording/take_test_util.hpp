@@ -41,7 +41,7 @@ inline fs::path write_text(const fs::path& p, const std::string& text) {
   return p;
 }
 
-inline mimic_test::CommandResult mimic(const std::string& args) {
+inline mimic_test::CommandResult run_mimic(const std::string& args) {
   return mimic_test::run_command(std::string(MIMIC_CLI) + " " + args);
 }
 

@@ -105,20 +105,21 @@ class MqttPoses : public mimic::Stage {
   void process(const mimic::Input& in, mimic::Emitter& out) override {
     const auto& pose = in.packet.get<mimic::MarkerPose>();
     const bool sent = link_->publish(topic_, mq::pose_json(pose), qos_);
-    if (!sent && !dropping_)
+    ++(sent ? published_ : dropped_);
+    if (!sent && !dropping_) {
       out.warn("MQTT broker " + link_->where() +
                " unreachable: dropping poses (counted) until it is back");
+      dropped_at_gap_ = dropped_ - 1;
+    }
     if (sent && dropping_)
       out.warn("MQTT broker " + link_->where() + " back: publishing again after " +
-               std::to_string(link_->stats().dropped - dropped_at_gap_) + " dropped poses");
-    if (!sent && !dropping_) dropped_at_gap_ = link_->stats().dropped - 1;
+               std::to_string(dropped_ - dropped_at_gap_) + " dropped poses");
     dropping_ = !sent;
   }
 
   void finish(mimic::Emitter& out) override {
-    const auto s = link_->stats();
-    const std::string counts = ",\"published\":" + std::to_string(s.published) +
-                               ",\"dropped\":" + std::to_string(s.dropped);
+    const std::string counts = ",\"published\":" + std::to_string(published_) +
+                               ",\"dropped\":" + std::to_string(dropped_);
     if (!status_topic_.empty()) {
       link_->publish(status_topic_,
                      status_json(stop_heard_ ? "stop requested" : "stop", name_, unix_now_s(),
@@ -127,14 +128,13 @@ class MqttPoses : public mimic::Stage {
       link_->flush(2.0);
     }
     const auto f = link_->stats();
-    const bool trouble = f.dropped > 0 || f.disconnects > 0;
-    if (!trouble) {
-      std::cerr << name_ << ": MQTT " << link_->where() << ": " << f.published
-                << " messages published, none dropped\n";
+    if (dropped_ == 0 && f.disconnects == 0) {
+      std::cerr << name_ << ": MQTT " << link_->where() << ": " << published_
+                << " poses published, none dropped\n";
       return;
     }
-    out.warn("MQTT " + link_->where() + ": " + std::to_string(f.published) + " messages published, " +
-             std::to_string(f.dropped) + " dropped, " + std::to_string(f.disconnects) +
+    out.warn("MQTT " + link_->where() + ": " + std::to_string(published_) + " poses published, " +
+             std::to_string(dropped_) + " dropped, " + std::to_string(f.disconnects) +
              " disconnects, " + std::to_string(f.connects) + " connections");
   }
 
@@ -144,7 +144,7 @@ class MqttPoses : public mimic::Stage {
   std::unique_ptr<mq::Link> link_;
   std::atomic<bool> stop_heard_{false};
   bool dropping_ = false;
-  uint64_t dropped_at_gap_ = 0;
+  uint64_t published_ = 0, dropped_ = 0, dropped_at_gap_ = 0;
 };
 
 }  // namespace

@@ -15,6 +15,10 @@ void number(std::string& out, double v) {
     out += "null";
     return;
   }
+  if (v == 0.0) {
+    out += std::signbit(v) ? "-0.0" : "0";  // "-0" would read back as the integer 0
+    return;
+  }
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   out += buf;
