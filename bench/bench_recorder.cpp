@@ -71,7 +71,8 @@ const Data& data() {
       const sim::Pose pose = sc.pose_at(t + 0.0015);
       r.render(sc.frame_index[i], t, pose, {}, -1, fs, truth);
       BlobSet bs{fs.frame, fs.t_s, {}};
-      for (const auto& c : fs.cameras) bs.cameras.push_back(led_blobs::detect(c.image, d.params, d.classes));
+      for (const auto& c : fs.cameras)
+        bs.cameras.push_back(led_blobs::detect(c.image, d.params, d.classes));
       MarkerPose p;
       p.frame = fs.frame;
       p.t_s = t;
@@ -97,7 +98,8 @@ void timed(benchmark::State& state, const std::string& name, F&& f) {
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     f();
-    v.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    v.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
 }
 
@@ -144,8 +146,8 @@ void BM_record(benchmark::State& state, bool images) {
     w.add_pose(p, 0.0);
   });
   w.close("end of stream");
-  state.counters["MB_per_frame_set"] =
-      static_cast<double>(fs::file_size(take)) / 1e6 / static_cast<double>(std::max<int64_t>(frame, 1));
+  state.counters["MB_per_frame_set"] = static_cast<double>(fs::file_size(take)) / 1e6 /
+                                       static_cast<double>(std::max<int64_t>(frame, 1));
   fs::remove(take);
 }
 
@@ -162,17 +164,23 @@ const fs::path& take_60s() {
     const std::string src = source_dir();
     std::ofstream(work_dir() / "record-60s.yaml")
         << "version: 1\nresources:\n"
-        << "  rig: {kind: rig_calibration, calibration: " << src << "/pipelines/rigs/demonstrator-estimated.yaml}\n"
-        << "  true_rig: {kind: rig_calibration, calibration: " << src << "/pipelines/rigs/cell-true.yaml}\n"
-        << "  marker: {kind: marker_model, file: " << src << "/pipelines/markers/dodecahedron20.yaml}\n"
+        << "  rig: {kind: rig_calibration, calibration: " << src
+        << "/pipelines/rigs/demonstrator-estimated.yaml}\n"
+        << "  true_rig: {kind: rig_calibration, calibration: " << src
+        << "/pipelines/rigs/cell-true.yaml}\n"
+        << "  marker: {kind: marker_model, file: " << src
+        << "/pipelines/markers/dodecahedron20.yaml}\n"
         << "stages:\n"
         << "  source: {plugin: synthetic_rig, scenario: spray, policy: block, rig: true_rig}\n"
         << "  detect: {plugin: led_blobs, inputs: {frames: source.frames}}\n"
         << "  match: {plugin: epipolar_matcher, inputs: {blobs: detect.blobs}}\n"
         << "  pose: {plugin: marker_pose, inputs: {candidates: match.candidates}}\n"
-        << "  rec: {plugin: recorder, inputs: {blobs: detect.blobs, pose: pose.pose, io: source.io}, path: " << t.string() << "}\n";
+        << "  rec: {plugin: recorder, inputs: {blobs: detect.blobs, pose: pose.pose, io: "
+           "source.io}, path: "
+        << t.string() << "}\n";
     std::fprintf(stderr, "bench_recorder: recording a 60 s take (1500 rendered frame sets)...\n");
-    const std::string cmd = mimic_cli() + " run --quiet " + (work_dir() / "record-60s.yaml").string();
+    const std::string cmd =
+        mimic_cli() + " run --quiet " + (work_dir() / "record-60s.yaml").string();
     if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "bench_recorder: recording failed\n");
     return t;
   }();
@@ -180,7 +188,8 @@ const fs::path& take_60s() {
 }
 
 void run_or_fail(benchmark::State& state, const std::string& cmd) {
-  if (std::system((cmd + " > /dev/null 2>&1").c_str()) != 0) state.SkipWithError(("failed: " + cmd).c_str());
+  if (std::system((cmd + " > /dev/null 2>&1").c_str()) != 0)
+    state.SkipWithError(("failed: " + cmd).c_str());
 }
 
 void BM_replay_60s_take_to_program(benchmark::State& state) {
@@ -188,8 +197,8 @@ void BM_replay_60s_take_to_program(benchmark::State& state) {
   int n = 0;
   timed(state, "replay blobs", [&] {
     run_or_fail(state, mimic_cli() + " run --quiet " + source_dir() +
-                           "/pipelines/program-from-recording.yaml --set source.path=" + take.string() +
-                           " --set writer.plugin=motoman_inform --set out.dir=" +
+                           "/pipelines/program-from-recording.yaml --set source.path=" +
+                           take.string() + " --set writer.plugin=motoman_inform --set out.dir=" +
                            (work_dir() / ("prog-" + std::to_string(n++))).string());
   });
 }
@@ -197,16 +206,22 @@ void BM_replay_60s_take_to_program(benchmark::State& state) {
 void BM_replay_60s_poses_to_program(benchmark::State& state) {
   const fs::path& take = take_60s();
   const fs::path yaml = work_dir() / "poses-to-program.yaml";
-  std::ofstream(yaml) << "version: 1\nresources:\n  robot: {kind: robot}\nstages:\n"
-                      << "  source: {plugin: recording, path: " << take.string() << ", feed: poses}\n"
-                      << "  collect: {plugin: trajectory_accumulator, inputs: {poses: source.poses, io: source.io}}\n"
-                      << "  fill: {plugin: gap_filler, inputs: {trajectory: collect.trajectory}, max_gap_s: 0.5}\n"
-                      << "  smooth: {plugin: smoother, inputs: {trajectory: fill.trajectory}, oversample: 1, noise_mm: 0.1}\n"
-                      << "  segment: {plugin: segmenter, inputs: {trajectory: smooth.trajectory}, robot: robot, mode: free_hand, tolerance_mm: 10}\n"
-                      << "  writer: {plugin: motoman_inform, inputs: {plan: segment.plan}}\n"
-                      << "  out: {plugin: program_files, inputs: {program: writer.program, trajectory: smooth.trajectory}, dir: "
-                      << (work_dir() / "prog-poses").string() << "}\n";
-  timed(state, "replay poses", [&] { run_or_fail(state, mimic_cli() + " run --quiet " + yaml.string()); });
+  std::ofstream(yaml)
+      << "version: 1\nresources:\n  robot: {kind: robot}\nstages:\n"
+      << "  source: {plugin: recording, path: " << take.string() << ", feed: poses}\n"
+      << "  collect: {plugin: trajectory_accumulator, inputs: {poses: source.poses, io: "
+         "source.io}}\n"
+      << "  fill: {plugin: gap_filler, inputs: {trajectory: collect.trajectory}, max_gap_s: 0.5}\n"
+      << "  smooth: {plugin: smoother, inputs: {trajectory: fill.trajectory}, oversample: 1, "
+         "noise_mm: 0.1}\n"
+      << "  segment: {plugin: segmenter, inputs: {trajectory: smooth.trajectory}, robot: robot, "
+         "mode: free_hand, tolerance_mm: 10}\n"
+      << "  writer: {plugin: motoman_inform, inputs: {plan: segment.plan}}\n"
+      << "  out: {plugin: program_files, inputs: {program: writer.program, trajectory: "
+         "smooth.trajectory}, dir: "
+      << (work_dir() / "prog-poses").string() << "}\n";
+  timed(state, "replay poses",
+        [&] { run_or_fail(state, mimic_cli() + " run --quiet " + yaml.string()); });
 }
 
 }  // namespace
@@ -228,12 +243,16 @@ int main(int argc, char** argv) {
   const double images = median(g_ms["record images"]);
   std::printf("\nmedian per frame set (2 cameras 1024x768 Bayer):\n");
   std::printf("  detection (baseline)      %.4f ms\n", det);
-  std::printf("  record blobs + pose       %.4f ms   %.3f x detection\n", blobs, det > 0 ? blobs / det : 0);
-  std::printf("  record images+blobs+pose  %.4f ms   %.3f x detection\n", images, det > 0 ? images / det : 0);
+  std::printf("  record blobs + pose       %.4f ms   %.3f x detection\n", blobs,
+              det > 0 ? blobs / det : 0);
+  std::printf("  record images+blobs+pose  %.4f ms   %.3f x detection\n", images,
+              det > 0 ? images / det : 0);
   const double rb = median(g_ms["replay blobs"]), rp = median(g_ms["replay poses"]);
   if (rb > 0 && rp > 0)
-    std::printf("60 s take -> MOTOMAN program: from blobs %.0f ms wall, from poses (baseline) %.0f ms, ratio %.2f\n",
-                rb, rp, rb / rp);
+    std::printf(
+        "60 s take -> MOTOMAN program: from blobs %.0f ms wall, from poses (baseline) %.0f ms, "
+        "ratio %.2f\n",
+        rb, rp, rb / rp);
   std::error_code ec;
   fs::remove_all(work_dir(), ec);
   return 0;

@@ -50,9 +50,9 @@ int cmd_takes(const std::vector<std::string>& args) {
     }
   }
   std::sort(files.begin(), files.end());
-  std::cout << std::left << std::setw(36) << "take" << std::setw(21) << "start (UTC)"
-            << std::right << std::setw(10) << "duration" << std::setw(8) << "frames"
-            << std::setw(9) << "tracked" << "  " << std::left << std::setw(20) << "ended"
+  std::cout << std::left << std::setw(36) << "take" << std::setw(21) << "start (UTC)" << std::right
+            << std::setw(10) << "duration" << std::setw(8) << "frames" << std::setw(9) << "tracked"
+            << "  " << std::left << std::setw(20) << "ended"
             << "note\n";
   int bad = 0;
   for (const auto& f : files) {

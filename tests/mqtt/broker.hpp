@@ -52,14 +52,15 @@ class Broker {
          bool anonymous = true)
       : dir_(dir), port_(port ? port : free_port()) {
     conf_ = dir_ / ("mosquitto-" + std::to_string(port_) + ".conf");
-    take_test::write_text(conf_, "listener " + std::to_string(port_) + " 127.0.0.1\nallow_anonymous " +
+    take_test::write_text(conf_, "listener " + std::to_string(port_) +
+                                     " 127.0.0.1\nallow_anonymous " +
                                      (anonymous ? "true" : "false") + "\n" + extra_config);
   }
   // False when the broker did not start listening within 10 s (the test then fails).
   bool start() {
-    proc_ = std::make_unique<Child>(std::vector<std::string>{tool("mosquitto"), "-c", conf_.string()},
-                                    dir_ / ("mosquitto-" + std::to_string(port_) + "-" +
-                                            std::to_string(starts_++) + ".log"));
+    proc_ = std::make_unique<Child>(
+        std::vector<std::string>{tool("mosquitto"), "-c", conf_.string()},
+        dir_ / ("mosquitto-" + std::to_string(port_) + "-" + std::to_string(starts_++) + ".log"));
     for (int i = 0; i < 1000; ++i) {
       if (port_open(port_)) return true;
       if (proc_->wait(0.01) >= 0) return false;
@@ -74,9 +75,7 @@ class Broker {
   }
   ~Broker() { stop(); }
   int port() const { return port_; }
-  std::string log() const {
-    return proc_ ? mimic_test::read_file(proc_->log) : std::string();
-  }
+  std::string log() const { return proc_ ? mimic_test::read_file(proc_->log) : std::string(); }
 
  private:
   fs::path dir_, conf_;
@@ -91,8 +90,8 @@ class Subscriber {
  public:
   Subscriber(const fs::path& log, int port, const std::string& topic = "mimic/#")
       // stdbuf: mosquitto_sub's stdout is a file here, and its lines must arrive as they come.
-      : proc_({tool("stdbuf"), "-oL", tool("mosquitto_sub"), "-d", "-v", "-h", "127.0.0.1", "-p", std::to_string(port),
-               "-t", topic},
+      : proc_({tool("stdbuf"), "-oL", tool("mosquitto_sub"), "-d", "-v", "-h", "127.0.0.1", "-p",
+               std::to_string(port), "-t", topic},
               log) {}
   bool ready() { return proc_.wait_for_log("SUBACK", 10); }
   // The payloads received on `topic`, in order.

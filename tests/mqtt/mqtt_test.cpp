@@ -55,10 +55,12 @@ std::vector<mimic::MarkerPose> some_poses(int n) {
     p.frame = 100 + f;
     p.t_s = 4.0 + f / 25.0;
     p.position_mm = {1200.0 + std::sin(f) * 123.456789, -300.125 + f / 3.0, 250.0 / (f + 1)};
-    p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * f, Eigen::Vector3d(0.3, -1, 2).normalized()));
+    p.orientation =
+        Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * f, Eigen::Vector3d(0.3, -1, 2).normalized()));
     p.status = f % 7 == 3 ? mimic::PoseStatus::lost : mimic::PoseStatus::ok;
     p.leds_used = p.status == mimic::PoseStatus::ok ? 6 + f % 4 : 0;
-    p.rms_px = p.status == mimic::PoseStatus::ok ? 0.05 + f / 1000.0 : std::numeric_limits<double>::quiet_NaN();
+    p.rms_px = p.status == mimic::PoseStatus::ok ? 0.05 + f / 1000.0
+                                                 : std::numeric_limits<double>::quiet_NaN();
     if (p.status == mimic::PoseStatus::lost) p.lost_reason = "fewer than 4 \"LEDs\" seen";
     out.push_back(p);
   }
@@ -98,7 +100,8 @@ TEST(MqttPoses, EveryPoseArrivesAsJsonWithExactNumbers) {
             py_hex({p.t_s, p.position_mm.x(), p.position_mm.y(), p.position_mm.z(), q.w(), q.x(),
                     q.y(), q.z(), p.rms_px}) +
             " " + (p.status == mimic::PoseStatus::ok ? "ok" : "lost") + " " +
-            std::to_string(p.leds_used) + " " + (p.lost_reason.empty() ? "-" : p.lost_reason) + "\n";
+            std::to_string(p.leds_used) + " " + (p.lost_reason.empty() ? "-" : p.lost_reason) +
+            "\n";
   }
   want += "status stop 25 0\n";
   EXPECT_EQ(decode(dir, sub.log()), want);
@@ -175,9 +178,9 @@ TEST(MqttPoses, RefusedAndUnreachableBrokersAreClearErrors) {
   // The right credentials, from a file: accepted, and the password is in no pipeline text.
   write_text(dir / "cred", "operator\ns3cret\n");
   {
-    mimic::testing::StageHarness h("mqtt_poses",
-                                   mqtt_params(broker.port(), ", credentials_file: '" +
-                                                                  (dir / "cred").string() + "'"));
+    mimic::testing::StageHarness h(
+        "mqtt_poses",
+        mqtt_params(broker.port(), ", credentials_file: '" + (dir / "cred").string() + "'"));
     for (const auto& p : some_poses(3)) h.push("pose", mimic::Packet::make(p, p.frame, p.t_s));
     h.end();
     for (const auto& w : h.warnings()) ADD_FAILURE() << w;
@@ -194,7 +197,8 @@ TEST(MqttPoses, RefusedAndUnreachableBrokersAreClearErrors) {
   // Nothing listening.
   const int closed = free_port();
   try {
-    mimic::testing::StageHarness h("mqtt_poses", "{port: " + std::to_string(closed) + ", connect_timeout_s: 1}");
+    mimic::testing::StageHarness h("mqtt_poses",
+                                   "{port: " + std::to_string(closed) + ", connect_timeout_s: 1}");
     h.end();
     ADD_FAILURE() << "connected to a port where nothing listens";
   } catch (const std::exception& e) {
@@ -219,8 +223,9 @@ void record_and_stop(bool by_mqtt) {
             dir / "run.log");
   ASSERT_TRUE(sub.wait_for("mimic/poses", 20, 120)) << mimic_test::read_file(run.log);
   if (by_mqtt) {
-    const auto r = mimic_test::run_command(tool("mosquitto_pub") + " -h 127.0.0.1 -p " +
-                                           std::to_string(broker.port()) + " -t mimic/control -m stop");
+    const auto r =
+        mimic_test::run_command(tool("mosquitto_pub") + " -h 127.0.0.1 -p " +
+                                std::to_string(broker.port()) + " -t mimic/control -m stop");
     ASSERT_EQ(r.exit_code, 0) << r.output;
   } else {
     run.signal(SIGINT);

@@ -17,17 +17,25 @@ namespace rec = mimic::recorder;
 std::string replay_pipeline(const fs::path& take) {
   return "version: 1\n"
          "resources:\n"
-         "  rig: {kind: rig_calibration, calibration: " + src("pipelines/rigs/demonstrator.yaml") + "}\n"
-         "  marker: {kind: marker_model, file: " + src("pipelines/markers/dodecahedron20.yaml") + "}\n"
+         "  rig: {kind: rig_calibration, calibration: " +
+         src("pipelines/rigs/demonstrator.yaml") +
+         "}\n"
+         "  marker: {kind: marker_model, file: " +
+         src("pipelines/markers/dodecahedron20.yaml") +
+         "}\n"
          "stages:\n"
-         "  source: {plugin: recording, path: " + take.string() + "}\n"
+         "  source: {plugin: recording, path: " +
+         take.string() +
+         "}\n"
          "  match: {plugin: epipolar_matcher, inputs: {blobs: source.blobs}}\n"
          "  pose: {plugin: marker_pose, inputs: {candidates: match.candidates}}\n"
-         "  out: {plugin: poses_csv, inputs: {pose: pose.pose}, path: " + (take.parent_path() / "poses.csv").string() + "}\n";
+         "  out: {plugin: poses_csv, inputs: {pose: pose.pose}, path: " +
+         (take.parent_path() / "poses.csv").string() + "}\n";
 }
 
 mimic_test::CommandResult replay(const fs::path& dir, const fs::path& take) {
-  return run_mimic("run --quiet " + write_text(dir / "replay.yaml", replay_pipeline(take)).string());
+  return run_mimic("run --quiet " +
+                   write_text(dir / "replay.yaml", replay_pipeline(take)).string());
 }
 
 void record(const fs::path& take, int frames) {
@@ -41,10 +49,11 @@ void record(const fs::path& take, int frames) {
 }
 
 void python_sql(const fs::path& file, const std::string& statements) {
-  const auto r = mimic_test::run_command(std::string(MIMIC_REFERENCE_PYTHON) +
-                                         " -c \"import sqlite3,sys; db=sqlite3.connect(sys.argv[1]); "
-                                         "db.executescript(sys.argv[2]); db.commit()\" " +
-                                         file.string() + " '" + statements + "'");
+  const auto r =
+      mimic_test::run_command(std::string(MIMIC_REFERENCE_PYTHON) +
+                              " -c \"import sqlite3,sys; db=sqlite3.connect(sys.argv[1]); "
+                              "db.executescript(sys.argv[2]); db.commit()\" " +
+                              file.string() + " '" + statements + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
 }
 
@@ -99,7 +108,8 @@ TEST(BadTake, LockedByALiveRunAndTheRunKeepsRecording) {
   live.commit();
   const auto r = replay(dir, f);
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.output.find(f.string() + ": locked: a live run is recording this take"), std::string::npos)
+  EXPECT_NE(r.output.find(f.string() + ": locked: a live run is recording this take"),
+            std::string::npos)
       << r.output;
   const auto list = run_mimic("takes " + dir.string());
   EXPECT_EQ(list.exit_code, 0);
@@ -120,7 +130,8 @@ TEST(BadTake, TwoRunsIntoOneFile) {
     rec::TakeWriter again(f, {}, {});
     ADD_FAILURE() << "a second writer opened a take";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("a take is never overwritten"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("a take is never overwritten"), std::string::npos)
+        << e.what();
   }
   rec::TakeReader reader(f);
   EXPECT_EQ(reader.summary().frames, 12) << "the first take is intact";

@@ -17,24 +17,31 @@ namespace {
 using namespace take_test;
 namespace rec = mimic::recorder;
 
-// A cheap rendering (no motion blur, no noise) so that frame sets reach the recorder densely and
-// the loss window measures the recorder, not the renderer.
+// The whole 60 s spray demonstration, rendered as the demonstration renders it: longer than any
+// kill delay, and frame sets reach the recorder every few milliseconds.
 std::string kill_pipeline(const fs::path& take) {
   return "version: 1\n"
          "resources:\n"
-         "  rig: {kind: rig_calibration, calibration: " + src("pipelines/rigs/demonstrator.yaml") + "}\n"
-         "  marker: {kind: marker_model, file: " + src("pipelines/markers/dodecahedron20.yaml") + "}\n"
+         "  rig: {kind: rig_calibration, calibration: " +
+         src("pipelines/rigs/demonstrator.yaml") +
+         "}\n"
+         "  marker: {kind: marker_model, file: " +
+         src("pipelines/markers/dodecahedron20.yaml") +
+         "}\n"
          "stages:\n"
-         "  source: {plugin: synthetic_rig, scenario: spray, policy: block, blur_samples: 1, noise: false}\n"
+         "  source: {plugin: synthetic_rig, scenario: spray, policy: block, blur_samples: 1, "
+         "noise: false}\n"
          "  detect: {plugin: led_blobs, inputs: {frames: source.frames}}\n"
          "  match: {plugin: epipolar_matcher, inputs: {blobs: detect.blobs}}\n"
          "  pose: {plugin: marker_pose, inputs: {candidates: match.candidates}}\n"
-         "  rec: {plugin: recorder, inputs: {blobs: detect.blobs, pose: pose.pose, io: source.io}, path: " +
+         "  rec: {plugin: recorder, inputs: {blobs: detect.blobs, pose: pose.pose, io: source.io}, "
+         "path: " +
          take.string() + "}\n";
 }
 
 // Replays a take's blobs through the recording source; returns the frame numbers it emitted.
-std::vector<int64_t> replayed_frames(const fs::path& take, std::vector<std::string>* warnings = nullptr) {
+std::vector<int64_t> replayed_frames(const fs::path& take,
+                                     std::vector<std::string>* warnings = nullptr) {
   mimic::testing::StageHarness h("recording", "{path: '" + take.string() + "', feed: blobs}");
   h.run_source();
   std::vector<int64_t> frames;
@@ -50,7 +57,8 @@ bool is_prefix_of(const std::vector<int64_t>& a, const std::vector<int64_t>& b) 
 void copy_take(const fs::path& from, const fs::path& to) {
   fs::copy_file(from, to, fs::copy_options::overwrite_existing);
   if (fs::exists(from.string() + "-wal"))
-    fs::copy_file(from.string() + "-wal", to.string() + "-wal", fs::copy_options::overwrite_existing);
+    fs::copy_file(from.string() + "-wal", to.string() + "-wal",
+                  fs::copy_options::overwrite_existing);
 }
 
 TEST(KilledRun, LosesAtMost100msAndEveryTakeReplays) {
@@ -61,10 +69,10 @@ TEST(KilledRun, LosesAtMost100msAndEveryTakeReplays) {
   for (int i = 0; i < 20; ++i) {
     const fs::path take = dir / ("kill-" + std::to_string(i) + ".sqlite");
     const auto yaml = write_text(dir / "kill.yaml", kill_pipeline(take));
-    Child run({MIMIC_CLI, "run", "--quiet", yaml.string()}, dir / ("kill-" + std::to_string(i) + ".log"));
+    Child run({MIMIC_CLI, "run", "--quiet", yaml.string()},
+              dir / ("kill-" + std::to_string(i) + ".log"));
     ASSERT_GT(run.pid, 0);
-    ASSERT_TRUE(run.wait_for_log("recording the take into", 120))
-        << mimic_test::read_file(run.log);
+    ASSERT_TRUE(run.wait_for_log("recording the take into", 120)) << mimic_test::read_file(run.log);
     std::this_thread::sleep_for(std::chrono::duration<double>(delay_s(rng)));
     const double kill_unix_s = unix_now_s();
     run.signal(SIGKILL);
@@ -127,7 +135,8 @@ TEST(CutFile, FinishedTakeCutAnywhereReplaysAPrefixOrSaysWhy) {
       mimic::BlobSet s{f, f * 0.04, {}};
       for (int c = 0; c < 3; ++c) {
         mimic::CameraBlobs cb;
-        for (int b = 0; b < 20; ++b) cb.blobs.push_back({f + 0.5 * b, c + 0.25 * b, b, 200, 1.5 * b, 10.0 * b, b % 5});
+        for (int b = 0; b < 20; ++b)
+          cb.blobs.push_back({f + 0.5 * b, c + 0.25 * b, b, 200, 1.5 * b, 10.0 * b, b % 5});
         s.cameras.push_back(cb);
       }
       h.push("blobs", mimic::Packet::make(s, f, s.t_s));
@@ -141,6 +150,7 @@ TEST(CutFile, FinishedTakeCutAnywhereReplaysAPrefixOrSaysWhy) {
   std::mt19937 rng(7);
   std::uniform_int_distribution<uintmax_t> where(1, bytes - 1);
   int prefixes = 0;
+  std::string lengths, refusal;
   for (int i = 0; i < 20; ++i) {
     const fs::path cut = dir / ("cut-" + std::to_string(i) + ".sqlite");
     fs::copy_file(take, cut);
@@ -153,12 +163,18 @@ TEST(CutFile, FinishedTakeCutAnywhereReplaysAPrefixOrSaysWhy) {
         EXPECT_FALSE(warnings.empty()) << "cut " << i << ": a short replay must say so";
       }
       ++prefixes;
+      lengths += ' ';
+      lengths += std::to_string(got.size());
     } catch (const std::exception& e) {
       EXPECT_NE(std::string(e.what()).find(cut.string()), std::string::npos) << e.what();
+      if (refusal.empty()) refusal = e.what();
     }
   }
-  std::printf("finished take cut at 20 random bytes: %d replayed a prefix, %d refused clearly\n",
-              prefixes, 20 - prefixes);
+  if (!refusal.empty()) std::printf("a refusal: %s\n", refusal.c_str());
+  std::printf(
+      "finished take (%ju bytes) cut at 20 random bytes: %d replayed a prefix (frame sets:%s of "
+      "400), %d refused clearly\n",
+      static_cast<uintmax_t>(bytes), prefixes, lengths.c_str(), 20 - prefixes);
 }
 
 }  // namespace

@@ -15,20 +15,31 @@ namespace rec = mimic::recorder;
 
 std::string resources() {
   return "resources:\n"
-         "  rig: {kind: rig_calibration, calibration: " + src("pipelines/rigs/demonstrator-estimated.yaml") + "}\n"
-         "  true_rig: {kind: rig_calibration, calibration: " + src("pipelines/rigs/cell-true.yaml") + "}\n"
-         "  marker: {kind: marker_model, file: " + src("pipelines/markers/dodecahedron20.yaml") + "}\n"
+         "  rig: {kind: rig_calibration, calibration: " +
+         src("pipelines/rigs/demonstrator-estimated.yaml") +
+         "}\n"
+         "  true_rig: {kind: rig_calibration, calibration: " +
+         src("pipelines/rigs/cell-true.yaml") +
+         "}\n"
+         "  marker: {kind: marker_model, file: " +
+         src("pipelines/markers/dodecahedron20.yaml") +
+         "}\n"
          "  robot: {kind: robot}\n";
 }
 
 // The chain of pipelines/program-from-recording.yaml after the pose stage, on `poses`.
 std::string program_chain(const std::string& poses, const std::string& io, const fs::path& out) {
-  return "  collect: {plugin: trajectory_accumulator, inputs: {poses: " + poses + ", io: " + io + "}}\n"
+  return "  collect: {plugin: trajectory_accumulator, inputs: {poses: " + poses + ", io: " + io +
+         "}}\n"
          "  fill: {plugin: gap_filler, inputs: {trajectory: collect.trajectory}, max_gap_s: 0.5}\n"
-         "  smooth: {plugin: smoother, inputs: {trajectory: fill.trajectory}, oversample: 1, noise_mm: 0.1}\n"
-         "  segment: {plugin: segmenter, inputs: {trajectory: smooth.trajectory}, robot: robot, mode: free_hand, tolerance_mm: 10}\n"
+         "  smooth: {plugin: smoother, inputs: {trajectory: fill.trajectory}, oversample: 1, "
+         "noise_mm: 0.1}\n"
+         "  segment: {plugin: segmenter, inputs: {trajectory: smooth.trajectory}, robot: robot, "
+         "mode: free_hand, tolerance_mm: 10}\n"
          "  writer: {plugin: motoman_inform, inputs: {plan: segment.plan}}\n"
-         "  out: {plugin: program_files, inputs: {program: writer.program, trajectory: smooth.trajectory}, dir: " + out.string() + "}\n";
+         "  out: {plugin: program_files, inputs: {program: writer.program, trajectory: "
+         "smooth.trajectory}, dir: " +
+         out.string() + "}\n";
 }
 
 std::vector<mimic::MarkerPose> poses_of(const fs::path& take) {
@@ -55,11 +66,13 @@ class Replay : public ::testing::Test {
     const std::string live =
         "version: 1\n" + resources() +
         "stages:\n"
-        "  source: {plugin: synthetic_rig, scenario: spray, policy: block, rig: true_rig, frame_count: 50, seed: 23, led_spread: 0.12}\n"
+        "  source: {plugin: synthetic_rig, scenario: spray, policy: block, rig: true_rig, "
+        "frame_count: 50, seed: 23, led_spread: 0.12}\n"
         "  detect: {plugin: led_blobs, inputs: {frames: source.frames}}\n"
         "  match: {plugin: epipolar_matcher, inputs: {blobs: detect.blobs}}\n"
         "  pose: {plugin: marker_pose, inputs: {candidates: match.candidates}}\n"
-        "  rec: {plugin: recorder, inputs: {frames: source.frames, blobs: detect.blobs, pose: pose.pose, io: source.io}, path: " +
+        "  rec: {plugin: recorder, inputs: {frames: source.frames, blobs: detect.blobs, pose: "
+        "pose.pose, io: source.io}, path: " +
         live_take_->string() + ", images: true, note: replay test}\n" +
         program_chain("pose.pose", "source.io", *dir_ / "live-program");
     const auto r = run_mimic("run --quiet " + write_text(*dir_ / "live.yaml", live).string());
@@ -76,9 +89,9 @@ class Replay : public ::testing::Test {
     const std::string stem = "replay-" + feed + name;
     const fs::path out = *dir_ / (stem + ".sqlite");
     const std::string text =
-        "version: 1\n" + resources() + "stages:\n  source: {plugin: recording, path: " +
-        live_take_->string() + ", feed: " + feed + "}\n" + chain +
-        "  rec: {plugin: recorder, inputs: {pose: " +
+        "version: 1\n" + resources() +
+        "stages:\n  source: {plugin: recording, path: " + live_take_->string() + ", feed: " + feed +
+        "}\n" + chain + "  rec: {plugin: recorder, inputs: {pose: " +
         (feed == "poses" ? std::string("source.poses") : std::string("pose.pose")) +
         ", io: source.io}, path: " + out.string() + "}\n";
     const auto r = run_mimic("run --quiet " + write_text(*dir_ / (stem + ".yaml"), text).string());
@@ -92,7 +105,8 @@ class Replay : public ::testing::Test {
     ASSERT_EQ(again.size(), live.size());
     size_t ok = 0;
     for (size_t i = 0; i < live.size(); ++i) {
-      EXPECT_TRUE(identical(live[i], again[i])) << "pose " << i << " (frame " << live[i].frame << ")";
+      EXPECT_TRUE(identical(live[i], again[i]))
+          << "pose " << i << " (frame " << live[i].frame << ")";
       ok += live[i].status == mimic::PoseStatus::ok;
     }
     EXPECT_GT(ok, 40u) << "the live run hardly tracked: the comparison would prove little";
@@ -104,16 +118,18 @@ fs::path* Replay::dir_ = nullptr;
 fs::path* Replay::live_take_ = nullptr;
 
 TEST_F(Replay, BlobsGiveBitIdenticalPoses) {
-  expect_same_poses(replay("blobs",
-                           "  match: {plugin: epipolar_matcher, inputs: {blobs: source.blobs}}\n"
-                           "  pose: {plugin: marker_pose, inputs: {candidates: match.candidates}}\n"));
+  expect_same_poses(
+      replay("blobs",
+             "  match: {plugin: epipolar_matcher, inputs: {blobs: source.blobs}}\n"
+             "  pose: {plugin: marker_pose, inputs: {candidates: match.candidates}}\n"));
 }
 
 TEST_F(Replay, ImagesGiveBitIdenticalPoses) {
-  expect_same_poses(replay("images",
-                           "  detect: {plugin: led_blobs, inputs: {frames: source.frames}}\n"
-                           "  match: {plugin: epipolar_matcher, inputs: {blobs: detect.blobs}}\n"
-                           "  pose: {plugin: marker_pose, inputs: {candidates: match.candidates}}\n"));
+  expect_same_poses(
+      replay("images",
+             "  detect: {plugin: led_blobs, inputs: {frames: source.frames}}\n"
+             "  match: {plugin: epipolar_matcher, inputs: {blobs: detect.blobs}}\n"
+             "  pose: {plugin: marker_pose, inputs: {candidates: match.candidates}}\n"));
 }
 
 TEST_F(Replay, PosesComeBackAsRecorded) { expect_same_poses(replay("poses", "")); }
@@ -136,9 +152,9 @@ TEST_F(Replay, IoEventsComeBackInOrder) {
 
 TEST_F(Replay, ContractCommandWritesTheLiveProgram) {
   const fs::path out = *dir_ / "program";
-  const auto r = run_mimic("run " + src("pipelines/program-from-recording.yaml") + " --quiet --set source.path=" +
-                       live_take_->string() + " --set writer.plugin=motoman_inform --set out.dir=" +
-                       out.string());
+  const auto r = run_mimic("run " + src("pipelines/program-from-recording.yaml") +
+                           " --quiet --set source.path=" + live_take_->string() +
+                           " --set writer.plugin=motoman_inform --set out.dir=" + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto want = files_in(*dir_ / "live-program");
   const auto got = files_in(out);

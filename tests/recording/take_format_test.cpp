@@ -75,12 +75,12 @@ TEST(RecorderFile, IndependentReaderGetsExactBits) {
       cb.ok = c != 2 || f % 5;
       cb.status = cb.ok ? "" : "frame lost";
       for (int b = 0; b < (f * 7 + c) % 9; ++b)
-        cb.blobs.push_back({px(rng), px(rng), static_cast<int>(rng() % 400), static_cast<int>(rng() % 256),
-                            px(rng) * 13.7, std::fmod(px(rng) + 720, 360.0),
-                            static_cast<int>(rng() % 6) - 1});
+        cb.blobs.push_back({px(rng), px(rng), static_cast<int>(rng() % 400),
+                            static_cast<int>(rng() % 256), px(rng) * 13.7,
+                            std::fmod(px(rng) + 720, 360.0), static_cast<int>(rng() % 6) - 1});
       if (f == 3 && c == 0) {
-        cb.blobs.push_back({std::numeric_limits<double>::quiet_NaN(), -0.0,
-                            1, 2, std::numeric_limits<double>::denorm_min(), 0.0, -1});
+        cb.blobs.push_back({std::numeric_limits<double>::quiet_NaN(), -0.0, 1, 2,
+                            std::numeric_limits<double>::denorm_min(), 0.0, -1});
       }
       s.cameras.push_back(cb);
     }
@@ -92,19 +92,22 @@ TEST(RecorderFile, IndependentReaderGetsExactBits) {
     p.frame = f;
     p.t_s = f * 0.04;
     p.position_mm = {px(rng), -px(rng), px(rng) / 3};
-    p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(px(rng), Eigen::Vector3d(1, 2, 3).normalized()));
+    p.orientation =
+        Eigen::Quaterniond(Eigen::AngleAxisd(px(rng), Eigen::Vector3d(1, 2, 3).normalized()));
     p.status = f % 4 ? mimic::PoseStatus::ok : mimic::PoseStatus::lost;
     p.leds_used = f % 4 ? 5 + f % 3 : 0;
     p.rms_px = f % 4 ? px(rng) / 1000 : std::numeric_limits<double>::quiet_NaN();
     poses.push_back(p);
   }
   {
-    mimic::testing::StageHarness h("recorder", "{path: '" + take.string() + "', note: 'left door'}");
+    mimic::testing::StageHarness h("recorder",
+                                   "{path: '" + take.string() + "', note: 'left door'}");
     for (int f = 0; f < 30; ++f) {
       h.push("blobs", mimic::Packet::make(sets[f], f, sets[f].t_s));
       h.push("pose", mimic::Packet::make(poses[f], f, poses[f].t_s));
       if (f % 10 == 0)
-        h.push("io", mimic::Packet::make(mimic::IoEvent{f * 0.04 + 0.01, "spray", f % 20 ? 0.0 : 1.0}));
+        h.push("io",
+               mimic::Packet::make(mimic::IoEvent{f * 0.04 + 0.01, "spray", f % 20 ? 0.0 : 1.0}));
     }
     h.end();
   }
@@ -123,11 +126,10 @@ TEST(RecorderFile, IndependentReaderGetsExactBits) {
              << " " << b.colour << "\n";
   for (const auto& p : poses)
     want << "pose " << p.frame << " " << hex(p.t_s) << " " << hex(p.position_mm.x()) << " "
-         << hex(p.position_mm.y()) << " " << hex(p.position_mm.z()) << " "
-         << hex(p.orientation.w()) << " " << hex(p.orientation.x()) << " "
-         << hex(p.orientation.y()) << " " << hex(p.orientation.z()) << " "
-         << (p.status == mimic::PoseStatus::ok ? "ok" : "lost") << " " << p.leds_used << " "
-         << hex(p.rms_px) << "\n";
+         << hex(p.position_mm.y()) << " " << hex(p.position_mm.z()) << " " << hex(p.orientation.w())
+         << " " << hex(p.orientation.x()) << " " << hex(p.orientation.y()) << " "
+         << hex(p.orientation.z()) << " " << (p.status == mimic::PoseStatus::ok ? "ok" : "lost")
+         << " " << p.leds_used << " " << hex(p.rms_px) << "\n";
   for (int f = 0; f < 30; f += 10)
     want << "io " << hex(f * 0.04 + 0.01) << " spray " << hex(f % 20 ? 0.0 : 1.0) << "\n";
   EXPECT_EQ(r.output, want.str());

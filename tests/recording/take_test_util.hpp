@@ -2,12 +2,11 @@
 // the foreground or as a child that a test can kill, and poses compared bit for bit.
 #pragma once
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <fcntl.h>
 
 #include <chrono>
 #include <cmath>
@@ -106,11 +105,23 @@ inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a)
 
 // Every number of two poses, bit for bit.
 inline bool identical(const mimic::MarkerPose& a, const mimic::MarkerPose& b) {
-  const double x[] = {a.t_s, a.position_mm.x(), a.position_mm.y(), a.position_mm.z(),
-                      a.orientation.w(), a.orientation.x(), a.orientation.y(), a.orientation.z(),
+  const double x[] = {a.t_s,
+                      a.position_mm.x(),
+                      a.position_mm.y(),
+                      a.position_mm.z(),
+                      a.orientation.w(),
+                      a.orientation.x(),
+                      a.orientation.y(),
+                      a.orientation.z(),
                       a.rms_px};
-  const double y[] = {b.t_s, b.position_mm.x(), b.position_mm.y(), b.position_mm.z(),
-                      b.orientation.w(), b.orientation.x(), b.orientation.y(), b.orientation.z(),
+  const double y[] = {b.t_s,
+                      b.position_mm.x(),
+                      b.position_mm.y(),
+                      b.position_mm.z(),
+                      b.orientation.w(),
+                      b.orientation.x(),
+                      b.orientation.y(),
+                      b.orientation.z(),
                       b.rms_px};
   for (size_t i = 0; i < std::size(x); ++i)
     if (!same_bits(x[i], y[i]) && !(std::isnan(x[i]) && std::isnan(y[i]))) return false;

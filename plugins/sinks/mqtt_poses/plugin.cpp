@@ -53,9 +53,10 @@ class MqttPoses : public mimic::Stage {
  public:
   using Options = MqttPosesOptions;
   static void declare(mimic::StageSpec& s) {
-    s.name("mqtt_poses").doc(
-        "publishes every pose as JSON over MQTT, the take's start/stop on a status topic; a "
-        "stop on the control topic ends the take");
+    s.name("mqtt_poses")
+        .doc(
+            "publishes every pose as JSON over MQTT, the take's start/stop on a status topic; a "
+            "stop on the control topic ends the take");
     s.input<mimic::MarkerPose>("pose");
     s.bind("host", &Options::host).doc("the broker's host name or address");
     s.bind("port", &Options::port).range(1, 65535).doc("the broker's TCP port");
@@ -67,8 +68,9 @@ class MqttPoses : public mimic::Stage {
     s.bind("qos", &Options::qos).range(0, 2).doc("MQTT quality of service of the poses");
     s.bind("client_id", &Options::client_id).doc("MQTT client id (empty: the broker assigns one)");
     s.bind_path("credentials_file", &Options::credentials_file)
-        .doc("file with the user name (line 1) and password (line 2); unset: the environment "
-             "MIMIC_MQTT_USERNAME / MIMIC_MQTT_PASSWORD, or none");
+        .doc(
+            "file with the user name (line 1) and password (line 2); unset: the environment "
+            "MIMIC_MQTT_USERNAME / MIMIC_MQTT_PASSWORD, or none");
     s.bind("connect_timeout_s", &Options::connect_timeout_s)
         .unit("s")
         .range(0.1, 60)
@@ -79,7 +81,9 @@ class MqttPoses : public mimic::Stage {
   }
 
   MqttPoses(const mimic::StageContext& ctx, const Options& o)
-      : name_(ctx.name), topic_(o.topic), status_topic_(o.status_topic),
+      : name_(ctx.name),
+        topic_(o.topic),
+        status_topic_(o.status_topic),
         qos_(static_cast<int>(o.qos)) {
     mq::LinkOptions lo;
     lo.host = o.host;
@@ -118,13 +122,13 @@ class MqttPoses : public mimic::Stage {
   }
 
   void finish(mimic::Emitter& out) override {
-    const std::string counts = ",\"published\":" + std::to_string(published_) +
-                               ",\"dropped\":" + std::to_string(dropped_);
+    const std::string counts =
+        ",\"published\":" + std::to_string(published_) + ",\"dropped\":" + std::to_string(dropped_);
     if (!status_topic_.empty()) {
-      link_->publish(status_topic_,
-                     status_json(stop_heard_ ? "stop requested" : "stop", name_, unix_now_s(),
-                                 counts),
-                     1, true);
+      link_->publish(
+          status_topic_,
+          status_json(stop_heard_ ? "stop requested" : "stop", name_, unix_now_s(), counts), 1,
+          true);
       link_->flush(2.0);
     }
     const auto f = link_->stats();

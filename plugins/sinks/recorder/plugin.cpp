@@ -22,7 +22,6 @@ namespace {
 
 namespace rec = mimic::recorder;
 
-
 struct RecorderOptions {
   std::optional<std::string> path;
   std::string dir = "takes";
@@ -79,9 +78,10 @@ class Recorder : public mimic::Stage {
  public:
   using Options = RecorderOptions;
   static void declare(mimic::StageSpec& s) {
-    s.name("recorder").doc(
-        "records the take into one SQLite file (WAL): metadata, blobs, images, poses, I/O; "
-        "commits on its own clock");
+    s.name("recorder")
+        .doc(
+            "records the take into one SQLite file (WAL): metadata, blobs, images, poses, I/O; "
+            "commits on its own clock");
     s.optional_input<mimic::FrameSet>("frames", "frame sets (pixels kept when images: true)");
     s.optional_input<mimic::BlobSet>("blobs", "the detector's blobs of every frame set");
     s.optional_input<mimic::MarkerPose>("pose", "marker poses");
@@ -100,8 +100,8 @@ class Recorder : public mimic::Stage {
   }
 
   Recorder(const mimic::StageContext& ctx, const Options& o) : ctx_(ctx) {
-    const std::filesystem::path path =
-        o.path ? std::filesystem::path(*o.path) : std::filesystem::path(o.dir) / default_take_name();
+    const std::filesystem::path path = o.path ? std::filesystem::path(*o.path)
+                                              : std::filesystem::path(o.dir) / default_take_name();
     if (!o.path) std::filesystem::create_directories(o.dir);
     rec::TakeMeta meta;
     meta.take_id = path.stem().string();
@@ -138,9 +138,9 @@ class Recorder : public mimic::Stage {
   void finish(mimic::Emitter&) override {
     const auto stats = writer_->stats();
     writer_->close(ctx_.stopping() ? "stop request" : "end of stream");
-    std::cerr << "recorder: " << writer_->path().string() << ": " << stats.frames
-              << " frame sets, " << stats.poses << " poses, " << stats.io_events
-              << " I/O events, " << stats.images << " images\n";
+    std::cerr << "recorder: " << writer_->path().string() << ": " << stats.frames << " frame sets, "
+              << stats.poses << " poses, " << stats.io_events << " I/O events, " << stats.images
+              << " images\n";
   }
 
  private:

@@ -30,8 +30,9 @@ class Recording : public mimic::Source {
     s.output<mimic::IoEvent>("io", "the recorded I/O events, in time order");
     s.bind_path("path", &Options::path).required().doc("the take file (.sqlite)");
     s.bind_choice("feed", &Options::feed, {"blobs", "images", "poses"})
-        .doc("what to replay: blobs (detection skipped), images (recorded with images: true), "
-             "or poses");
+        .doc(
+            "what to replay: blobs (detection skipped), images (recorded with images: true), "
+            "or poses");
   }
 
   Recording(const mimic::StageContext& ctx, const Options& o)
@@ -43,14 +44,16 @@ class Recording : public mimic::Source {
                        ": the recording run did not end cleanly (killed or cut); replaying up to "
                        "its last commit");
     if (feed_ == "images" && s.images == 0)
-      throw std::runtime_error(path_ + ": the take has no images (it was recorded without "
-                                       "images: true); replay it with feed: blobs");
+      throw std::runtime_error(path_ +
+                               ": the take has no images (it was recorded without "
+                               "images: true); replay it with feed: blobs");
     if (feed_ == "poses" && s.poses == 0)
       throw std::runtime_error(path_ + ": the take has no poses; replay it with feed: blobs");
     if (feed_ != "poses") {
       frames_ = reader_.frame_numbers(feed_ == "images", notes_);
       if (frames_.empty())
-        throw std::runtime_error(path_ + ": the take has no " + feed_ + " to replay");
+        throw std::runtime_error(path_ + ": the take has no " + feed_ + " to replay" +
+                                 (notes_.empty() ? std::string() : " (" + notes_.back() + ")"));
     } else {
       poses_ = reader_.poses(notes_);
     }

@@ -1,17 +1,17 @@
 // Link: libmosquitto's threaded client. Publishing only queues the message for the network
 // thread, so the tracking never waits for the broker; the connection state decides whether a
 // message is sent or dropped and counted.
+#include "mimic/mqtt_poses/mqtt_link.hpp"
+
 #include <mosquitto.h>
 
-#include <chrono>
 #include <cerrno>
+#include <chrono>
 #include <condition_variable>
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
-
-#include "mimic/mqtt_poses/mqtt_link.hpp"
 
 namespace mimic::mqtt {
 
@@ -65,8 +65,8 @@ struct Link::Impl {
   static void on_message(mosquitto*, void* obj, const mosquitto_message* msg) {
     auto* self = static_cast<Impl*>(obj);
     if (!self->on_control || !msg->topic || self->options.control_topic != msg->topic) return;
-    self->on_control(std::string(static_cast<const char*>(msg->payload),
-                                 static_cast<size_t>(msg->payloadlen)));
+    self->on_control(
+        std::string(static_cast<const char*>(msg->payload), static_cast<size_t>(msg->payloadlen)));
   }
 
   void teardown() {
@@ -109,17 +109,16 @@ Link::Link(const LinkOptions& options, std::function<void(const std::string&)> o
   // libmosquitto counts reconnect delays in whole seconds; 1 s is its shortest.
   mosquitto_reconnect_delay_set(m.client, delay(options.reconnect_min_s),
                                 delay(options.reconnect_max_s), true);
-  int rc = mosquitto_connect_async(m.client, options.host.c_str(), options.port,
-                                   options.keepalive_s);
+  int rc =
+      mosquitto_connect_async(m.client, options.host.c_str(), options.port, options.keepalive_s);
   if (rc != MOSQ_ERR_SUCCESS)
     m.fail(std::string("cannot connect: ") +
            (rc == MOSQ_ERR_ERRNO ? std::strerror(errno) : mosquitto_strerror(rc)));
   if (mosquitto_loop_start(m.client) != MOSQ_ERR_SUCCESS) m.fail("cannot start the network thread");
   m.loop_started = true;
   std::unique_lock lock(m.mu);
-  const bool answered =
-      m.cv.wait_for(lock, std::chrono::duration<double>(options.connect_timeout_s),
-                    [&] { return m.answered; });
+  const bool answered = m.cv.wait_for(
+      lock, std::chrono::duration<double>(options.connect_timeout_s), [&] { return m.answered; });
   lock.unlock();
   if (!answered)
     m.fail("no answer within " + std::to_string(options.connect_timeout_s) +

@@ -51,8 +51,7 @@ std::string pose_json(const MarkerPose& p) {
     number(out, p.position_mm[i]);
   }
   out += "],\"quaternion\":[";
-  const double q[4] = {p.orientation.w(), p.orientation.x(), p.orientation.y(),
-                       p.orientation.z()};
+  const double q[4] = {p.orientation.w(), p.orientation.x(), p.orientation.y(), p.orientation.z()};
   for (int i = 0; i < 4; ++i) {
     if (i) out += ',';
     number(out, q[i]);

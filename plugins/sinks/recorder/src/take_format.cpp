@@ -3,10 +3,9 @@
 
 #include <bit>
 #include <cstring>
-#include <stdexcept>
-
 #include <fstream>
 #include <mimic/pipeline.hpp>
+#include <stdexcept>
 
 #include "mimic/recorder/take.hpp"
 
@@ -43,7 +42,8 @@ std::vector<TakeFile> pipeline_files(const Pipeline& pipeline) {
       in.read(content.data(), static_cast<std::streamsize>(content.size()));
       content.resize(static_cast<size_t>(in.gcount()));
       if (content.size() > kMaxRecordedFileBytes)
-        throw std::runtime_error(path + ": larger than " + std::to_string(kMaxRecordedFileBytes >> 20) +
+        throw std::runtime_error(path + ": larger than " +
+                                 std::to_string(kMaxRecordedFileBytes >> 20) +
                                  " MiB, too large to record into the take");
       TakeFile f{r.kind, path, sha256_hex(content), std::move(content)};
       files.push_back(std::move(f));
@@ -65,8 +65,9 @@ std::string pack_blobs(const std::vector<Blob>& blobs) {
   std::string out(blobs.size() * kBlobRecordBytes, '\0');
   for (size_t i = 0; i < blobs.size(); ++i) {
     const Blob& b = blobs[i];
-    const BlobRecord r{b.u_px,    b.v_px, b.intensity, b.hue_deg, static_cast<int32_t>(b.area_px),
-                       b.peak,    b.colour, 0};
+    const BlobRecord r{
+        b.u_px,   b.v_px, b.intensity, b.hue_deg, static_cast<int32_t>(b.area_px), b.peak,
+        b.colour, 0};
     std::memcpy(out.data() + i * kBlobRecordBytes, &r, kBlobRecordBytes);
   }
   return out;
@@ -75,8 +76,8 @@ std::string pack_blobs(const std::vector<Blob>& blobs) {
 std::vector<Blob> unpack_blobs(const void* data, size_t bytes, const std::string& where) {
   if (bytes % kBlobRecordBytes != 0)
     throw std::runtime_error(where + ": blob data of " + std::to_string(bytes) +
-                             " bytes is not a whole number of " +
-                             std::to_string(kBlobRecordBytes) + "-byte records");
+                             " bytes is not a whole number of " + std::to_string(kBlobRecordBytes) +
+                             "-byte records");
   std::vector<Blob> out(bytes / kBlobRecordBytes);
   const auto* p = static_cast<const unsigned char*>(data);
   for (size_t i = 0; i < out.size(); ++i) {

@@ -27,8 +27,8 @@ bool has_sqlite_header(const std::filesystem::path& path) {
 }
 
 PixelFormat parse_format(const std::string& s, const std::string& where) {
-  for (PixelFormat f : {PixelFormat::mono8, PixelFormat::rgb8, PixelFormat::bgr8,
-                        PixelFormat::bayer_rggb8})
+  for (PixelFormat f :
+       {PixelFormat::mono8, PixelFormat::rgb8, PixelFormat::bgr8, PixelFormat::bayer_rggb8})
     if (s == to_string(f)) return f;
   throw std::runtime_error(where + ": unknown pixel format '" + s + "'");
 }
@@ -40,6 +40,20 @@ struct TakeReader::Impl {
   std::unique_ptr<sql::Db> db;
   TakeMeta meta;
   sql::Stmt blobs, images;
+  std::string cut;  // set when the file is shorter than its header says
+
+  // A file cut short is refused by SQLite as a whole (its header counts more pages than there
+  // are); with writable_schema on, SQLite reads the pages that are there instead, and a read
+  // that reaches a missing page fails, which the reading functions report as damage. The take is
+  // then opened read-only: nothing is ever written into a damaged file.
+  void open_cut_file_if_needed() {
+    const int rc = sqlite3_exec(db->get(), "SELECT count(*) FROM sqlite_master", nullptr,
+                                nullptr, nullptr);
+    if ((rc & 0xff) != SQLITE_CORRUPT) return;
+    db = std::make_unique<sql::Db>(path.string(), SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX);
+    db->exec("PRAGMA writable_schema=ON");
+    cut = path.string() + ": shorter than its header says (cut or damaged); reading what is there";
+  }
 
   int64_t pragma(const char* name) {
     sql::Stmt s(*db, std::string("PRAGMA ") + name);
@@ -93,9 +107,11 @@ TakeReader::TakeReader(const std::filesystem::path& path) : impl_(std::make_uniq
   // which SQLite folds back in on open (that is recovery, not a change of what was committed).
   m.db = std::make_unique<sql::Db>(path.string(), SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX);
   sqlite3_busy_timeout(m.db->get(), 0);
+  m.open_cut_file_if_needed();
   const int64_t app = m.pragma("application_id");
   if (app != kApplicationId)
-    throw std::runtime_error(path.string() + ": a SQLite file, but not a mimic take (application_id " +
+    throw std::runtime_error(path.string() +
+                             ": a SQLite file, but not a mimic take (application_id " +
                              std::to_string(app) + ")");
   const int64_t version = m.pragma("user_version");
   if (version != kSchemaVersion)
@@ -121,9 +137,9 @@ std::vector<int64_t> TakeReader::frame_numbers(bool images, std::vector<std::str
   std::vector<int64_t> out;
   while (s.step()) out.push_back(s.col_int(0));
   if (s.failed())
-    damage.push_back(damage_text(*m.db, "after frame " +
-                                            (out.empty() ? std::string("(none)")
-                                                         : std::to_string(out.back()))));
+    damage.push_back(damage_text(
+        *m.db,
+        "after frame " + (out.empty() ? std::string("(none)") : std::to_string(out.back()))));
   return out;
 }
 
@@ -210,8 +226,9 @@ std::vector<MarkerPose> TakeReader::poses(std::vector<std::string>& damage) {
     p.rms_px = s.col_real(12);
     out.push_back(std::move(p));
   }
-  if (s.failed()) damage.push_back(damage_text(*m.db, "in the poses after " +
-                                                          std::to_string(out.size()) + " poses"));
+  if (s.failed())
+    damage.push_back(
+        damage_text(*m.db, "in the poses after " + std::to_string(out.size()) + " poses"));
   return out;
 }
 
@@ -220,8 +237,9 @@ std::vector<IoEvent> TakeReader::io_events(std::vector<std::string>& damage) {
   sql::Stmt s(*m.db, "SELECT t_s, signal, value FROM io ORDER BY id");
   std::vector<IoEvent> out;
   while (s.step()) out.push_back({s.col_real(0), s.col_text(1), s.col_real(2)});
-  if (s.failed()) damage.push_back(damage_text(*m.db, "in the I/O events after " +
-                                                          std::to_string(out.size()) + " events"));
+  if (s.failed())
+    damage.push_back(
+        damage_text(*m.db, "in the I/O events after " + std::to_string(out.size()) + " events"));
   return out;
 }
 
@@ -230,6 +248,7 @@ TakeSummary TakeReader::summary() {
   TakeSummary s;
   s.path = m.path;
   s.meta = m.meta;
+  if (!m.cut.empty()) s.damage.push_back(m.cut);
   auto one_row = [&](const std::string& sql, const std::string& what, auto&& read) {
     sql::Stmt q(*m.db, sql);
     if (q.step())
@@ -237,15 +256,22 @@ TakeSummary TakeReader::summary() {
     else if (q.failed())
       s.damage.push_back(damage_text(*m.db, "in " + what));
   };
-  one_row("SELECT count(*), min(t_s), max(t_s), max(recv_unix_s), min(recv_unix_s) FROM frames",
-          "the frames",
-          [&](sql::Stmt& q) {
-            s.frames = q.col_int(0);
-            s.first_t_s = s.frames ? q.col_real(1) : 0.0;
-            s.last_t_s = s.frames ? q.col_real(2) : 0.0;
-            s.last_recv_unix_s = s.frames ? q.col_real(3) : 0.0;
-            s.first_recv_unix_s = s.frames ? q.col_real(4) : 0.0;
-          });
+  // Row by row, in frame order, so that a cut file still counts the frame sets before the cut.
+  {
+    sql::Stmt q(*m.db, "SELECT t_s, recv_unix_s FROM frames ORDER BY frame");
+    while (q.step()) {
+      const double t = q.col_real(0), recv = q.col_real(1);
+      if (s.frames == 0) {
+        s.first_t_s = t;
+        s.first_recv_unix_s = recv;
+      }
+      s.last_t_s = t;
+      s.last_recv_unix_s = recv;
+      ++s.frames;
+    }
+    if (q.failed())
+      s.damage.push_back(damage_text(*m.db, "after " + std::to_string(s.frames) + " frame sets"));
+  }
   one_row("SELECT count(*), coalesce(sum(status='ok'),0) FROM poses", "the poses",
           [&](sql::Stmt& q) {
             s.poses = q.col_int(0);
@@ -253,7 +279,8 @@ TakeSummary TakeReader::summary() {
           });
   one_row("SELECT count(*) FROM io", "the I/O events",
           [&](sql::Stmt& q) { s.io_events = q.col_int(0); });
-  one_row("SELECT count(*) FROM images", "the images", [&](sql::Stmt& q) { s.images = q.col_int(0); });
+  one_row("SELECT count(*) FROM images", "the images",
+          [&](sql::Stmt& q) { s.images = q.col_int(0); });
   return s;
 }
 

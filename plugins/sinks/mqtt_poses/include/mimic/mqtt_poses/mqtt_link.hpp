@@ -39,7 +39,7 @@ struct LinkOptions {
   double reconnect_min_s = 0.1, reconnect_max_s = 2.0;
   int max_pending = 1000;  // QoS 1/2 messages not yet acknowledged before new ones are dropped
   std::optional<Credentials> credentials;
-  std::string control_topic;  // subscribed on every connection; empty: none
+  std::string control_topic;             // subscribed on every connection; empty: none
   std::string will_topic, will_payload;  // published by the broker if the link dies
 };
 
