@@ -17,8 +17,8 @@ namespace {
 using namespace take_test;
 namespace rec = mimic::recorder;
 
-// The whole 60 s spray demonstration, rendered as the demonstration renders it: longer than any
-// kill delay, and frame sets reach the recorder every few milliseconds.
+// The grid sweep (3050 frame sets), rendered as the demonstration renders it; frame sets reach
+// the recorder every few milliseconds.
 std::string kill_pipeline(const fs::path& take) {
   return "version: 1\n"
          "resources:\n"
@@ -55,6 +55,8 @@ bool is_prefix_of(const std::vector<int64_t>& a, const std::vector<int64_t>& b) 
 }
 
 void copy_take(const fs::path& from, const fs::path& to) {
+  fs::remove(to.string() + "-wal");
+  fs::remove(to.string() + "-shm");
   fs::copy_file(from, to, fs::copy_options::overwrite_existing);
   if (fs::exists(from.string() + "-wal"))
     fs::copy_file(from.string() + "-wal", to.string() + "-wal",
@@ -64,10 +66,16 @@ void copy_take(const fs::path& from, const fs::path& to) {
 TEST(KilledRun, LosesAtMost100msAndEveryTakeReplays) {
   const auto dir = fresh_dir("kill");
   std::mt19937 rng(20261215);
-  std::uniform_real_distribution<double> delay_s(0.4, 2.5);
-  std::vector<double> windows_ms;
+  std::uniform_real_distribution<double> delay_s(0.1, 1.5);
+  std::vector<double> lost, arrivals;
+  // A run that ends before its kill moment (the machine was fast) is no kill: it is run again
+  // with the next random delay, 40 runs at most.
+  int runs = 0;
   for (int i = 0; i < 20; ++i) {
+    ASSERT_LT(runs++, 40) << "the runs keep ending before their kill";
     const fs::path take = dir / ("kill-" + std::to_string(i) + ".sqlite");
+    fs::remove(take);
+    fs::remove(take.string() + "-wal");
     const auto yaml = write_text(dir / "kill.yaml", kill_pipeline(take));
     Child run({MIMIC_CLI, "run", "--quiet", yaml.string()},
               dir / ("kill-" + std::to_string(i) + ".log"));
@@ -76,31 +84,45 @@ TEST(KilledRun, LosesAtMost100msAndEveryTakeReplays) {
     std::this_thread::sleep_for(std::chrono::duration<double>(delay_s(rng)));
     const double kill_unix_s = unix_now_s();
     run.signal(SIGKILL);
-    ASSERT_EQ(run.wait(30), 128 + SIGKILL);
+    const int status = run.wait(30);
+    if (status == 0) {
+      --i;
+      continue;
+    }
+    ASSERT_EQ(status, 128 + SIGKILL);
     // The file as the killed run left it, kept for the WAL cuts below.
     copy_take(take, dir / ("left-" + std::to_string(i) + ".sqlite"));
 
     rec::TakeReader reader(take);
     const auto s = reader.summary();
     EXPECT_TRUE(s.damage.empty());
-    EXPECT_FALSE(s.meta.stop_unix_s.has_value()) << "a killed run cannot have written its stop";
+    if (s.meta.stop_unix_s) {  // killed after the take had ended: no kill of a live take
+      --i;
+      continue;
+    }
     ASSERT_GT(s.frames, 0) << "kill " << i << ": no frame set committed";
-    // Nothing reached the recorder after the kill, so what it lost lies between its last
-    // committed frame set and the kill.
-    const double window_ms = 1000.0 * (kill_unix_s - s.last_recv_unix_s);
+    // What the recorder lost reached it after its last commit and before the kill: the span is
+    // at most kill - last commit. (kill - last committed arrival also counts upstream stalls.)
+    ASSERT_TRUE(s.meta.last_commit_unix_s.has_value());
+    const double lost_ms = 1000.0 * (kill_unix_s - *s.meta.last_commit_unix_s);
+    const double arrival_ms = 1000.0 * (kill_unix_s - s.last_recv_unix_s);
     const double interval_ms =
         s.frames > 1 ? 1000.0 * (s.last_recv_unix_s - s.first_recv_unix_s) / (s.frames - 1) : 0;
-    windows_ms.push_back(window_ms);
-    EXPECT_LE(window_ms, 100.0) << "kill " << i << ": frame sets every " << interval_ms << " ms";
+    lost.push_back(lost_ms);
+    arrivals.push_back(arrival_ms);
+    EXPECT_LE(lost_ms, 100.0) << "kill " << i << ": frame sets every " << interval_ms << " ms";
     std::vector<std::string> warnings;
     const auto frames = replayed_frames(take, &warnings);
     EXPECT_EQ(static_cast<int64_t>(frames.size()), s.frames);
     for (size_t k = 0; k < frames.size(); ++k) EXPECT_EQ(frames[k], static_cast<int64_t>(k));
     EXPECT_FALSE(warnings.empty()) << "a replay of a killed take says it was not ended";
   }
-  std::sort(windows_ms.begin(), windows_ms.end());
-  std::printf("kill -9 x20: loss window median %.1f ms, max %.1f ms\n", windows_ms[10],
-              windows_ms.back());
+  std::sort(lost.begin(), lost.end());
+  std::sort(arrivals.begin(), arrivals.end());
+  std::printf(
+      "kill -9 x20: data lost at most (kill - last commit) median %.1f ms, max %.1f ms; kill - "
+      "last committed frame set median %.1f ms, max %.1f ms\n",
+      lost[10], lost.back(), arrivals[10], arrivals.back());
 
   // Every WAL cut anywhere replays a prefix of the take it was cut from.
   std::uniform_real_distribution<double> where(0.0, 1.0);

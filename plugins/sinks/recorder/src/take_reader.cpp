@@ -47,8 +47,8 @@ struct TakeReader::Impl {
   // that reaches a missing page fails, which the reading functions report as damage. The take is
   // then opened read-only: nothing is ever written into a damaged file.
   void open_cut_file_if_needed() {
-    const int rc = sqlite3_exec(db->get(), "SELECT count(*) FROM sqlite_master", nullptr,
-                                nullptr, nullptr);
+    const int rc =
+        sqlite3_exec(db->get(), "SELECT count(*) FROM sqlite_master", nullptr, nullptr, nullptr);
     if ((rc & 0xff) != SQLITE_CORRUPT) return;
     db = std::make_unique<sql::Db>(path.string(), SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX);
     db->exec("PRAGMA writable_schema=ON");
@@ -82,6 +82,8 @@ struct TakeReader::Impl {
     meta.command = kv["command"];
     meta.start_unix_s = kv.count("start_unix_s") ? std::stod(kv["start_unix_s"]) : 0.0;
     if (kv.count("stop_unix_s")) meta.stop_unix_s = std::stod(kv["stop_unix_s"]);
+    if (kv.count("last_commit_unix_s"))
+      meta.last_commit_unix_s = std::stod(kv["last_commit_unix_s"]);
     meta.stop_reason = kv["stop_reason"];
     sql::Stmt f(*db, "SELECT role, path, sha256, content FROM files ORDER BY rowid");
     while (f.step()) {

@@ -73,8 +73,10 @@ struct TakeWriter::Impl {
     std::unique_lock lock(mu);
     while (!closing) {
       cv.wait_for(lock, period, [&] { return closing; });
-      if (closing || !dirty) continue;
+      if (closing) continue;
       try {
+        // Stamped into every commit, data or not: what a killed run lost lies after this instant.
+        set_meta("last_commit_unix_s", format_real(unix_now_s()));
         commit_locked();
       } catch (...) {
         // The next add_* or close() reports the failure with the file; the thread only commits.

@@ -47,7 +47,9 @@ struct TakeMeta {
   std::string command;  // the command line (with its --set overrides)
   double start_unix_s = 0.0;
   std::optional<double> stop_unix_s;  // unset: the run did not end cleanly (killed, cut)
-  std::string stop_reason;            // "end of stream", "stop request", ...
+  // The periodic commits' own time stamp: a killed run lost at most what reached it after this.
+  std::optional<double> last_commit_unix_s;
+  std::string stop_reason;  // "end of stream", "stop request", ...
   std::vector<TakeFile> files;
 };
 
