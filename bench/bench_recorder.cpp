@@ -33,6 +33,9 @@ constexpr int kFrames = 16;
 
 std::string source_dir() {
   if (const char* s = std::getenv("MIMIC_SOURCE_DIR")) return s;
+#ifdef MIMIC_SOURCE_DIR
+  return MIMIC_SOURCE_DIR;
+#endif
   const std::string f = __FILE__;
   return f.substr(0, f.rfind("/bench/"));
 }
@@ -241,12 +244,14 @@ int main(int argc, char** argv) {
   const double det = median(g_ms["detect"]);
   const double blobs = median(g_ms["record blobs"]);
   const double images = median(g_ms["record images"]);
-  std::printf("\nmedian per frame set (2 cameras 1024x768 Bayer):\n");
-  std::printf("  detection (baseline)      %.4f ms\n", det);
-  std::printf("  record blobs + pose       %.4f ms   %.3f x detection\n", blobs,
-              det > 0 ? blobs / det : 0);
-  std::printf("  record images+blobs+pose  %.4f ms   %.3f x detection\n", images,
-              det > 0 ? images / det : 0);
+  if (det > 0) {
+    std::printf("\nmedian per frame set (2 cameras 1024x768 Bayer):\n");
+    std::printf("  detection (baseline)      %.4f ms\n", det);
+    if (blobs > 0)
+      std::printf("  record blobs + pose       %.4f ms   %.3f x detection\n", blobs, blobs / det);
+    if (images > 0)
+      std::printf("  record images+blobs+pose  %.4f ms   %.3f x detection\n", images, images / det);
+  }
   const double rb = median(g_ms["replay blobs"]), rp = median(g_ms["replay poses"]);
   if (rb > 0 && rp > 0)
     std::printf(

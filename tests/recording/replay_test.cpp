@@ -167,6 +167,17 @@ TEST_F(Replay, ContractCommandWritesTheLiveProgram) {
   EXPECT_NE(want.begin()->second.find("MOVL"), std::string::npos);
 }
 
+TEST_F(Replay, WarnsWhenTheRigIsNotTheRecordedOne) {
+  const auto r = run_mimic("run " + src("pipelines/program-from-recording.yaml") +
+                           " --quiet --set source.path=" + live_take_->string() +
+                           " --set rig.calibration=" + src("pipelines/rigs/demonstrator.yaml") +
+                           " --set out.dir=" + (*dir_ / "program-other-rig").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("which is none of the files the take was recorded with"),
+            std::string::npos)
+      << r.output;
+}
+
 TEST_F(Replay, TakeKeepsWhatRan) {
   rec::TakeReader r(*live_take_);
   const auto s = r.summary();
