@@ -202,6 +202,10 @@ TEST_F(Replay, TakeKeepsWhatRan) {
   EXPECT_EQ(list.exit_code, 0) << list.output;
   EXPECT_NE(list.output.find("live.sqlite"), std::string::npos) << list.output;
   EXPECT_NE(list.output.find("replay test"), std::string::npos) << list.output;
+  // live.sqlite: 50 frame sets over 49 frame periods of 0.04 s, every pose tracked or not
+  const auto line = list.output.substr(list.output.find("live.sqlite"));
+  EXPECT_NE(line.find("     2.0 s      50"), std::string::npos) << line;
+  EXPECT_NE(line.find("end of stream"), std::string::npos) << line;
 }
 
 }  // namespace
