@@ -18,7 +18,13 @@
 #include <thread>
 #include <vector>
 
+// mimic_test::run_command and read_file, shared by the tests; the header lives in tests/support/
+// on main and in tests/runtime/ on older trees.
+#if __has_include("support/command.hpp")
+#include "support/command.hpp"
+#else
 #include "runtime/test_util.hpp"
+#endif
 
 extern char** environ;
 
