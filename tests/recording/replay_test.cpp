@@ -50,10 +50,15 @@ std::vector<mimic::MarkerPose> poses_of(const fs::path& take) {
   return p;
 }
 
+// The files of a program folder, without the MOTOMAN header's ///DATE line (the writing time).
 std::map<std::string, std::string> files_in(const fs::path& dir) {
   std::map<std::string, std::string> out;
-  for (const auto& e : fs::directory_iterator(dir))
-    out[e.path().filename().string()] = mimic_test::read_file(e.path());
+  for (const auto& e : fs::directory_iterator(dir)) {
+    std::string text = mimic_test::read_file(e.path());
+    const auto at = text.find("///DATE ");
+    if (at != std::string::npos) text.erase(at, text.find('\n', at) + 1 - at);
+    out[e.path().filename().string()] = text;
+  }
   return out;
 }
 
