@@ -18,8 +18,8 @@
 #include <thread>
 #include <vector>
 
-// mimic_test::run_command and read_file, shared by the tests; the header lives in tests/support/
-// on main and in tests/runtime/ on older trees.
+// mimic_test::run_command and read_file, the command helpers the tests share, from the header
+// the tree keeps them in.
 #if __has_include("support/command.hpp")
 #include "support/command.hpp"
 #else
