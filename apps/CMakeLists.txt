@@ -1,4 +1,4 @@
-add_executable(mimic_cli mimic/main.cpp)
+add_executable(mimic_cli mimic/main.cpp mimic/report_command.cpp mimic/serve.cpp)
 set_target_properties(mimic_cli PROPERTIES OUTPUT_NAME mimic INSTALL_RPATH "$ORIGIN/../lib")
 target_link_libraries(mimic_cli PRIVATE mimic)
 install(TARGETS mimic_cli RUNTIME DESTINATION ${MIMIC_BIN_DIR})

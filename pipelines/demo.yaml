@@ -33,5 +33,6 @@ stages:
   writer: {plugin: motoman_inform, inputs: {plan: segment.plan}}
   out:
     plugin: program_files
-    inputs: {program: writer.program, trajectory: smooth.trajectory, raw: collect.trajectory}
+    inputs: {program: writer.program, trajectory: smooth.trajectory, raw: collect.trajectory,
+             poses: pose.pose, plan: segment.plan}
     dir: ../out

@@ -16,6 +16,11 @@
 
 namespace fs = std::filesystem;
 
+namespace mimic::cli {
+int report_command(const std::vector<std::string>& args);
+int serve_command(const std::vector<std::string>& args);
+}  // namespace mimic::cli
+
 namespace {
 
 constexpr int kExitOk = 0;
@@ -30,6 +35,8 @@ usage:
   mimic plugins [--broken]                             list plugins and their stage kinds
   mimic describe KIND                                  ports and parameters of a stage kind
                                                        (or the fields of a resource kind)
+  mimic report TAKE -o FILE.html                       the take report of an output folder
+  mimic serve [--bind ADDR] [--port N] [--token T]     the operator's panel (a browser)
   mimic --help | --version
 
 options:
@@ -239,6 +246,9 @@ int main(int argc, char** argv) {
     std::cerr << kUsage;
     return kExitInvalid;
   }
+  // Commands with their own options (apps/mimic/report_command.cpp, serve.cpp).
+  if (args[0] == "report") return mimic::cli::report_command({args.begin() + 1, args.end()});
+  if (args[0] == "serve") return mimic::cli::serve_command({args.begin() + 1, args.end()});
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& s = args[i];
     auto value = [&](const char* opt) -> const std::string* {

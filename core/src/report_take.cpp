@@ -1,0 +1,208 @@
+// Reading a take for the report: the output folder of a run, and summary.yaml.
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <fstream>
+#include <mimic/csv_table.hpp>
+#include <mimic/program_text.hpp>
+#include <mimic/report.hpp>
+#include <mimic/trajectory_io.hpp>
+#include <mutex>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+namespace fs = std::filesystem;
+
+namespace mimic::report {
+
+namespace {
+
+// Trajectory CSV rows (raw.csv, filtered.csv). speed_mm_s and source are optional so that a pose
+// CSV is accepted too; lost rows (nan position) are skipped.
+std::vector<TrajectorySample> read_samples(const fs::path& file) {
+  std::vector<TrajectorySample> out;
+  std::ifstream in = csv::open_input(file, "trajectory");
+  const std::string where = file.string();
+  csv::for_each_row(
+      in, where, {"frame", "t", "x", "y", "z"},
+      [&](const std::map<std::string, size_t>& col, int line, const std::vector<std::string>& f) {
+        auto it = col.find("status");
+        if (it != col.end() && f[it->second].rfind("lost", 0) == 0) return;
+        TrajectorySample s;
+        s.frame = static_cast<int64_t>(csv::number(f[col.at("frame")], where, line, "frame"));
+        s.t_s = csv::number(f[col.at("t")], where, line, "t");
+        for (int k = 0; k < 3; ++k) {
+          const char* name = k == 0 ? "x" : k == 1 ? "y" : "z";
+          s.position_mm[k] = csv::number(f[col.at(name)], where, line, name);
+        }
+        auto sp = col.find("speed_mm_s");
+        s.speed_mm_s = sp != col.end() && !f[sp->second].empty()
+                           ? csv::number(f[sp->second], where, line, "speed_mm_s")
+                           : std::nan("");
+        auto src = col.find("source");
+        if (src != col.end() && f[src->second] == "filled") s.source = SampleSource::filled;
+        out.push_back(s);
+      });
+  return out;
+}
+
+std::string read_text(const fs::path& file) { return csv::read_all(file, "take"); }
+
+std::mutex g_sources_mutex;
+std::vector<std::shared_ptr<const TakeSource>>& sources() {
+  static std::vector<std::shared_ptr<const TakeSource>> list;
+  return list;
+}
+
+}  // namespace
+
+bool FolderTakeSource::accepts(const fs::path& path) const {
+  std::error_code ec;
+  return fs::is_directory(path, ec);
+}
+
+Take FolderTakeSource::read(const fs::path& dir) const {
+  std::error_code ec;
+  const bool has_raw = fs::is_regular_file(dir / "raw.csv", ec);
+  const bool has_filtered = fs::is_regular_file(dir / "filtered.csv", ec);
+  if (!has_raw && !has_filtered)
+    throw std::runtime_error(dir.string() +
+                             ": neither raw.csv nor filtered.csv: not the output folder of a run");
+  Take take;
+  take.name = fs::weakly_canonical(dir, ec).filename().string();
+  if (has_raw) take.raw = read_samples(dir / "raw.csv");
+  if (has_filtered) take.filtered = read_samples(dir / "filtered.csv");
+  if (fs::is_regular_file(dir / "poses.csv", ec)) take.poses = read_pose_csv(dir / "poses.csv");
+  if (fs::is_regular_file(dir / "io.csv", ec)) take.io = read_io_csv(dir / "io.csv");
+  if (fs::is_regular_file(dir / "summary.yaml", ec))
+    take.program = parse_summary(read_text(dir / "summary.yaml"), (dir / "summary.yaml").string());
+  if (fs::is_regular_file(dir / "run.log", ec))
+    take.residuals = parse_residuals(read_text(dir / "run.log"));
+  if (fs::is_regular_file(dir / "note.txt", ec)) take.note = read_text(dir / "note.txt");
+  return take;
+}
+
+void add_take_source(std::shared_ptr<const TakeSource> source) {
+  std::lock_guard lock(g_sources_mutex);
+  sources().insert(sources().begin(), std::move(source));
+}
+
+Take read_take(const fs::path& path) {
+  std::vector<std::shared_ptr<const TakeSource>> list;
+  {
+    std::lock_guard lock(g_sources_mutex);
+    list = sources();
+  }
+  for (const auto& s : list)
+    if (s->accepts(path)) return s->read(path);
+  FolderTakeSource folder;
+  if (folder.accepts(path)) return folder.read(path);
+  std::error_code ec;
+  throw std::runtime_error(path.string() + (fs::exists(path, ec)
+                                                ? ": not a take (expected an output folder)"
+                                                : ": no such take folder"));
+}
+
+void write_report(const fs::path& take, const fs::path& out, const RenderOptions& options) {
+  write_text_file(out, render_html(read_take(take), options));
+}
+
+std::string format_summary(const RobotProgram& program, const MotionPlan* plan) {
+  YAML::Emitter y;
+  y << YAML::BeginMap;
+  y << YAML::Key << "language" << YAML::Value << program.language;
+  y << YAML::Key << "main_file" << YAML::Value << program.main_file;
+  y << YAML::Key << "positions" << YAML::Value << program.positions;
+  y << YAML::Key << "parts" << YAML::Value << program.parts;
+  y << YAML::Key << "files" << YAML::Value << YAML::BeginSeq;
+  for (const auto& f : program.files)
+    y << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << f.name << YAML::Key
+      << "lines" << YAML::Value << count_lines(f.content) << YAML::EndMap;
+  y << YAML::EndSeq;
+  std::vector<std::string> notes = program.notes;
+  if (plan) notes.insert(notes.end(), plan->notes.begin(), plan->notes.end());
+  y << YAML::Key << "notes" << YAML::Value << YAML::BeginSeq;
+  for (const auto& n : notes) y << n;
+  y << YAML::EndSeq;
+  if (plan) {
+    size_t moves = 0;
+    for (const auto& s : plan->steps) moves += s.kind == PlanStep::Kind::move;
+    y << YAML::Key << "moves" << YAML::Value << moves;
+    y << YAML::Key << "segments" << YAML::Value << YAML::BeginSeq;
+    for (const auto& seg : plan->segments) {
+      int m = 0, io = 0;
+      for (int k = std::max(0, seg.first_step);
+           k < seg.end_step && k < static_cast<int>(plan->steps.size()); ++k) {
+        m += plan->steps[k].kind == PlanStep::Kind::move;
+        io += plan->steps[k].kind == PlanStep::Kind::set_output;
+      }
+      y << YAML::Flow << YAML::BeginMap;
+      y << YAML::Key << "kind" << YAML::Value
+        << (seg.kind == PlanSegment::Kind::stop ? "stop" : "motion");
+      y << YAML::Key << "begin_s" << YAML::Value << seg.begin_s;
+      y << YAML::Key << "end_s" << YAML::Value << seg.end_s;
+      y << YAML::Key << "moves" << YAML::Value << m;
+      y << YAML::Key << "io_actions" << YAML::Value << io;
+      y << YAML::Key << "length_mm" << YAML::Value << seg.length_mm;
+      y << YAML::Key << "demo_s" << YAML::Value << seg.demo_duration_s;
+      y << YAML::Key << "programmed_s" << YAML::Value << seg.programmed_duration_s;
+      y << YAML::EndMap;
+    }
+    y << YAML::EndSeq;
+  }
+  y << YAML::EndMap;
+  return std::string(y.c_str()) + "\n";
+}
+
+ProgramSummary parse_summary(const std::string& text, const std::string& where) {
+  ProgramSummary s;
+  try {
+    YAML::Node n = YAML::Load(text);
+    if (!n.IsMap()) throw std::runtime_error("not a map of program fields");
+    s.language = n["language"].as<std::string>("");
+    s.main_file = n["main_file"].as<std::string>("");
+    s.positions = n["positions"].as<size_t>(0);
+    s.parts = n["parts"].as<size_t>(0);
+    s.moves = n["moves"].as<size_t>(0);
+    for (const auto& f : n["files"])
+      s.files.push_back({f["name"].as<std::string>(), f["lines"].as<size_t>(0)});
+    for (const auto& note : n["notes"]) s.notes.push_back(note.as<std::string>());
+    for (const auto& g : n["segments"]) {
+      SegmentRow r;
+      r.kind = g["kind"].as<std::string>("motion");
+      r.begin_s = g["begin_s"].as<double>();
+      r.end_s = g["end_s"].as<double>();
+      r.moves = g["moves"].as<int>(0);
+      r.io_actions = g["io_actions"].as<int>(0);
+      r.length_mm = g["length_mm"].as<double>(0.0);
+      r.demo_s = g["demo_s"].as<double>(0.0);
+      r.programmed_s = g["programmed_s"].as<double>(0.0);
+      s.segments.push_back(r);
+    }
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(where + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(where + ": " + e.what());
+  }
+  return s;
+}
+
+std::vector<CameraResidual> parse_residuals(const std::string& log) {
+  static const std::regex re(
+      R"(camera (\d+) residual median ([0-9.]+) px, 95th percentile ([0-9.]+) px)");
+  std::vector<CameraResidual> out;
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), re); it != std::sregex_iterator();
+       ++it) {
+    CameraResidual r{std::stoi((*it)[1]), std::stod((*it)[2]), std::stod((*it)[3])};
+    auto same = std::find_if(out.begin(), out.end(),
+                             [&](const CameraResidual& c) { return c.camera == r.camera; });
+    if (same != out.end())
+      *same = r;  // the last summary of the log wins
+    else
+      out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace mimic::report
