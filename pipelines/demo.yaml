@@ -31,6 +31,8 @@ stages:
   smooth: {plugin: smoother, inputs: {trajectory: fill.trajectory}, oversample: 1, noise_mm: 0.1}
   segment: {plugin: segmenter, inputs: {trajectory: smooth.trajectory}, mode: free_hand, tolerance_mm: 10}
   writer: {plugin: motoman_inform, inputs: {plan: segment.plan}}
+  # The operator's panel (mimic serve) follows the run through this feed; without a path it is off.
+  live: {plugin: live_feed, inputs: {pose: pose.pose, blobs: detect.blobs, io: source.io}}
   out:
     plugin: program_files
     inputs: {program: writer.program, trajectory: smooth.trajectory, raw: collect.trajectory,
