@@ -1,6 +1,26 @@
-add_executable(mimic_cli mimic/main.cpp mimic/report_command.cpp mimic/serve.cpp)
+add_executable(mimic_cli mimic/main.cpp mimic/report_command.cpp)
 set_target_properties(mimic_cli PROPERTIES OUTPUT_NAME mimic INSTALL_RPATH "$ORIGIN/../lib")
 target_link_libraries(mimic_cli PRIVATE mimic)
+# `mimic serve`: Debian's cpp-httplib and nlohmann-json; the panel's web files are embedded as
+# they are (no build step). Without them the command says so.
+find_package(nlohmann_json QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(HTTPLIB IMPORTED_TARGET cpp-httplib)
+endif()
+if(HTTPLIB_FOUND AND nlohmann_json_FOUND)
+  set(web ${CMAKE_CURRENT_SOURCE_DIR}/mimic/web)
+  file(READ ${web}/panel.html PANEL_HTML)
+  file(READ ${web}/panel.css PANEL_CSS)
+  file(READ ${web}/panel.js PANEL_JS)
+  configure_file(${web}/serve_assets.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/serve_assets.hpp @ONLY)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${web}/panel.html
+    ${web}/panel.css ${web}/panel.js ${web}/serve_assets.hpp.in)
+  target_sources(mimic_cli PRIVATE mimic/serve.cpp)
+  target_include_directories(mimic_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+  target_link_libraries(mimic_cli PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+else()
+  target_sources(mimic_cli PRIVATE mimic/serve_unavailable.cpp)
+endif()
 install(TARGETS mimic_cli RUNTIME DESTINATION ${MIMIC_BIN_DIR})
 
 # Further tools, one folder each (apps/<tool>/CMakeLists.txt).

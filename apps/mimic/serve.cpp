@@ -1,3 +1,798 @@
-#include <vector>
+// `mimic serve`: the operator's panel (thesis §1, §4.1: a start/stop button instead of a
+// terminal). A browser starts and stops a demonstration, follows it live, and checks every take's
+// report and programs before the robot moves.
+//
+// A demonstration runs as a child `mimic run PIPELINE`, not inside the server: a stage that
+// crashes or hangs takes down its own process, never the panel, and Stop is the same SIGINT as
+// Ctrl-C on the command line (sources stop, every stage finishes and writes its outputs). The
+// child follows `--set out.dir=TAKE --set live.path=TAKE/live.jsonl`; the server tails that feed
+// (plugins/sinks/live_feed) and pushes it to the browsers over Server-Sent Events.
+//
+// Files are reached only through take ids and file names checked against [A-Za-z0-9_.-] (no
+// "..", no "/"), resolved inside the takes folder. Any address other than the loopback needs a
+// token, sent as `Authorization: Bearer T` or `?token=T`.
+// Eigen (through mimic/report.hpp) before httplib.h: <resolv.h> defines `_res`, an Eigen name.
+#include <mimic/report.hpp>
+#include <mimic/trajectory_io.hpp>
+// clang-format off
+#include <httplib.h>
+// clang-format on
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <ctime>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <regex>
+#include <set>
+#include <sstream>
 #include <string>
-namespace mimic::cli { int serve_command(const std::vector<std::string>&) { return 2; } }
+#include <thread>
+#include <vector>
+
+#include "serve_assets.hpp"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace mimic::cli {
+
+namespace {
+
+const std::vector<std::string> kWriters = {"motoman_inform", "abb_rapid", "kuka_krl", "fanuc_ls",
+                                           "urscript"};
+constexpr size_t kMaxBodyBytes = 64 * 1024;
+constexpr size_t kMaxNoteBytes = 8 * 1024;
+constexpr size_t kMaxLiveLines = 200000;  // a 60-minute take at 25 Hz pose + blob lines
+constexpr size_t kReplayLines = 3000;     // what a browser joining late receives first
+constexpr int kMaxStreams = 16;
+
+struct ServeOptions {
+  std::string bind = "127.0.0.1";
+  int port = 8080;
+  std::string token;
+  fs::path takes = "takes";
+  std::string pipeline = "demo.yaml";
+  bool realtime = true;
+  std::vector<std::string> plugin_dirs;
+};
+
+bool is_loopback(const std::string& a) {
+  return a == "127.0.0.1" || a == "localhost" || a == "::1" || a.rfind("127.", 0) == 0;
+}
+
+// A take id or a file name: one path component of safe characters.
+bool safe_component(const std::string& s) {
+  static const std::regex re(R"([A-Za-z0-9_][A-Za-z0-9_.-]{0,127})");
+  return std::regex_match(s, re) && s.find("..") == std::string::npos;
+}
+
+std::string now_id() {
+  std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "take-%Y%m%d-%H%M%S", &tm);
+  return buf;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void send_json(httplib::Response& res, int status, const json& j) {
+  res.status = status;
+  res.set_content(j.dump(), "application/json");
+}
+void send_error(httplib::Response& res, int status, const std::string& message) {
+  send_json(res, status, json{{"error", message}});
+}
+
+// The body as a JSON object; empty body = {}. Sends 400 and returns nullopt otherwise.
+std::optional<json> body_object(const httplib::Request& req, httplib::Response& res) {
+  if (req.body.empty()) return json::object();
+  try {
+    json j = json::parse(req.body);
+    if (!j.is_object()) {
+      send_error(res, 400, "the request body must be a JSON object");
+      return std::nullopt;
+    }
+    return j;
+  } catch (const json::parse_error& e) {
+    send_error(res, 400, std::string("malformed JSON in the request body: ") + e.what());
+    return std::nullopt;
+  }
+}
+
+// Runs `args` with stdout and stderr appended to `log`; returns the child's pid (or -1).
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  // Child: the server blocks SIGINT/SIGTERM for its signal thread; the run needs them back.
+  sigset_t all;
+  sigfillset(&all);
+  sigprocmask(SIG_UNBLOCK, &all, nullptr);
+  setpgid(0, 0);  // a Ctrl-C on the server's terminal reaches the server, which stops the child
+  const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (fd >= 0) {
+    dup2(fd, 1);
+    dup2(fd, 2);
+    close(fd);
+  }
+  execv(argv[0], argv.data());
+  _exit(127);
+}
+
+std::string self_exe() {
+  std::error_code ec;
+  return fs::read_symlink("/proc/self/exe", ec).string();
+}
+
+std::string read_small(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string tail_of(const fs::path& p, size_t bytes) {
+  std::string s = read_small(p);
+  return s.size() > bytes ? s.substr(s.size() - bytes) : s;
+}
+
+class Panel {
+ public:
+  explicit Panel(ServeOptions o) : o_(std::move(o)) {
+    fs::create_directories(o_.takes);
+    takes_ = fs::weakly_canonical(o_.takes);
+  }
+  ~Panel() { shutdown(); }
+
+  void routes(httplib::Server& s);
+  void shutdown();
+
+ private:
+  struct Demo {
+    std::string take;
+    pid_t pid = -1;
+    std::chrono::steady_clock::time_point started;
+    std::optional<std::chrono::steady_clock::time_point> stop_requested;
+    bool finished = false;
+    int exit_status = 0;
+    double stop_to_done_s = -1, run_s = 0;
+  };
+
+  bool authorised(const httplib::Request& req) const;
+  std::optional<fs::path> take_dir(const std::string& id) const;
+  json take_info(const fs::path& dir) const;
+  std::vector<std::string> child_base(const std::string& pipeline) const;
+
+  void start(const httplib::Request& req, httplib::Response& res);
+  void stop(httplib::Response& res);
+  void status(httplib::Response& res);
+  void stream(const httplib::Request& req, httplib::Response& res);
+  void file(const httplib::Request& req, httplib::Response& res);
+  void report(const httplib::Request& req, httplib::Response& res);
+  void note(const httplib::Request& req, httplib::Response& res);
+  void program(const httplib::Request& req, httplib::Response& res);
+
+  void wait_child(pid_t pid);
+  void tail_feed(fs::path feed);
+  void push_lines(std::vector<std::string> lines);
+
+  ServeOptions o_;
+  fs::path takes_;
+  std::mutex m_;  // guards demo_, lines_, seq_, frames_
+  std::condition_variable changed_;
+  std::optional<Demo> demo_;
+  std::deque<std::string> lines_;
+  uint64_t seq_ = 0;  // lines pushed since the demonstration started (also those dropped)
+  uint64_t generation_ = 0;
+  uint64_t frames_ = 0, lost_ = 0;
+  std::thread waiter_, tailer_;
+  std::atomic<int> streams_{0};
+  std::atomic<bool> closing_{false};
+  std::mutex program_m_;  // one program regeneration at a time
+};
+
+bool Panel::authorised(const httplib::Request& req) const {
+  if (o_.token.empty()) return true;
+  std::string given;
+  const std::string auth = req.get_header_value("Authorization");
+  if (auth.rfind("Bearer ", 0) == 0) given = auth.substr(7);
+  if (given.empty() && req.has_param("token")) given = req.get_param_value("token");
+  if (given.size() != o_.token.size()) return false;
+  unsigned char diff = 0;  // the same time for every wrong token of the right length
+  for (size_t i = 0; i < given.size(); ++i)
+    diff |= static_cast<unsigned char>(given[i] ^ o_.token[i]);
+  return diff == 0;
+}
+
+std::optional<fs::path> Panel::take_dir(const std::string& id) const {
+  if (!safe_component(id)) return std::nullopt;
+  const fs::path d = takes_ / id;
+  std::error_code ec;
+  if (!fs::is_directory(d, ec)) return std::nullopt;
+  return d;
+}
+
+json Panel::take_info(const fs::path& dir) const {
+  json j;
+  j["id"] = dir.filename().string();
+  std::error_code ec;
+  json files = json::array();
+  json programs = json::array();
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (!safe_component(name)) continue;
+    if (e.is_regular_file())
+      files.push_back({{"name", name}, {"bytes", e.file_size()}});
+    else if (e.is_directory() && name.rfind("program-", 0) == 0) {
+      json pf = json::array();
+      for (const auto& f : fs::directory_iterator(e.path(), ec))
+        if (f.is_regular_file() && safe_component(f.path().filename().string()))
+          pf.push_back(f.path().filename().string());
+      std::sort(pf.begin(), pf.end());
+      programs.push_back({{"dir", name}, {"files", pf}});
+    }
+  }
+  std::sort(files.begin(), files.end(),
+            [](const json& a, const json& b) { return a["name"] < b["name"]; });
+  j["files"] = files;
+  j["programs"] = programs;
+  j["has_report"] = fs::is_regular_file(dir / "report.html", ec);
+  j["note"] = fs::is_regular_file(dir / "note.txt", ec) ? read_small(dir / "note.txt") : "";
+  j["status"] =
+      fs::is_regular_file(dir / "status.txt", ec) ? read_small(dir / "status.txt") : "running";
+  json main_files = json::array();
+  if (fs::is_regular_file(dir / "summary.yaml", ec)) {
+    try {
+      auto s = report::parse_summary(read_small(dir / "summary.yaml"), "summary.yaml");
+      j["language"] = s.language;
+      j["main_file"] = s.main_file;
+      for (const auto& f : s.files) main_files.push_back(f.name);
+    } catch (const std::exception&) {
+      j["language"] = "";
+    }
+  }
+  j["program_files"] = main_files;
+  return j;
+}
+
+std::vector<std::string> Panel::child_base(const std::string& pipeline) const {
+  std::vector<std::string> a = {self_exe(), "run", pipeline, "--quiet"};
+  for (const auto& d : o_.plugin_dirs) a.insert(a.end(), {"--plugin-path", d});
+  return a;
+}
+
+void Panel::start(const httplib::Request& req, httplib::Response& res) {
+  auto body = body_object(req, res);
+  if (!body) return;
+  std::string writer, note;
+  bool realtime = o_.realtime;
+  for (const auto& [key, value] : body->items()) {
+    if (key == "writer" && value.is_string()) {
+      writer = value.get<std::string>();
+      if (std::find(kWriters.begin(), kWriters.end(), writer) == kWriters.end())
+        return send_error(res, 400, "unknown robot back-end '" + writer + "'");
+    } else if (key == "note" && value.is_string() &&
+               value.get<std::string>().size() <= kMaxNoteBytes) {
+      note = value.get<std::string>();
+    } else if (key == "realtime" && value.is_boolean()) {
+      realtime = value.get<bool>();
+    } else {
+      return send_error(
+          res, 400,
+          "unexpected field '" + key + "' (or wrong type); Start takes writer, note, realtime");
+    }
+  }
+  std::lock_guard lock(m_);
+  if (demo_ && !demo_->finished)
+    return send_error(
+        res, 409, "a demonstration is already running (take " + demo_->take + "); stop it first");
+  if (waiter_.joinable()) waiter_.join();
+  if (tailer_.joinable()) tailer_.join();
+  std::string id = now_id();
+  for (int n = 2; fs::exists(takes_ / id); ++n) id = now_id() + "-" + std::to_string(n);
+  const fs::path dir = takes_ / id;
+  fs::create_directories(dir);
+  if (!note.empty()) write_text_file(dir / "note.txt", note);
+  auto args = child_base(o_.pipeline);
+  auto set = [&](const std::string& v) { args.insert(args.end(), {"--set", v}); };
+  set("out.dir=" + dir.string());
+  set("live.path=" + (dir / "live.jsonl").string());
+  set(std::string("live.realtime=") + (realtime ? "true" : "false"));
+  if (!writer.empty()) set("writer.plugin=" + writer);
+  const pid_t pid = spawn(args, dir / "run.log");
+  if (pid < 0) return send_error(res, 500, "cannot start the demonstration: fork failed");
+  demo_ = Demo{};
+  demo_->take = id;
+  demo_->pid = pid;
+  demo_->started = std::chrono::steady_clock::now();
+  lines_.clear();
+  seq_ = frames_ = lost_ = 0;
+  ++generation_;
+  waiter_ = std::thread([this, pid] { wait_child(pid); });
+  tailer_ = std::thread([this, dir] { tail_feed(dir / "live.jsonl"); });
+  changed_.notify_all();
+  send_json(res, 202, json{{"take", id}, {"running", true}});
+}
+
+void Panel::stop(httplib::Response& res) {
+  std::lock_guard lock(m_);
+  if (!demo_ || demo_->finished) return send_error(res, 409, "no demonstration is running");
+  if (!demo_->stop_requested) {
+    demo_->stop_requested = std::chrono::steady_clock::now();
+    kill(demo_->pid, SIGINT);
+  }
+  send_json(res, 202, json{{"take", demo_->take}, {"stopping", true}});
+}
+
+void Panel::wait_child(pid_t pid) {
+  int st = 0;
+  while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+  }
+  std::lock_guard lock(m_);
+  if (!demo_ || demo_->pid != pid) return;
+  demo_->finished = true;
+  demo_->run_s = seconds_since(demo_->started);
+  if (demo_->stop_requested) demo_->stop_to_done_s = seconds_since(*demo_->stop_requested);
+  demo_->exit_status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  const fs::path dir = takes_ / demo_->take;
+  std::string status = "ok";
+  if (demo_->exit_status != 0)
+    status = "failed (exit " + std::to_string(demo_->exit_status) +
+             "): " + tail_of(dir / "run.log", 400);
+  try {
+    write_text_file(dir / "status.txt", status);
+  } catch (const std::exception& e) {
+    std::cerr << "mimic serve: " << e.what() << "\n";
+  }
+  changed_.notify_all();
+}
+
+void Panel::push_lines(std::vector<std::string> lines) {
+  std::lock_guard lock(m_);
+  for (auto& l : lines) {
+    if (l.rfind("{\"k\":\"pose\"", 0) == 0) {
+      // n and lost are cumulative in every pose line (live_feed.hpp)
+      auto n = l.find("\"n\":"), lost = l.find("\"lost\":");
+      if (n != std::string::npos) frames_ = std::strtoull(l.c_str() + n + 4, nullptr, 10);
+      if (lost != std::string::npos) lost_ = std::strtoull(l.c_str() + lost + 7, nullptr, 10);
+    }
+    lines_.push_back(std::move(l));
+    ++seq_;
+    if (lines_.size() > kMaxLiveLines) lines_.pop_front();
+  }
+  changed_.notify_all();
+}
+
+void Panel::tail_feed(fs::path feed) {
+  std::ifstream in;
+  std::string partial;
+  char buf[65536];
+  for (;;) {
+    bool finished;
+    {
+      std::lock_guard lock(m_);
+      finished = !demo_ || demo_->finished || closing_;
+    }
+    if (!in.is_open()) in.open(feed, std::ios::binary);
+    std::vector<std::string> lines;
+    if (in.is_open()) {
+      in.clear();
+      for (;;) {
+        in.read(buf, sizeof buf);
+        const std::streamsize got = in.gcount();
+        if (got <= 0) break;
+        partial.append(buf, static_cast<size_t>(got));
+      }
+      size_t start = 0, nl;
+      while ((nl = partial.find('\n', start)) != std::string::npos) {
+        if (nl > start) lines.push_back(partial.substr(start, nl - start));
+        start = nl + 1;
+      }
+      partial.erase(0, start);
+    }
+    if (!lines.empty()) push_lines(std::move(lines));
+    if (finished) return;  // read once more after the child ended: nothing is left behind
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+void Panel::status(httplib::Response& res) {
+  std::lock_guard lock(m_);
+  json j{{"running", demo_ && !demo_->finished}, {"pipeline", o_.pipeline}, {"writers", kWriters}};
+  if (demo_) {
+    j["take"] = demo_->take;
+    j["stopping"] = demo_->stop_requested.has_value() && !demo_->finished;
+    j["frames"] = frames_;
+    j["lost"] = lost_;
+    const double run_s = demo_->finished ? demo_->run_s : seconds_since(demo_->started);
+    j["elapsed_s"] = run_s;
+    j["frame_rate_hz"] = run_s > 0 ? static_cast<double>(frames_) / run_s : 0.0;
+    if (demo_->finished) {
+      j["exit_status"] = demo_->exit_status;
+      if (demo_->stop_to_done_s >= 0) j["stop_to_done_s"] = demo_->stop_to_done_s;
+    }
+  }
+  j["streams"] = streams_.load();
+  send_json(res, 200, j);
+}
+
+// Server-Sent Events: `event: live` with {"gen", "seq", "lines": [...feed lines]} at most every
+// 40 ms (the frame rate of the demonstrator), `event: state` when a demonstration starts or ends.
+void Panel::stream(const httplib::Request&, httplib::Response& res) {
+  if (streams_.load() >= kMaxStreams)
+    return send_error(res, 503, "too many live views open (at most 16)");
+  ++streams_;
+  struct Cursor {
+    uint64_t gen = ~0ull, seq = 0;
+    bool was_running = false;
+    bool first = true;
+  };
+  auto cursor = std::make_shared<Cursor>();
+  res.set_header("Cache-Control", "no-store");
+  res.set_chunked_content_provider(
+      "text/event-stream",
+      [this, cursor](size_t, httplib::DataSink& sink) {
+        std::string out;
+        {
+          std::unique_lock lock(m_);
+          if (!cursor->first)
+            changed_.wait_for(lock, std::chrono::milliseconds(1000), [&] {
+              return closing_ || seq_ != cursor->seq || generation_ != cursor->gen;
+            });
+          if (closing_) return false;
+          const bool running = demo_ && !demo_->finished;
+          if (cursor->first || running != cursor->was_running || generation_ != cursor->gen) {
+            json st{{"running", running}, {"take", demo_ ? demo_->take : ""}};
+            out += "event: state\ndata: " + st.dump() + "\n\n";
+          }
+          if (generation_ != cursor->gen) {
+            cursor->gen = generation_;
+            cursor->seq = seq_ > std::min<uint64_t>(lines_.size(), kReplayLines)
+                              ? seq_ - std::min<uint64_t>(lines_.size(), kReplayLines)
+                              : 0;
+          }
+          const uint64_t first_kept = seq_ - lines_.size();
+          if (cursor->seq < first_kept) cursor->seq = first_kept;
+          if (seq_ > cursor->seq) {
+            std::string data = "{\"gen\":" + std::to_string(cursor->gen) +
+                               ",\"seq\":" + std::to_string(seq_) + ",\"lines\":[";
+            for (uint64_t k = cursor->seq; k < seq_; ++k) {
+              if (k != cursor->seq) data += ',';
+              data += lines_[static_cast<size_t>(k - first_kept)];
+            }
+            out += "event: live\ndata: " + data + "]}\n\n";
+            cursor->seq = seq_;
+          }
+          cursor->was_running = running;
+          cursor->first = false;
+        }
+        if (out.empty()) out = ": idle\n\n";  // a comment keeps proxies open, finds closed peers
+        if (!sink.is_writable() || !sink.write(out.data(), out.size())) return false;
+        std::this_thread::sleep_for(std::chrono::milliseconds(40));
+        return true;
+      },
+      [this](bool) { --streams_; });
+}
+
+std::string content_type(const std::string& name) {
+  auto ends = [&](const char* e) {
+    const std::string s = e;
+    return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;
+  };
+  if (ends(".html")) return "text/html; charset=utf-8";
+  if (ends(".csv")) return "text/csv; charset=utf-8";
+  if (ends(".jsonl")) return "application/x-ndjson";
+  return "text/plain; charset=utf-8";  // programs, logs, yaml: shown as text, never run
+}
+
+void Panel::file(const httplib::Request& req, httplib::Response& res) {
+  const std::string id = req.matches[1], a = req.matches[2], b = req.matches[3];
+  auto dir = take_dir(id);
+  if (!dir) return send_error(res, 404, "no take '" + id + "'");
+  fs::path p = *dir;
+  for (const std::string& part : {a, b}) {
+    if (part.empty()) continue;
+    if (!safe_component(part))
+      return send_error(res, 400, "file names are plain names of the take (no '/', no '..')");
+    p /= part;
+  }
+  std::error_code ec;
+  const fs::path real = fs::weakly_canonical(p, ec);
+  const auto rel = real.lexically_relative(takes_);
+  if (ec || rel.empty() || *rel.begin() == ".." || !fs::is_regular_file(real, ec))
+    return send_error(res, 404, "no file '" + (b.empty() ? a : a + "/" + b) + "' in take " + id);
+  const std::string name = real.filename().string();
+  res.set_header("X-Content-Type-Options", "nosniff");
+  res.set_header("Content-Security-Policy",
+                 "default-src 'none'; style-src 'unsafe-inline'; img-src data:");
+  if (req.has_param("download"))
+    res.set_header("Content-Disposition", "attachment; filename=\"" + name + "\"");
+  res.set_content(read_small(real), content_type(name));
+}
+
+void Panel::report(const httplib::Request& req, httplib::Response& res) {
+  const std::string id = req.matches[1];
+  auto dir = take_dir(id);
+  if (!dir) return send_error(res, 404, "no take '" + id + "'");
+  std::error_code ec;
+  if (!fs::is_regular_file(*dir / "report.html", ec) || req.has_param("regenerate")) {
+    try {
+      report::write_report(*dir, *dir / "report.html");
+    } catch (const std::exception& e) {
+      return send_error(res, 404, std::string("no report for take ") + id + ": " + e.what());
+    }
+  }
+  res.set_header("Content-Security-Policy",
+                 "default-src 'none'; style-src 'unsafe-inline'; img-src data:");
+  res.set_content(read_small(*dir / "report.html"), "text/html; charset=utf-8");
+}
+
+void Panel::note(const httplib::Request& req, httplib::Response& res) {
+  const std::string id = req.matches[1];
+  auto dir = take_dir(id);
+  if (!dir) return send_error(res, 404, "no take '" + id + "'");
+  auto body = body_object(req, res);
+  if (!body) return;
+  if (!body->contains("note") || !(*body)["note"].is_string() || body->size() != 1)
+    return send_error(res, 400, "a note is {\"note\": \"text\"}");
+  const std::string text = (*body)["note"];
+  if (text.size() > kMaxNoteBytes) return send_error(res, 413, "a note is at most 8 KiB");
+  write_text_file(*dir / "note.txt", text);
+  std::error_code ec;
+  if (fs::is_regular_file(*dir / "report.html", ec)) {
+    try {
+      report::write_report(*dir, *dir / "report.html");
+    } catch (const std::exception&) {
+      // the note is saved; the report shows it once it can be made
+    }
+  }
+  send_json(res, 200, json{{"take", id}, {"note", text}});
+}
+
+// A new program for a take from its recorded poses and I/O, with another robot back-end, into
+// TAKE/program-<writer>/ (pipelines/program-from-trajectory.yaml).
+void Panel::program(const httplib::Request& req, httplib::Response& res) {
+  const std::string id = req.matches[1];
+  auto dir = take_dir(id);
+  if (!dir) return send_error(res, 404, "no take '" + id + "'");
+  auto body = body_object(req, res);
+  if (!body) return;
+  if (!body->contains("writer") || !(*body)["writer"].is_string() || body->size() != 1)
+    return send_error(res, 400, "a program request is {\"writer\": \"abb_rapid\"}");
+  const std::string writer = (*body)["writer"];
+  if (std::find(kWriters.begin(), kWriters.end(), writer) == kWriters.end())
+    return send_error(res, 400, "unknown robot back-end '" + writer + "'");
+  {
+    std::lock_guard lock(m_);
+    if (demo_ && !demo_->finished && demo_->take == id)
+      return send_error(res, 409, "take " + id + " is still being recorded");
+  }
+  std::error_code ec;
+  if (!fs::is_regular_file(*dir / "poses.csv", ec) || !fs::is_regular_file(*dir / "io.csv", ec))
+    return send_error(res, 409, "take " + id + " has no poses.csv and io.csv to program from");
+  std::lock_guard one(program_m_);
+  const fs::path out = *dir / ("program-" + writer);
+  const fs::path log = *dir / ("program-" + writer + ".log");
+  fs::remove(log, ec);
+  auto args = child_base("program-from-trajectory.yaml");
+  for (const std::string& s :
+       {"source.path=" + (*dir / "poses.csv").string(), "io.path=" + (*dir / "io.csv").string(),
+        "writer.plugin=" + writer, "out.dir=" + out.string()})
+    args.insert(args.end(), {"--set", s});
+  const pid_t pid = spawn(args, log);
+  int st = 0;
+  while (pid > 0 && waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+  }
+  if (pid < 0 || !WIFEXITED(st) || WEXITSTATUS(st) != 0)
+    return send_error(res, 500, "the program for " + writer + " failed: " + tail_of(log, 600));
+  send_json(res, 200, take_info(*dir));
+}
+
+void Panel::routes(httplib::Server& s) {
+  s.set_payload_max_length(kMaxBodyBytes);
+  s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    // The decoded path: "..", "." or an empty component (an absolute path pasted after a
+    // slash) never names a take or a file.
+    const std::string& p = req.path;
+    if (p.find("/../") != std::string::npos || p.find("/./") != std::string::npos ||
+        p.find("//") != std::string::npos || p.ends_with("/..") || p.ends_with("/.")) {
+      send_error(res, 400, "path refused: '..', '.' and absolute paths do not name a take file");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    if (req.path.rfind("/api/", 0) == 0 && !authorised(req)) {
+      send_error(res, 401, "a valid token is needed (Authorization: Bearer TOKEN or ?token=)");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  s.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+    if (!res.body.empty()) return;
+    const char* why = res.status == 413   ? "the request body is too large (at most 64 KiB)"
+                      : res.status == 404 ? "no such page"
+                      : res.status == 400 ? "malformed request (a POST needs a Content-Length, "
+                                            "0 for no body)"
+                                          : "request refused";
+    send_error(res, res.status, why);
+  });
+  s.set_exception_handler(
+      [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+        std::string what = "internal error";
+        try {
+          if (ep) std::rethrow_exception(ep);
+        } catch (const std::exception& e) {
+          what = e.what();
+        } catch (...) {
+        }
+        send_error(res, 500, what);
+      });
+  auto asset = [&s](const char* path, const char* type, const std::string_view& text) {
+    s.Get(path, [type, text](const httplib::Request&, httplib::Response& res) {
+      res.set_header("Cache-Control", "no-store");
+      res.set_content(std::string(text), type);
+    });
+  };
+  asset("/", "text/html; charset=utf-8", serve_assets::kPanelHtml);
+  asset("/panel.js", "text/javascript; charset=utf-8", serve_assets::kPanelJs);
+  asset("/panel.css", "text/css; charset=utf-8", serve_assets::kPanelCss);
+  s.Get("/api/status", [this](const httplib::Request&, httplib::Response& r) { status(r); });
+  s.Post("/api/start", [this](const httplib::Request& q, httplib::Response& r) { start(q, r); });
+  s.Post("/api/stop", [this](const httplib::Request&, httplib::Response& r) { stop(r); });
+  s.Get("/api/live", [this](const httplib::Request& q, httplib::Response& r) { stream(q, r); });
+  s.Get("/api/takes", [this](const httplib::Request&, httplib::Response& r) {
+    json list = json::array();
+    std::error_code ec;
+    std::vector<fs::path> dirs;
+    for (const auto& e : fs::directory_iterator(takes_, ec))
+      if (e.is_directory() && safe_component(e.path().filename().string()))
+        dirs.push_back(e.path());
+    std::sort(dirs.rbegin(), dirs.rend());  // newest first
+    for (const auto& d : dirs) list.push_back(take_info(d));
+    send_json(r, 200, list);
+  });
+  s.Get(R"(/api/takes/([^/]+))", [this](const httplib::Request& q, httplib::Response& r) {
+    auto dir = take_dir(q.matches[1]);
+    if (!dir) return send_error(r, 404, "no take '" + std::string(q.matches[1]) + "'");
+    send_json(r, 200, take_info(*dir));
+  });
+  s.Get(R"(/api/takes/([^/]+)/report)",
+        [this](const httplib::Request& q, httplib::Response& r) { report(q, r); });
+  s.Get(R"(/api/takes/([^/]+)/files/([^/]+)(?:/([^/]+))?)",
+        [this](const httplib::Request& q, httplib::Response& r) { file(q, r); });
+  s.Post(R"(/api/takes/([^/]+)/note)",
+         [this](const httplib::Request& q, httplib::Response& r) { note(q, r); });
+  s.Post(R"(/api/takes/([^/]+)/program)",
+         [this](const httplib::Request& q, httplib::Response& r) { program(q, r); });
+}
+
+void Panel::shutdown() {
+  {
+    std::lock_guard lock(m_);
+    closing_ = true;
+    if (demo_ && !demo_->finished) kill(demo_->pid, SIGINT);  // its outputs are written
+    changed_.notify_all();
+  }
+  if (waiter_.joinable()) waiter_.join();
+  if (tailer_.joinable()) tailer_.join();
+}
+
+int usage(const std::string& why) {
+  std::cerr << "mimic: serve: " << why
+            << "\nusage: mimic serve [--bind ADDR] [--port N] [--token T] [--takes DIR]\n"
+               "                   [--pipeline FILE] [--fast] [--plugin-path DIR]\n";
+  return 2;
+}
+
+}  // namespace
+
+int serve_command(const std::vector<std::string>& args) {
+  ServeOptions o;
+  if (const char* t = std::getenv("MIMIC_SERVE_TOKEN")) o.token = t;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> const std::string* { return i + 1 < args.size() ? &args[++i] : nullptr; };
+    const std::string* v = nullptr;
+    if (a == "--help" || a == "-h") {
+      std::cout << "mimic serve: the operator's panel at http://ADDR:PORT/ (default "
+                   "127.0.0.1:8080)\n  --bind ADDR      address to listen on; other than "
+                   "loopback needs --token\n  --port N         TCP port (0: any free one, "
+                   "printed)\n  --token T        token every API request must carry "
+                   "(or $MIMIC_SERVE_TOKEN)\n  --takes DIR      where takes are kept (default "
+                   "./takes)\n  --pipeline FILE  the demonstration to run (default demo.yaml)\n"
+                   "  --fast           do not pace synthetic demonstrations to real time\n";
+      return 0;
+    } else if (a == "--bind") {
+      if (!(v = value())) return usage("--bind needs an address");
+      o.bind = *v;
+    } else if (a == "--port") {
+      if (!(v = value())) return usage("--port needs a number");
+      char* end = nullptr;
+      const long p = std::strtol(v->c_str(), &end, 10);
+      if (*end || p < 0 || p > 65535) return usage("--port '" + *v + "' is not a port number");
+      o.port = static_cast<int>(p);
+    } else if (a == "--token") {
+      if (!(v = value()) || v->empty()) return usage("--token needs a value");
+      o.token = *v;
+    } else if (a == "--takes") {
+      if (!(v = value())) return usage("--takes needs a folder");
+      o.takes = *v;
+    } else if (a == "--pipeline") {
+      if (!(v = value())) return usage("--pipeline needs a file");
+      o.pipeline = *v;
+    } else if (a == "--plugin-path") {
+      if (!(v = value())) return usage("--plugin-path needs a folder");
+      o.plugin_dirs.push_back(*v);
+    } else if (a == "--fast") {
+      o.realtime = false;
+    } else {
+      return usage("unknown argument '" + a + "'");
+    }
+  }
+  if (!is_loopback(o.bind) && o.token.empty())
+    return usage("binding to " + o.bind +
+                 " (not the loopback) needs a token: --token T or $MIMIC_SERVE_TOKEN");
+  // A pipeline given as a relative file is resolved now: the children run from this folder too,
+  // but a shipped name (demo.yaml) must stay a name for `mimic run` to find it.
+  std::error_code ec;
+  if (fs::exists(o.pipeline, ec)) o.pipeline = fs::absolute(o.pipeline).string();
+
+  // SIGINT / SIGTERM go to one thread that stops the server; the children get them back.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+
+  try {
+    Panel panel(o);
+    httplib::Server server;
+    server.new_task_queue = [] { return new httplib::ThreadPool(kMaxStreams + 8); };
+    server.set_read_timeout(10, 0);
+    panel.routes(server);
+    int port = o.port;
+    if (port == 0) {
+      port = server.bind_to_any_port(o.bind);
+    } else if (!server.bind_to_port(o.bind, port)) {
+      port = -1;
+    }
+    if (port < 0) {
+      std::cerr << "mimic: serve: cannot listen on " << o.bind << ":" << o.port
+                << " (in use, or not an address of this machine)\n";
+      return 1;
+    }
+    std::cout << "mimic serve: http://" << o.bind << ":" << port << "/ (takes in "
+              << fs::weakly_canonical(o.takes).string() << ")" << std::endl;
+    std::thread signals([&] {
+      int sig = 0;
+      sigwait(&stop_signals, &sig);
+      panel.shutdown();
+      server.stop();
+    });
+    signals.detach();
+    server.listen_after_bind();
+    panel.shutdown();
+  } catch (const std::exception& e) {
+    std::cerr << "mimic: serve: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace mimic::cli
