@@ -367,8 +367,8 @@ void Panel::wait_child(pid_t pid) {
 void Panel::push_lines(std::vector<std::string> lines) {
   std::lock_guard lock(m_);
   for (auto& l : lines) {
-    if (l.rfind("{\"k\":\"pose\"", 0) == 0) {
-      // n and lost are cumulative in every pose line (live_feed.hpp)
+    if (l.rfind("{\"k\":\"pose\"", 0) == 0 || l.rfind("{\"k\":\"end\"", 0) == 0) {
+      // n and lost are cumulative in every pose line and in the end line (live_feed.hpp)
       auto n = l.find("\"n\":"), lost = l.find("\"lost\":");
       if (n != std::string::npos) frames_ = std::strtoull(l.c_str() + n + 4, nullptr, 10);
       if (lost != std::string::npos) lost_ = std::strtoull(l.c_str() + lost + 7, nullptr, 10);
