@@ -1,0 +1,9 @@
+# The take report and the operator's panel: `mimic report` against numpy's reading of the take,
+# `mimic serve` against bad HTTP input, and the panel in Debian's chromium (playwright-core,
+# installed by .ci/setup into build/panel-node). Artefacts (screenshots, figures) in
+# build/tests/panel/artefacts.
+mimic_add_test(panel_tests SOURCES test_panel.cpp)
+target_compile_definitions(panel_tests PRIVATE
+  MIMIC_PANEL_NODE_DIR="${CMAKE_BINARY_DIR}/panel-node"
+  MIMIC_PANEL_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+add_dependencies(panel_tests mimic_cli mimic_plugins)
