@@ -779,14 +779,19 @@ int serve_command(const std::vector<std::string>& args) {
     }
     std::cout << "mimic serve: http://" << o.bind << ":" << port << "/ (takes in "
               << fs::weakly_canonical(o.takes).string() << ")" << std::endl;
+    // The signal thread is joined before the panel and the server go: when the server ends by
+    // itself (a listening error), a SIGTERM to this process releases the thread's sigwait.
+    std::atomic<bool> signalled{false};
     std::thread signals([&] {
       int sig = 0;
       sigwait(&stop_signals, &sig);
+      signalled = true;
       panel.shutdown();
       server.stop();
     });
-    signals.detach();
     server.listen_after_bind();
+    if (!signalled) kill(getpid(), SIGTERM);
+    signals.join();
     panel.shutdown();
   } catch (const std::exception& e) {
     std::cerr << "mimic: serve: " << e.what() << "\n";

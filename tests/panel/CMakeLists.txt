@@ -7,3 +7,6 @@ target_compile_definitions(panel_tests PRIVATE
   MIMIC_PANEL_NODE_DIR="${CMAKE_BINARY_DIR}/panel-node"
   MIMIC_PANEL_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 add_dependencies(panel_tests mimic_cli mimic_plugins)
+find_package(nlohmann_json REQUIRED)
+mimic_add_test(panel_stage_tests SOURCES test_stages.cpp LIBRARIES nlohmann_json::nlohmann_json)
+add_dependencies(panel_stage_tests live_feed program_files)

@@ -60,7 +60,8 @@ try {
   await page.click("#start");
   await page.waitForFunction(() => document.body.dataset.running === "1");
   await page.waitForFunction(() => Number(document.getElementById("frames").textContent) > 50, null, {timeout: 30000});
-  await page.waitForTimeout(4500);  // the rate display averages over 2 s
+  // the rate display averages over 2 s; MIMIC_PANEL_RECORD_S=57 records (nearly) the whole demo
+  await page.waitForTimeout(1000 * Number(process.env.MIMIC_PANEL_RECORD_S || 4.5));
   const live = await page.evaluate(() => ({
     frames: Number(document.getElementById("frames").textContent),
     rate: Number(document.getElementById("rate").textContent),

@@ -1,0 +1,169 @@
+// live_feed and program_files' take files through their real .so (mimic::testing::StageHarness);
+// the feed is read back with nlohmann-json, not with the code that wrote it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <mimic/harness.hpp>
+#include <mimic/packets/blobs.hpp>
+#include <mimic/packets/io_event.hpp>
+#include <mimic/packets/pose.hpp>
+#include <mimic/packets/robot_program.hpp>
+#include <mimic/packets/trajectory.hpp>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using mimic::testing::StageHarness;
+
+namespace {
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::path(MIMIC_BINARY_DIR) / "tests" / "panel" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+mimic::MarkerPose pose(int frame, double t_s, bool ok) {
+  mimic::MarkerPose p;
+  p.frame = frame;
+  p.t_s = t_s;
+  p.status = ok ? mimic::PoseStatus::ok : mimic::PoseStatus::lost;
+  p.position_mm = {1000 + frame * 1.5, -20.25 + frame, 300 - frame * 0.5};
+  p.rms_px = 0.05 * frame;
+  p.leds_used = ok ? 7 : 0;
+  if (!ok) p.lost_reason = "a \"quoted\", reason";
+  return p;
+}
+
+TEST(LiveFeed, WritesRateLimitedLinesWithCumulativeCounts) {
+  const fs::path dir = temp_dir("live_feed");
+  const fs::path feed = dir / "live.jsonl";
+  {
+    StageHarness h("live_feed", "{path: " + feed.string() + ", max_rate_hz: 10}");
+    int lost = 0;
+    for (int f = 0; f < 50; ++f) {  // 2 s at 25 Hz, every 7th frame lost
+      const bool ok = f % 7 != 3;
+      lost += !ok;
+      h.push("pose", mimic::Packet::make(pose(f, f * 0.04, ok)));
+      mimic::BlobSet b;
+      b.frame = f;
+      b.t_s = f * 0.04;
+      b.cameras.resize(3);
+      b.cameras[0].blobs.resize(5);
+      b.cameras[1].blobs.resize(static_cast<size_t>(f % 4));
+      b.cameras[2].ok = false;
+      h.push("blobs", mimic::Packet::make(b));
+    }
+    h.push("io", mimic::Packet::make(mimic::IoEvent{1.25, "spray", 1.0}));
+    h.end();
+    EXPECT_EQ(lost, 7);
+  }
+  std::ifstream in(feed);
+  std::string line;
+  std::vector<nlohmann::json> poses, blobs, io, end;
+  while (std::getline(in, line)) {
+    const auto j = nlohmann::json::parse(line);  // every line is one JSON object
+    const std::string k = j.at("k");
+    (k == "pose" ? poses : k == "blobs" ? blobs : k == "io" ? io : end).push_back(j);
+  }
+  // 10 lines a second of demonstration time over 1.96 s: t = 0, 0.12 (0.1 rounded up to the
+  // 25 Hz grid), 0.24, ... -> 17 of each.
+  EXPECT_EQ(poses.size(), 17u);
+  EXPECT_EQ(blobs.size(), 17u);
+  for (size_t i = 1; i < poses.size(); ++i)
+    EXPECT_GE(poses[i]["t"].get<double>() - poses[i - 1]["t"].get<double>(), 0.0999);
+  for (const auto& p : poses) {
+    const int f = p["f"];
+    EXPECT_EQ(p["ok"].get<int>(), f % 7 != 3 ? 1 : 0);
+    if (p["ok"] == 1) {
+      EXPECT_NEAR(p["p"][0].get<double>(), 1000 + f * 1.5, 0.006);
+      EXPECT_NEAR(p["p"][1].get<double>(), -20.25 + f, 0.006);
+      EXPECT_NEAR(p["p"][2].get<double>(), 300 - f * 0.5, 0.006);
+    } else {
+      EXPECT_EQ(p["why"], "a \"quoted\", reason");
+    }
+    EXPECT_EQ(p["n"].get<int>(), f + 1);
+    int lost_so_far = 0;
+    for (int g = 0; g <= f; ++g) lost_so_far += g % 7 == 3;
+    EXPECT_EQ(p["lost"].get<int>(), lost_so_far);
+  }
+  for (const auto& b : blobs) {
+    EXPECT_EQ(b["cams"], nlohmann::json({5, b["f"].get<int>() % 4, 0}));
+    EXPECT_EQ(b["ok"], nlohmann::json({1, 1, 0}));
+  }
+  ASSERT_EQ(io.size(), 1u);
+  EXPECT_EQ(io[0]["s"], "spray");
+  EXPECT_DOUBLE_EQ(io[0]["v"].get<double>(), 1.0);
+  ASSERT_EQ(end.size(), 1u);
+  EXPECT_EQ(end[0]["n"], 50);
+  EXPECT_EQ(end[0]["lost"], 7);
+}
+
+TEST(LiveFeed, WithoutAPathWritesNothingAndABadPathIsNamed) {
+  StageHarness quiet("live_feed", "{}");
+  quiet.push("pose", mimic::Packet::make(pose(0, 0.0, true)));
+  quiet.end();
+  try {
+    StageHarness bad("live_feed", "{path: /nonexistent-folder/live.jsonl}");
+    bad.push("pose", mimic::Packet::make(pose(0, 0.0, true)));
+    FAIL() << "an unwritable path must be refused";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent-folder/live.jsonl"), std::string::npos)
+        << e.what();
+  }
+}
+
+mimic::Trajectory line(int n) {
+  mimic::Trajectory t;
+  t.pieces.emplace_back();
+  for (int i = 0; i < n; ++i) {
+    mimic::TrajectorySample s;
+    s.frame = i;
+    s.t_s = i * 0.04;
+    s.position_mm = {800.0 + 4 * i, 10.0, 200.0};
+    s.speed_mm_s = 100;
+    t.pieces[0].push_back(s);
+  }
+  t.io = {{0.2, "spray", 1}, {0.6, "spray", 0}};
+  return t;
+}
+
+void write_take(const fs::path& dir, bool report) {
+  StageHarness h("program_files",
+                 "{dir: " + dir.string() + ", report: " + (report ? "true" : "false") + "}");
+  mimic::RobotProgram prog;
+  prog.language = "urscript";
+  prog.main_file = "mimic.script";
+  prog.files = {{"mimic.script", "def mimic():\n  movel(p[0,0,0,0,0,0])\nend\n"}};
+  prog.positions = 1;
+  h.push("program", mimic::Packet::make(prog));
+  h.push("raw", mimic::Packet::make(line(30)));
+  h.push("trajectory", mimic::Packet::make(line(30)));
+  for (int f = 0; f < 30; ++f) h.push("poses", mimic::Packet::make(pose(f, f * 0.04, f != 5)));
+  h.end();
+}
+
+TEST(ProgramFiles, WritesTheTakeFilesAndTheReportUnlessTurnedOff) {
+  const fs::path on = temp_dir("take_report_on"), off = temp_dir("take_report_off");
+  write_take(on, true);
+  write_take(off, false);
+  for (const fs::path& d : {on, off})
+    for (const char* f :
+         {"mimic.script", "raw.csv", "filtered.csv", "poses.csv", "io.csv", "summary.yaml"})
+      EXPECT_TRUE(fs::is_regular_file(d / f)) << d / f;
+  EXPECT_TRUE(fs::is_regular_file(on / "report.html"));
+  EXPECT_FALSE(fs::exists(off / "report.html"));
+  std::ifstream in(on / "report.html");
+  const std::string html((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(html.find("urscript"), std::string::npos);
+  EXPECT_NE(html.find("data-frames=\"30\" data-ok=\"29\" data-lost=\"1\""), std::string::npos);
+  std::ifstream io(on / "io.csv");
+  const std::string io_text((std::istreambuf_iterator<char>(io)), {});
+  EXPECT_EQ(std::count(io_text.begin(), io_text.end(), '\n'), 3) << io_text;
+}
+
+}  // namespace
