@@ -1,4 +1,4 @@
-// The `mimic` command: run, validate, plugins, describe.
+// The `mimic` command: run, validate, plugins, describe, report, serve.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
