@@ -90,7 +90,7 @@ Plot make_plot(std::string id, std::string title, std::string x_label, std::stri
   return p;
 }
 
-constexpr int kLeft = 62, kRight = 12, kTop = 26, kBottom = 40;
+constexpr int kLeft = 62, kRight = 12, kTop = 34, kBottom = 40;
 
 // Tick positions at 1, 2 or 5 times a power of ten, about `n` of them.
 std::vector<double> ticks(double lo, double hi, int n) {
@@ -147,7 +147,7 @@ std::string svg_plot(const Plot& p, size_t max_points) {
     << "\" data-y-min=\"" << num(yr.lo, 4) << "\" data-y-max=\"" << num(yr.hi, 4)
     << "\" data-view=\"" << num(vx0, 4) << " " << num(vx1, 4) << " " << num(vy0, 4) << " "
     << num(vy1, 4) << "\" data-box=\"" << kLeft << " " << kTop << " " << pw << " " << ph << "\">\n";
-  o << "<text class=\"title\" x=\"" << kLeft << "\" y=\"16\">" << esc(p.title) << "</text>\n";
+  o << "<text class=\"title\" x=\"" << kLeft << "\" y=\"14\">" << esc(p.title) << "</text>\n";
   o << "<rect class=\"frame\" x=\"" << kLeft << "\" y=\"" << kTop << "\" width=\"" << pw
     << "\" height=\"" << ph << "\"/>\n";
   for (const auto& b : p.bands)
@@ -191,7 +191,7 @@ std::string svg_plot(const Plot& p, size_t max_points) {
   // Legend
   double lx = kLeft + pw - 8;
   for (auto it = p.series.rbegin(); it != p.series.rend(); ++it) {
-    o << "<text class=\"legend " << it->css << "-t\" x=\"" << num(lx, 1) << "\" y=\"16\""
+    o << "<text class=\"legend " << it->css << "-t\" x=\"" << num(lx, 1) << "\" y=\"28\""
       << " text-anchor=\"end\">" << esc(it->name) << "</text>\n";
     lx -= 9.0 * static_cast<double>(it->name.size()) + 14;
   }
@@ -493,7 +493,7 @@ figure{display:inline-block;margin:0 1em 1em 0;vertical-align:top}
 svg.plot{background:#fff;border:1px solid #ddd}
 .frame{fill:none;stroke:#999}.grid{stroke:#eee}.tick,.label,.legend{font-size:11px;fill:#444}
 .title{font-size:12px;font-weight:600;fill:#222}
-.raw{fill:none;stroke:#e08030;stroke-width:1}.filt{fill:none;stroke:#1f5fbf;stroke-width:1.3}
+.raw{fill:none;stroke:#e08030;stroke-width:2.5;opacity:.7}.filt{fill:none;stroke:#1f5fbf;stroke-width:1.3}
 .dots,.lost,.resid{fill:none;stroke-linecap:round;stroke-width:3}.dots{stroke:#e08030}
 .lost{stroke:#c00;stroke-width:5}.resid{stroke:#6a3d9a}.speed{fill:none;stroke:#2a8a2a}
 .band{fill:#ffe9a8;opacity:.6}.io-on{stroke:#c00;stroke-dasharray:3 2}.io-off{stroke:#555;stroke-dasharray:3 2}
