@@ -195,7 +195,7 @@ class Panel {
 
   ServeOptions o_;
   fs::path takes_;
-  std::mutex m_;  // guards demo_, lines_, seq_, frames_
+  mutable std::mutex m_;  // guards demo_, lines_, seq_, frames_
   std::condition_variable changed_;
   std::optional<Demo> demo_;
   std::deque<std::string> lines_;
@@ -255,8 +255,14 @@ json Panel::take_info(const fs::path& dir) const {
   j["programs"] = programs;
   j["has_report"] = fs::is_regular_file(dir / "report.html", ec);
   j["note"] = fs::is_regular_file(dir / "note.txt", ec) ? read_small(dir / "note.txt") : "";
-  j["status"] =
-      fs::is_regular_file(dir / "status.txt", ec) ? read_small(dir / "status.txt") : "running";
+  // No status.txt: the take being recorded, or one whose server ended before its run did.
+  if (fs::is_regular_file(dir / "status.txt", ec)) {
+    j["status"] = read_small(dir / "status.txt");
+  } else {
+    std::lock_guard lock(m_);
+    const bool current = demo_ && !demo_->finished && demo_->take == j["id"];
+    j["status"] = current ? "running" : "unfinished (the server ended before the run)";
+  }
   json main_files = json::array();
   if (fs::is_regular_file(dir / "summary.yaml", ec)) {
     try {
