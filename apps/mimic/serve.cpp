@@ -19,6 +19,7 @@
 // clang-format on
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -172,7 +173,7 @@ class Panel {
     std::optional<std::chrono::steady_clock::time_point> stop_requested;
     bool finished = false;
     int exit_status = 0;
-    double stop_to_done_s = -1, run_s = 0;
+    double stop_to_done_s = -1, run_s = 0, cpu_s = 0;
   };
 
   bool authorised(const httplib::Request& req) const;
@@ -340,20 +341,26 @@ void Panel::start(const httplib::Request& req, httplib::Response& res) {
 void Panel::stop(httplib::Response& res) {
   std::lock_guard lock(m_);
   if (!demo_ || demo_->finished) return send_error(res, 409, "no demonstration is running");
-  if (!demo_->stop_requested) {
-    demo_->stop_requested = std::chrono::steady_clock::now();
-    kill(demo_->pid, SIGINT);
-  }
-  send_json(res, 202, json{{"take", demo_->take}, {"stopping", true}});
+  // The first Stop ends the demonstration cleanly; a second one, while the run still finishes,
+  // aborts it as a second Ctrl-C does (for a stage that hangs; outputs may be missing).
+  const bool abort = demo_->stop_requested.has_value();
+  if (!abort) demo_->stop_requested = std::chrono::steady_clock::now();
+  kill(demo_->pid, SIGINT);
+  send_json(res, 202, json{{"take", demo_->take}, {"stopping", true}, {"aborting", abort}});
 }
 
 void Panel::wait_child(pid_t pid) {
   int st = 0;
-  while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+  rusage usage{};
+  while (wait4(pid, &st, 0, &usage) < 0 && errno == EINTR) {
   }
   std::lock_guard lock(m_);
   if (!demo_ || demo_->pid != pid) return;
   demo_->finished = true;
+  // The chain's own CPU time: its frame rate per CPU second does not depend on what else the
+  // machine runs, so the cost of the live views shows even on a busy machine.
+  demo_->cpu_s = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                 1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
   demo_->run_s = seconds_since(demo_->started);
   if (demo_->stop_requested) demo_->stop_to_done_s = seconds_since(*demo_->stop_requested);
   demo_->exit_status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
@@ -432,6 +439,7 @@ void Panel::status(httplib::Response& res) {
     j["frame_rate_hz"] = run_s > 0 ? static_cast<double>(frames_) / run_s : 0.0;
     if (demo_->finished) {
       j["exit_status"] = demo_->exit_status;
+      j["cpu_s"] = demo_->cpu_s;
       if (demo_->stop_to_done_s >= 0) j["stop_to_done_s"] = demo_->stop_to_done_s;
     }
   }

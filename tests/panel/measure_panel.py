@@ -29,6 +29,11 @@ def reader(base, stop, counts, i):
                 counts[i] += 1
 
 
+def server_cpu_s(pid):
+    fields = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def one_run(srv, clients):
     stop = threading.Event()
     counts = [0] * clients
@@ -36,22 +41,33 @@ def one_run(srv, clients):
     for t in threads:
         t.start()
     time.sleep(0.5)
+    cpu0 = server_cpu_s(srv.proc.pid)
     srv.request("POST", "/api/start", '{"realtime": false}')
     st = srv.wait_idle(600)
+    cpu = server_cpu_s(srv.proc.pid) - cpu0
     stop.set()
-    return st["frame_rate_hz"], st["elapsed_s"], [c / st["elapsed_s"] for c in counts]
+    return st["frame_rate_hz"], st["elapsed_s"], [c / st["elapsed_s"] for c in counts], st["frames"] / st["cpu_s"], cpu
 
 
 srv = Server(mimic, os.path.join(work, "takes"))
 try:
     rates = {0: [], 3: []}
+    per_cpu = {0: [], 3: []}
+    server = {0: [], 3: []}
     for _ in range(runs):
         for clients in (0, 3):
-            hz, s, ev = one_run(srv, clients)
+            hz, s, ev, fpc, cpu = one_run(srv, clients)
             rates[clients].append(hz)
-            print(f"{clients} live views: {hz:.1f} frames/s over {s:.2f} s" + (f", {ev[0]:.1f} events/s per view" if ev else ""))
-    a, b = sorted(rates[0])[len(rates[0]) // 2], sorted(rates[3])[len(rates[3]) // 2]
+            per_cpu[clients].append(fpc)
+            server[clients].append(cpu)
+            print(f"{clients} live views: {hz:.1f} frames/s over {s:.2f} s, {fpc:.1f} frames per CPU second of the chain, "
+                  f"server {cpu:.2f} CPU s" + (f", {ev[0]:.1f} events/s per view" if ev else ""))
+    med = lambda v: sorted(v)[len(v) // 2]  # noqa: E731
+    a, b = med(rates[0]), med(rates[3])
     print(f"figure: online chain (synthetic demo, unpaced) median {a:.1f} frames/s alone, {b:.1f} with 3 live views (ratio {b / a:.3f})")
+    a, b = med(per_cpu[0]), med(per_cpu[3])
+    print(f"figure: online chain per CPU second: median {a:.1f} frames alone, {b:.1f} with 3 live views (ratio {b / a:.3f})")
+    print(f"figure: the server's CPU per 60 s demo: median {med(server[0]):.2f} s alone, {med(server[3]):.2f} s with 3 live views")
     takes = json.loads(srv.request("GET", "/api/takes")[1])
     take = os.path.join(work, "takes", takes[0]["id"])
     t0 = time.perf_counter()
