@@ -74,5 +74,36 @@ try:
     subprocess.run([mimic, "report", take, "-o", os.path.join(work, "demo-report.html")], check=True)
     dt = time.perf_counter() - t0
     print(f"figure: report of the 60 s demonstration: {os.path.getsize(os.path.join(work, 'demo-report.html'))} bytes, {dt:.3f} s (mimic report, wall)")
+    # A 10-minute take through the real offline chain: the demonstration's poses and I/O repeated
+    # ten times (program-from-trajectory.yaml, the robot clips the jump back to the start).
+    long_dir = os.path.join(work, "long")
+    os.makedirs(long_dir)
+    with open(os.path.join(take, "poses.csv")) as f:
+        head, *rows = f.read().splitlines()
+    with open(os.path.join(long_dir, "poses.csv"), "w") as f:
+        f.write(head + "\n")
+        for k in range(10):
+            for r in rows:
+                c = r.split(",")
+                c[0], c[1] = str(int(c[0]) + 1500 * k), f"{float(c[1]) + 60 * k:.6f}"
+                f.write(",".join(c) + "\n")
+    with open(os.path.join(take, "io.csv")) as f:
+        head, *rows = f.read().splitlines()
+    with open(os.path.join(long_dir, "io.csv"), "w") as f:
+        f.write(head + "\n")
+        for k in range(10):
+            for r in rows:
+                t, sig, v = r.split(",")
+                f.write(f"{float(t) + 60 * k:.6f},{sig},{v}\n")
+    out = os.path.join(long_dir, "take")
+    subprocess.run([mimic, "run", "program-from-trajectory.yaml", "--quiet", "--set", "source.path=" + os.path.join(long_dir, "poses.csv"),
+                    "--set", "io.path=" + os.path.join(long_dir, "io.csv"), "--set", "out.dir=" + out, "--set", "robot.envelope=clip"],
+                   check=True, capture_output=True)
+    t0 = time.perf_counter()
+    subprocess.run([mimic, "report", out, "-o", os.path.join(work, "long-report.html")], check=True)
+    dt = time.perf_counter() - t0
+    with open(os.path.join(out, "filtered.csv")) as f:
+        n = sum(1 for _ in f) - 1
+    print(f"figure: report of a 10-minute take ({n} filtered samples): {os.path.getsize(os.path.join(work, 'long-report.html'))} bytes, {dt:.3f} s")
 finally:
     srv.close()
