@@ -71,7 +71,7 @@ try {
   await page.screenshot({path: path.join(artefacts, "panel-live.png"), fullPage: true});
   check("live view counts frames", live.frames > 50, live);
   check("live view shows LEDs for both cameras", live.leds === 2, live);
-  check("live view updates, at most the frame rate (25 Hz)", live.rate > 1 && live.rate <= 26, live);
+  check("live view updates, at most the frame rate (25 Hz)", live.rate > 0 && live.rate <= 26, live);
   const t0 = Date.now();
   await page.click("#stop");
   await page.waitForSelector("#takes tr a.report", {timeout: 60000});

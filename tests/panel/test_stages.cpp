@@ -2,6 +2,7 @@
 // the feed is read back with nlohmann-json, not with the code that wrote it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +12,7 @@
 #include <mimic/packets/pose.hpp>
 #include <mimic/packets/robot_program.hpp>
 #include <mimic/packets/trajectory.hpp>
+#include <mimic/report.hpp>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -164,6 +166,39 @@ TEST(ProgramFiles, WritesTheTakeFilesAndTheReportUnlessTurnedOff) {
   std::ifstream io(on / "io.csv");
   const std::string io_text((std::istreambuf_iterator<char>(io)), {});
   EXPECT_EQ(std::count(io_text.begin(), io_text.end(), '\n'), 3) << io_text;
+}
+
+}  // namespace
+
+namespace {
+
+// A take source besides the folders (as a recording would be): the report reads through it.
+class FakeRecording : public mimic::report::TakeSource {
+ public:
+  bool accepts(const fs::path& p) const override { return p.extension() == ".fake"; }
+  mimic::report::Take read(const fs::path& p) const override {
+    mimic::report::Take t;
+    t.name = p.stem().string();
+    t.filtered = line(40).pieces[0];
+    t.io = line(40).io;
+    return t;
+  }
+};
+
+TEST(TakeSource, AnAddedSourceIsReadBeforeTheFolders) {
+  mimic::report::add_take_source(std::make_shared<FakeRecording>());
+  const fs::path dir = temp_dir("take_source");
+  mimic::report::write_report(dir / "recording-7.fake", dir / "r.html");
+  std::ifstream in(dir / "r.html");
+  const std::string html((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(html.find("<h1>Take recording-7</h1>"), std::string::npos);
+  EXPECT_NE(html.find("data-filtered=\"40\""), std::string::npos);
+  try {
+    mimic::report::read_take(dir / "nothing-here");
+    FAIL() << "a path no source accepts is refused";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("nothing-here"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
