@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "support/command.hpp"
+
 namespace fs = std::filesystem;
 using mimic::testing::StageHarness;
 
@@ -159,12 +161,10 @@ TEST(ProgramFiles, WritesTheTakeFilesAndTheReportUnlessTurnedOff) {
       EXPECT_TRUE(fs::is_regular_file(d / f)) << d / f;
   EXPECT_TRUE(fs::is_regular_file(on / "report.html"));
   EXPECT_FALSE(fs::exists(off / "report.html"));
-  std::ifstream in(on / "report.html");
-  const std::string html((std::istreambuf_iterator<char>(in)), {});
+  const std::string html = mimic_test::read_file(on / "report.html");
   EXPECT_NE(html.find("urscript"), std::string::npos);
   EXPECT_NE(html.find("data-frames=\"30\" data-ok=\"29\" data-lost=\"1\""), std::string::npos);
-  std::ifstream io(on / "io.csv");
-  const std::string io_text((std::istreambuf_iterator<char>(io)), {});
+  const std::string io_text = mimic_test::read_file(on / "io.csv");
   EXPECT_EQ(std::count(io_text.begin(), io_text.end(), '\n'), 3) << io_text;
 }
 
@@ -189,8 +189,7 @@ TEST(TakeSource, AnAddedSourceIsReadBeforeTheFolders) {
   mimic::report::add_take_source(std::make_shared<FakeRecording>());
   const fs::path dir = temp_dir("take_source");
   mimic::report::write_report(dir / "recording-7.fake", dir / "r.html");
-  std::ifstream in(dir / "r.html");
-  const std::string html((std::istreambuf_iterator<char>(in)), {});
+  const std::string html = mimic_test::read_file(dir / "r.html");
   EXPECT_NE(html.find("<h1>Take recording-7</h1>"), std::string::npos);
   EXPECT_NE(html.find("data-filtered=\"40\""), std::string::npos);
   try {
