@@ -767,6 +767,10 @@ int serve_command(const std::vector<std::string>& args) {
   if (fs::exists(o.pipeline, ec)) o.pipeline = fs::absolute(o.pipeline).string();
 
   // SIGINT / SIGTERM go to one thread that stops the server; the children get them back.
+  // A shell starts background commands with SIGINT ignored, and an ignored signal never reaches
+  // sigwait: the default disposition comes back first (the children install their own handlers).
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
   sigset_t stop_signals;
   sigemptyset(&stop_signals);
   sigaddset(&stop_signals, SIGINT);

@@ -125,5 +125,16 @@ try:
 finally:
     srv.close()
 
+# The server stopped (SIGINT) during a demonstration: the run ends cleanly, its outputs written.
+srv = Server(mimic, os.path.join(work, "takes-interrupted"))
+body = expect("start before the server stops", srv.request("POST", "/api/start", "{}"), 202)
+take = json.loads(body)["take"]
+time.sleep(2)
+srv.close()
+check("the server exits 0 on SIGINT", srv.proc.returncode == 0, srv.proc.returncode)
+tdir = os.path.join(work, "takes-interrupted", take)
+status = open(os.path.join(tdir, "status.txt")).read() if os.path.exists(os.path.join(tdir, "status.txt")) else "none"
+check("the interrupted take is complete", status == "ok" and os.path.exists(os.path.join(tdir, "report.html")), status)
+
 print("failures:", len(failures))
 sys.exit(1 if failures else 0)
