@@ -1,4 +1,4 @@
-// The `mimic` command: run, validate, plugins, describe.
+// The `mimic` command: run, validate, plugins, describe, report, serve.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -16,7 +16,12 @@
 
 namespace fs = std::filesystem;
 
-int cmd_takes(const std::vector<std::string>& args);  // takes.cpp
+// Commands in files of their own: takes.cpp, report_command.cpp, serve.cpp.
+namespace mimic::cli {
+int takes_command(const std::vector<std::string>& args);
+int report_command(const std::vector<std::string>& args);
+int serve_command(const std::vector<std::string>& args);
+}  // namespace mimic::cli
 
 namespace {
 
@@ -33,6 +38,8 @@ usage:
   mimic describe KIND                                  ports and parameters of a stage kind
                                                        (or the fields of a resource kind)
   mimic takes DIR|FILE...                              list recorded takes (docs/recording.md)
+  mimic report TAKE -o FILE.html                       the take report of an output folder
+  mimic serve [--bind ADDR] [--port N] [--token T]     the operator's panel (a browser)
   mimic --help | --version
 
 options:
@@ -242,6 +249,9 @@ int main(int argc, char** argv) {
     std::cerr << kUsage;
     return kExitInvalid;
   }
+  // Commands with their own options (apps/mimic/report_command.cpp, serve.cpp).
+  if (args[0] == "report") return mimic::cli::report_command({args.begin() + 1, args.end()});
+  if (args[0] == "serve") return mimic::cli::serve_command({args.begin() + 1, args.end()});
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& s = args[i];
     auto value = [&](const char* opt) -> const std::string* {
@@ -284,6 +294,6 @@ int main(int argc, char** argv) {
   if (a.command == "validate") return cmd_validate_or_run(a, false);
   if (a.command == "plugins") return cmd_plugins(a);
   if (a.command == "describe") return cmd_describe(a);
-  if (a.command == "takes") return cmd_takes(a.positional);
+  if (a.command == "takes") return mimic::cli::takes_command(a.positional);
   return usage_error("unknown command '" + a.command + "'");
 }

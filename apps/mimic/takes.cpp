@@ -31,7 +31,9 @@ std::string ending(const mimic::recorder::TakeSummary& s) {
 
 }  // namespace
 
-int cmd_takes(const std::vector<std::string>& args) {
+namespace mimic::cli {
+
+int takes_command(const std::vector<std::string>& args) {
   if (args.empty()) {
     std::cerr << "mimic: takes needs a folder of takes (or take files)\n(see mimic --help)\n";
     return 2;
@@ -77,3 +79,5 @@ int cmd_takes(const std::vector<std::string>& args) {
   std::cout << "\n";
   return 0;
 }
+
+}  // namespace mimic::cli
