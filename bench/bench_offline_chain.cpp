@@ -13,6 +13,7 @@
 #include <cstring>
 #include <map>
 #include <memory>
+#include <numbers>
 
 #include "mimic/abb_rapid/abb_rapid.hpp"
 #include "mimic/fanuc_ls/fanuc_ls.hpp"
@@ -32,8 +33,6 @@ using namespace mimic::trajectory;
 using namespace mimic::synthetic;
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 struct Demo {
   SprayScenario scenario;
@@ -142,8 +141,8 @@ Errors errors(const SprayScenario& sc, const Trajectory& tr) {
       const TruePose tp = spray_truth(sc, s.t_s);
       const double dt = (s.position_mm - tp.position_mm).norm();
       const double dg = distance_to_truth(sc, s.position_mm, s.t_s, 0.5);
-      const double dq =
-          2 * std::acos(std::min(1.0, std::abs(s.orientation.dot(tp.orientation)))) * 180 / kPi;
+      const double dq = 2 * std::acos(std::min(1.0, std::abs(s.orientation.dot(tp.orientation)))) *
+                        180 / std::numbers::pi;
       e.rms_t += dt * dt, e.rms_g += dg * dg, e.rms_o += dq * dq;
       e.max_t = std::max(e.max_t, dt), e.max_g = std::max(e.max_g, dg),
       e.max_o = std::max(e.max_o, dq);

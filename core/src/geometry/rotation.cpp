@@ -92,8 +92,7 @@ Eigen::Quaterniond quaternion_from_kuka_abc_deg(const Eigen::Vector3d& abc_deg) 
 }
 
 Eigen::Vector3d rotation_vector(const Eigen::Quaterniond& q_in) {
-  Eigen::Quaterniond q = q_in.normalized();
-  if (q.w() < 0) q.coeffs() = -q.coeffs();  // angle in [0, pi]
+  const Eigen::Quaterniond q = quaternion_positive_w(q_in.normalized());  // angle in [0, pi]
   const double s = q.vec().norm();
   if (s < 1e-300) return Eigen::Vector3d::Zero();
   // eq. 3.13 inverted: q = [cos(a/2), sin(a/2) k]; atan2 keeps small angles exact, where
@@ -124,6 +123,10 @@ Eigen::Quaterniond quaternion_near(const Eigen::Quaterniond& q,
                                    const Eigen::Quaterniond& previous) {
   if (q.coeffs().dot(previous.coeffs()) < 0) return Eigen::Quaterniond(-q.coeffs());
   return q;
+}
+
+Eigen::Quaterniond quaternion_positive_w(const Eigen::Quaterniond& q) {
+  return q.w() < 0 ? Eigen::Quaterniond(-q.coeffs()) : q;
 }
 
 Eigen::Matrix3d skew(const Eigen::Vector3d& a) {

@@ -67,6 +67,9 @@ Eigen::Vector4d abb_quaternion(const Eigen::Quaterniond& q);
 // q or -q, whichever is closer to `previous` (q and -q are the same orientation, item 7 of
 // §3.2.2); interpolation (Slerp, Squad) needs consecutive quaternions in one hemisphere.
 Eigen::Quaterniond quaternion_near(const Eigen::Quaterniond& q, const Eigen::Quaterniond& previous);
+// q or -q, whichever has w >= 0: one representative per orientation, the rotation angle in
+// [0, pi] (eq. 3.13).
+Eigen::Quaterniond quaternion_positive_w(const Eigen::Quaterniond& q);
 // Sign continuity along a sequence: make_signs_consistent() in quaternion_interp.hpp.
 
 // The cross-product matrix [a]x: skew(a) * b == a.cross(b).

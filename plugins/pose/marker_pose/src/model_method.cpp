@@ -6,6 +6,7 @@
 #include <set>
 
 #include "mimic/geometry/kabsch.hpp"
+#include "mimic/geometry/rotation.hpp"
 #include "mimic/marker_pose/hypotheses.hpp"
 #include "mimic/marker_pose/pose_estimator.hpp"
 #include "mimic/marker_pose/refinement.hpp"
@@ -324,8 +325,7 @@ MarkerPose PoseEstimator::estimate_model(const CandidateSet& set, PoseDebug& dbg
   }
   motion_.update({result.pose, set.t_s, set.frame});
   Eigen::Quaterniond q(result.pose.R);
-  q.normalize();
-  if (q.w() < 0) q.coeffs() *= -1.0;
+  q = quaternion_positive_w(q.normalized());
   pose.position_mm = result.pose.t;
   pose.orientation = q;
   pose.status = PoseStatus::ok;

@@ -9,6 +9,7 @@
 
 #include "mimic/geometry/kabsch.hpp"
 #include "mimic/geometry/quaternion_interp.hpp"
+#include "mimic/geometry/rotation.hpp"
 #include "mimic/marker_pose/hypotheses.hpp"
 #include "mimic/marker_pose/refinement.hpp"
 
@@ -205,8 +206,7 @@ MarkerPose PoseEstimator::estimate_thesis(const CandidateSet& set, PoseDebug& db
   }
   for (const auto& ob : obs) (*residuals)[ob.camera].push_back(cost.residual(pose, ob).norm());
   Eigen::Quaterniond q(pose.R);
-  q.normalize();
-  if (q.w() < 0) q.coeffs() *= -1.0;
+  q = quaternion_positive_w(q.normalized());
   out.position_mm = pose.t;
   out.orientation = q;
   out.status = PoseStatus::ok;

@@ -5,13 +5,13 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 namespace mimic::sim {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kRefDistanceMm = 3000.0;
 constexpr double kRimDeg = 1.0;  // the housing rim dims an LED over the degree around its cone edge
 
@@ -148,7 +148,7 @@ Renderer::Renderer(const RigCalibration& rig, const MarkerModel& marker, const R
     for (int k = 0; k < cfg_.lamp_spots; ++k) {
       Lamp l;
       const Eigen::Vector2d centre(u(r) * w, u(r) * h);
-      const double len = 60.0 + 80.0 * u(r), ang = kPi * u(r);
+      const double len = 60.0 + 80.0 * u(r), ang = std::numbers::pi * u(r);
       const Eigen::Vector2d d(std::cos(ang), std::sin(ang));
       l.a = centre - 0.5 * len * d;
       l.b = centre + 0.5 * len * d;
@@ -227,7 +227,8 @@ void Renderer::add_lamp(CameraState& cs, int cam, const Lamp& l, double t_s) {
   (void)cam;
   const int w = rig_.image_width, h = rig_.image_height;
   // Fluorescent tubes flicker at twice the mains frequency; a 3 ms exposure catches a phase of it.
-  const double flicker = 0.35 + 0.65 * std::pow(std::sin(kPi * (100.0 * t_s + l.phase)), 2);
+  const double flicker =
+      0.35 + 0.65 * std::pow(std::sin(std::numbers::pi * (100.0 * t_s + l.phase)), 2);
   const double reach = 4.0 * l.sigma;
   const int x0 = std::max(0, static_cast<int>(std::floor(std::min(l.a.x(), l.b.x()) - reach)));
   const int x1 = std::min(w, static_cast<int>(std::ceil(std::max(l.a.x(), l.b.x()) + reach)) + 1);
@@ -330,7 +331,8 @@ void Renderer::render(int64_t frame, double t_s, const Pose& mid, const std::vec
         return 1.0;
       }
       const Eigen::Vector3d normal = p.orientation * marker_.leds[i].position_mm.normalized();
-      angle_deg = std::acos(std::clamp(normal.dot(to_cam) / dist_mm, -1.0, 1.0)) * 180.0 / kPi;
+      angle_deg =
+          std::acos(std::clamp(normal.dot(to_cam) / dist_mm, -1.0, 1.0)) * 180.0 / std::numbers::pi;
       // The cone of the marker file: half brightness at emission_half_angle_deg, none beyond
       // half a degree past it.
       double rim = std::clamp((half_angle - angle_deg) / kRimDeg + 0.5, 0.0, 1.0);
@@ -346,7 +348,7 @@ void Renderer::render(int64_t frame, double t_s, const Pose& mid, const std::vec
     // body) stretches it so that it still reaches zero at the cone's edge.
     const double stretch = 90.0 / std::max(90.0, half_angle);
     auto pattern = [&](double angle_deg) {
-      return std::pow(std::max(0.0, std::cos(angle_deg * stretch * kPi / 180.0)),
+      return std::pow(std::max(0.0, std::cos(angle_deg * stretch * std::numbers::pi / 180.0)),
                       cfg_.emission_exponent);
     };
     auto sigma_at = [&](double dist_mm) {
@@ -355,7 +357,7 @@ void Renderer::render(int64_t frame, double t_s, const Pose& mid, const std::vec
     };
     // Flux of a frontal primary LED at 3000 mm: its peak is brightness_dn.
     const double sigma_ref = sigma_at(kRefDistanceMm);
-    const double flux_ref = cfg_.brightness_dn * 2.0 * kPi * sigma_ref * sigma_ref;
+    const double flux_ref = cfg_.brightness_dn * 2.0 * std::numbers::pi * sigma_ref * sigma_ref;
 
     auto& tr = truth.cameras[c];
     for (size_t i = 0; i < n_led; ++i) {
@@ -385,7 +387,8 @@ void Renderer::render(int64_t frame, double t_s, const Pose& mid, const std::vec
       const Eigen::Vector3f rgb =
           colour_response(led.colour, t.crosstalk).cwiseProduct(cs.white_balance);
       t.peak_dn = flux_ref * led_gain_[i] * pattern(angle) * rim * (kRefDistanceMm / dist) *
-                  (kRefDistanceMm / dist) * rgb.maxCoeff() / (2.0 * kPi * t.sigma_px * t.sigma_px);
+                  (kRefDistanceMm / dist) * rgb.maxCoeff() /
+                  (2.0 * std::numbers::pi * t.sigma_px * t.sigma_px);
       t.nearest_px = std::numeric_limits<double>::infinity();
       if (!t.lit || occluded) continue;
       // Motion blur: the exposure's instants, each with its share of the light.

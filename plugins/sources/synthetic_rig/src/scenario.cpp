@@ -5,16 +5,18 @@
 #include <cmath>
 #include <fstream>
 #include <memory>
+#include <numbers>
 #include <random>
 #include <sstream>
 #include <stdexcept>
+
+#include "mimic/geometry/quaternion_interp.hpp"
 
 namespace mimic::sim {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-double deg(double d) { return d * kPi / 180.0; }
+double deg(double d) { return d * std::numbers::pi / 180.0; }
 
 Eigen::Quaterniond rpy(double rx_deg, double ry_deg, double rz_deg) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(deg(rz_deg), Eigen::Vector3d::UnitZ()) *
@@ -30,7 +32,7 @@ double smoothstep(double s) {
 Pose blend(const Pose& a, const Pose& b, double s) {
   Pose p;
   p.position_mm = a.position_mm + s * (b.position_mm - a.position_mm);
-  p.orientation = a.orientation.slerp(s, b.orientation);
+  p.orientation = slerp(a.orientation, b.orientation, s);
   return p;
 }
 
@@ -46,24 +48,24 @@ struct Jitter {
   double phase[6][3];
   explicit Jitter(uint64_t seed) {
     std::mt19937_64 rng(seed * 7919 + 17);
-    std::uniform_real_distribution<double> u(0.0, 2.0 * kPi);
+    std::uniform_real_distribution<double> u(0.0, 2.0 * std::numbers::pi);
     for (auto& p : phase)
       for (double& v : p) v = u(rng);
   }
   Eigen::Vector3d position(double t) const {
     Eigen::Vector3d d;
     for (int k = 0; k < 3; ++k)
-      d[k] = 0.6 * std::sin(2 * kPi * 1.3 * t + phase[0][k]) +
-             0.4 * std::sin(2 * kPi * 3.7 * t + phase[1][k]) +
-             0.25 * std::sin(2 * kPi * 8.9 * t + phase[2][k]);
+      d[k] = 0.6 * std::sin(2 * std::numbers::pi * 1.3 * t + phase[0][k]) +
+             0.4 * std::sin(2 * std::numbers::pi * 3.7 * t + phase[1][k]) +
+             0.25 * std::sin(2 * std::numbers::pi * 8.9 * t + phase[2][k]);
     return d;
   }
   Eigen::Vector3d angles_deg(double t) const {
     Eigen::Vector3d d;
     for (int k = 0; k < 3; ++k)
-      d[k] = 0.3 * std::sin(2 * kPi * 0.9 * t + phase[3][k]) +
-             0.2 * std::sin(2 * kPi * 2.9 * t + phase[4][k]) +
-             0.1 * std::sin(2 * kPi * 7.1 * t + phase[5][k]);
+      d[k] = 0.3 * std::sin(2 * std::numbers::pi * 0.9 * t + phase[3][k]) +
+             0.2 * std::sin(2 * std::numbers::pi * 2.9 * t + phase[4][k]) +
+             0.1 * std::sin(2 * std::numbers::pi * 7.1 * t + phase[5][k]);
     return d;
   }
 };
@@ -83,17 +85,18 @@ Scenario spray_scenario(const ScenarioOptions& o) {
   // the 800 mm tray (a rounded triangle wave: constant speed with U-turns), z ~200 mm above it.
   auto pass_pose = [=](int k, double tau) {
     const double amplitude = 440.0 + 8.0 * k;
-    const double phi = 2.0 * kPi * tau / kSwing + kPi / 2.0;
+    const double phi = 2.0 * std::numbers::pi * tau / kSwing + std::numbers::pi / 2.0;
     const double sharp = 0.97;
     const double tri = std::asin(sharp * std::sin(phi)) / std::asin(sharp);  // -1 .. 1
     const double dtri = std::cos(phi);  // sign of the swing velocity
     Pose p;
-    p.position_mm = Eigen::Vector3d(800.0 + 800.0 * tau / kPass, amplitude * tri,
-                                    205.0 + 4.0 * k + 6.0 * std::sin(2 * kPi * tau / 9.0));
+    p.position_mm =
+        Eigen::Vector3d(800.0 + 800.0 * tau / kPass, amplitude * tri,
+                        205.0 + 4.0 * k + 6.0 * std::sin(2 * std::numbers::pi * tau / 9.0));
     // Wrist: the painter rolls the gun about the progression axis with the swing (spraying
     // towards the tray centre at the edges) and tilts it into the direction of travel.
     const double roll = -18.0 * tri, tilt = 10.0 * dtri,
-                 yaw = 6.0 * std::sin(2 * kPi * tau / kPass);
+                 yaw = 6.0 * std::sin(2 * std::numbers::pi * tau / kPass);
     p.orientation = rpy(roll, tilt, yaw) * mount;
     return p;
   };
@@ -121,7 +124,7 @@ Scenario spray_scenario(const ScenarioOptions& o) {
         // Pause: back to the start of the next pass over a lifted arc, spray off.
         const double s01 = (tau - kPass) / kPause;
         p = blend(pass_pose(k, kPass), pass_pose(k + 1, 0.0), smoothstep(s01));
-        p.position_mm.z() += 140.0 * std::sin(kPi * s01);
+        p.position_mm.z() += 140.0 * std::sin(std::numbers::pi * s01);
       } else {
         const double s01 = std::min(1.0, tau - kPass);
         Pose to = pass_pose(k, kPass);
@@ -251,9 +254,9 @@ Scenario colour_calibration_scenario(const ScenarioOptions& o) {
     // A Lissajous sweep over the whole workspace while the marker tumbles, so that every LED of
     // the lit colour is seen from many directions and distances.
     Pose p;
-    p.position_mm = Eigen::Vector3d(1200.0 + 480.0 * std::sin(2 * kPi * t / 5.3),
-                                    480.0 * std::sin(2 * kPi * t / 3.7 + 0.5),
-                                    200.0 + 180.0 * std::sin(2 * kPi * t / 2.9 + 1.0));
+    p.position_mm = Eigen::Vector3d(1200.0 + 480.0 * std::sin(2 * std::numbers::pi * t / 5.3),
+                                    480.0 * std::sin(2 * std::numbers::pi * t / 3.7 + 0.5),
+                                    200.0 + 180.0 * std::sin(2 * std::numbers::pi * t / 2.9 + 1.0));
     p.orientation =
         Eigen::Quaterniond(Eigen::AngleAxisd(0.9 * t, Eigen::Vector3d(0.3, 0.5, 1.0).normalized()) *
                            Eigen::AngleAxisd(0.37 * t, Eigen::Vector3d::UnitX()));

@@ -5,11 +5,12 @@
 #include <numbers>
 #include <random>
 
+#include "mimic/geometry/quaternion_interp.hpp"
+#include "mimic/geometry/rotation.hpp"
+
 namespace mimic::synthetic {
 
 namespace {
-constexpr double kPi = std::numbers::pi;
-
 // Minimum-jerk blend 0..1 (smooth start and stop).
 double min_jerk(double u) {
   u = std::clamp(u, 0.0, 1.0);
@@ -20,12 +21,12 @@ Eigen::Quaterniond gun(double tilt_rad, double yaw_rad) {
   // The gun points down (tool z toward -z of the base), tilts about x with the swing.
   return Eigen::Quaterniond(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) *
                             Eigen::AngleAxisd(tilt_rad, Eigen::Vector3d::UnitX()) *
-                            Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()));
+                            Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX()));
 }
 
 // During a pass, local time tau in [0, pass_s].
 TruePose in_pass(const SprayScenario& s, int pass, double tau) {
-  const double w = 2 * kPi * s.sweep_hz;
+  const double w = 2 * std::numbers::pi * s.sweep_hz;
   const double x = s.x_begin_mm + (s.x_end_mm - s.x_begin_mm) * tau / s.pass_s;
   // The swing starts at rest: its amplitude ramps in over the first half period so that the speed
   // is continuous with the still phases.
@@ -59,7 +60,7 @@ TruePose spray_truth(const SprayScenario& s, double t) {
       const TruePose a = in_pass(s, p, s.pass_s), b = in_pass(s, p + 1, 0.0);
       const double u = min_jerk((r - s.turn_s) / s.return_s);
       return {a.position_mm + u * (b.position_mm - a.position_mm),
-              a.orientation.slerp(u, b.orientation)};
+              slerp(a.orientation, b.orientation, u)};
     }
     tau -= cycle;
   }
@@ -105,14 +106,13 @@ std::vector<MarkerPose> spray_poses(const SprayScenario& s) {
     bool occluded = false;
     for (double b : occ_begin) occluded |= p.t_s >= b && p.t_s < b + s.occlusion_s;
     p.position_mm = tp.position_mm + e.cwiseProduct(s.noise_mm * s.noise_scale);
-    const Eigen::Vector3d rv = r * (s.noise_deg * kPi / 180.0);
+    const Eigen::Vector3d rv = r * (s.noise_deg * std::numbers::pi / 180.0);
     p.orientation =
         (tp.orientation * Eigen::Quaterniond(Eigen::AngleAxisd(
                               rv.norm(), rv.norm() > 0 ? Eigen::Vector3d(rv.normalized())
                                                        : Eigen::Vector3d::UnitX())))
             .normalized();
-    if (p.orientation.w() < 0)
-      p.orientation.coeffs() = -p.orientation.coeffs();  // trackers do this
+    p.orientation = quaternion_positive_w(p.orientation);  // trackers do this
     p.status = (dropped || occluded) ? PoseStatus::lost : PoseStatus::ok;
     if (p.status == PoseStatus::lost) {
       p.lost_reason = occluded ? "occluded" : "too few LEDs";

@@ -28,14 +28,12 @@ Trajectory fill_gaps(const Trajectory& in, const GapFillOptions& opt,
         if (gap > 1.5 * period) {
           if (gap <= opt.max_gap_s + 1e-9) {
             const int steps = std::max(2, int(std::lround(gap / period)));
-            Eigen::Quaterniond qb = b.orientation;
-            if (a.orientation.dot(qb) < 0) qb.coeffs() = -qb.coeffs();
             for (int k = 1; k < steps; ++k) {
               const double u = double(k) / steps;
               TrajectorySample s;
               s.t_s = a.t_s + u * gap;
               s.position_mm = a.position_mm + u * (b.position_mm - a.position_mm);
-              s.orientation = slerp(a.orientation, qb, u);
+              s.orientation = slerp(a.orientation, b.orientation, u);  // the short arc
               s.source = SampleSource::filled;
               s.frame = (b.frame - a.frame == steps) ? a.frame + k : -1;
               cur.push_back(s);

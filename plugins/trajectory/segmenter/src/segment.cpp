@@ -9,13 +9,12 @@
 
 #include "mimic/geometry/line_fit.hpp"
 #include "mimic/geometry/quaternion_interp.hpp"
+#include "mimic/geometry/rotation.hpp"
 #include "mimic/text_format.hpp"
 
 namespace mimic::trajectory {
 
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 struct Node {
   double t_s;
@@ -130,7 +129,7 @@ class Builder {
     // Targets with tolerance compensation (eq. 4.37) at interior vertices that turn.
     std::vector<Target> targets;
     const double tol = opt_.tolerance_mm;
-    const double cos_min = std::cos(opt_.compensation_angle_deg * kPi / 180.0);
+    const double cos_min = std::cos(opt_.compensation_angle_deg * std::numbers::pi / 180.0);
     Eigen::Vector3d prev = at_;
     for (size_t k = 0; k < idx.size(); ++k) {
       const Node& n = nodes[idx[k]];
@@ -280,9 +279,7 @@ void attach_io(std::vector<Node>& nodes, std::vector<IoEvent> events) {
       Node n;
       n.t_s = events[e].t_s;
       n.p = a.p + u * (b.p - a.p);
-      Eigen::Quaterniond qb = b.q;
-      if (a.q.dot(qb) < 0) qb.coeffs() = -qb.coeffs();
-      n.q = slerp(a.q, qb, u);
+      n.q = slerp(a.q, b.q, u);  // the short arc
       n.speed_mm_s = a.speed_mm_s + u * (b.speed_mm_s - a.speed_mm_s);
       while (e < events.size() && std::abs(events[e].t_s - n.t_s) <= 1e-6)
         n.io.push_back(events[e++]);
@@ -358,7 +355,7 @@ void continue_signs(std::vector<std::vector<Node>>& pieces) {
   Eigen::Quaterniond last = pieces.front().front().q;
   for (auto& piece : pieces)
     for (auto& n : piece) {
-      if (last.dot(n.q) < 0) n.q.coeffs() = -n.q.coeffs();
+      n.q = quaternion_near(n.q, last);
       last = n.q;
     }
 }

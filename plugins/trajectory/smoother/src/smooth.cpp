@@ -11,7 +11,6 @@
 namespace mimic::trajectory {
 
 namespace {
-constexpr double kPi = std::numbers::pi;
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -142,7 +141,7 @@ double whittaker_trace(size_t n, double lambda, int order) {
   if (cached_order != order) {
     e.resize(m);
     for (int k = 0; k < m; ++k)
-      e[size_t(k)] = std::pow(2 * std::sin(kPi * (k + 0.5) / m / 2), 2 * order);
+      e[size_t(k)] = std::pow(2 * std::sin(std::numbers::pi * (k + 0.5) / m / 2), 2 * order);
     cached_order = order;
   }
   double s = 0;
@@ -269,7 +268,8 @@ std::vector<TrajectorySample> time_spline_piece(std::span<const TrajectorySample
       sp[size_t(k)] = opt.noise_mm > 0 ? opt.noise_mm : std::max(1e-4, sigma_of(y, 3, k));
     choose_lambda_sure(t, y, 3, w, sp, opt.order, &z);
     if (opt.orientation == OrientationSmoothing::spline) {
-      const double s_given = opt.noise_deg * kPi / 180.0 / 2.0;  // quaternion components ~ angle/2
+      const double s_given =
+          opt.noise_deg * std::numbers::pi / 180.0 / 2.0;  // quaternion components ~ angle/2
       for (int k = 0; k < 4; ++k)
         sq[size_t(k)] = opt.noise_deg > 0 ? s_given : std::max(1e-6, sigma_of(yq, 4, k));
       choose_lambda_sure(t, yq, 4, w, sq, opt.order, &zq);
