@@ -96,8 +96,9 @@ TEST_F(Demo, FilteredPathFollowsTheTruePathInTime) {
   std::cout << "demo: raw " << raw_rms << " mm RMS (max " << raw_max << "), filtered "
             << filtered_rms << " mm RMS (max " << filtered_max << ")\n";
   EXPECT_LT(filtered_rms, 1.0);
-  EXPECT_LT(filtered_max, 5.0);
-  EXPECT_LE(filtered_rms, raw_rms * 1.05);  // smoothing must not make it worse
+  // The smoother's automatic noise estimate must not make the path worse (thesis §4.4.1).
+  EXPECT_LE(filtered_rms, raw_rms);
+  EXPECT_LE(filtered_max, raw_max);
 }
 
 TEST_F(Demo, MotomanProgramParsesStaysInTheEnvelopeAndKeepsTheOperatorsTime) {

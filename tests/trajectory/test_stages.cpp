@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <iostream>
+#include <numbers>
 #include <random>
 
 #include "mimic/gap_filler/gap_fill.hpp"
@@ -252,6 +255,94 @@ TEST(Smoother, NoiseEstimateAndClosedForms) {
   // Trace: lambda 0 is the identity (trace n), a huge lambda leaves the null space (order).
   EXPECT_NEAR(whittaker_trace(1000, 0, 3), 1000, 1e-9);
   EXPECT_LT(whittaker_trace(1000, 1e12, 3), 5);
+}
+
+// A world unlike the demonstrations the estimator was tuned on: a swing that is a rounded
+// square-ish triangle at 0.55 Hz over 600 mm, a 10.3 Hz tremor of 0.4 mm (near the 12.5 Hz Nyquist
+// frequency, where differences of any order keep it), white noise of known sigma per axis.
+struct TremorWorld {
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> truth, measured;
+};
+TremorWorld tremor_world(const Eigen::Vector3d& sigma_mm, uint64_t seed) {
+  TremorWorld w;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n01(0, 1);
+  for (int i = 0; i < 2000; ++i) {
+    const double t = i / 25.0, phi = 2 * std::numbers::pi * 0.55 * t;
+    const double tri = std::asin(0.95 * std::sin(phi)) / std::asin(0.95);
+    const double tremor = 0.4 * std::sin(2 * std::numbers::pi * 10.3 * t + 0.7);
+    const Eigen::Vector3d p(900 + 6 * t + tremor, 300 * tri + 0.5 * tremor,
+                            150 + 20 * std::sin(0.3 * t));
+    w.t.push_back(t);
+    w.truth.push_back(p);
+    w.measured.push_back(p + Eigen::Vector3d(n01(rng), n01(rng), n01(rng)).cwiseProduct(sigma_mm));
+  }
+  return w;
+}
+
+TEST(Smoother, NoiseFloorIgnoresTremorAndSwing) {
+  const Eigen::Vector3d sigma(0.08, 0.1, 0.25);
+  const TremorWorld w = tremor_world(sigma, 5);
+  for (int k = 0; k < 3; ++k) {
+    std::vector<double> y;
+    for (const auto& p : w.measured) y.push_back(p[k]);
+    const double est = estimate_noise_sigma(y);
+    EXPECT_NEAR(est, sigma[k], (k == 1 ? 0.5 : 0.2) * sigma[k]) << "axis " << k;
+    std::cout << "axis " << k << ": sigma " << sigma[k] << " mm, estimate " << est
+              << ", from 4th differences " << estimate_noise_sigma_mad(y) << "\n";
+    // The estimate from 4th differences takes the tremor (x, y) for noise.
+    if (k < 2) {
+      EXPECT_GT(estimate_noise_sigma_mad(y), 2 * sigma[k]) << "axis " << k;
+    }
+  }
+  std::vector<double> s{0.1, 0.5, 0.2, 0.3};
+  cap_noise_sigmas(s);
+  EXPECT_EQ(s, (std::vector<double>{0.1, 0.2, 0.2, 0.2}));
+}
+
+TEST(Smoother, AutomaticNoiseNeverWorseThanRaw) {
+  // Time-aligned RMS and max against the truth, on the tremor world and the synthetic spray path.
+  auto check = [](const std::vector<TrajectorySample>& raw,
+                  const std::function<Eigen::Vector3d(double)>& truth, const char* name) {
+    Trajectory tr;
+    tr.pieces.push_back(raw);
+    SmoothOptions o;
+    o.oversample = 1;
+    const Trajectory s = smooth_trajectory(tr, o);
+    auto stats = [&](const std::vector<TrajectorySample>& v, double& max_mm) {
+      double sum = 0;
+      max_mm = 0;
+      for (const auto& x : v) {
+        const double e = (x.position_mm - truth(x.t_s)).norm();
+        sum += e * e, max_mm = std::max(max_mm, e);
+      }
+      return std::sqrt(sum / double(v.size()));
+    };
+    double raw_max = 0, s_max = 0;
+    const double raw_rms = stats(raw, raw_max), s_rms = stats(s.pieces[0], s_max);
+    std::cout << name << ": raw " << raw_rms << " mm RMS (max " << raw_max << "), smoothed "
+              << s_rms << " (max " << s_max << ")\n";
+    EXPECT_LE(s_rms, raw_rms) << name;
+    EXPECT_LE(s_max, raw_max) << name;
+  };
+  for (uint64_t seed : {1, 2, 3}) {
+    const TremorWorld w = tremor_world({0.08, 0.1, 0.25}, seed);
+    std::vector<TrajectorySample> raw(w.t.size());
+    for (size_t i = 0; i < raw.size(); ++i) raw[i].t_s = w.t[i], raw[i].position_mm = w.measured[i];
+    check(
+        raw, [&](double t) { return w.truth[size_t(std::lround(t * 25))]; }, "tremor world");
+  }
+  SprayScenario sc;
+  std::vector<TrajectorySample> raw;
+  for (const auto& p : spray_poses(sc))
+    if (p.status == PoseStatus::ok) {
+      TrajectorySample x;
+      x.t_s = p.t_s, x.position_mm = p.position_mm, x.orientation = p.orientation;
+      raw.push_back(x);
+    }
+  check(
+      raw, [&](double t) { return spray_truth(sc, t).position_mm; }, "synthetic spray path");
 }
 
 TEST(Smoother, TinyPiecesPassThrough) {

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <numbers>
 #include <stdexcept>
+#include <unsupported/Eigen/FFT>
 
 #include "mimic/geometry/bspline.hpp"
 #include "mimic/geometry/quaternion_interp.hpp"
@@ -73,13 +75,58 @@ double factorial(int d) {
 
 }  // namespace
 
-double estimate_noise_sigma(std::span<const double> y) {
+double estimate_noise_sigma_mad(std::span<const double> y) {
   if (y.size() < 6) return 0.0;
   std::vector<double> d4;
   d4.reserve(y.size() - 4);
   for (size_t i = 0; i + 4 < y.size(); ++i)
     d4.push_back(std::abs(y[i] - 4 * y[i + 1] + 6 * y[i + 2] - 4 * y[i + 3] + y[i + 4]));
   return 1.4826 * median(std::move(d4)) / std::sqrt(70.0);
+}
+
+double estimate_noise_sigma(std::span<const double> y) {
+  constexpr size_t kSegment = 128;  // 5 s at 25 Hz: short enough for the motion to stay stationary
+  constexpr double kQuantile = 0.25;
+  if (y.size() < kSegment + 1) return estimate_noise_sigma_mad(y);
+  // First differences: the motion's low frequencies (metres of travel) cannot leak upwards.
+  std::vector<double> d(y.size() - 1);
+  for (size_t i = 0; i + 1 < y.size(); ++i) d[i] = y[i + 1] - y[i];
+  std::vector<double> window(kSegment);
+  double w2 = 0;
+  for (size_t i = 0; i < kSegment; ++i) {
+    window[i] = 0.5 - 0.5 * std::cos(2 * std::numbers::pi * (double(i) + 0.5) / kSegment);
+    w2 += window[i] * window[i];
+  }
+  // The gain of the first difference at bin k, |1 - e^{-i w}|^2 = 4 sin^2(w / 2), divided out.
+  std::vector<double> gain(kSegment / 2);
+  for (size_t k = 0; k < kSegment / 2; ++k)
+    gain[k] = std::pow(2 * std::sin(std::numbers::pi * double(k) / kSegment), 2);
+  Eigen::FFT<double> fft;
+  std::vector<double> seg(kSegment);
+  std::vector<std::complex<double>> spectrum;
+  std::vector<double> floor_values;
+  for (size_t s0 = 0; s0 + kSegment <= d.size(); s0 += kSegment / 2) {
+    double mean = 0;
+    for (size_t i = 0; i < kSegment; ++i) mean += d[s0 + i];
+    mean /= kSegment;
+    for (size_t i = 0; i < kSegment; ++i) seg[i] = (d[s0 + i] - mean) * window[i];
+    fft.fwd(spectrum, seg);
+    for (size_t k = kSegment / 4; k < kSegment / 2; ++k)
+      floor_values.push_back(std::norm(spectrum[k]) / w2 / gain[k]);
+  }
+  // White noise: every periodogram value is sigma^2 times an Exp(1) variable, whose q-quantile is
+  // -ln(1 - q).
+  const size_t at = size_t(kQuantile * double(floor_values.size()));
+  std::nth_element(floor_values.begin(), floor_values.begin() + long(at), floor_values.end());
+  return std::sqrt(floor_values[at] / -std::log(1 - kQuantile));
+}
+
+void cap_noise_sigmas(std::span<double> sigma) {
+  if (sigma.empty()) return;
+  std::vector<double> sorted(sigma.begin(), sigma.end());
+  std::sort(sorted.begin(), sorted.end());
+  const double cap = sorted[(sorted.size() - 1) / 2];
+  for (double& v : sigma) v = std::min(v, cap);
 }
 
 namespace {
@@ -238,60 +285,72 @@ std::vector<TrajectorySample> thesis_piece(std::span<const TrajectorySample> in,
   return out;
 }
 
-std::vector<TrajectorySample> time_spline_piece(std::span<const TrajectorySample> in,
-                                                const SmoothOptions& opt) {
+// A piece as the penalised least squares sees it: times, weights, positions (n x 3) and
+// quaternion components (n x 4, signs made consistent).
+struct PieceData {
+  std::vector<double> t, w, y, yq;
+  std::vector<Eigen::Quaterniond> q;
+};
+
+PieceData piece_data(std::span<const TrajectorySample> in) {
   const size_t n = in.size();
-  std::vector<double> t(n), w(n), y(n * 3), yq(n * 4);
-  std::vector<Eigen::Quaterniond> q(n);
-  for (size_t i = 0; i < n; ++i) q[i] = in[i].orientation.normalized();
-  make_signs_consistent(q);
+  PieceData d;
+  d.t.resize(n), d.w.resize(n), d.y.resize(n * 3), d.yq.resize(n * 4), d.q.resize(n);
+  for (size_t i = 0; i < n; ++i) d.q[i] = in[i].orientation.normalized();
+  make_signs_consistent(d.q);
   for (size_t i = 0; i < n; ++i) {
-    t[i] = in[i].t_s;
+    d.t[i] = in[i].t_s;
     // Filled samples are interpolations of two measurements, not measurements: they barely pull.
-    w[i] = in[i].source == SampleSource::filled ? 1e-3 : 1.0;
-    for (int k = 0; k < 3; ++k) y[i * 3 + size_t(k)] = in[i].position_mm[k];
-    for (int k = 0; k < 4; ++k) yq[i * 4 + size_t(k)] = q[i].coeffs()[k];
+    d.w[i] = in[i].source == SampleSource::filled ? 1e-3 : 1.0;
+    for (int k = 0; k < 3; ++k) d.y[i * 3 + size_t(k)] = in[i].position_mm[k];
+    for (int k = 0; k < 4; ++k) d.yq[i * 4 + size_t(k)] = d.q[i].coeffs()[k];
   }
-  std::vector<double> z = y, zq = yq;
-  const bool enough = n >= size_t(opt.order + 3);
-  if (enough) {
-    // Noise from the tracked samples only (a filled run has zero 4th differences).
-    auto sigma_of = [&](const std::vector<double>& data, int dims, int k) {
-      std::vector<double> c;
-      c.reserve(n);
-      for (size_t i = 0; i < n; ++i)
-        if (in[i].source != SampleSource::filled) c.push_back(data[i * size_t(dims) + size_t(k)]);
-      return estimate_noise_sigma(c);
-    };
-    std::vector<double> sp(3), sq(4);
-    for (int k = 0; k < 3; ++k)
-      sp[size_t(k)] = opt.noise_mm > 0 ? opt.noise_mm : std::max(1e-4, sigma_of(y, 3, k));
-    choose_lambda_sure(t, y, 3, w, sp, opt.order, &z);
-    if (opt.orientation == OrientationSmoothing::spline) {
-      const double s_given =
-          opt.noise_deg * std::numbers::pi / 180.0 / 2.0;  // quaternion components ~ angle/2
-      for (int k = 0; k < 4; ++k)
-        sq[size_t(k)] = opt.noise_deg > 0 ? s_given : std::max(1e-6, sigma_of(yq, 4, k));
-      choose_lambda_sure(t, yq, 4, w, sq, opt.order, &zq);
-    }
+  return d;
+}
+
+// The noise per dimension of `data` (n x dims), from the tracked samples only (a filled run is
+// a straight line, no noise), floored at `least`; each capped at the median over the dimensions:
+// a fast motion along one axis (the swing of a spray pass) can still raise that axis's noise
+// floor, and a noise estimate too low only smooths less, one too high smooths the motion away.
+std::vector<double> noise_sigmas(std::span<const TrajectorySample> in,
+                                 const std::vector<double>& data, int dims, double least) {
+  std::vector<double> sigma(static_cast<size_t>(dims)), c;
+  c.reserve(in.size());
+  for (int k = 0; k < dims; ++k) {
+    c.clear();
+    for (size_t i = 0; i < in.size(); ++i)
+      if (in[i].source != SampleSource::filled) c.push_back(data[i * size_t(dims) + size_t(k)]);
+    sigma[size_t(k)] = std::max(least, estimate_noise_sigma(c));
   }
-  std::vector<Eigen::Quaterniond> qf(n);
-  if (opt.orientation == OrientationSmoothing::squad) {
-    qf = squad_filter(q, opt.squad_weight);
-  } else {
-    for (size_t i = 0; i < n; ++i)
-      qf[i] = Eigen::Quaterniond(zq[i * 4 + 3], zq[i * 4 + 0], zq[i * 4 + 1], zq[i * 4 + 2])
-                  .normalized();
-  }
-  std::vector<Eigen::Vector3d> p(n), m(n);
-  for (size_t i = 0; i < n; ++i) p[i] = {z[i * 3], z[i * 3 + 1], z[i * 3 + 2]};
-  for (size_t i = 0; i < n; ++i) {  // Hermite tangents: central differences in time
+  cap_noise_sigmas(sigma);
+  return sigma;
+}
+
+// Smoothed orientations: Squad, or the smoothed quaternion components renormalised.
+std::vector<Eigen::Quaterniond> orientations(const PieceData& d, const std::vector<double>& zq,
+                                             const SmoothOptions& opt) {
+  if (opt.orientation == OrientationSmoothing::squad) return squad_filter(d.q, opt.squad_weight);
+  std::vector<Eigen::Quaterniond> qf(d.q.size());
+  for (size_t i = 0; i < qf.size(); ++i)
+    qf[i] =
+        Eigen::Quaterniond(zq[i * 4 + 3], zq[i * 4 + 0], zq[i * 4 + 1], zq[i * 4 + 2]).normalized();
+  return qf;
+}
+
+// k samples per interval on the cubic Hermite curve through the smoothed positions p (tangents:
+// central differences in time), with the speed of its derivative; orientations on the Squad
+// spline through the smoothed ones.
+std::vector<TrajectorySample> hermite_resample(std::span<const TrajectorySample> in,
+                                               const std::vector<double>& t,
+                                               const std::vector<Eigen::Vector3d>& p,
+                                               const SquadSpline& qs, int k) {
+  const size_t n = p.size();
+  std::vector<Eigen::Vector3d> m(n);
+  for (size_t i = 0; i < n; ++i) {
     const size_t a = i == 0 ? 0 : i - 1, b = i + 1 == n ? i : i + 1;
     m[i] = b > a ? Eigen::Vector3d((p[b] - p[a]) / std::max(1e-12, t[b] - t[a]))
                  : Eigen::Vector3d::Zero();
   }
-  const SquadSpline qs(qf);
-  const int k = std::max(1, opt.oversample);
   std::vector<TrajectorySample> out;
   out.reserve((n - 1) * size_t(k) + 1);
   for (size_t i = 0; i + 1 < n; ++i) {
@@ -323,6 +382,29 @@ std::vector<TrajectorySample> time_spline_piece(std::span<const TrajectorySample
   last.source = SampleSource::smoothed;
   out.push_back(last);
   return out;
+}
+
+std::vector<TrajectorySample> time_spline_piece(std::span<const TrajectorySample> in,
+                                                const SmoothOptions& opt) {
+  const size_t n = in.size();
+  const PieceData d = piece_data(in);
+  std::vector<double> z = d.y, zq = d.yq;
+  if (n >= size_t(opt.order + 3)) {
+    const std::vector<double> sp =
+        opt.noise_mm > 0 ? std::vector<double>(3, opt.noise_mm) : noise_sigmas(in, d.y, 3, 1e-4);
+    choose_lambda_sure(d.t, d.y, 3, d.w, sp, opt.order, &z);
+    if (opt.orientation == OrientationSmoothing::spline) {
+      // quaternion components move by about half the rotation angle
+      const std::vector<double> sq =
+          opt.noise_deg > 0 ? std::vector<double>(4, opt.noise_deg * std::numbers::pi / 180.0 / 2.0)
+                            : noise_sigmas(in, d.yq, 4, 1e-6);
+      choose_lambda_sure(d.t, d.yq, 4, d.w, sq, opt.order, &zq);
+    }
+  }
+  std::vector<Eigen::Vector3d> p(n);
+  for (size_t i = 0; i < n; ++i) p[i] = {z[i * 3], z[i * 3 + 1], z[i * 3 + 2]};
+  return hermite_resample(in, d.t, p, SquadSpline(orientations(d, zq, opt)),
+                          std::max(1, opt.oversample));
 }
 
 }  // namespace

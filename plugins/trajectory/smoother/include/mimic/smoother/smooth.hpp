@@ -13,10 +13,10 @@
 // spline in TIME — the Whittaker-Henderson penalised least squares with a penalty on the
 // `order`-th divided differences in time (a discrete smoothing spline), so every filtered sample
 // stays at its own timestamp and speeds are those of the operator. The smoothing weight is set
-// from the tracking noise: sigma is estimated per axis from the 4th differences of the data (MAD,
-// unless given), and lambda minimises Stein's unbiased risk estimate RSS/sigma^2 + 2 tr(H) (tr(H)
-// from the filter's frequency response). Oversampled samples lie on the cubic Hermite curve
-// through the smoothed samples.
+// from the tracking noise: sigma is estimated per axis from the noise floor of the spectrum
+// (estimate_noise_sigma, unless given), and lambda minimises Stein's unbiased risk estimate
+// RSS/sigma^2 + 2 tr(H) (tr(H) from the filter's frequency response). Oversampled samples lie on
+// the cubic Hermite curve through the smoothed samples.
 #pragma once
 
 #include <span>
@@ -48,9 +48,18 @@ std::vector<TrajectorySample> smooth_piece(std::span<const TrajectorySample> in,
 Trajectory smooth_trajectory(const Trajectory& in, const SmoothOptions& opt);
 
 // --- building blocks, exposed for tests ---
-// Robust noise standard deviation of a uniformly sampled signal: 1.4826 MAD(4th
-// differences)/sqrt(70).
+// Noise standard deviation of a uniformly sampled signal: the white-noise floor of its spectrum
+// above half the Nyquist frequency (Welch's periodogram, Hann windows of 128 samples with half
+// overlap, of the first differences with their gain 4 sin^2(w/2) divided out), taken as the
+// lower quartile of the periodogram values: the motion's harmonics and hand tremor are lines
+// that fill a minority of the bins, and differences of any order would keep them (a tremor near
+// the Nyquist frequency passes a difference filter almost whole). Fewer than 129 samples:
+// estimate_noise_sigma_mad.
 double estimate_noise_sigma(std::span<const double> y);
+// 1.4826 MAD(4th differences) / sqrt(70): exact for white noise on a slow motion.
+double estimate_noise_sigma_mad(std::span<const double> y);
+// Caps every sigma at their median (the lower one of the middle two for an even count).
+void cap_noise_sigmas(std::span<double> sigma);
 // Whittaker-Henderson: argmin sum w_i (y_i - z_i)^2 + lambda sum (D^d z)_i^2 with D^d the d-th
 // divided differences in t, scaled by d! h^d (h = median step) so that lambda is in sample units.
 // `y` is n x dims (row-major: y[i*dims + k]). Returns z, same layout.
