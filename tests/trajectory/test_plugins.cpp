@@ -176,6 +176,49 @@ TEST(Plugins, SyntheticSprayPathSource) {
   EXPECT_EQ(src.packets("io").size(), 2u);  // spray on, off
 }
 
+TEST(Plugins, GapFillerRemovesAGlitchAndFillsItsGap) {
+  mimic::Trajectory t = line_trajectory(40, 100);
+  t.pieces[0][17].position_mm.y() += 150;  // one sample 150 mm off: a reflection
+  StageHarness gap("gap_filler", "{max_gap_s: 0.5}");
+  gap.push("trajectory", mimic::Packet::make(t));
+  const auto out = gap.outputs<mimic::Trajectory>("trajectory");
+  ASSERT_EQ(out.size(), 1u);
+  ASSERT_EQ(out[0].sample_count(), 40u);
+  EXPECT_EQ(out[0].glitch_samples, 1u);
+  EXPECT_EQ(out[0].pieces[0][17].source, mimic::SampleSource::filled);
+  EXPECT_NEAR(out[0].pieces[0][17].position_mm.y(), 0.0, 1e-9);  // back on the line
+  ASSERT_FALSE(gap.warnings().empty());
+  EXPECT_NE(gap.warnings()[0].find("1 glitches removed"), std::string::npos) << gap.warnings()[0];
+  EXPECT_NE(gap.warnings()[0].find("t = 0.680 s"), std::string::npos) << gap.warnings()[0];
+  // Switched off, the sample stays.
+  StageHarness off("gap_filler", "{reject_glitches: false}");
+  off.push("trajectory", mimic::Packet::make(t));
+  EXPECT_NEAR(off.outputs<mimic::Trajectory>("trajectory")[0].pieces[0][17].position_mm.y(), 150,
+              1e-9);
+}
+
+// A pose CSV alternating between x = 800 and 1100 mm every frame (7500 mm/s) is a tracking
+// glitch: the run fails naming the span and writes no program, where it once wrote one MOVL to
+// the mean and a TIMER.
+TEST(Pipeline, AlternatingPoseCsvIsRefused) {
+  const fs::path out = temp_dir("alternating");
+  std::vector<mimic::MarkerPose> poses;
+  for (int i = 0; i < 100; ++i) poses.push_back(pose(i, i * 0.04, i % 2 ? 1100 : 800));
+  mimic::write_text_file(out / "alternating.csv", mimic::format_pose_csv(poses));
+  mimic::write_text_file(out / "io.csv", mimic::format_io_csv({}));
+  std::string log;
+  const std::string cmd = std::string(MIMIC_CLI) + " run " + MIMIC_SOURCE_DIR +
+                          "/pipelines/program-from-trajectory.yaml --set source.path=" +
+                          (out / "alternating.csv").string() +
+                          " --set io.path=" + (out / "io.csv").string() +
+                          " --set out.dir=" + (out / "prog").string();
+  EXPECT_NE(run(cmd, &log), 0) << log;
+  EXPECT_NE(log.find("from t = 0.040 s to t = 3.960 s is not a hand's motion"), std::string::npos)
+      << log;
+  EXPECT_FALSE(fs::exists(out / "prog" / "MIMIC.JBI")) << log;
+  fs::remove_all(out);
+}
+
 // The program-from-trajectory command, run as a user would.
 TEST(Pipeline, ProgramFromTrajectoryCommandShape) {
   const fs::path out = temp_dir("pft");

@@ -7,8 +7,10 @@
 #include <iostream>
 #include <numbers>
 #include <random>
+#include <set>
 
 #include "mimic/gap_filler/gap_fill.hpp"
+#include "mimic/gap_filler/glitches.hpp"
 #include "mimic/robot_cell.hpp"
 #include "mimic/segmenter/segment.hpp"
 #include "mimic/smoother/smooth.hpp"
@@ -151,7 +153,9 @@ TEST(GapFiller, ShortGapsLinearAndSlerpLongGapsSplit) {
   for (int i = 5; i < 9; ++i) poses[size_t(i)].status = PoseStatus::lost;    // 0.2 s gap
   for (int i = 20; i < 35; ++i) poses[size_t(i)].status = PoseStatus::lost;  // 0.64 s gap
   std::vector<std::string> w;
-  const auto f = fill_gaps(traj_of(poses), {0.5, 0}, w);
+  GapFillOptions opt;
+  opt.max_gap_s = 0.5;
+  const auto f = fill_gaps(traj_of(poses), opt, w);
   ASSERT_EQ(f.pieces.size(), 2u);
   ASSERT_EQ(f.long_gaps.size(), 1u);
   EXPECT_NEAR(f.long_gaps[0].begin_s, 19 * 0.04, 1e-9);
@@ -169,6 +173,152 @@ TEST(GapFiller, ShortGapsLinearAndSlerpLongGapsSplit) {
     // Orientation about z at 0.01 rad per frame: Slerp gives the true angle.
     EXPECT_NEAR(Eigen::AngleAxisd(s.orientation).angle(), 0.01 * i, 1e-9);
   }
+}
+
+// --- glitch rejection ---
+
+std::vector<TrajectorySample> tracked_samples(const std::vector<MarkerPose>& poses) {
+  std::vector<std::string> w;
+  return assemble_trajectory(poses, {}, w).pieces[0];
+}
+
+TEST(Glitches, InjectedGlitchesAreAllFoundAndNothingElse) {
+  // The synthetic spray path with its lost poses; glitches injected at seeded places in random
+  // directions (a reflection, a swapped LED): single samples 70 to 400 mm off (over 50 m/s^2 out
+  // and back at 25 Hz), runs of 2 and 3 samples 200 to 400 mm off (over 4 m/s on entry).
+  for (uint64_t seed = 11; seed < 41; ++seed) {
+    SprayScenario sc;
+    sc.seed = seed;
+    auto samples = tracked_samples(spray_poses(sc));
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u01(0, 1);
+    std::set<size_t> injected;
+    for (size_t at = 40; at + 40 < samples.size(); at += 60 + size_t(60 * u01(rng))) {
+      const size_t len = 1 + size_t(3 * u01(rng)) % 3;
+      // Where the tracking was regular around the glitch (next to a lost pose a glitch has one
+      // neighbour at the sample period, and may be reached in two periods).
+      bool regular = true;
+      for (size_t k = at - 3; k < at + len + 3; ++k)
+        regular &= std::abs(samples[k + 1].t_s - samples[k].t_s - 0.04) < 1e-6;
+      if (!regular) continue;
+      Eigen::Vector3d dir(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
+      const double least_mm = len == 1 ? 70 : 200;
+      const Eigen::Vector3d off = (least_mm + (400 - least_mm) * u01(rng)) * dir.normalized();
+      for (size_t k = at; k < at + len; ++k) samples[k].position_mm += off, injected.insert(k);
+    }
+    std::set<double> injected_t;
+    for (size_t k : injected) injected_t.insert(samples[k].t_s);
+    Trajectory tr;
+    tr.pieces.push_back(samples);
+    GlitchReport rep;
+    const Trajectory clean = reject_glitches(tr, GlitchOptions{}, rep);
+    std::set<double> kept_t;
+    for (const auto& x : clean.pieces[0]) kept_t.insert(x.t_s);
+    for (double t : injected_t) EXPECT_EQ(kept_t.count(t), 0u) << "seed " << seed << " t " << t;
+    EXPECT_EQ(rep.removed_samples, injected.size()) << "seed " << seed;  // no false positive
+    EXPECT_TRUE(rep.jumps.empty());
+    EXPECT_EQ(clean.glitch_samples, injected.size());
+    ASSERT_FALSE(rep.messages().empty());
+    EXPECT_NE(rep.messages()[0].find("glitches removed"), std::string::npos);
+  }
+}
+
+TEST(Glitches, NoFalsePositiveOnTheFiguresPaths) {
+  for (uint64_t seed : {1, 2, 3, 4}) {
+    SprayScenario sc;
+    sc.seed = seed;
+    Trajectory tr;
+    tr.pieces.push_back(tracked_samples(spray_poses(sc)));
+    GlitchReport rep;
+    reject_glitches(tr, GlitchOptions{}, rep);
+    EXPECT_EQ(rep.removed_samples, 0u) << "seed " << seed;
+    EXPECT_TRUE(rep.jumps.empty());
+  }
+}
+
+TEST(Glitches, LimitsAreTheHumanOnesPlusTheNoise) {
+  // Three samples at rest, then one at the speed, acceleration or jerk limit: each order alone.
+  auto at = [](double t, double x) {
+    TrajectorySample s;
+    s.t_s = t, s.position_mm = {x, 0, 0};
+    return s;
+  };
+  const TrajectorySample a = at(0, 0), b = at(0.04, 0), c = at(0.08, 0);
+  GlitchOptions o;
+  o.noise_mm = 0;
+  o.max_acceleration_mm_s2 = o.max_jerk_mm_s3 = 1e12;
+  EXPECT_TRUE(check_sample({&c}, at(0.12, 0.039 * 4000), o).plausible());
+  const Verdict v = check_sample({&c}, at(0.12, 0.041 * 4000), o);
+  EXPECT_EQ(v.limit, "speed");
+  EXPECT_NEAR(v.value, 0.041 * 4000 / 0.04, 1e-6);
+  o = GlitchOptions{};
+  o.noise_mm = 0;
+  o.max_speed_mm_s = o.max_jerk_mm_s3 = 1e12;
+  // Second divided difference of (0, 0, x) at h = 0.04 s: x / h^2.
+  EXPECT_EQ(check_sample({&b, &c}, at(0.12, 1.01 * 50000 * 0.0016), o).limit, "acceleration");
+  EXPECT_TRUE(check_sample({&b, &c}, at(0.12, 0.99 * 50000 * 0.0016), o).plausible());
+  // With noise, the allowance is 5 sigma of the difference's noise: sqrt(3 * 6) sigma / h^2.
+  o.noise_mm = 1;
+  EXPECT_TRUE(check_sample({&b, &c}, at(0.12, (50000 + 4.9 * std::sqrt(18.0) / 0.0016) * 0.0016), o)
+                  .plausible());
+  o = GlitchOptions{};
+  o.noise_mm = 0;
+  o.max_speed_mm_s = o.max_acceleration_mm_s2 = 1e12;
+  // Third: x / h^3.
+  EXPECT_EQ(check_sample({&a, &b, &c}, at(0.12, 1.01 * 2e6 * 6.4e-5), o).limit, "jerk");
+  EXPECT_TRUE(check_sample({&a, &b, &c}, at(0.12, 0.99 * 2e6 * 6.4e-5), o).plausible());
+}
+
+TEST(Glitches, AlternatingPathIsRefusedNamingTheSpan) {
+  // x = 800 and 1100 mm in turn at 25 Hz (7500 mm/s): a tracking glitch, not a motion.
+  std::vector<TrajectorySample> v;
+  for (int i = 0; i < 100; ++i) {
+    TrajectorySample s;
+    s.t_s = i * 0.04;
+    s.position_mm = {i % 2 ? 1100.0 : 800.0, 0, 200};
+    v.push_back(s);
+  }
+  // Good motion before and after: the refused span is the alternating one.
+  std::vector<TrajectorySample> path;
+  for (int i = 0; i < 50; ++i) {
+    TrajectorySample s;
+    s.t_s = i * 0.04;
+    s.position_mm = {800.0, 0, 200};
+    path.push_back(s);
+  }
+  for (auto s : v) s.t_s += 2.0, path.push_back(s);
+  Trajectory tr;
+  tr.pieces.push_back(path);
+  GlitchReport rep;
+  try {
+    reject_glitches(tr, GlitchOptions{}, rep);
+    FAIL() << "an alternating path must be refused";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("from t = 2.040 s to t = 5.960 s"), std::string::npos) << m;
+    EXPECT_NE(m.find("not a hand's motion"), std::string::npos) << m;
+  }
+}
+
+TEST(Glitches, AStepThatStaysIsAJumpAndSplitsThePath) {
+  std::vector<TrajectorySample> path;
+  for (int i = 0; i < 40; ++i) {
+    TrajectorySample s;
+    s.t_s = i * 0.04;
+    s.position_mm = {800.0 + (i >= 20 ? 250.0 : 0.0) + 2.0 * i, 0, 200};
+    path.push_back(s);
+  }
+  Trajectory tr;
+  tr.pieces.push_back(path);
+  GlitchReport rep;
+  const Trajectory out = reject_glitches(tr, GlitchOptions{}, rep);
+  ASSERT_EQ(rep.jumps.size(), 1u);
+  EXPECT_NEAR(rep.jumps[0].begin_s, 19 * 0.04, 1e-12);
+  EXPECT_NEAR(rep.jumps[0].end_s, 20 * 0.04, 1e-12);
+  EXPECT_EQ(rep.removed_samples, 0u);
+  ASSERT_EQ(out.pieces.size(), 2u);
+  EXPECT_EQ(out.pieces[0].size(), 20u);
+  ASSERT_EQ(out.long_gaps.size(), 1u);
 }
 
 // --- smoothing against the synthetic truth ---

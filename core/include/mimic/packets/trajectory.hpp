@@ -42,6 +42,7 @@ struct Trajectory {
   double period_s = 0.0;           // nominal sample period (median time step of the tracked poses)
   size_t lost_poses = 0;           // poses the tracker reported lost (dropped by the accumulator)
   size_t filled_samples = 0;       // samples the gap filler interpolated
+  size_t glitch_samples = 0;       // samples removed as glitches (no hand can produce them)
   std::vector<std::string> notes;  // one line each, for reports and program headers
   size_t sample_count() const {
     size_t n = 0;

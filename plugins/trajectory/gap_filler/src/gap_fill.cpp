@@ -15,6 +15,7 @@ Trajectory fill_gaps(const Trajectory& in, const GapFillOptions& opt,
   out.period_s = opt.period_s > 0 ? opt.period_s : in.period_s;
   out.lost_poses = in.lost_poses;
   out.filled_samples = in.filled_samples;
+  out.glitch_samples = in.glitch_samples;
   out.notes = in.notes;
   const double period = out.period_s;
   for (const auto& piece : in.pieces) {

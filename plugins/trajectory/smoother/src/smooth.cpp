@@ -435,6 +435,7 @@ Trajectory smooth_trajectory(const Trajectory& in, const SmoothOptions& opt) {
   out.period_s = in.period_s / std::max(1, opt.method == SmoothMethod::none ? 1 : opt.oversample);
   out.lost_poses = in.lost_poses;
   out.filled_samples = in.filled_samples;
+  out.glitch_samples = in.glitch_samples;
   out.notes = in.notes;
   for (const auto& piece : in.pieces) out.pieces.push_back(smooth_piece(piece, opt));
   return out;

@@ -6,11 +6,13 @@
 #include <string>
 #include <vector>
 
+#include "mimic/gap_filler/glitches.hpp"
 #include "mimic/packets/trajectory.hpp"
 
 namespace mimic::trajectory {
 
-struct GapFillOptions {
+// The gap filler stage's options: glitch rejection first (glitches.hpp), then gap filling.
+struct GapFillOptions : GlitchOptions {
   double max_gap_s = 0.5;
   double period_s = 0;  // 0: the trajectory's period_s (median time step)
 };
