@@ -6,6 +6,7 @@
 //   build-X/bin/bench_offline_chain --figures-only
 //   build-X/bin/bench_offline_chain --write-demo DIR   writes DIR/spray_poses.csv + spray_io.csv
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 
 #include <chrono>
 #include <cmath>
@@ -18,6 +19,8 @@
 #include "mimic/abb_rapid/abb_rapid.hpp"
 #include "mimic/fanuc_ls/fanuc_ls.hpp"
 #include "mimic/gap_filler/gap_fill.hpp"
+#include "mimic/gap_filler/glitches.hpp"
+#include "mimic/geometry/quaternion_interp.hpp"
 #include "mimic/kuka_krl/kuka_krl.hpp"
 #include "mimic/motoman_inform/motoman_inform.hpp"
 #include "mimic/robot_cell.hpp"
@@ -141,8 +144,8 @@ Errors errors(const SprayScenario& sc, const Trajectory& tr) {
       const TruePose tp = spray_truth(sc, s.t_s);
       const double dt = (s.position_mm - tp.position_mm).norm();
       const double dg = distance_to_truth(sc, s.position_mm, s.t_s, 0.5);
-      const double dq = 2 * std::acos(std::min(1.0, std::abs(s.orientation.dot(tp.orientation)))) *
-                        180 / std::numbers::pi;
+      const double dq =
+          rotation_angle_between(s.orientation, tp.orientation) * 180 / std::numbers::pi;
       e.rms_t += dt * dt, e.rms_g += dg * dg, e.rms_o += dq * dq;
       e.max_t = std::max(e.max_t, dt), e.max_g = std::max(e.max_g, dg),
       e.max_o = std::max(e.max_o, dq);
@@ -286,34 +289,45 @@ void backends() {
 
 size_t size_arg(const benchmark::State& st) { return size_t(st.range(0)); }
 
+// Each benchmark calls its work once before timing, so that every size is measured with a warm
+// heap (see main).
+template <typename F>
+void run(benchmark::State& st, F&& work) {
+  work();
+  for (auto _ : st) work();
+}
+
 void BM_Baseline_CopyPoses(benchmark::State& st) {  // the baseline: touching every pose once
   const Demo& d = demo(size_arg(st));
-  for (auto _ : st) {
+  run(st, [&] {
     std::vector<MarkerPose> c = d.poses;
     benchmark::DoNotOptimize(c.data());
-  }
+  });
 }
-void BM_GapFill(benchmark::State& st) {
+void BM_GlitchesAndGapFill(benchmark::State& st) {
   const Demo& d = demo(size_arg(st));
   std::vector<std::string> w;
   const Trajectory raw = assemble_trajectory(d.poses, d.io, w);
-  for (auto _ : st) benchmark::DoNotOptimize(fill_gaps(raw, {}, w));
+  run(st, [&] {
+    GlitchReport g;
+    benchmark::DoNotOptimize(fill_gaps(reject_glitches(raw, GapFillOptions{}, g), {}, w));
+  });
 }
 void BM_SmoothThesis(benchmark::State& st) {
   const Trajectory f = filled(demo(size_arg(st)));
-  for (auto _ : st) benchmark::DoNotOptimize(smooth_trajectory(f, thesis_options(4)));
+  run(st, [&] { benchmark::DoNotOptimize(smooth_trajectory(f, thesis_options(4))); });
 }
 void BM_SmoothTimeSpline(benchmark::State& st) {
   const Trajectory f = filled(demo(size_arg(st)));
-  for (auto _ : st) benchmark::DoNotOptimize(smooth_trajectory(f, default_options(4)));
+  run(st, [&] { benchmark::DoNotOptimize(smooth_trajectory(f, default_options(4))); });
 }
 void BM_Segment(benchmark::State& st) {
   const Trajectory s = smooth_trajectory(filled(demo(size_arg(st))), default_options(4));
   const RobotCell robot = demonstrator_robot_cell();
-  for (auto _ : st) {
+  run(st, [&] {
     SegmentReport rep;
     benchmark::DoNotOptimize(segment_trajectory(s, robot, SegmentOptions{}, rep));
-  }
+  });
 }
 void BM_WriteMotoman(benchmark::State& st) {
   const Trajectory s = smooth_trajectory(filled(demo(size_arg(st))), default_options(4));
@@ -321,32 +335,48 @@ void BM_WriteMotoman(benchmark::State& st) {
   const MotionPlan plan = segment_trajectory(s, demonstrator_robot_cell(), SegmentOptions{}, rep);
   motoman::Options o;
   o.date = "2026/01/01 00:00";
-  for (auto _ : st) benchmark::DoNotOptimize(motoman::write(plan, o));
+  run(st, [&] { benchmark::DoNotOptimize(motoman::write(plan, o)); });
 }
-// The whole default chain: assemble, gap fill, smooth (time_spline, 4x), segment, MOTOMAN jobs,
-// filtered CSV text.
+// The default chain up to the motion plan: assemble, glitch rejection and gap fill, smooth
+// (time_spline, 4x), segment.
+MotionPlan plan_chain(const Demo& d, const RobotCell& robot, Trajectory& smoothed) {
+  std::vector<std::string> w;
+  GlitchReport g;
+  const Trajectory f =
+      fill_gaps(reject_glitches(assemble_trajectory(d.poses, d.io, w), GapFillOptions{}, g), {}, w);
+  smoothed = smooth_trajectory(f, default_options(4));
+  SegmentReport rep;
+  return segment_trajectory(smoothed, robot, SegmentOptions{}, rep);
+}
+void BM_ChainToPlan(benchmark::State& st) {
+  const Demo& d = demo(size_arg(st));
+  const RobotCell robot = demonstrator_robot_cell();
+  run(st, [&] {
+    Trajectory s;
+    benchmark::DoNotOptimize(plan_chain(d, robot, s));
+  });
+}
+// The whole default chain: the plan, then MOTOMAN jobs and the filtered CSV text.
 void BM_Chain(benchmark::State& st) {
   const Demo& d = demo(size_arg(st));
   const RobotCell robot = demonstrator_robot_cell();
   motoman::Options o;
   o.date = "2026/01/01 00:00";
-  for (auto _ : st) {
-    std::vector<std::string> w;
-    const Trajectory f = fill_gaps(assemble_trajectory(d.poses, d.io, w), {}, w);
-    const Trajectory s = smooth_trajectory(f, default_options(4));
-    SegmentReport rep;
-    const MotionPlan plan = segment_trajectory(s, robot, SegmentOptions{}, rep);
+  run(st, [&] {
+    Trajectory s;
+    const MotionPlan plan = plan_chain(d, robot, s);
     benchmark::DoNotOptimize(motoman::write(plan, o));
     benchmark::DoNotOptimize(format_trajectory_csv(s));
-  }
+  });
 }
 #define SIZES ->Arg(1500)->Arg(15000)->Arg(150000)->Unit(benchmark::kMillisecond)
 BENCHMARK(BM_Baseline_CopyPoses) SIZES;
-BENCHMARK(BM_GapFill) SIZES;
+BENCHMARK(BM_GlitchesAndGapFill) SIZES;
 BENCHMARK(BM_SmoothThesis) SIZES;
 BENCHMARK(BM_SmoothTimeSpline) SIZES;
 BENCHMARK(BM_Segment) SIZES;
 BENCHMARK(BM_WriteMotoman) SIZES;
+BENCHMARK(BM_ChainToPlan) SIZES;
 BENCHMARK(BM_Chain) SIZES;
 
 // Collects the results to print growth ratios and the chain against the baseline.
@@ -358,23 +388,28 @@ class RatioReporter : public benchmark::ConsoleReporter {
       const std::string name = r.benchmark_name();
       const auto slash = name.find('/');
       times_[name.substr(0, slash)][std::stoul(name.substr(slash + 1))] =
-          r.GetAdjustedRealTime();  // in the benchmark's unit (ms)
+          r.GetAdjustedCPUTime();  // in the benchmark's unit (ms); CPU time: the machine is shared
     }
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    std::printf("\n== Growth (time ratio / size ratio; 1.0 = linear) and share of the chain ==\n");
+    std::printf(
+        "\n== CPU time, growth per 10x step (time ratio; 10 = linear, goal <= 11) and against the "
+        "baseline copy of the same size ==\n");
+    const auto& base = times_["BM_Baseline_CopyPoses"];
     for (const auto& [name, t] : times_) {
       if (!t.count(1500)) continue;
       std::printf("  %-24s 1500: %9.3f ms", name.c_str(), t.at(1500));
-      if (t.count(15000)) std::printf("  15k/1.5k: %6.2f", t.at(15000) / t.at(1500) / 10);
-      if (t.count(150000)) std::printf("  150k/15k: %6.2f", t.at(150000) / t.at(15000) / 10);
-      if (times_.count("BM_Baseline_CopyPoses"))
-        std::printf("  x baseline: %8.1f", t.at(1500) / times_["BM_Baseline_CopyPoses"].at(1500));
+      if (t.count(15000)) std::printf("  15k/1.5k: %6.2f", t.at(15000) / t.at(1500));
+      if (t.count(150000)) std::printf("  150k/15k: %6.2f", t.at(150000) / t.at(15000));
+      for (size_t n : {size_t(1500), size_t(150000)})
+        if (base.count(n) && t.count(n))
+          std::printf("  x baseline at %zu: %8.1f", n, t.at(n) / base.at(n));
       std::printf("\n");
     }
-    if (times_.count("BM_Chain"))
-      std::printf("  chain at 1500 poses: %.3f ms (goal 20 ms)\n", times_["BM_Chain"].at(1500));
+    for (const char* chain : {"BM_ChainToPlan", "BM_Chain"})
+      if (times_.count(chain) && times_[chain].count(1500))
+        std::printf("  %s at 1500 poses: %.3f ms CPU (goal 5 ms)\n", chain, times_[chain].at(1500));
   }
 
  private:
@@ -384,6 +419,12 @@ class RatioReporter : public benchmark::ConsoleReporter {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Every size measured in the steady state of a heap that is reused: glibc maps allocations
+  // over its mmap threshold (at most 32 MB) afresh each time, and on this VM the first touch of
+  // each page costs ~10 us, so without this the 150k case (150 MB of nodes and plan steps) pays
+  // page faults that the smaller sizes, served from the reused heap, do not.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   bool figures = true, bench = true;
   std::vector<char*> rest{argv[0]};
   for (int i = 1; i < argc; ++i) {

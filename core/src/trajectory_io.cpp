@@ -118,13 +118,17 @@ void append_row(std::string& s, int64_t frame, double t, const Eigen::Vector3d& 
 
 std::string format_trajectory_csv(const Trajectory& tr) {
   // The pose CSV's columns (so every pose CSV reader takes it), then the speed and where the
-  // sample came from; a filtered sample has no LED count or residual of its own.
+  // sample came from; only a tracked sample has an LED count and a residual of its own.
   std::string s = "frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s,source\n";
   s.reserve(s.size() + tr.sample_count() * 110);
   for (const auto& piece : tr.pieces)
     for (const auto& x : piece) {
       append_row(s, x.frame, x.t_s, x.position_mm, x.orientation, "ok");
-      s += strformat(",,,%.4f,%s\n", x.speed_mm_s,
+      if (x.source == SampleSource::tracked && x.leds_used >= 0)
+        s += strformat(",%d,%.4f", x.leds_used, x.rms_px);
+      else
+        s += ",,";
+      s += strformat(",%.4f,%s\n", x.speed_mm_s,
                      x.source == SampleSource::tracked  ? "tracked"
                      : x.source == SampleSource::filled ? "filled"
                                                         : "smoothed");

@@ -91,6 +91,11 @@ TEST_F(Demo, FilteredPathFollowsTheTruePathInTime) {
     }
     return std::sqrt(sum / path.size());
   };
+  // Every tracked sample of raw.csv carries the LEDs it used and its residual.
+  for (const auto& p : raw) {
+    EXPECT_GE(p.leds_used, 4) << "t = " << p.t_s;
+    EXPECT_GT(p.rms_px, 0.0) << "t = " << p.t_s;
+  }
   double raw_max = 0, filtered_max = 0;
   const double raw_rms = rms_error(raw, raw_max), filtered_rms = rms_error(filtered, filtered_max);
   std::cout << "demo: raw " << raw_rms << " mm RMS (max " << raw_max << "), filtered "

@@ -26,6 +26,9 @@ struct TrajectorySample {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
   double speed_mm_s = 0.0;
   SampleSource source = SampleSource::tracked;
+  // A tracked sample's LEDs used and reprojection residual (MarkerPose); -1: not a measurement.
+  int leds_used = -1;
+  double rms_px = -1.0;
 };
 
 struct TimeSpan {

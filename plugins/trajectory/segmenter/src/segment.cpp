@@ -366,8 +366,13 @@ void distribute_io(const std::vector<IoEvent>& io, std::vector<std::vector<Node>
                    SegmentReport& rep) {
   std::vector<std::vector<IoEvent>> per(pieces.size());
   for (const auto& e : io) {
-    size_t k = 0;
-    while (k + 1 < pieces.size() && e.t_s > pieces[k].back().t_s) ++k;
+    // The first piece that ends at or after the event (the last one for later events); a binary
+    // search, as the pieces are in time order: a linear scan per event made the segmenter
+    // quadratic in the length of long demonstrations (events and pieces both grow with it).
+    const auto it =
+        std::partition_point(pieces.begin(), pieces.end() - 1,
+                             [&](const std::vector<Node>& p) { return e.t_s > p.back().t_s; });
+    const size_t k = size_t(it - pieces.begin());
     IoEvent ev = e;
     if (ev.t_s < pieces[k].front().t_s) {
       if (k > 0)

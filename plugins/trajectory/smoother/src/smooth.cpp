@@ -20,52 +20,72 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// Symmetric banded matrix, half bandwidth b: a[i*(b+1) + k] = A(i, i+k).
+// Symmetric banded matrix, half bandwidth B (the penalty order): a[i*(B+1) + k] = A(i, i+k).
+// The bandwidth is a template argument so that the inner loops of the factorisation, which
+// dominate the smoother's time, have fixed trip counts.
+template <int B>
 struct Banded {
+  static constexpr size_t W = size_t(B) + 1;
   size_t n;
-  int b;
-  std::vector<double> a;
-  Banded(size_t n_, int b_) : n(n_), b(b_), a(n_ * size_t(b_ + 1), 0.0) {}
-  double& at(size_t i, int k) { return a[i * size_t(b + 1) + size_t(k)]; }
+  double* a;
+  double& at(size_t i, size_t k) const { return a[i * W + k]; }
   // In-place LDL^T; returns false when not positive definite.
-  bool factor() {
+  bool factor() const {
     for (size_t j = 0; j < n; ++j) {
       // d_j = A(j,j) - sum_k L(j,k)^2 d_k ; stored: at(j,0) = d_j, at(k, j-k) = L(j,k)
       double d = at(j, 0);
-      const size_t k0 = j >= size_t(b) ? j - size_t(b) : 0;
+      const size_t k0 = j >= size_t(B) ? j - size_t(B) : 0;
       for (size_t k = k0; k < j; ++k) {
-        const double l = at(k, int(j - k));
+        const double l = at(k, j - k);
         d -= l * l * at(k, 0);
       }
       if (!(d > 0)) return false;
       at(j, 0) = d;
-      for (int r = 1; r <= b && j + size_t(r) < n; ++r) {
-        const size_t i = j + size_t(r);
+      for (size_t r = 1; r <= size_t(B) && j + r < n; ++r) {
+        const size_t i = j + r;
         double s = at(j, r);
-        const size_t m0 = i >= size_t(b) ? i - size_t(b) : 0;
-        for (size_t k = std::max(k0, m0); k < j; ++k)
-          s -= at(k, int(i - k)) * at(k, int(j - k)) * at(k, 0);
+        const size_t m0 = i >= size_t(B) ? i - size_t(B) : 0;
+        for (size_t k = std::max(k0, m0); k < j; ++k) s -= at(k, i - k) * at(k, j - k) * at(k, 0);
         at(j, r) = s / d;
       }
     }
     return true;
   }
-  void solve(double* x, size_t stride) {  // x[i*stride]
+  // Solves for every column of x (n x dims, row-major) at once.
+  void solve(double* x, size_t dims) const {
     for (size_t i = 0; i < n; ++i) {
-      double s = x[i * stride];
-      const size_t k0 = i >= size_t(b) ? i - size_t(b) : 0;
-      for (size_t k = k0; k < i; ++k) s -= at(k, int(i - k)) * x[k * stride];
-      x[i * stride] = s;
+      const size_t k0 = i >= size_t(B) ? i - size_t(B) : 0;
+      for (size_t c = 0; c < dims; ++c) {
+        double s = x[i * dims + c];
+        for (size_t k = k0; k < i; ++k) s -= at(k, i - k) * x[k * dims + c];
+        x[i * dims + c] = s;
+      }
     }
-    for (size_t i = 0; i < n; ++i) x[i * stride] /= at(i, 0);
-    for (size_t ii = n; ii-- > 0;) {
-      double s = x[ii * stride];
-      for (int r = 1; r <= b && ii + size_t(r) < n; ++r)
-        s -= at(ii, r) * x[(ii + size_t(r)) * stride];
-      x[ii * stride] = s;
-    }
+    for (size_t i = 0; i < n; ++i)
+      for (size_t c = 0; c < dims; ++c) x[i * dims + c] /= at(i, 0);
+    for (size_t ii = n; ii-- > 0;)
+      for (size_t c = 0; c < dims; ++c) {
+        double s = x[ii * dims + c];
+        for (size_t r = 1; r <= size_t(B) && ii + r < n; ++r)
+          s -= at(ii, r) * x[(ii + r) * dims + c];
+        x[ii * dims + c] = s;
+      }
   }
 };
+
+// A (n x (b+1)) = lambda P + diag(w), factored; false when not positive definite.
+template <int B>
+bool factor_and_solve(size_t n, const std::vector<double>& p, double lambda,
+                      std::span<const double> w, std::vector<double>& scratch, double* z,
+                      size_t dims) {
+  scratch.resize(n * (size_t(B) + 1));
+  for (size_t i = 0; i < scratch.size(); ++i) scratch[i] = lambda * p[i];
+  const Banded<B> a{n, scratch.data()};
+  for (size_t i = 0; i < n; ++i) a.at(i, 0) += w[i];
+  if (!a.factor()) return false;
+  a.solve(z, dims);
+  return true;
+}
 
 double factorial(int d) {
   double f = 1;
@@ -134,9 +154,11 @@ namespace {
 // once per piece: only lambda changes during the search.
 struct Penalty {
   int order = 3;
-  Banded p{0, 0};
-  Penalty(std::span<const double> t, int d) : order(d), p(t.size(), d) {
-    const size_t n = t.size();
+  size_t n = 0;
+  std::vector<double> p;  // banded, half bandwidth = order: p[i*(order+1) + k] = P(i, i+k)
+  mutable std::vector<double> scratch;
+  Penalty(std::span<const double> t, int d)
+      : order(d), n(t.size()), p(t.size() * size_t(d + 1), 0.0) {
     if (n <= size_t(d)) return;
     std::vector<double> steps;
     steps.reserve(n - 1);
@@ -153,21 +175,40 @@ struct Penalty {
         c[j] = scale / prod;
       }
       for (int i = 0; i <= d; ++i)
-        for (int j = i; j <= d; ++j) p.at(r + size_t(i), j - i) += c[i] * c[j];
+        for (int j = i; j <= d; ++j)
+          p[(r + size_t(i)) * size_t(d + 1) + size_t(j - i)] += c[i] * c[j];
     }
   }
   void smooth(std::span<const double> y, int dims, std::span<const double> w, double lambda,
               std::vector<double>& z) const {
-    const size_t n = p.n;
     z.assign(y.begin(), y.end());
     if (n <= size_t(order)) return;
-    Banded a(n, order);
-    for (size_t i = 0; i < a.a.size(); ++i) a.a[i] = lambda * p.a[i];
-    for (size_t i = 0; i < n; ++i) a.at(i, 0) += w[i];
-    if (!a.factor()) throw std::runtime_error("smoother: the smoothing system is singular");
     for (size_t i = 0; i < n; ++i)
       for (int k = 0; k < dims; ++k) z[i * size_t(dims) + size_t(k)] *= w[i];
-    for (int k = 0; k < dims; ++k) a.solve(z.data() + k, size_t(dims));
+    bool ok = false;
+    switch (order) {
+      case 1:
+        ok = factor_and_solve<1>(n, p, lambda, w, scratch, z.data(), size_t(dims));
+        break;
+      case 2:
+        ok = factor_and_solve<2>(n, p, lambda, w, scratch, z.data(), size_t(dims));
+        break;
+      case 3:
+        ok = factor_and_solve<3>(n, p, lambda, w, scratch, z.data(), size_t(dims));
+        break;
+      case 4:
+        ok = factor_and_solve<4>(n, p, lambda, w, scratch, z.data(), size_t(dims));
+        break;
+      case 5:
+        ok = factor_and_solve<5>(n, p, lambda, w, scratch, z.data(), size_t(dims));
+        break;
+      case 6:
+        ok = factor_and_solve<6>(n, p, lambda, w, scratch, z.data(), size_t(dims));
+        break;
+      default:
+        throw std::runtime_error("smoother: order must be 1 to 6");
+    }
+    if (!ok) throw std::runtime_error("smoother: the smoothing system is singular");
   }
 };
 }  // namespace

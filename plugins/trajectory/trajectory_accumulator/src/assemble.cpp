@@ -28,11 +28,13 @@ double median_period_s(const std::vector<TrajectorySample>& s) {
   return dt[dt.size() / 2];
 }
 
-Trajectory assemble_trajectory(const std::vector<MarkerPose>& poses, std::vector<IoEvent> io,
-                               std::vector<std::string>& warnings) {
-  if (poses.empty())
-    throw std::runtime_error("the pose stream is empty: there is no trajectory to program");
-  Trajectory tr;
+namespace {
+
+// The tracked samples of the pose stream in time order: lost poses counted in tr.lost_poses,
+// non-finite ones treated as lost and duplicates of a time dropped (warned); throws on a time that
+// goes backwards or all poses lost.
+std::vector<TrajectorySample> tracked_samples(const std::vector<MarkerPose>& poses, Trajectory& tr,
+                                              std::vector<std::string>& warnings) {
   std::vector<TrajectorySample> samples;
   samples.reserve(poses.size());
   size_t nonfinite = 0, duplicates = 0;
@@ -72,6 +74,8 @@ Trajectory assemble_trajectory(const std::vector<MarkerPose>& poses, std::vector
     s.position_mm = p.position_mm;
     s.orientation = p.orientation.normalized();
     s.source = SampleSource::tracked;
+    s.leds_used = p.leds_used;
+    s.rms_px = p.rms_px;
     samples.push_back(s);
   }
   if (nonfinite > 1)
@@ -84,17 +88,18 @@ Trajectory assemble_trajectory(const std::vector<MarkerPose>& poses, std::vector
   if (samples.empty())
     throw std::runtime_error("all " + std::to_string(poses.size()) + " poses were lost (first: " +
                              first_lost + "): there is no trajectory to program");
-  if (tr.lost_poses > 0)
-    tr.notes.push_back(std::to_string(tr.lost_poses) + " of " + std::to_string(poses.size()) +
-                       " poses lost");
-  tr.period_s = median_period_s(samples);
+  return samples;
+}
 
+// The I/O events sorted by time (stable), each outside [t0, t1] moved to that end and warned;
+// throws on a non-finite time or value.
+std::vector<IoEvent> events_in_span(std::vector<IoEvent> io, double t0, double t1, Trajectory& tr,
+                                    std::vector<std::string>& warnings) {
   for (const auto& e : io)
     if (!std::isfinite(e.t_s) || !std::isfinite(e.value))
       throw std::runtime_error("I/O event '" + e.signal + "' has a non-finite time or value");
   std::stable_sort(io.begin(), io.end(),
                    [](const IoEvent& a, const IoEvent& b) { return a.t_s < b.t_s; });
-  const double t0 = samples.front().t_s, t1 = samples.back().t_s;
   for (auto& e : io) {
     if (e.t_s < t0 || e.t_s > t1) {
       warnings.push_back("I/O event '" + e.signal +
@@ -105,7 +110,22 @@ Trajectory assemble_trajectory(const std::vector<MarkerPose>& poses, std::vector
       e.t_s = std::clamp(e.t_s, t0, t1);
     }
   }
-  tr.io = std::move(io);
+  return io;
+}
+
+}  // namespace
+
+Trajectory assemble_trajectory(const std::vector<MarkerPose>& poses, std::vector<IoEvent> io,
+                               std::vector<std::string>& warnings) {
+  if (poses.empty())
+    throw std::runtime_error("the pose stream is empty: there is no trajectory to program");
+  Trajectory tr;
+  std::vector<TrajectorySample> samples = tracked_samples(poses, tr, warnings);
+  if (tr.lost_poses > 0)
+    tr.notes.push_back(std::to_string(tr.lost_poses) + " of " + std::to_string(poses.size()) +
+                       " poses lost");
+  tr.period_s = median_period_s(samples);
+  tr.io = events_in_span(std::move(io), samples.front().t_s, samples.back().t_s, tr, warnings);
   tr.pieces.push_back(std::move(samples));
   return tr;
 }
