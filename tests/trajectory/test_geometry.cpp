@@ -8,6 +8,7 @@
 #include "mimic/geometry/bspline.hpp"
 #include "mimic/geometry/line_fit.hpp"
 #include "mimic/geometry/quaternion_interp.hpp"
+#include "mimic/geometry/rotation.hpp"
 #include "trajectory/reference_python.hpp"
 
 using namespace mimic;
@@ -148,6 +149,20 @@ TEST(Slerp, MatchesScipy) {
     const Eigen::Quaterniond r(ref[i * 4 + 3], ref[i * 4], ref[i * 4 + 1], ref[i * 4 + 2]);
     EXPECT_NEAR(rotation_angle_between(q, r), 0.0, 1e-5) << "t " << ts[i];
   }
+}
+
+TEST(QuaternionSigns, PositiveWAndNearAreTheSameRotation) {
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(2.5, Eigen::Vector3d(1, -2, 0.5).normalized()));
+  const Eigen::Quaterniond neg(-q.coeffs());
+  ASSERT_LT(neg.w(), 0);
+  const Eigen::Quaterniond p = mimic::quaternion_positive_w(neg);
+  EXPECT_GE(p.w(), 0);
+  EXPECT_NEAR((p.coeffs() - q.coeffs()).norm(), 0, 1e-15);  // q.w() = cos(1.25) > 0
+  EXPECT_NEAR((p.toRotationMatrix() - neg.toRotationMatrix()).norm(), 0, 1e-12);
+  EXPECT_EQ(mimic::quaternion_positive_w(q).coeffs(), q.coeffs());
+  // quaternion_near takes the sign of the reference's hemisphere.
+  EXPECT_GT(mimic::quaternion_near(neg, q).coeffs().dot(q.coeffs()), 0);
+  EXPECT_LT(mimic::quaternion_near(q, neg).coeffs().dot(q.coeffs()), 0);
 }
 
 TEST(QuaternionLogExp, RoundTripAndClosedForm) {

@@ -87,102 +87,12 @@ class Builder {
     seg.begin_s = nodes[a].t_s;
     seg.end_s = nodes[b].t_s;
     seg.first_step = int(plan_.steps.size());
-    const int seg_index = int(plan_.segments.size());
-    // Vertices: indices into nodes, and their positions (lines: on the fitted lines).
-    std::vector<size_t> idx;
-    std::vector<Eigen::Vector3d> pos;
-    if (opt_.mode == SegmentMode::lines && !bridge && b - a >= 2) {
-      double len = 0;
-      for (size_t i = a + 1; i <= b; ++i) len += (nodes[i].p - nodes[i - 1].p).norm();
-      const double dur = std::max(1e-9, nodes[b].t_s - nodes[a].t_s);
-      const double scale =
-          opt_.time_scale_mm_per_s > 0 ? opt_.time_scale_mm_per_s : std::max(1.0, len / dur);
-      std::vector<Vector4d> pts(b - a + 1);
-      for (size_t i = a; i <= b; ++i)
-        pts[i - a] << nodes[i].p, (nodes[i].t_s - nodes[a].t_s) * scale;
-      const auto breaks = recursive_line_breaks(pts, opt_.line_tolerance_mm);
-      std::vector<Line4> lines;
-      for (size_t k = 0; k + 1 < breaks.size(); ++k)
-        lines.push_back(fit_line(
-            std::span<const Vector4d>(pts).subspan(breaks[k], breaks[k + 1] - breaks[k] + 1)));
-      for (size_t k = 1; k < breaks.size(); ++k) {
-        const size_t i = breaks[k];
-        idx.push_back(a + i);
-        if (k + 1 == breaks.size()) {
-          pos.push_back(nodes[a + i].p);  // segment ends stay exact (I/O switch points, stops)
-        } else {  // the corner: mean of the projections onto both lines (eq. 4.25)
-          const Line4& l0 = lines[k - 1];
-          const Line4& l1 = lines[k];
-          const Vector4d p0 = l0.at(l0.parameter_of(pts[i])), p1 = l1.at(l1.parameter_of(pts[i]));
-          pos.push_back(0.5 * (p0.head<3>() + p1.head<3>()));
-        }
-      }
-    } else {
-      Eigen::Vector3d last = at_;
-      for (size_t i = a + 1; i <= b; ++i) {
-        if (i < b && (nodes[i].p - last).norm() < opt_.min_move_mm) continue;  // merged
-        idx.push_back(i);
-        pos.push_back(nodes[i].p);
-        last = nodes[i].p;
-      }
-    }
-    // Targets with tolerance compensation (eq. 4.37) at interior vertices that turn.
-    std::vector<Target> targets;
-    const double tol = opt_.tolerance_mm;
-    const double cos_min = std::cos(opt_.compensation_angle_deg * std::numbers::pi / 180.0);
-    Eigen::Vector3d prev = at_;
-    for (size_t k = 0; k < idx.size(); ++k) {
-      const Node& n = nodes[idx[k]];
-      const bool last = k + 1 == idx.size();
-      const Eigen::Vector3d din = unit_or_zero(pos[k] - prev);
-      const Eigen::Vector3d dout =
-          last ? Eigen::Vector3d::Zero() : unit_or_zero(pos[k + 1] - pos[k]);
-      const bool turns = !last && tol > 0 && din.squaredNorm() > 0 && dout.squaredNorm() > 0 &&
-                         din.dot(dout) < cos_min;
-      if (turns) {
-        // M' = M + tol (M_i - M_{i-1}) / |.|  and  M'' = M + tol (M_{i+1} - M_i) / |.|
-        targets.push_back({pos[k] + tol * din, n.q, n.t_s, n.speed_mm_s, tol, true, int(k)});
-        targets.push_back({pos[k] + tol * dout, n.q, n.t_s, n.speed_mm_s, tol, true, int(k + 1)});
-      } else {
-        targets.push_back({pos[k], n.q, n.t_s, n.speed_mm_s, last ? 0.0 : tol, false, int(k)});
-      }
-      prev = pos[k];
-    }
-    // Interval durations and lengths -> speeds (all moves of an interval share its time).
-    std::vector<double> dur(idx.size() + 1, 0.0), len(idx.size() + 1, 0.0);
-    double t_prev = nodes[a].t_s;
-    for (size_t k = 0; k < idx.size(); ++k) {
-      dur[k] = nodes[idx[k]].t_s - t_prev;
-      t_prev = nodes[idx[k]].t_s;
-    }
-    Eigen::Vector3d from = at_;
-    for (auto& tg : targets) {
-      check_envelope(robot_, tg.p, tg.t_s, tg.compensation ? "compensation point" : "move target",
-                     rep_);
-      len[size_t(tg.interval)] += (tg.p - from).norm();
-      from = tg.p;
-    }
-    from = at_;
-    for (const auto& tg : targets) {
-      LinearMove m;
-      m.position_mm = tg.p;
-      m.orientation = tg.q;
-      m.blend_mm = tg.blend_mm;
-      m.t_s = tg.t_s;
-      m.segment = seg_index;
-      m.compensation = tg.compensation;
-      const size_t iv = size_t(tg.interval);
-      double v =
-          opt_.speed == SpeedSource::carried ? tg.carried_speed : len[iv] / std::max(1e-9, dur[iv]);
-      if (len[iv] <= 1e-9) v = opt_.min_speed_mm_s;
-      m.speed_mm_s = limit_speed(v, tg.t_s, tg.p);
-      seg.length_mm += (tg.p - from).norm();
-      from = tg.p;
-      push_move(m);
-    }
-    at_ = from;
-    // I/O actions at the end node of the segment.
-    add_io(nodes[b]);
+    Vertices v = opt_.mode == SegmentMode::lines && !bridge && b - a >= 2
+                     ? line_vertices(nodes, a, b)
+                     : free_hand_vertices(nodes, a, b);
+    std::vector<Target> targets = compensated_targets(nodes, v);
+    push_targets(nodes, a, v, targets, int(plan_.segments.size()), seg);
+    add_io(nodes[b]);  // I/O actions at the end node of the segment
     finish_segment(seg);
   }
 
@@ -223,6 +133,120 @@ class Builder {
   }
 
  private:
+  // Vertices: indices into nodes, and their positions (lines: on the fitted lines).
+  struct Vertices {
+    std::vector<size_t> idx;
+    std::vector<Eigen::Vector3d> pos;
+  };
+
+  // lines: recursive 4D line fitting with time as the fourth axis (eq. 4.25-4.35); the corners
+  // are the mean of the projections onto both lines, the segment's end stays exact.
+  Vertices line_vertices(const std::vector<Node>& nodes, size_t a, size_t b) const {
+    Vertices v;
+    double len = 0;
+    for (size_t i = a + 1; i <= b; ++i) len += (nodes[i].p - nodes[i - 1].p).norm();
+    const double dur = std::max(1e-9, nodes[b].t_s - nodes[a].t_s);
+    const double scale =
+        opt_.time_scale_mm_per_s > 0 ? opt_.time_scale_mm_per_s : std::max(1.0, len / dur);
+    std::vector<Vector4d> pts(b - a + 1);
+    for (size_t i = a; i <= b; ++i) pts[i - a] << nodes[i].p, (nodes[i].t_s - nodes[a].t_s) * scale;
+    const auto breaks = recursive_line_breaks(pts, opt_.line_tolerance_mm);
+    std::vector<Line4> lines;
+    for (size_t k = 0; k + 1 < breaks.size(); ++k)
+      lines.push_back(fit_line(
+          std::span<const Vector4d>(pts).subspan(breaks[k], breaks[k + 1] - breaks[k] + 1)));
+    for (size_t k = 1; k < breaks.size(); ++k) {
+      const size_t i = breaks[k];
+      v.idx.push_back(a + i);
+      if (k + 1 == breaks.size()) {
+        v.pos.push_back(nodes[a + i].p);  // segment ends stay exact (I/O switch points, stops)
+      } else {  // the corner: mean of the projections onto both lines (eq. 4.25)
+        const Line4& l0 = lines[k - 1];
+        const Line4& l1 = lines[k];
+        const Vector4d p0 = l0.at(l0.parameter_of(pts[i])), p1 = l1.at(l1.parameter_of(pts[i]));
+        v.pos.push_back(0.5 * (p0.head<3>() + p1.head<3>()));
+      }
+    }
+    return v;
+  }
+
+  // free_hand: every node a vertex, closer than min_move_mm to the last one merged.
+  Vertices free_hand_vertices(const std::vector<Node>& nodes, size_t a, size_t b) const {
+    Vertices v;
+    Eigen::Vector3d last = at_;
+    for (size_t i = a + 1; i <= b; ++i) {
+      if (i < b && (nodes[i].p - last).norm() < opt_.min_move_mm) continue;  // merged
+      v.idx.push_back(i);
+      v.pos.push_back(nodes[i].p);
+      last = nodes[i].p;
+    }
+    return v;
+  }
+
+  // Targets with tolerance compensation (eq. 4.37) at interior vertices that turn.
+  std::vector<Target> compensated_targets(const std::vector<Node>& nodes, const Vertices& v) const {
+    std::vector<Target> targets;
+    const double tol = opt_.tolerance_mm;
+    const double cos_min = std::cos(opt_.compensation_angle_deg * std::numbers::pi / 180.0);
+    Eigen::Vector3d prev = at_;
+    for (size_t k = 0; k < v.idx.size(); ++k) {
+      const Node& n = nodes[v.idx[k]];
+      const bool last = k + 1 == v.idx.size();
+      const Eigen::Vector3d din = unit_or_zero(v.pos[k] - prev);
+      const Eigen::Vector3d dout =
+          last ? Eigen::Vector3d::Zero() : unit_or_zero(v.pos[k + 1] - v.pos[k]);
+      const bool turns = !last && tol > 0 && din.squaredNorm() > 0 && dout.squaredNorm() > 0 &&
+                         din.dot(dout) < cos_min;
+      if (turns) {
+        // M' = M + tol (M_i - M_{i-1}) / |.|  and  M'' = M + tol (M_{i+1} - M_i) / |.|
+        targets.push_back({v.pos[k] + tol * din, n.q, n.t_s, n.speed_mm_s, tol, true, int(k)});
+        targets.push_back({v.pos[k] + tol * dout, n.q, n.t_s, n.speed_mm_s, tol, true, int(k + 1)});
+      } else {
+        targets.push_back({v.pos[k], n.q, n.t_s, n.speed_mm_s, last ? 0.0 : tol, false, int(k)});
+      }
+      prev = v.pos[k];
+    }
+    return targets;
+  }
+
+  // The moves: targets checked against the envelope, speeds from the interval durations and
+  // lengths (all moves of an interval share its demonstration time).
+  void push_targets(const std::vector<Node>& nodes, size_t a, const Vertices& v,
+                    std::vector<Target>& targets, int seg_index, PlanSegment& seg) {
+    std::vector<double> dur(v.idx.size() + 1, 0.0), len(v.idx.size() + 1, 0.0);
+    double t_prev = nodes[a].t_s;
+    for (size_t k = 0; k < v.idx.size(); ++k) {
+      dur[k] = nodes[v.idx[k]].t_s - t_prev;
+      t_prev = nodes[v.idx[k]].t_s;
+    }
+    Eigen::Vector3d from = at_;
+    for (auto& tg : targets) {
+      check_envelope(robot_, tg.p, tg.t_s, tg.compensation ? "compensation point" : "move target",
+                     rep_);
+      len[size_t(tg.interval)] += (tg.p - from).norm();
+      from = tg.p;
+    }
+    from = at_;
+    for (const auto& tg : targets) {
+      LinearMove m;
+      m.position_mm = tg.p;
+      m.orientation = tg.q;
+      m.blend_mm = tg.blend_mm;
+      m.t_s = tg.t_s;
+      m.segment = seg_index;
+      m.compensation = tg.compensation;
+      const size_t iv = size_t(tg.interval);
+      double speed =
+          opt_.speed == SpeedSource::carried ? tg.carried_speed : len[iv] / std::max(1e-9, dur[iv]);
+      if (len[iv] <= 1e-9) speed = opt_.min_speed_mm_s;
+      m.speed_mm_s = limit_speed(speed, tg.t_s, tg.p);
+      seg.length_mm += (tg.p - from).norm();
+      from = tg.p;
+      push_move(m);
+    }
+    at_ = from;
+  }
+
   double limit_speed(double v, double t_s, const Eigen::Vector3d& p) {
     if (!std::isfinite(v) || v > robot_.max_tcp_speed_mm_s) {
       if (robot_.envelope_policy == EnvelopePolicy::fail)
