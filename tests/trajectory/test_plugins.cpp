@@ -188,7 +188,8 @@ TEST(Plugins, GapFillerRemovesAGlitchAndFillsItsGap) {
   EXPECT_EQ(out[0].pieces[0][17].source, mimic::SampleSource::filled);
   EXPECT_NEAR(out[0].pieces[0][17].position_mm.y(), 0.0, 1e-9);  // back on the line
   ASSERT_FALSE(gap.warnings().empty());
-  EXPECT_NE(gap.warnings()[0].find("1 glitches removed"), std::string::npos) << gap.warnings()[0];
+  EXPECT_NE(gap.warnings()[0].find("1 glitch removed (1 sample"), std::string::npos)
+      << gap.warnings()[0];
   EXPECT_NE(gap.warnings()[0].find("t = 0.680 s"), std::string::npos) << gap.warnings()[0];
   // Switched off, the sample stays.
   StageHarness off("gap_filler", "{reject_glitches: false}");

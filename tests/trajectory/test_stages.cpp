@@ -219,7 +219,8 @@ TEST(Glitches, InjectedGlitchesAreAllFoundAndNothingElse) {
     EXPECT_TRUE(rep.jumps.empty());
     EXPECT_EQ(clean.glitch_samples, injected.size());
     ASSERT_FALSE(rep.messages().empty());
-    EXPECT_NE(rep.messages()[0].find("glitches removed"), std::string::npos);
+    EXPECT_NE(rep.messages()[0].find(std::to_string(rep.glitches.size()) + " glitches removed"),
+              std::string::npos);
   }
 }
 
@@ -297,6 +298,8 @@ TEST(Glitches, AlternatingPathIsRefusedNamingTheSpan) {
     const std::string m = e.what();
     EXPECT_NE(m.find("from t = 2.040 s to t = 5.960 s"), std::string::npos) << m;
     EXPECT_NE(m.find("not a hand's motion"), std::string::npos) << m;
+    // The share is that of a whole window: 12 or 13 of 25 samples in 1 s.
+    EXPECT_NE(m.find(" of 25 samples in 1.0 s"), std::string::npos) << m;
   }
 }
 

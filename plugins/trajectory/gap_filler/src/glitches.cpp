@@ -146,8 +146,10 @@ void refuse_dense_spans(const std::vector<TrajectorySample>& piece,
   double begin = 0, end = -1, worst_share = 0;
   size_t worst_bad = 0, worst_all = 0;
   size_t lo = 0, hi = 0, bad_lo = 0, bad_hi = 0;
-  for (lo = 0; lo < piece.size(); ++lo) {
-    const double t0 = piece[lo].t_s, t1 = t0 + opt.glitch_window_s;
+  // Whole windows only (the last one ends at the piece's end), or the piece when it is shorter.
+  const double last_start = std::max(piece.front().t_s, piece.back().t_s - opt.glitch_window_s);
+  for (lo = 0; lo < piece.size() && piece[lo].t_s <= last_start + 1e-9; ++lo) {
+    const double t0 = piece[lo].t_s, t1 = t0 + opt.glitch_window_s - 1e-9;  // [t0, t0 + W)
     while (hi < piece.size() && piece[hi].t_s < t1) ++hi;
     while (bad_lo < implausible_t.size() && implausible_t[bad_lo] < t0) ++bad_lo;
     while (bad_hi < implausible_t.size() && implausible_t[bad_hi] < t1) ++bad_hi;
@@ -155,7 +157,10 @@ void refuse_dense_spans(const std::vector<TrajectorySample>& piece,
     const double share = double(bad) / double(std::max<size_t>(all, 1));
     if (bad >= 3 && share > opt.max_glitch_share) {
       if (end < begin) begin = implausible_t[bad_lo];
-      end = std::max(end, implausible_t[bad_hi - 1]);
+      // the span reaches to the window's closing instant (the piece's end for the last one)
+      size_t last = bad_hi;
+      while (last < implausible_t.size() && implausible_t[last] <= t1 + 2e-9) ++last;
+      end = std::max(end, implausible_t[last - 1]);
       if (share > worst_share) worst_share = share, worst_bad = bad, worst_all = all;
     }
   }
@@ -219,10 +224,11 @@ std::vector<std::string> GlitchReport::messages() const {
                        : w.limit == "acceleration" ? "mm/s^2"
                                                    : "mm/s^3";
     m.push_back(strformat(
-        "%zu glitches removed (%zu samples no hand can produce, left as gaps) at t = %s s; worst "
-        "at t = %.3f s: %.1f mm off the path, %s %.4g %s",
-        glitches.size(), removed_samples, times.c_str(), w.begin_s, w.offset_mm, w.limit.c_str(),
-        w.value, unit));
+        "%zu %s removed (%zu %s no hand can produce, left as gaps) at t = %s s; worst at t = "
+        "%.3f s: %.1f mm off the path, %s %.4g %s",
+        glitches.size(), glitches.size() == 1 ? "glitch" : "glitches", removed_samples,
+        removed_samples == 1 ? "sample" : "samples", times.c_str(), w.begin_s, w.offset_mm,
+        w.limit.c_str(), w.value, unit));
   }
   for (const auto& j : jumps)
     m.push_back(strformat(
