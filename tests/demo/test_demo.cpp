@@ -78,13 +78,19 @@ TEST_F(Demo, FilteredPathFollowsTheTruePathInTime) {
     }
     return std::sqrt(sum / path.size());
   };
+  // Every tracked sample of raw.csv carries the LEDs it used and its residual.
+  for (const auto& p : raw) {
+    EXPECT_GE(p.leds_used, 4) << "t = " << p.t_s;
+    EXPECT_GT(p.rms_px, 0.0) << "t = " << p.t_s;
+  }
   double raw_max = 0, filtered_max = 0;
   const double raw_rms = rms_error(raw, raw_max), filtered_rms = rms_error(filtered, filtered_max);
   std::cout << "demo: raw " << raw_rms << " mm RMS (max " << raw_max << "), filtered "
             << filtered_rms << " mm RMS (max " << filtered_max << ")\n";
   EXPECT_LT(filtered_rms, 1.0);
-  EXPECT_LT(filtered_max, 5.0);
-  EXPECT_LE(filtered_rms, raw_rms * 1.05);  // smoothing must not make it worse
+  // The smoother's automatic noise estimate must not make the path worse (thesis §4.4.1).
+  EXPECT_LE(filtered_rms, raw_rms);
+  EXPECT_LE(filtered_max, raw_max);
 }
 
 TEST_F(Demo, MotomanProgramParsesStaysInTheEnvelopeAndKeepsTheOperatorsTime) {

@@ -3,9 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <iostream>
+#include <numbers>
 #include <random>
+#include <set>
 
 #include "mimic/gap_filler/gap_fill.hpp"
+#include "mimic/gap_filler/glitches.hpp"
 #include "mimic/robot_cell.hpp"
 #include "mimic/segmenter/segment.hpp"
 #include "mimic/smoother/smooth.hpp"
@@ -148,7 +153,9 @@ TEST(GapFiller, ShortGapsLinearAndSlerpLongGapsSplit) {
   for (int i = 5; i < 9; ++i) poses[size_t(i)].status = PoseStatus::lost;    // 0.2 s gap
   for (int i = 20; i < 35; ++i) poses[size_t(i)].status = PoseStatus::lost;  // 0.64 s gap
   std::vector<std::string> w;
-  const auto f = fill_gaps(traj_of(poses), {0.5, 0}, w);
+  GapFillOptions opt;
+  opt.max_gap_s = 0.5;
+  const auto f = fill_gaps(traj_of(poses), opt, w);
   ASSERT_EQ(f.pieces.size(), 2u);
   ASSERT_EQ(f.long_gaps.size(), 1u);
   EXPECT_NEAR(f.long_gaps[0].begin_s, 19 * 0.04, 1e-9);
@@ -166,6 +173,155 @@ TEST(GapFiller, ShortGapsLinearAndSlerpLongGapsSplit) {
     // Orientation about z at 0.01 rad per frame: Slerp gives the true angle.
     EXPECT_NEAR(Eigen::AngleAxisd(s.orientation).angle(), 0.01 * i, 1e-9);
   }
+}
+
+// --- glitch rejection ---
+
+std::vector<TrajectorySample> tracked_samples(const std::vector<MarkerPose>& poses) {
+  std::vector<std::string> w;
+  return assemble_trajectory(poses, {}, w).pieces[0];
+}
+
+TEST(Glitches, InjectedGlitchesAreAllFoundAndNothingElse) {
+  // The synthetic spray path with its lost poses; glitches injected at seeded places in random
+  // directions (a reflection, a swapped LED): single samples 70 to 400 mm off (over 50 m/s^2 out
+  // and back at 25 Hz), runs of 2 and 3 samples 200 to 400 mm off (over 4 m/s on entry).
+  for (uint64_t seed = 11; seed < 41; ++seed) {
+    SprayScenario sc;
+    sc.seed = seed;
+    auto samples = tracked_samples(spray_poses(sc));
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u01(0, 1);
+    std::set<size_t> injected;
+    for (size_t at = 40; at + 40 < samples.size(); at += 60 + size_t(60 * u01(rng))) {
+      const size_t len = 1 + size_t(3 * u01(rng)) % 3;
+      // Where the tracking was regular around the glitch (next to a lost pose a glitch has one
+      // neighbour at the sample period, and may be reached in two periods).
+      bool regular = true;
+      for (size_t k = at - 3; k < at + len + 3; ++k)
+        regular &= std::abs(samples[k + 1].t_s - samples[k].t_s - 0.04) < 1e-6;
+      if (!regular) continue;
+      Eigen::Vector3d dir(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
+      const double least_mm = len == 1 ? 70 : 200;
+      const Eigen::Vector3d off = (least_mm + (400 - least_mm) * u01(rng)) * dir.normalized();
+      for (size_t k = at; k < at + len; ++k) samples[k].position_mm += off, injected.insert(k);
+    }
+    std::set<double> injected_t;
+    for (size_t k : injected) injected_t.insert(samples[k].t_s);
+    Trajectory tr;
+    tr.pieces.push_back(samples);
+    GlitchReport rep;
+    const Trajectory clean = reject_glitches(tr, GlitchOptions{}, rep);
+    std::set<double> kept_t;
+    for (const auto& x : clean.pieces[0]) kept_t.insert(x.t_s);
+    for (double t : injected_t) EXPECT_EQ(kept_t.count(t), 0u) << "seed " << seed << " t " << t;
+    EXPECT_EQ(rep.removed_samples, injected.size()) << "seed " << seed;  // no false positive
+    EXPECT_TRUE(rep.jumps.empty());
+    EXPECT_EQ(clean.glitch_samples, injected.size());
+    ASSERT_FALSE(rep.messages().empty());
+    EXPECT_NE(rep.messages()[0].find(std::to_string(rep.glitches.size()) + " glitches removed"),
+              std::string::npos);
+  }
+}
+
+TEST(Glitches, NoFalsePositiveOnTheFiguresPaths) {
+  for (uint64_t seed : {1, 2, 3, 4}) {
+    SprayScenario sc;
+    sc.seed = seed;
+    Trajectory tr;
+    tr.pieces.push_back(tracked_samples(spray_poses(sc)));
+    GlitchReport rep;
+    reject_glitches(tr, GlitchOptions{}, rep);
+    EXPECT_EQ(rep.removed_samples, 0u) << "seed " << seed;
+    EXPECT_TRUE(rep.jumps.empty());
+  }
+}
+
+TEST(Glitches, LimitsAreTheHumanOnesPlusTheNoise) {
+  // Three samples at rest, then one at the speed, acceleration or jerk limit: each order alone.
+  auto at = [](double t, double x) {
+    TrajectorySample s;
+    s.t_s = t, s.position_mm = {x, 0, 0};
+    return s;
+  };
+  const TrajectorySample a = at(0, 0), b = at(0.04, 0), c = at(0.08, 0);
+  GlitchOptions o;
+  o.noise_mm = 0;
+  o.max_acceleration_mm_s2 = o.max_jerk_mm_s3 = 1e12;
+  EXPECT_TRUE(check_sample({&c}, at(0.12, 0.039 * 4000), o).plausible());
+  const Verdict v = check_sample({&c}, at(0.12, 0.041 * 4000), o);
+  EXPECT_EQ(v.limit, "speed");
+  EXPECT_NEAR(v.value, 0.041 * 4000 / 0.04, 1e-6);
+  o = GlitchOptions{};
+  o.noise_mm = 0;
+  o.max_speed_mm_s = o.max_jerk_mm_s3 = 1e12;
+  // Second divided difference of (0, 0, x) at h = 0.04 s: x / h^2.
+  EXPECT_EQ(check_sample({&b, &c}, at(0.12, 1.01 * 50000 * 0.0016), o).limit, "acceleration");
+  EXPECT_TRUE(check_sample({&b, &c}, at(0.12, 0.99 * 50000 * 0.0016), o).plausible());
+  // With noise, the allowance is 5 sigma of the difference's noise: sqrt(3 * 6) sigma / h^2.
+  o.noise_mm = 1;
+  EXPECT_TRUE(check_sample({&b, &c}, at(0.12, (50000 + 4.9 * std::sqrt(18.0) / 0.0016) * 0.0016), o)
+                  .plausible());
+  o = GlitchOptions{};
+  o.noise_mm = 0;
+  o.max_speed_mm_s = o.max_acceleration_mm_s2 = 1e12;
+  // Third: x / h^3.
+  EXPECT_EQ(check_sample({&a, &b, &c}, at(0.12, 1.01 * 2e6 * 6.4e-5), o).limit, "jerk");
+  EXPECT_TRUE(check_sample({&a, &b, &c}, at(0.12, 0.99 * 2e6 * 6.4e-5), o).plausible());
+}
+
+TEST(Glitches, AlternatingPathIsRefusedNamingTheSpan) {
+  // x = 800 and 1100 mm in turn at 25 Hz (7500 mm/s): a tracking glitch, not a motion.
+  std::vector<TrajectorySample> v;
+  for (int i = 0; i < 100; ++i) {
+    TrajectorySample s;
+    s.t_s = i * 0.04;
+    s.position_mm = {i % 2 ? 1100.0 : 800.0, 0, 200};
+    v.push_back(s);
+  }
+  // Good motion before and after: the refused span is the alternating one.
+  std::vector<TrajectorySample> path;
+  for (int i = 0; i < 50; ++i) {
+    TrajectorySample s;
+    s.t_s = i * 0.04;
+    s.position_mm = {800.0, 0, 200};
+    path.push_back(s);
+  }
+  for (auto s : v) s.t_s += 2.0, path.push_back(s);
+  Trajectory tr;
+  tr.pieces.push_back(path);
+  GlitchReport rep;
+  try {
+    reject_glitches(tr, GlitchOptions{}, rep);
+    FAIL() << "an alternating path must be refused";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("from t = 2.040 s to t = 5.960 s"), std::string::npos) << m;
+    EXPECT_NE(m.find("not a hand's motion"), std::string::npos) << m;
+    // The share is that of a whole window: 12 or 13 of 25 samples in 1 s.
+    EXPECT_NE(m.find(" of 25 samples in 1.0 s"), std::string::npos) << m;
+  }
+}
+
+TEST(Glitches, AStepThatStaysIsAJumpAndSplitsThePath) {
+  std::vector<TrajectorySample> path;
+  for (int i = 0; i < 40; ++i) {
+    TrajectorySample s;
+    s.t_s = i * 0.04;
+    s.position_mm = {800.0 + (i >= 20 ? 250.0 : 0.0) + 2.0 * i, 0, 200};
+    path.push_back(s);
+  }
+  Trajectory tr;
+  tr.pieces.push_back(path);
+  GlitchReport rep;
+  const Trajectory out = reject_glitches(tr, GlitchOptions{}, rep);
+  ASSERT_EQ(rep.jumps.size(), 1u);
+  EXPECT_NEAR(rep.jumps[0].begin_s, 19 * 0.04, 1e-12);
+  EXPECT_NEAR(rep.jumps[0].end_s, 20 * 0.04, 1e-12);
+  EXPECT_EQ(rep.removed_samples, 0u);
+  ASSERT_EQ(out.pieces.size(), 2u);
+  EXPECT_EQ(out.pieces[0].size(), 20u);
+  ASSERT_EQ(out.long_gaps.size(), 1u);
 }
 
 // --- smoothing against the synthetic truth ---
@@ -252,6 +408,94 @@ TEST(Smoother, NoiseEstimateAndClosedForms) {
   // Trace: lambda 0 is the identity (trace n), a huge lambda leaves the null space (order).
   EXPECT_NEAR(whittaker_trace(1000, 0, 3), 1000, 1e-9);
   EXPECT_LT(whittaker_trace(1000, 1e12, 3), 5);
+}
+
+// A world unlike the demonstrations the estimator was tuned on: a swing that is a rounded
+// square-ish triangle at 0.55 Hz over 600 mm, a 10.3 Hz tremor of 0.4 mm (near the 12.5 Hz Nyquist
+// frequency, where differences of any order keep it), white noise of known sigma per axis.
+struct TremorWorld {
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> truth, measured;
+};
+TremorWorld tremor_world(const Eigen::Vector3d& sigma_mm, uint64_t seed) {
+  TremorWorld w;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n01(0, 1);
+  for (int i = 0; i < 2000; ++i) {
+    const double t = i / 25.0, phi = 2 * std::numbers::pi * 0.55 * t;
+    const double tri = std::asin(0.95 * std::sin(phi)) / std::asin(0.95);
+    const double tremor = 0.4 * std::sin(2 * std::numbers::pi * 10.3 * t + 0.7);
+    const Eigen::Vector3d p(900 + 6 * t + tremor, 300 * tri + 0.5 * tremor,
+                            150 + 20 * std::sin(0.3 * t));
+    w.t.push_back(t);
+    w.truth.push_back(p);
+    w.measured.push_back(p + Eigen::Vector3d(n01(rng), n01(rng), n01(rng)).cwiseProduct(sigma_mm));
+  }
+  return w;
+}
+
+TEST(Smoother, NoiseFloorIgnoresTremorAndSwing) {
+  const Eigen::Vector3d sigma(0.08, 0.1, 0.25);
+  const TremorWorld w = tremor_world(sigma, 5);
+  for (int k = 0; k < 3; ++k) {
+    std::vector<double> y;
+    for (const auto& p : w.measured) y.push_back(p[k]);
+    const double est = estimate_noise_sigma(y);
+    EXPECT_NEAR(est, sigma[k], (k == 1 ? 0.5 : 0.2) * sigma[k]) << "axis " << k;
+    std::cout << "axis " << k << ": sigma " << sigma[k] << " mm, estimate " << est
+              << ", from 4th differences " << estimate_noise_sigma_mad(y) << "\n";
+    // The estimate from 4th differences takes the tremor (x, y) for noise.
+    if (k < 2) {
+      EXPECT_GT(estimate_noise_sigma_mad(y), 2 * sigma[k]) << "axis " << k;
+    }
+  }
+  std::vector<double> s{0.1, 0.5, 0.2, 0.3};
+  cap_noise_sigmas(s);
+  EXPECT_EQ(s, (std::vector<double>{0.1, 0.2, 0.2, 0.2}));
+}
+
+TEST(Smoother, AutomaticNoiseNeverWorseThanRaw) {
+  // Time-aligned RMS and max against the truth, on the tremor world and the synthetic spray path.
+  auto check = [](const std::vector<TrajectorySample>& raw,
+                  const std::function<Eigen::Vector3d(double)>& truth, const char* name) {
+    Trajectory tr;
+    tr.pieces.push_back(raw);
+    SmoothOptions o;
+    o.oversample = 1;
+    const Trajectory s = smooth_trajectory(tr, o);
+    auto stats = [&](const std::vector<TrajectorySample>& v, double& max_mm) {
+      double sum = 0;
+      max_mm = 0;
+      for (const auto& x : v) {
+        const double e = (x.position_mm - truth(x.t_s)).norm();
+        sum += e * e, max_mm = std::max(max_mm, e);
+      }
+      return std::sqrt(sum / double(v.size()));
+    };
+    double raw_max = 0, s_max = 0;
+    const double raw_rms = stats(raw, raw_max), s_rms = stats(s.pieces[0], s_max);
+    std::cout << name << ": raw " << raw_rms << " mm RMS (max " << raw_max << "), smoothed "
+              << s_rms << " (max " << s_max << ")\n";
+    EXPECT_LE(s_rms, raw_rms) << name;
+    EXPECT_LE(s_max, raw_max) << name;
+  };
+  for (uint64_t seed : {1, 2, 3}) {
+    const TremorWorld w = tremor_world({0.08, 0.1, 0.25}, seed);
+    std::vector<TrajectorySample> raw(w.t.size());
+    for (size_t i = 0; i < raw.size(); ++i) raw[i].t_s = w.t[i], raw[i].position_mm = w.measured[i];
+    check(
+        raw, [&](double t) { return w.truth[size_t(std::lround(t * 25))]; }, "tremor world");
+  }
+  SprayScenario sc;
+  std::vector<TrajectorySample> raw;
+  for (const auto& p : spray_poses(sc))
+    if (p.status == PoseStatus::ok) {
+      TrajectorySample x;
+      x.t_s = p.t_s, x.position_mm = p.position_mm, x.orientation = p.orientation;
+      raw.push_back(x);
+    }
+  check(
+      raw, [&](double t) { return spray_truth(sc, t).position_mm; }, "synthetic spray path");
 }
 
 TEST(Smoother, TinyPiecesPassThrough) {

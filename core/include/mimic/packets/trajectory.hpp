@@ -26,6 +26,9 @@ struct TrajectorySample {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
   double speed_mm_s = 0.0;
   SampleSource source = SampleSource::tracked;
+  // A tracked sample's LEDs used and reprojection residual (MarkerPose); -1: not a measurement.
+  int leds_used = -1;
+  double rms_px = -1.0;
 };
 
 struct TimeSpan {
@@ -42,6 +45,7 @@ struct Trajectory {
   double period_s = 0.0;           // nominal sample period (median time step of the tracked poses)
   size_t lost_poses = 0;           // poses the tracker reported lost (dropped by the accumulator)
   size_t filled_samples = 0;       // samples the gap filler interpolated
+  size_t glitch_samples = 0;       // samples removed as glitches (no hand can produce them)
   std::vector<std::string> notes;  // one line each, for reports and program headers
   size_t sample_count() const {
     size_t n = 0;

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <numbers>
 #include <stdexcept>
+#include <unsupported/Eigen/FFT>
 
 #include "mimic/geometry/bspline.hpp"
 #include "mimic/geometry/quaternion_interp.hpp"
@@ -11,7 +13,6 @@
 namespace mimic::trajectory {
 
 namespace {
-constexpr double kPi = std::numbers::pi;
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -19,52 +20,72 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// Symmetric banded matrix, half bandwidth b: a[i*(b+1) + k] = A(i, i+k).
+// Symmetric banded matrix, half bandwidth B (the penalty order): a[i*(B+1) + k] = A(i, i+k).
+// The bandwidth is a template argument so that the inner loops of the factorisation, which
+// dominate the smoother's time, have fixed trip counts.
+template <int B>
 struct Banded {
+  static constexpr size_t W = size_t(B) + 1;
   size_t n;
-  int b;
-  std::vector<double> a;
-  Banded(size_t n_, int b_) : n(n_), b(b_), a(n_ * size_t(b_ + 1), 0.0) {}
-  double& at(size_t i, int k) { return a[i * size_t(b + 1) + size_t(k)]; }
+  double* a;
+  double& at(size_t i, size_t k) const { return a[i * W + k]; }
   // In-place LDL^T; returns false when not positive definite.
-  bool factor() {
+  bool factor() const {
     for (size_t j = 0; j < n; ++j) {
       // d_j = A(j,j) - sum_k L(j,k)^2 d_k ; stored: at(j,0) = d_j, at(k, j-k) = L(j,k)
       double d = at(j, 0);
-      const size_t k0 = j >= size_t(b) ? j - size_t(b) : 0;
+      const size_t k0 = j >= size_t(B) ? j - size_t(B) : 0;
       for (size_t k = k0; k < j; ++k) {
-        const double l = at(k, int(j - k));
+        const double l = at(k, j - k);
         d -= l * l * at(k, 0);
       }
       if (!(d > 0)) return false;
       at(j, 0) = d;
-      for (int r = 1; r <= b && j + size_t(r) < n; ++r) {
-        const size_t i = j + size_t(r);
+      for (size_t r = 1; r <= size_t(B) && j + r < n; ++r) {
+        const size_t i = j + r;
         double s = at(j, r);
-        const size_t m0 = i >= size_t(b) ? i - size_t(b) : 0;
-        for (size_t k = std::max(k0, m0); k < j; ++k)
-          s -= at(k, int(i - k)) * at(k, int(j - k)) * at(k, 0);
+        const size_t m0 = i >= size_t(B) ? i - size_t(B) : 0;
+        for (size_t k = std::max(k0, m0); k < j; ++k) s -= at(k, i - k) * at(k, j - k) * at(k, 0);
         at(j, r) = s / d;
       }
     }
     return true;
   }
-  void solve(double* x, size_t stride) {  // x[i*stride]
+  // Solves for every column of x (n x dims, row-major) at once.
+  void solve(double* x, size_t dims) const {
     for (size_t i = 0; i < n; ++i) {
-      double s = x[i * stride];
-      const size_t k0 = i >= size_t(b) ? i - size_t(b) : 0;
-      for (size_t k = k0; k < i; ++k) s -= at(k, int(i - k)) * x[k * stride];
-      x[i * stride] = s;
+      const size_t k0 = i >= size_t(B) ? i - size_t(B) : 0;
+      for (size_t c = 0; c < dims; ++c) {
+        double s = x[i * dims + c];
+        for (size_t k = k0; k < i; ++k) s -= at(k, i - k) * x[k * dims + c];
+        x[i * dims + c] = s;
+      }
     }
-    for (size_t i = 0; i < n; ++i) x[i * stride] /= at(i, 0);
-    for (size_t ii = n; ii-- > 0;) {
-      double s = x[ii * stride];
-      for (int r = 1; r <= b && ii + size_t(r) < n; ++r)
-        s -= at(ii, r) * x[(ii + size_t(r)) * stride];
-      x[ii * stride] = s;
-    }
+    for (size_t i = 0; i < n; ++i)
+      for (size_t c = 0; c < dims; ++c) x[i * dims + c] /= at(i, 0);
+    for (size_t ii = n; ii-- > 0;)
+      for (size_t c = 0; c < dims; ++c) {
+        double s = x[ii * dims + c];
+        for (size_t r = 1; r <= size_t(B) && ii + r < n; ++r)
+          s -= at(ii, r) * x[(ii + r) * dims + c];
+        x[ii * dims + c] = s;
+      }
   }
 };
+
+// A (n x (b+1)) = lambda P + diag(w), factored; false when not positive definite.
+template <int B>
+bool factor_and_solve(size_t n, const std::vector<double>& p, double lambda,
+                      std::span<const double> w, std::vector<double>& scratch, double* z,
+                      size_t dims) {
+  scratch.resize(n * (size_t(B) + 1));
+  for (size_t i = 0; i < scratch.size(); ++i) scratch[i] = lambda * p[i];
+  const Banded<B> a{n, scratch.data()};
+  for (size_t i = 0; i < n; ++i) a.at(i, 0) += w[i];
+  if (!a.factor()) return false;
+  a.solve(z, dims);
+  return true;
+}
 
 double factorial(int d) {
   double f = 1;
@@ -74,7 +95,7 @@ double factorial(int d) {
 
 }  // namespace
 
-double estimate_noise_sigma(std::span<const double> y) {
+double estimate_noise_sigma_mad(std::span<const double> y) {
   if (y.size() < 6) return 0.0;
   std::vector<double> d4;
   d4.reserve(y.size() - 4);
@@ -83,14 +104,61 @@ double estimate_noise_sigma(std::span<const double> y) {
   return 1.4826 * median(std::move(d4)) / std::sqrt(70.0);
 }
 
+double estimate_noise_sigma(std::span<const double> y) {
+  constexpr size_t kSegment = 128;  // 5 s at 25 Hz: short enough for the motion to stay stationary
+  constexpr double kQuantile = 0.25;
+  if (y.size() < kSegment + 1) return estimate_noise_sigma_mad(y);
+  // First differences: the motion's low frequencies (metres of travel) cannot leak upwards.
+  std::vector<double> d(y.size() - 1);
+  for (size_t i = 0; i + 1 < y.size(); ++i) d[i] = y[i + 1] - y[i];
+  std::vector<double> window(kSegment);
+  double w2 = 0;
+  for (size_t i = 0; i < kSegment; ++i) {
+    window[i] = 0.5 - 0.5 * std::cos(2 * std::numbers::pi * (double(i) + 0.5) / kSegment);
+    w2 += window[i] * window[i];
+  }
+  // The gain of the first difference at bin k, |1 - e^{-i w}|^2 = 4 sin^2(w / 2), divided out.
+  std::vector<double> gain(kSegment / 2);
+  for (size_t k = 0; k < kSegment / 2; ++k)
+    gain[k] = std::pow(2 * std::sin(std::numbers::pi * double(k) / kSegment), 2);
+  Eigen::FFT<double> fft;
+  std::vector<double> seg(kSegment);
+  std::vector<std::complex<double>> spectrum;
+  std::vector<double> floor_values;
+  for (size_t s0 = 0; s0 + kSegment <= d.size(); s0 += kSegment / 2) {
+    double mean = 0;
+    for (size_t i = 0; i < kSegment; ++i) mean += d[s0 + i];
+    mean /= kSegment;
+    for (size_t i = 0; i < kSegment; ++i) seg[i] = (d[s0 + i] - mean) * window[i];
+    fft.fwd(spectrum, seg);
+    for (size_t k = kSegment / 4; k < kSegment / 2; ++k)
+      floor_values.push_back(std::norm(spectrum[k]) / w2 / gain[k]);
+  }
+  // White noise: every periodogram value is sigma^2 times an Exp(1) variable, whose q-quantile is
+  // -ln(1 - q).
+  const size_t at = size_t(kQuantile * double(floor_values.size()));
+  std::nth_element(floor_values.begin(), floor_values.begin() + long(at), floor_values.end());
+  return std::sqrt(floor_values[at] / -std::log(1 - kQuantile));
+}
+
+void cap_noise_sigmas(std::span<double> sigma) {
+  if (sigma.empty()) return;
+  std::vector<double> sorted(sigma.begin(), sigma.end());
+  std::sort(sorted.begin(), sorted.end());
+  const double cap = sorted[(sorted.size() - 1) / 2];
+  for (double& v : sigma) v = std::min(v, cap);
+}
+
 namespace {
 // The penalty P = D^T D of the scaled divided differences (banded, half bandwidth = order), built
 // once per piece: only lambda changes during the search.
 struct Penalty {
   int order = 3;
-  Banded p{0, 0};
-  Penalty(std::span<const double> t, int d) : order(d), p(t.size(), d) {
-    const size_t n = t.size();
+  size_t n = 0;
+  std::vector<double> p;  // banded, half bandwidth = order: p[i*(order+1) + k] = P(i, i+k)
+  mutable std::vector<double> scratch;
+  Penalty(std::span<const double> t, int d)
+      : order(d), n(t.size()), p(t.size() * size_t(d + 1), 0.0) {
     if (n <= size_t(d)) return;
     std::vector<double> steps;
     steps.reserve(n - 1);
@@ -107,21 +175,40 @@ struct Penalty {
         c[j] = scale / prod;
       }
       for (int i = 0; i <= d; ++i)
-        for (int j = i; j <= d; ++j) p.at(r + size_t(i), j - i) += c[i] * c[j];
+        for (int j = i; j <= d; ++j)
+          p[(r + size_t(i)) * size_t(d + 1) + size_t(j - i)] += c[i] * c[j];
     }
   }
   void smooth(std::span<const double> y, int dims, std::span<const double> w, double lambda,
               std::vector<double>& z) const {
-    const size_t n = p.n;
     z.assign(y.begin(), y.end());
     if (n <= size_t(order)) return;
-    Banded a(n, order);
-    for (size_t i = 0; i < a.a.size(); ++i) a.a[i] = lambda * p.a[i];
-    for (size_t i = 0; i < n; ++i) a.at(i, 0) += w[i];
-    if (!a.factor()) throw std::runtime_error("smoother: the smoothing system is singular");
     for (size_t i = 0; i < n; ++i)
       for (int k = 0; k < dims; ++k) z[i * size_t(dims) + size_t(k)] *= w[i];
-    for (int k = 0; k < dims; ++k) a.solve(z.data() + k, size_t(dims));
+    bool ok = false;
+    switch (order) {
+      case 1:
+        ok = factor_and_solve<1>(n, p, lambda, w, scratch, z.data(), size_t(dims));
+        break;
+      case 2:
+        ok = factor_and_solve<2>(n, p, lambda, w, scratch, z.data(), size_t(dims));
+        break;
+      case 3:
+        ok = factor_and_solve<3>(n, p, lambda, w, scratch, z.data(), size_t(dims));
+        break;
+      case 4:
+        ok = factor_and_solve<4>(n, p, lambda, w, scratch, z.data(), size_t(dims));
+        break;
+      case 5:
+        ok = factor_and_solve<5>(n, p, lambda, w, scratch, z.data(), size_t(dims));
+        break;
+      case 6:
+        ok = factor_and_solve<6>(n, p, lambda, w, scratch, z.data(), size_t(dims));
+        break;
+      default:
+        throw std::runtime_error("smoother: order must be 1 to 6");
+    }
+    if (!ok) throw std::runtime_error("smoother: the smoothing system is singular");
   }
 };
 }  // namespace
@@ -142,7 +229,7 @@ double whittaker_trace(size_t n, double lambda, int order) {
   if (cached_order != order) {
     e.resize(m);
     for (int k = 0; k < m; ++k)
-      e[size_t(k)] = std::pow(2 * std::sin(kPi * (k + 0.5) / m / 2), 2 * order);
+      e[size_t(k)] = std::pow(2 * std::sin(std::numbers::pi * (k + 0.5) / m / 2), 2 * order);
     cached_order = order;
   }
   double s = 0;
@@ -239,59 +326,72 @@ std::vector<TrajectorySample> thesis_piece(std::span<const TrajectorySample> in,
   return out;
 }
 
-std::vector<TrajectorySample> time_spline_piece(std::span<const TrajectorySample> in,
-                                                const SmoothOptions& opt) {
+// A piece as the penalised least squares sees it: times, weights, positions (n x 3) and
+// quaternion components (n x 4, signs made consistent).
+struct PieceData {
+  std::vector<double> t, w, y, yq;
+  std::vector<Eigen::Quaterniond> q;
+};
+
+PieceData piece_data(std::span<const TrajectorySample> in) {
   const size_t n = in.size();
-  std::vector<double> t(n), w(n), y(n * 3), yq(n * 4);
-  std::vector<Eigen::Quaterniond> q(n);
-  for (size_t i = 0; i < n; ++i) q[i] = in[i].orientation.normalized();
-  make_signs_consistent(q);
+  PieceData d;
+  d.t.resize(n), d.w.resize(n), d.y.resize(n * 3), d.yq.resize(n * 4), d.q.resize(n);
+  for (size_t i = 0; i < n; ++i) d.q[i] = in[i].orientation.normalized();
+  make_signs_consistent(d.q);
   for (size_t i = 0; i < n; ++i) {
-    t[i] = in[i].t_s;
+    d.t[i] = in[i].t_s;
     // Filled samples are interpolations of two measurements, not measurements: they barely pull.
-    w[i] = in[i].source == SampleSource::filled ? 1e-3 : 1.0;
-    for (int k = 0; k < 3; ++k) y[i * 3 + size_t(k)] = in[i].position_mm[k];
-    for (int k = 0; k < 4; ++k) yq[i * 4 + size_t(k)] = q[i].coeffs()[k];
+    d.w[i] = in[i].source == SampleSource::filled ? 1e-3 : 1.0;
+    for (int k = 0; k < 3; ++k) d.y[i * 3 + size_t(k)] = in[i].position_mm[k];
+    for (int k = 0; k < 4; ++k) d.yq[i * 4 + size_t(k)] = d.q[i].coeffs()[k];
   }
-  std::vector<double> z = y, zq = yq;
-  const bool enough = n >= size_t(opt.order + 3);
-  if (enough) {
-    // Noise from the tracked samples only (a filled run has zero 4th differences).
-    auto sigma_of = [&](const std::vector<double>& data, int dims, int k) {
-      std::vector<double> c;
-      c.reserve(n);
-      for (size_t i = 0; i < n; ++i)
-        if (in[i].source != SampleSource::filled) c.push_back(data[i * size_t(dims) + size_t(k)]);
-      return estimate_noise_sigma(c);
-    };
-    std::vector<double> sp(3), sq(4);
-    for (int k = 0; k < 3; ++k)
-      sp[size_t(k)] = opt.noise_mm > 0 ? opt.noise_mm : std::max(1e-4, sigma_of(y, 3, k));
-    choose_lambda_sure(t, y, 3, w, sp, opt.order, &z);
-    if (opt.orientation == OrientationSmoothing::spline) {
-      const double s_given = opt.noise_deg * kPi / 180.0 / 2.0;  // quaternion components ~ angle/2
-      for (int k = 0; k < 4; ++k)
-        sq[size_t(k)] = opt.noise_deg > 0 ? s_given : std::max(1e-6, sigma_of(yq, 4, k));
-      choose_lambda_sure(t, yq, 4, w, sq, opt.order, &zq);
-    }
+  return d;
+}
+
+// The noise per dimension of `data` (n x dims), from the tracked samples only (a filled run is
+// a straight line, no noise), floored at `least`; each capped at the median over the dimensions:
+// a fast motion along one axis (the swing of a spray pass) can still raise that axis's noise
+// floor, and a noise estimate too low only smooths less, one too high smooths the motion away.
+std::vector<double> noise_sigmas(std::span<const TrajectorySample> in,
+                                 const std::vector<double>& data, int dims, double least) {
+  std::vector<double> sigma(static_cast<size_t>(dims)), c;
+  c.reserve(in.size());
+  for (int k = 0; k < dims; ++k) {
+    c.clear();
+    for (size_t i = 0; i < in.size(); ++i)
+      if (in[i].source != SampleSource::filled) c.push_back(data[i * size_t(dims) + size_t(k)]);
+    sigma[size_t(k)] = std::max(least, estimate_noise_sigma(c));
   }
-  std::vector<Eigen::Quaterniond> qf(n);
-  if (opt.orientation == OrientationSmoothing::squad) {
-    qf = squad_filter(q, opt.squad_weight);
-  } else {
-    for (size_t i = 0; i < n; ++i)
-      qf[i] = Eigen::Quaterniond(zq[i * 4 + 3], zq[i * 4 + 0], zq[i * 4 + 1], zq[i * 4 + 2])
-                  .normalized();
-  }
-  std::vector<Eigen::Vector3d> p(n), m(n);
-  for (size_t i = 0; i < n; ++i) p[i] = {z[i * 3], z[i * 3 + 1], z[i * 3 + 2]};
-  for (size_t i = 0; i < n; ++i) {  // Hermite tangents: central differences in time
+  cap_noise_sigmas(sigma);
+  return sigma;
+}
+
+// Smoothed orientations: Squad, or the smoothed quaternion components renormalised.
+std::vector<Eigen::Quaterniond> orientations(const PieceData& d, const std::vector<double>& zq,
+                                             const SmoothOptions& opt) {
+  if (opt.orientation == OrientationSmoothing::squad) return squad_filter(d.q, opt.squad_weight);
+  std::vector<Eigen::Quaterniond> qf(d.q.size());
+  for (size_t i = 0; i < qf.size(); ++i)
+    qf[i] =
+        Eigen::Quaterniond(zq[i * 4 + 3], zq[i * 4 + 0], zq[i * 4 + 1], zq[i * 4 + 2]).normalized();
+  return qf;
+}
+
+// k samples per interval on the cubic Hermite curve through the smoothed positions p (tangents:
+// central differences in time), with the speed of its derivative; orientations on the Squad
+// spline through the smoothed ones.
+std::vector<TrajectorySample> hermite_resample(std::span<const TrajectorySample> in,
+                                               const std::vector<double>& t,
+                                               const std::vector<Eigen::Vector3d>& p,
+                                               const SquadSpline& qs, int k) {
+  const size_t n = p.size();
+  std::vector<Eigen::Vector3d> m(n);
+  for (size_t i = 0; i < n; ++i) {
     const size_t a = i == 0 ? 0 : i - 1, b = i + 1 == n ? i : i + 1;
     m[i] = b > a ? Eigen::Vector3d((p[b] - p[a]) / std::max(1e-12, t[b] - t[a]))
                  : Eigen::Vector3d::Zero();
   }
-  const SquadSpline qs(qf);
-  const int k = std::max(1, opt.oversample);
   std::vector<TrajectorySample> out;
   out.reserve((n - 1) * size_t(k) + 1);
   for (size_t i = 0; i + 1 < n; ++i) {
@@ -325,6 +425,29 @@ std::vector<TrajectorySample> time_spline_piece(std::span<const TrajectorySample
   return out;
 }
 
+std::vector<TrajectorySample> time_spline_piece(std::span<const TrajectorySample> in,
+                                                const SmoothOptions& opt) {
+  const size_t n = in.size();
+  const PieceData d = piece_data(in);
+  std::vector<double> z = d.y, zq = d.yq;
+  if (n >= size_t(opt.order + 3)) {
+    const std::vector<double> sp =
+        opt.noise_mm > 0 ? std::vector<double>(3, opt.noise_mm) : noise_sigmas(in, d.y, 3, 1e-4);
+    choose_lambda_sure(d.t, d.y, 3, d.w, sp, opt.order, &z);
+    if (opt.orientation == OrientationSmoothing::spline) {
+      // quaternion components move by about half the rotation angle
+      const std::vector<double> sq =
+          opt.noise_deg > 0 ? std::vector<double>(4, opt.noise_deg * std::numbers::pi / 180.0 / 2.0)
+                            : noise_sigmas(in, d.yq, 4, 1e-6);
+      choose_lambda_sure(d.t, d.yq, 4, d.w, sq, opt.order, &zq);
+    }
+  }
+  std::vector<Eigen::Vector3d> p(n);
+  for (size_t i = 0; i < n; ++i) p[i] = {z[i * 3], z[i * 3 + 1], z[i * 3 + 2]};
+  return hermite_resample(in, d.t, p, SquadSpline(orientations(d, zq, opt)),
+                          std::max(1, opt.oversample));
+}
+
 }  // namespace
 
 std::vector<TrajectorySample> smooth_piece(std::span<const TrajectorySample> in,
@@ -353,6 +476,7 @@ Trajectory smooth_trajectory(const Trajectory& in, const SmoothOptions& opt) {
   out.period_s = in.period_s / std::max(1, opt.method == SmoothMethod::none ? 1 : opt.oversample);
   out.lost_poses = in.lost_poses;
   out.filled_samples = in.filled_samples;
+  out.glitch_samples = in.glitch_samples;
   out.notes = in.notes;
   for (const auto& piece : in.pieces) out.pieces.push_back(smooth_piece(piece, opt));
   return out;
