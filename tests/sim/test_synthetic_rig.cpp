@@ -9,6 +9,7 @@
 #include <fstream>
 #include <mimic/synthetic_rig/render.hpp>
 #include <mimic/synthetic_rig/scenario.hpp>
+#include <numbers>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
@@ -21,7 +22,6 @@ using mimic::sim::Pose;
 namespace {
 
 const fs::path kSource(MIMIC_SOURCE_DIR);
-constexpr double kPi = 3.14159265358979323846;
 
 mimic::RigCalibration rig() {
   return mimic::read_rig_calibration(kSource / "pipelines/rigs/demonstrator.yaml");
@@ -84,7 +84,7 @@ double mean_hue_deg(const mimic::Image& img, const Eigen::Vector2d& at, int half
       sa += 0.5 * (2.0 * p[0] - p[1] - p[2]);
       sb += std::sqrt(3.0) / 2.0 * (p[1] - p[2]);
     }
-  const double h = std::atan2(sb, sa) * 180.0 / kPi;
+  const double h = std::atan2(sb, sa) * 180.0 / std::numbers::pi;
   return h < 0 ? h + 360.0 : h;
 }
 
@@ -214,7 +214,8 @@ Pose facing(const mimic::CameraModel& cam, const Eigen::Vector3d& at, double ang
   for (int k = 0; k < 50; ++k) {
     const Eigen::Vector3d to_cam = (cam.centre_world_mm() - led).normalized();
     const Eigen::Vector3d axis = to_cam.cross(Eigen::Vector3d::UnitZ()).normalized();
-    const Eigen::Vector3d normal = Eigen::AngleAxisd(angle_deg * kPi / 180.0, axis) * to_cam;
+    const Eigen::Vector3d normal =
+        Eigen::AngleAxisd(angle_deg * std::numbers::pi / 180.0, axis) * to_cam;
     p.orientation = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), normal);
     led = at + 50.0 * normal;
   }
@@ -465,7 +466,7 @@ TEST(Scenarios, SprayPassOverTheTray) {
   EXPECT_GT(ymax, 400.0);
   // Wrist rotation: the orientation changes by more than 20 deg within a swing.
   EXPECT_GT(s.pose_at(2.0).orientation.angularDistance(s.pose_at(2.8).orientation),
-            20.0 * kPi / 180);
+            20.0 * std::numbers::pi / 180);
 }
 
 TEST(Scenarios, GridAndOrientations) {
@@ -514,8 +515,8 @@ TEST(Scenarios, CsvPosesAndBadCsv) {
   const auto s = mimic::sim::csv_scenario(good);
   ASSERT_EQ(s.frame_t_s.size(), 2u);
   EXPECT_NEAR(s.pose_at(0.02).position_mm.x(), 1005.0, 1e-9);
-  EXPECT_NEAR(s.pose_at(0.02).orientation.angularDistance(Eigen::Quaterniond::Identity()), kPi / 4,
-              1e-9);
+  EXPECT_NEAR(s.pose_at(0.02).orientation.angularDistance(Eigen::Quaterniond::Identity()),
+              std::numbers::pi / 4, 1e-9);
   auto message = [&](const fs::path& f) {
     try {
       mimic::sim::csv_scenario(f);
