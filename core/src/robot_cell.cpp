@@ -109,6 +109,7 @@ RobotCell robot_cell_from_params(const Params& p) {
       throw std::runtime_error("robot resource: signal '" + sig + "' is mapped twice");
     c.outputs[sig] = out;
   }
+  c.outputs_off_at_end = p.boolean("outputs_off_at_end");
   c.pl_mm = p.reals("pl_mm");
   for (size_t k = 0; k < c.pl_mm.size(); ++k)
     if (!(c.pl_mm[k] >= 0) || (k > 0 && c.pl_mm[k] < c.pl_mm[k - 1]))
@@ -161,6 +162,10 @@ void register_robot_cell_resource(Registrar& registrar) {
           "frame");
   f.spec.strings("outputs", {"spray=1", "turntable=2"})
       .doc("demonstration signal = robot digital output number");
+  f.spec.boolean("outputs_off_at_end", d.outputs_off_at_end)
+      .doc(
+          "an output the demonstration turns on and never off is switched off at the end of the "
+          "program (with a warning); false: it stays on (still a warning)");
   f.spec.reals("pl_mm", d.pl_mm)
       .unit("mm")
       .doc("MOTOMAN: blending distance of PL=0,1,2,... (a controller parameter; measure yours)");

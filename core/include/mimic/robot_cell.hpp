@@ -28,6 +28,7 @@ struct RobotCell {
   std::vector<double> pl_mm;           // MOTOMAN: blending distance of PL=0,1,2,... in mm
   // Additive fields:
   double margin_mm = 50.0;  // the envelope is the workspace box grown by this margin on every side
+  bool outputs_off_at_end = true;  // a program ends with every output it turned on switched off
   Eigen::Vector3d envelope_min_mm() const { return workspace_min_mm.array() - margin_mm; }
   Eigen::Vector3d envelope_max_mm() const { return workspace_max_mm.array() + margin_mm; }
   bool inside(const Eigen::Vector3d& p_mm) const {

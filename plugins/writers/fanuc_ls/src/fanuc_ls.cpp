@@ -26,13 +26,13 @@ std::string padded(double v, int decimals, size_t width) {
   return s;
 }
 
-std::string program(const std::string& name, const std::string& date,
+std::string program(const std::string& name, const std::string& comment, const std::string& date,
                     const std::vector<std::string>& mn, const std::vector<std::string>& pos) {
   std::vector<std::string> l = {
       "/PROG  " + name,
       "/ATTR",
       "OWNER\t\t= MNEDITOR;",
-      "COMMENT\t\t= \"mimic\";",
+      "COMMENT\t\t= \"" + comment + "\";",
       "PROG_SIZE\t= 0;",
       "CREATE\t\t= DATE " + date + "  TIME 00:00:00;",
       "MODIFIED\t= DATE " + date + "  TIME 00:00:00;",
@@ -68,7 +68,21 @@ struct Context {
   const Options& o;
   int uf;
   double vmax;
+  SwitchPoints sp;
 };
+
+// Outputs at a blended switch point: Distance Before, `L P[n] ... CNTk DB 1.0mm,DO[m]=ON`, fires
+// when the TCP comes within 1 mm of P[n]; a DO line after a CNT move runs where the robot starts
+// rounding the corner, before the point. 1 mm stays inside the goal of 2 mm and above the few
+// tenths by which a CNT corner of the demonstrated (nearly straight) path misses the point.
+constexpr double kDistanceBefore_mm = 1.0;
+
+std::vector<double> cnt_blend(const MotionPlan& plan) {
+  std::vector<double> b(plan.steps.size(), 0.0);
+  for (size_t i = 0; i < plan.steps.size(); ++i)
+    if (plan.steps[i].kind == PlanStep::Kind::move) b[i] = plan.steps[i].move.blend_mm;
+  return b;
+}
 
 // "L P[n] ..." (and the position's /POS record), "DO[n]=..." or "WAIT ...".
 void append_step(const PlanStep& st, size_t i, const Context& ctx, std::vector<std::string>& mn,
@@ -85,7 +99,15 @@ void append_step(const PlanStep& st, size_t i, const Context& ctx, std::vector<s
       term = "CNT" + std::to_string(int(std::clamp(c, 1.0, 100.0)));
     }
     ++n;
-    mn.push_back("L P[" + std::to_string(n) + "] " + format_fixed(v, 0) + "mm/sec " + term + " ;");
+    std::string line = "L P[" + std::to_string(n) + "] " + format_fixed(v, 0) + "mm/sec " + term;
+    if (ctx.sp.blended[i]) {
+      // A motion line takes one DB option: a second output at the same point follows as a
+      // plain DO line (it switches where the corner begins).
+      const auto& so = ctx.plan.steps[i + 1].set_output;
+      line += " DB " + format_fixed(kDistanceBefore_mm, 1) + "mm,DO[" + std::to_string(so.output) +
+              "]=" + (so.on ? "ON" : "OFF");
+    }
+    mn.push_back(line + " ;");
     const Eigen::Vector3d wpr = fanuc_wpr_deg(m.orientation);
     pos.push_back("P[" + std::to_string(n) + "]{");
     pos.push_back("   GP1:");
@@ -98,6 +120,8 @@ void append_step(const PlanStep& st, size_t i, const Context& ctx, std::vector<s
                   " deg,\tR = " + padded(wpr[2], 3, 9) + " deg");
     pos.push_back("};");
   } else if (st.kind == PlanStep::Kind::set_output) {
+    const long m = ctx.sp.move_of[i];
+    if (m >= 0 && ctx.sp.blended[size_t(m)] && size_t(m) + 1 == i) return;  // in the DB option
     mn.push_back("  DO[" + std::to_string(st.set_output.output) +
                  "]=" + (st.set_output.on ? "ON" : "OFF") + " ;");
   } else {
@@ -115,14 +139,17 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
     throw std::runtime_error(std::string(kWriter) + ": user frame must be 1-9 and tool 1-10");
   const size_t L = size_t(o.name_length);
   const std::string base = safe_identifier(o.name.empty() ? plan.name : o.name, L, true);
-  const std::string date = o.date.empty() ? utc_now("%y-%m-%d") : o.date;
+  const std::string date = o.date.empty() ? header_date("%y-%m-%d") : o.date;
+  // COMMENT takes 16 characters on the pendant
+  std::string comment = ("mimic: " + plan.name).substr(0, 16);
+  std::replace(comment.begin(), comment.end(), '"', '\'');
   const int uf = plan.in_user_frame ? o.user_frame : 0;
   const double vmax = std::min(o.max_speed_mm_s, plan.max_tcp_speed_mm_s);
 
   RobotProgram prog;
   prog.language = kWriter;
   Counts counts;
-  const Context ctx{plan, o, uf, vmax};
+  const Context ctx{plan, o, uf, vmax, switch_points(plan, cnt_blend(plan))};
   // /MN: UFRAME_NUM and UTOOL_NUM first, then one line per step.
   const size_t budget = size_t(std::max(o.max_lines, 10)) - 2;
   const auto parts = split_steps(plan, budget, 1, 1);
@@ -142,14 +169,14 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
     for (size_t i = parts[p].first; i < parts[p].second; ++i)
       append_step(plan.steps[i], i, ctx, mn, pos, n, counts);
     prog.positions += n;
-    prog.files.push_back({name + ".ls", program(name, date, mn, pos)});
+    prog.files.push_back({name + ".ls", program(name, comment, date, mn, pos)});
   }
   prog.parts = parts.size();
   if (parts.size() > 1) {
     std::vector<std::string> mn;
     for (size_t p = 0; p < parts.size(); ++p)
       mn.push_back("  CALL " + pb + "_" + std::to_string(p + 1) + " ;");
-    prog.files.insert(prog.files.begin(), {base + ".ls", program(base, date, mn, {})});
+    prog.files.insert(prog.files.begin(), {base + ".ls", program(base, comment, date, mn, {})});
     prog.notes.push_back("split into " + std::to_string(parts.size()) + " programs of at most " +
                          std::to_string(o.max_lines) + " lines, called in order by " + base);
   }

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "mimic/geometry/quaternion_interp.hpp"
 #include "mimic/geometry/rotation.hpp"
 #include "mimic/program_text.hpp"
 
@@ -103,6 +104,47 @@ void append_step(const PlanStep& st, size_t i, const MotionPlan& plan,
   }
 }
 
+// Outputs at a blended switch point (thesis §4.4.3: I/O where the operator switched). INFORM runs
+// the instruction after `MOVL P PL=k` when the TCP enters P's PL zone, pl_mm[k] before P. So the
+// outputs go after an added point X, pl_mm[k] beyond P towards the next target Q, with the same
+// PL: the TCP enters X's zone at P. Where P-Q is shorter than 2 pl_mm[k], P becomes PL=0 (the
+// robot stops there and the outputs switch exactly at P). Returns the plan as written.
+MotionPlan with_zone_entry_points(const MotionPlan& plan, const std::vector<double>& pl,
+                                  size_t& stopped) {
+  std::vector<double> blend(plan.steps.size(), 0.0);
+  for (size_t i = 0; i < plan.steps.size(); ++i)
+    if (plan.steps[i].kind == PlanStep::Kind::move)
+      blend[i] = pl[size_t(pl_level(pl, plan.steps[i].move.blend_mm))];
+  const SwitchPoints sp = switch_points(plan, blend);
+  MotionPlan out = plan;
+  out.steps.clear();
+  out.steps.reserve(plan.steps.size() + 16);
+  for (size_t i = 0; i < plan.steps.size(); ++i) {
+    out.steps.push_back(plan.steps[i]);
+    if (!sp.blended[i]) continue;
+    size_t j = i + 1;  // the next move (switch_points: only outputs lie between)
+    while (plan.steps[j].kind != PlanStep::Kind::move) ++j;
+    const LinearMove& p = plan.steps[i].move;
+    const LinearMove& q = plan.steps[j].move;
+    const double d = blend[i], pq = (q.position_mm - p.position_mm).norm();
+    if (pq < 2.0 * d) {
+      out.steps.back().move.blend_mm = 0.0;
+      ++stopped;
+      continue;
+    }
+    PlanStep x = plan.steps[j];
+    const double u = d / pq;
+    x.move.position_mm = p.position_mm + u * (q.position_mm - p.position_mm);
+    Eigen::Quaterniond qq = q.orientation;
+    if (p.orientation.dot(qq) < 0) qq.coeffs() = -qq.coeffs();
+    x.move.orientation = slerp(p.orientation, qq, u);
+    x.move.blend_mm = p.blend_mm;
+    x.move.t_s = p.t_s + u * (q.t_s - p.t_s);
+    out.steps.push_back(x);
+  }
+  return out;
+}
+
 }  // namespace
 
 const std::vector<double>& default_pl_mm() {
@@ -135,8 +177,8 @@ int pl_level(const std::vector<double>& pl_mm, double blend_mm) {
   return blend_mm <= 0 ? 0 : k;
 }
 
-RobotProgram write(const MotionPlan& plan, const Options& o) {
-  check_plan(plan, kWriter, 1);  // OT#(n) starts at 1
+RobotProgram write(const MotionPlan& demo_plan, const Options& o) {
+  check_plan(demo_plan, kWriter, 1);  // OT#(n) starts at 1
   if (o.name_length < 4 || o.name_length > 32)
     throw std::runtime_error(std::string(kWriter) + ": name_length must be 4-32 characters");
   if (o.user_frame < 1 || o.user_frame > 63)
@@ -144,10 +186,12 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
   if (o.tool < 0 || o.tool > 63)
     throw std::runtime_error(std::string(kWriter) + ": tool must be 0-63");
   parse_rconf(o.rconf);  // throws on a bad one before any text is made
-  const std::vector<double>& pl = !o.pl_mm.empty()      ? o.pl_mm
-                                  : !plan.pl_mm.empty() ? plan.pl_mm
-                                                        : default_pl_mm();
-  const std::string date = o.date.empty() ? utc_now("%Y/%m/%d %H:%M") : o.date;
+  const std::vector<double>& pl_table = !o.pl_mm.empty()           ? o.pl_mm
+                                        : !demo_plan.pl_mm.empty() ? demo_plan.pl_mm
+                                                                   : default_pl_mm();
+  size_t io_stops = 0;
+  const MotionPlan plan = with_zone_entry_points(demo_plan, pl_table, io_stops);
+  const std::string date = o.date.empty() ? header_date("%Y/%m/%d %H:%M") : o.date;
   const size_t L = size_t(o.name_length);
   std::string base = safe_identifier(o.name.empty() ? plan.name : o.name, L, true);
 
@@ -176,7 +220,7 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
       job.name = part_base + "_" + num;
     }
     for (size_t i = parts[p].first; i < parts[p].second; ++i)
-      append_step(plan.steps[i], i, plan, pl, job, prev_euler, counts);
+      append_step(plan.steps[i], i, plan, pl_table, job, prev_euler, counts);
     prog.positions += job.positions;
     jobs.push_back(std::move(job));
   }
@@ -202,6 +246,10 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
                          "); it must be taught as " + describe_frame(plan.base_from_user));
   if (counts.raised)
     prog.notes.push_back(std::to_string(counts.raised) + " speeds below 0.1 mm/s raised to V=0.1");
+  if (io_stops)
+    prog.notes.push_back(std::to_string(io_stops) +
+                         " output switch points stop the robot (PL=0): the next target is too "
+                         "close for a PL zone entry point");
   if (counts.timers_split)
     prog.notes.push_back(std::to_string(counts.timers_split) +
                          " waits longer than 655.35 s written as several TIMERs");
