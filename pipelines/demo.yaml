@@ -23,13 +23,13 @@ stages:
   pose: {plugin: marker_pose, inputs: {candidates: match.candidates}}
   collect: {plugin: trajectory_accumulator, inputs: {poses: pose.pose, io: source.io}}
   fill: {plugin: gap_filler, inputs: {trajectory: collect.trajectory}, max_gap_s: 0.5}
-  # One move per tracked point (25 Hz, thesis free-hand mode); blending of 10 mm (MOTOMAN PL=2 on
-  # the demonstrator's table) so that the robot flows through the points instead of stopping.
+  # One move per tracked point (25 Hz, thesis free-hand mode), blended by the segmenter's default
+  # tolerance (5 mm, MOTOMAN PL=1 on the demonstrator's table): the robot flows through the points.
   # noise_mm: the tracker's per-axis precision on this rig (raw path 0.19 mm RMS in 3D against the
   # truth). Left at 0, the smoother estimates it from the data, and on this fast swinging path
   # (U-turns every 0.8 s) it over-smooths: 0.31 mm RMS, 3.1 mm max against 0.19 / 1.0 mm raw.
   smooth: {plugin: smoother, inputs: {trajectory: fill.trajectory}, oversample: 1, noise_mm: 0.1}
-  segment: {plugin: segmenter, inputs: {trajectory: smooth.trajectory}, mode: free_hand, tolerance_mm: 10}
+  segment: {plugin: segmenter, inputs: {trajectory: smooth.trajectory}, mode: free_hand}
   writer: {plugin: motoman_inform, inputs: {plan: segment.plan}}
   out:
     plugin: program_files

@@ -6,3 +6,6 @@ mimic_add_test(test_writer_plugins SOURCES test_writer_plugins.cpp LIBRARIES pro
 add_dependencies(test_writer_plugins motoman_inform abb_rapid kuka_krl fanuc_ls urscript program_files)
 mimic_add_test(test_writer_pipeline SOURCES test_writer_pipeline.cpp)
 add_dependencies(test_writer_pipeline mimic_cli mimic_plugins)
+mimic_add_test(test_io_triggers SOURCES test_io_triggers.cpp
+  LIBRARIES motoman_inform_algo abb_rapid_algo kuka_krl_algo fanuc_ls_algo urscript_algo
+            segmenter_algo)

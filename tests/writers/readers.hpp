@@ -4,9 +4,17 @@
 // the flattened sequence of moves, outputs and waits in the units of the plan (mm, mm/s, s).
 // Orientations are returned as written (Euler angles, rotation vector or quaternion); the tests
 // convert them with scipy.
+//
+// Outputs also say where on the path the controller switches them, by each manual's rule (see
+// Trigger and trigger_position): a plain output line after a blended move runs where the blending
+// of that move begins (its zone, PL or CNT distance before the target); a positioned one (ABB
+// TriggIO/TriggL, KUKA TRIGGER WHEN DISTANCE, Fanuc DB, a URScript thread waiting for the TCP to
+// pass a point) switches at its distance before the target, or where the path passes closest to
+// its point. The path is taken as the polyline of the targets.
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -37,6 +45,11 @@ struct ReadStep {
   bool on = false;
   double wait_s = 0;
   std::string file;  // where it was read
+  // Outputs: where the controller switches it.
+  enum class Trigger { plain, distance_before, closest_pass } trigger = Trigger::plain;
+  long move = -1;        // index in ReadProgram::steps of the move it belongs to (plain: before)
+  double before_mm = 0;  // distance_before: mm before that move's target along the path
+  Eigen::Vector3d pass_mm = Eigen::Vector3d::Zero();  // closest_pass: the point (mm)
 };
 
 struct ReadProgram {
@@ -45,6 +58,57 @@ struct ReadProgram {
   std::map<std::string, size_t> positions;  // per file
   std::vector<std::string> call_order;      // parts, in the order the main program calls them
 };
+
+// Where output step `k` of `read` switches, on the polyline of the targets. `zone_mm(move)` is
+// the distance before its target at which a move's blending begins (0 for a fine point): the
+// language's zone, PL table entry or CNT model, given by the test.
+inline Eigen::Vector3d trigger_position(const ReadProgram& read, size_t k,
+                                        const std::function<double(const ReadStep&)>& zone_mm) {
+  const ReadStep& o = read.steps.at(k);
+  if (o.move < 0) throw ReadError("an output before any move");
+  const ReadStep& m = read.steps[size_t(o.move)];
+  Eigen::Vector3d from = m.position_mm;  // the previous target (the move itself when first)
+  for (long i = o.move - 1; i >= 0; --i)
+    if (read.steps[size_t(i)].kind == ReadStep::Kind::move) {
+      from = read.steps[size_t(i)].position_mm;
+      break;
+    }
+  const Eigen::Vector3d seg = m.position_mm - from;
+  const double len = seg.norm();
+  const Eigen::Vector3d dir = len > 0 ? Eigen::Vector3d(seg / len) : Eigen::Vector3d::Zero();
+  if (o.trigger == ReadStep::Trigger::closest_pass) {
+    // the closest point to pass_mm on the segment into the move and the one out of it
+    Eigen::Vector3d best = m.position_mm;
+    auto consider = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+      const Eigen::Vector3d ab = b - a;
+      const double u = ab.squaredNorm() > 0
+                           ? std::clamp((o.pass_mm - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0)
+                           : 0.0;
+      const Eigen::Vector3d c = a + u * ab;
+      if ((c - o.pass_mm).norm() < (best - o.pass_mm).norm()) best = c;
+    };
+    consider(from, m.position_mm);
+    for (size_t i = size_t(o.move) + 1; i < read.steps.size(); ++i)
+      if (read.steps[i].kind == ReadStep::Kind::move) {
+        consider(m.position_mm, read.steps[i].position_mm);
+        break;
+      }
+    return best;
+  }
+  const double d = o.trigger == ReadStep::Trigger::plain ? zone_mm(m) : o.before_mm;
+  return m.position_mm - std::min(d, len) * dir;
+}
+
+// Links every output to its move: a plain output to the last move before it (set by the readers
+// for positioned ones).
+inline void link_outputs(ReadProgram& read) {
+  long last = -1;
+  for (size_t i = 0; i < read.steps.size(); ++i) {
+    auto& s = read.steps[i];
+    if (s.kind == ReadStep::Kind::move) last = long(i);
+    if (s.kind == ReadStep::Kind::output && s.move < 0) s.move = last;
+  }
+}
 
 inline const TextFile& find_file(const RobotProgram& p, const std::string& name) {
   for (const auto& f : p.files)
@@ -255,6 +319,7 @@ inline ReadProgram read_motoman(const RobotProgram& prog, const JbiLimits& lim =
   }
   if (!calls[main].empty() && !job_steps[main].empty())
     throw ReadError("the main job both moves and calls");
+  link_outputs(out);
   return out;
 }
 
@@ -298,6 +363,10 @@ inline ReadProgram read_abb(const RobotProgram& prog, size_t max_lines = 5000) {
     for (++i; i + 1 < lines.size(); ++i) {
       const std::string& l = lines[i];
       if (l.rfind("  !", 0) == 0) continue;
+      if (std::regex_match(l, std::regex("  (LOCAL )?VAR triggdata trig[0-9]+;"))) {
+        if (!proc.empty()) throw ReadError(at(i) + ": data inside a PROC");
+        continue;
+      }
       if (l.rfind("  PERS wobjdata ", 0) == 0) {
         if (!proc.empty()) throw ReadError(at(i) + ": data inside a PROC");
         continue;
@@ -341,10 +410,48 @@ inline ReadProgram read_abb(const RobotProgram& prog, size_t max_lines = 5000) {
   static const std::regex setdo_re("SetDO DO_([0-9]+),([01]);");
   static const std::regex wait_re("WaitTime ([0-9.]+);");
   static const std::regex call_re("([A-Za-z0-9_]+);");
+  static const std::regex triggio_re("TriggIO (trig[0-9]+),([0-9.]+)\\\\DOp:=DO_([0-9]+),([01]);");
+  static const std::regex triggl_re(
+      "TriggL ([A-Za-z0-9_]+),([A-Za-z0-9_]+),([A-Za-z0-9_\\\\:=]+),([A-Za-z0-9_]+),"
+      "([A-Za-z0-9_]+)\\\\WObj:=([A-Za-z0-9_]+);");
+  std::map<std::string, ReadStep> trig;  // triggdata set up by TriggIO
   std::function<void(const std::string&, int)> run = [&](const std::string& p, int depth) {
     for (const auto& l : procs[p]) {
       std::smatch m;
       if (l == "ConfL\\Off;") continue;
+      if (std::regex_match(l, m, triggio_re)) {
+        ReadStep s;
+        s.kind = ReadStep::Kind::output;
+        s.output = std::stoi(m[3]);
+        s.on = m[4] == "1";
+        s.trigger = ReadStep::Trigger::distance_before;  // from the end point (no \\Start)
+        s.before_mm = fixed_number(m[2], 0, "TriggIO");
+        trig[m[1]] = s;
+        continue;
+      }
+      if (std::regex_match(l, m, triggl_re)) {
+        if (!targets.count(m[1])) throw ReadError("TriggL to undeclared " + std::string(m[1]));
+        if (!speeds.count(m[2])) throw ReadError("undeclared speeddata " + std::string(m[2]));
+        ReadStep s = targets[m[1]];
+        s.speed_mm_s = speeds[m[2]];
+        s.blend_mm = m[4] == "fine" ? 0 : zones.at(m[4]);
+        out.steps.push_back(s);
+        const long move = long(out.steps.size()) - 1;
+        // trig1\\T2:=trig2...
+        std::string list = m[3];
+        std::smatch t;
+        static const std::regex item_re("^(?:\\\\T[0-9]+:=)?(trig[0-9]+)");
+        while (!list.empty() && std::regex_search(list, t, item_re)) {
+          if (!trig.count(t[1]))
+            throw ReadError("TriggL with unset triggdata " + std::string(t[1]));
+          ReadStep o = trig[t[1]];
+          o.move = move;
+          out.steps.push_back(o);
+          list = t.suffix();
+        }
+        if (!list.empty()) throw ReadError("TriggL trigger list '" + std::string(m[3]) + "'");
+        continue;
+      }
       if (std::regex_match(l, m, movel_re)) {
         if (!targets.count(m[1])) throw ReadError("MoveL to undeclared " + std::string(m[1]));
         if (!speeds.count(m[2])) throw ReadError("undeclared speeddata " + std::string(m[2]));
@@ -377,6 +484,7 @@ inline ReadProgram read_abb(const RobotProgram& prog, size_t max_lines = 5000) {
     }
   };
   run("main", 0);
+  link_outputs(out);
   return out;
 }
 
@@ -436,10 +544,24 @@ inline ReadProgram read_kuka(const RobotProgram& prog, size_t max_lines = 1400) 
   static const std::regex out_re("\\$OUT\\[([0-9]+)\\]=(TRUE|FALSE)");
   static const std::regex wait_re("WAIT SEC ([0-9.]+)");
   static const std::regex call_re("([A-Za-z0-9_]+)\\( \\)");
+  static const std::regex trigger_re(
+      "TRIGGER WHEN DISTANCE=([01]) DELAY=0 DO \\$OUT\\[([0-9]+)\\]=(TRUE|FALSE)");
   std::function<void(const std::string&, int)> run = [&](const std::string& mod, int depth) {
-    double vel = -1, cdis = -1;  // must be set before use inside each program
+    double vel = -1, cdis = -1;     // must be set before use inside each program
+    std::vector<ReadStep> pending;  // TRIGGERs of the next LIN
     for (const auto& l : src[mod]) {
       std::smatch m;
+      if (std::regex_match(l, m, trigger_re)) {
+        if (m[1] != "1") throw ReadError(mod + ": only DISTANCE=1 (the end point) is expected");
+        ReadStep s;
+        s.kind = ReadStep::Kind::output;
+        s.output = std::stoi(m[2]);
+        s.on = m[3] == "TRUE";
+        // DISTANCE=1: at the end point, on an approximated one the middle of its contour
+        s.trigger = ReadStep::Trigger::distance_before;
+        pending.push_back(s);
+        continue;
+      }
       if (l.rfind(";", 0) == 0 || l == "BAS(#INITMOV,0)" || l.rfind("$BASE=", 0) == 0 ||
           l.rfind("$TOOL=", 0) == 0)
         continue;
@@ -461,11 +583,19 @@ inline ReadProgram read_kuka(const RobotProgram& prog, size_t max_lines = 1400) 
           s.blend_mm = 0;
         }
         out.steps.push_back(s);
+        for (auto& p : pending) {
+          p.move = long(out.steps.size()) - 1;
+          out.steps.push_back(p);
+        }
+        pending.clear();
       } else if (std::regex_match(l, m, out_re)) {
+        if (!pending.empty()) throw ReadError(mod + ": TRIGGER not followed by a LIN");
         ReadStep s;
         s.kind = ReadStep::Kind::output;
         s.output = std::stoi(m[1]);
         s.on = m[2] == "TRUE";
+        // $OUT stops the advance run: the robot reaches the previous target exactly
+        s.trigger = ReadStep::Trigger::distance_before;
         out.steps.push_back(s);
       } else if (std::regex_match(l, m, wait_re)) {
         ReadStep s;
@@ -481,6 +611,7 @@ inline ReadProgram read_kuka(const RobotProgram& prog, size_t max_lines = 1400) 
     }
   };
   run(main, 0);
+  link_outputs(out);
   return out;
 }
 
@@ -556,7 +687,9 @@ inline ReadProgram read_fanuc(const RobotProgram& prog, size_t name_length = 8,
   }
   const std::string main = prog.main_file.substr(0, prog.main_file.rfind('.'));
   if (!mn.count(main)) throw ReadError("main_file missing");
-  static const std::regex l_re("L P\\[([0-9]+)\\] ([0-9]+)mm/sec (FINE|CNT([0-9]+))");
+  static const std::regex l_re(
+      "L P\\[([0-9]+)\\] ([0-9]+)mm/sec (FINE|CNT([0-9]+))(?: DB "
+      "([0-9.]+)mm,DO\\[([0-9]+)\\]=(ON|OFF))?");
   static const std::regex do_re("  DO\\[([0-9]+)\\]=(ON|OFF)");
   static const std::regex wait_re("  WAIT +([0-9.]+)\\(sec\\)");
   static const std::regex call_re("  CALL ([A-Z0-9_]+)");
@@ -577,6 +710,16 @@ inline ReadProgram read_fanuc(const RobotProgram& prog, size_t name_length = 8,
         if (m[3] != "FINE" && (s.level < 0 || s.level > 100))
           throw ReadError(p + ": CNT out of 0-100");
         out.steps.push_back(s);
+        if (m[5].matched) {  // Distance Before: when the TCP comes within the distance of P[n]
+          ReadStep o;
+          o.kind = ReadStep::Kind::output;
+          o.output = std::stoi(m[6]);
+          o.on = m[7] == "ON";
+          o.trigger = ReadStep::Trigger::distance_before;
+          o.before_mm = fixed_number(m[5], 1, p);
+          o.move = long(out.steps.size()) - 1;
+          out.steps.push_back(o);
+        }
       } else if (std::regex_match(l, m, do_re)) {
         ReadStep s;
         s.kind = ReadStep::Kind::output;
@@ -598,6 +741,7 @@ inline ReadProgram read_fanuc(const RobotProgram& prog, size_t name_length = 8,
     if (used.size() != pos[p].size()) throw ReadError(p + ": unused positions in /POS");
   };
   run(main, 0);
+  link_outputs(out);
   return out;
 }
 
@@ -622,11 +766,66 @@ inline ReadProgram read_urscript(const RobotProgram& prog) {
       "r=([0-9.]+)\\)");
   static const std::regex do_re("  set_standard_digital_out\\(([0-7]), (True|False)\\)");
   static const std::regex sleep_re("  sleep\\(([0-9.]+)\\)");
+  static const std::regex thread_re("  thread (mimic_io_[0-9]+)\\(\\):");
+  static const std::regex pass_re(
+      "    mimic_pass\\(p\\[([^,]+),([^,]+),([^,]+),0\\.000000,0\\.000000,0\\.000000\\]\\)");
+  static const std::regex tdo_re("    set_standard_digital_out\\(([0-7]), (True|False)\\)");
+  static const std::regex run_re("  (mimic_io_[0-9]+)_thread = run (mimic_io_[0-9]+)\\(\\)");
+  // The pass function, as the writer documents it: returns when the TCP has passed its closest
+  // point to the target.
+  static const std::vector<std::string> pass_fn = {
+      "  def mimic_pass(target):",
+      "    d = 1000",
+      "    n = point_dist(get_actual_tcp_pose(), target)",
+      "    while not (n > d and d < 0.005):",
+      "      d = n",
+      "      sync()",
+      "      n = point_dist(get_actual_tcp_pose(), target)",
+      "    end",
+      "  end"};
+  std::map<std::string, std::vector<ReadStep>> threads;
+  std::vector<ReadStep> pending;  // outputs of the threads started before the next movel
   size_t npos = 0;
   for (size_t i = 1; i + 2 < lines.size(); ++i) {
     const std::string& l = lines[i];
     const std::string at = f.name + ":" + std::to_string(i + 1);
     if (l.rfind("  #", 0) == 0) continue;
+    if (l == pass_fn[0]) {
+      for (size_t k = 0; k < pass_fn.size(); ++k)
+        if (i + k >= lines.size() || lines[i + k] != pass_fn[k])
+          throw ReadError(at + ": mimic_pass is not the documented function");
+      i += pass_fn.size() - 1;
+      continue;
+    }
+    if (std::regex_match(l, m, thread_re)) {
+      const std::string name = m[1];
+      std::smatch pm;
+      if (i + 1 >= lines.size() || !std::regex_match(lines[i + 1], pm, pass_re))
+        throw ReadError(at + ": a thread that does not wait for mimic_pass");
+      const Eigen::Vector3d target =
+          Eigen::Vector3d(fixed_number(pm[1], 6, at), fixed_number(pm[2], 6, at),
+                          fixed_number(pm[3], 6, at)) *
+          1000.0;
+      i += 2;
+      for (; i < lines.size() && lines[i] != "  end"; ++i) {
+        std::smatch dm;
+        if (!std::regex_match(lines[i], dm, tdo_re))
+          throw ReadError(f.name + ":" + std::to_string(i + 1) + ": unexpected line in thread");
+        ReadStep s;
+        s.kind = ReadStep::Kind::output;
+        s.output = std::stoi(dm[1]);
+        s.on = dm[2] == "True";
+        s.trigger = ReadStep::Trigger::closest_pass;
+        s.pass_mm = target;
+        threads[name].push_back(s);
+      }
+      continue;
+    }
+    if (std::regex_match(l, m, run_re)) {
+      if (m[1] != m[2] || !threads.count(m[2])) throw ReadError(at + ": run of an unknown thread");
+      pending.insert(pending.end(), threads[m[2]].begin(), threads[m[2]].end());
+      continue;
+    }
     if (std::regex_match(l, m, movel_re)) {
       ReadStep s;
       // metres -> mm
@@ -645,6 +844,11 @@ inline ReadProgram read_urscript(const RobotProgram& prog) {
       s.file = f.name;
       out.steps.push_back(s);
       ++npos;
+      for (auto& p : pending) {
+        p.move = long(out.steps.size()) - 1;
+        out.steps.push_back(p);
+      }
+      pending.clear();
     } else if (std::regex_match(l, m, do_re)) {
       ReadStep s;
       s.kind = ReadStep::Kind::output;
@@ -661,6 +865,7 @@ inline ReadProgram read_urscript(const RobotProgram& prog) {
     }
   }
   out.positions[f.name] = npos;
+  link_outputs(out);
   return out;
 }
 

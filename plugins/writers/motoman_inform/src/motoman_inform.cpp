@@ -104,11 +104,13 @@ void append_step(const PlanStep& st, size_t i, const MotionPlan& plan,
   }
 }
 
-// Outputs at a blended switch point (thesis §4.4.3: I/O where the operator switched). INFORM runs
-// the instruction after `MOVL P PL=k` when the TCP enters P's PL zone, pl_mm[k] before P. So the
-// outputs go after an added point X, pl_mm[k] beyond P towards the next target Q, with the same
-// PL: the TCP enters X's zone at P. Where P-Q is shorter than 2 pl_mm[k], P becomes PL=0 (the
-// robot stops there and the outputs switch exactly at P). Returns the plan as written.
+// Outputs at a blended switch point, where the operator switched. INFORM runs the instruction
+// after `MOVL P PL=k` when the TCP enters P's PL zone, pl_mm[k] before P (thesis §4.4.3, fig. 4.26:
+// at distance tol from the target the controller starts the next instruction). So the
+// outputs go after an added point X on the way to the next target Q, at the distance pl_mm[j] of
+// the largest level j <= k whose distance fits twice into P-Q, and X gets PL=j: the TCP enters
+// X's zone at P. Where no level fits (P-Q shorter than 2 pl_mm[1]), P becomes PL=0: the robot
+// stops there and the outputs switch exactly at P. Returns the plan as written.
 MotionPlan with_zone_entry_points(const MotionPlan& plan, const std::vector<double>& pl,
                                   size_t& stopped) {
   std::vector<double> blend(plan.steps.size(), 0.0);
@@ -116,6 +118,8 @@ MotionPlan with_zone_entry_points(const MotionPlan& plan, const std::vector<doub
     if (plan.steps[i].kind == PlanStep::Kind::move)
       blend[i] = pl[size_t(pl_level(pl, plan.steps[i].move.blend_mm))];
   const SwitchPoints sp = switch_points(plan, blend);
+  if (std::none_of(sp.blended.begin(), sp.blended.end(), [](char b) { return b != 0; }))
+    return plan;
   MotionPlan out = plan;
   out.steps.clear();
   out.steps.reserve(plan.steps.size() + 16);
@@ -126,19 +130,20 @@ MotionPlan with_zone_entry_points(const MotionPlan& plan, const std::vector<doub
     while (plan.steps[j].kind != PlanStep::Kind::move) ++j;
     const LinearMove& p = plan.steps[i].move;
     const LinearMove& q = plan.steps[j].move;
-    const double d = blend[i], pq = (q.position_mm - p.position_mm).norm();
-    if (pq < 2.0 * d) {
+    const double pq = (q.position_mm - p.position_mm).norm();
+    const int level = pl_level(pl, std::min(blend[i], 0.5 * pq));
+    if (level == 0) {
       out.steps.back().move.blend_mm = 0.0;
       ++stopped;
       continue;
     }
     PlanStep x = plan.steps[j];
-    const double u = d / pq;
+    const double u = pl[size_t(level)] / pq;
     x.move.position_mm = p.position_mm + u * (q.position_mm - p.position_mm);
     Eigen::Quaterniond qq = q.orientation;
     if (p.orientation.dot(qq) < 0) qq.coeffs() = -qq.coeffs();
     x.move.orientation = slerp(p.orientation, qq, u);
-    x.move.blend_mm = p.blend_mm;
+    x.move.blend_mm = pl[size_t(level)];
     x.move.t_s = p.t_s + u * (q.t_s - p.t_s);
     out.steps.push_back(x);
   }

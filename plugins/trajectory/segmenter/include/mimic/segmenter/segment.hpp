@@ -23,7 +23,9 @@ struct SegmentOptions {
   double min_stop_s = 0.4;
   double line_tolerance_mm = 2.0;  // lines: the largest orthogonal 4D distance of a sample
   double time_scale_mm_per_s = 0;  // lines: the 4th axis is t * scale; 0 = the segment's mean speed
-  double tolerance_mm = 2.0;       // eq. 4.37 tolerance (blend distance); 0 = fine points only
+  // eq. 4.37 tolerance (blend distance); 0 = fine points only. 5 mm is PL=1 on the demonstrator's
+  // PL table, the smallest blend that flows there (2 mm rounded down to PL=0, stop-and-go).
+  double tolerance_mm = 5.0;
   double compensation_angle_deg = 20;  // M'/M'' only where the path turns more than this
   double min_move_mm = 0.5;            // free-hand: closer targets are merged (their time is kept)
   double approach_speed_mm_s = 100;    // the move to the first point (no demonstration time)
