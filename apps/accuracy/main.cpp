@@ -143,6 +143,15 @@ void print_tables(Accuracy& acc, double gross_mm, double gross_deg) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      std::printf(
+          "usage: mimic-accuracy TRUTH.csv POSES.csv [--gross-mm MM] [--gross-deg DEG]\n\n"
+          "Compares tracked poses (a poses_csv file) with the true ones, frame by frame: the\n"
+          "tables of the thesis (§5.2) - position and angle errors, gross errors (over MM mm or\n"
+          "DEG deg, default 10 and 10) and lost frames by reason.\n");
+      return 0;
+    }
   if (argc < 3) return usage();
   double gross_mm = 10.0, gross_deg = 10.0;
   for (int i = 3; i < argc; ++i) {

@@ -1,6 +1,7 @@
 // The `mimic` command: run, validate, plugins, describe.
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -25,7 +26,8 @@ constexpr int kExitInvalid = 2;  // invalid pipeline or arguments
 const char* kUsage = R"(mimic — program industrial robots by demonstration
 
 usage:
-  mimic run FILE [--set NAME.key=value]... [--quiet]   run a pipeline
+  mimic run FILE [--set NAME.key=value]... [--quiet] [--strict] [--max-lost PERCENT]
+                                                       run a pipeline
   mimic validate FILE [--set NAME.key=value]...        check a pipeline without running it
   mimic plugins [--broken]                             list plugins and their stage kinds
   mimic describe KIND                                  ports and parameters of a stage kind
@@ -37,11 +39,35 @@ options:
                          the stage kind behind a stage (e.g. --set writer.plugin=abb_rapid)
   --plugin-path DIR      also look for plugins in DIR (before $MIMIC_PLUGIN_PATH and the
                          built-in plugin folder); may be repeated
-  --quiet                no progress display
+  --quiet                no progress display (the summary at the end stays)
+  --strict               a run that loses every pose, or more than --max-lost, fails (exit 1)
+                         instead of ending with a warning
+  --max-lost PERCENT     the share of lost poses that is too many (default 50)
   --broken               list the plugins that were refused, and why
 
 FILE may also name a shipped pipeline (e.g. demo.yaml). Exit status: 0 success, 2 invalid
-pipeline or arguments, 1 failure while running.
+pipeline or arguments, 1 failure while running. Every run ends with a summary on stderr.
+
+further tools: mimic-accuracy (tracking accuracy against a ground truth; mimic-accuracy --help)
+)";
+
+// `mimic run --help`
+const char* kRunUsage =
+    R"(usage: mimic run FILE [--set NAME.key=value]... [--plugin-path DIR]... [--quiet]
+                 [--strict] [--max-lost PERCENT]
+
+Runs the pipeline FILE (or a shipped one, e.g. demo.yaml) until its sources end or Ctrl-C, and
+ends with a summary on stderr: frames in, poses tracked and lost by reason, what the trajectory
+stages did, the program and its timing, and the warnings by kind.
+
+  --set NAME.key=value   override a stage parameter or a resource field (NAME.plugin=KIND swaps
+                         the stage kind)
+  --plugin-path DIR      also look for plugins in DIR
+  --quiet                no progress display (the summary stays)
+  --strict               losing every pose, or more than --max-lost, is a failure (exit 1)
+  --max-lost PERCENT     the share of lost poses that is too many (default 50)
+
+Exit status: 0 success, 2 invalid pipeline or arguments, 1 failure while running.
 )";
 
 struct Args {
@@ -49,7 +75,8 @@ struct Args {
   std::vector<std::string> positional;
   std::vector<mimic::Override> overrides;
   std::vector<fs::path> plugin_dirs;
-  bool quiet = false, broken = false;
+  bool quiet = false, broken = false, strict = false, help = false;
+  double max_lost_percent = 50;
 };
 
 int usage_error(const std::string& message) {
@@ -107,6 +134,31 @@ void print_ports(const std::vector<mimic::PortSpec>& ports) {
   }
 }
 
+// A line to copy into a pipeline's stages: its inputs from placeholder stages, its required
+// parameters and its resources by name (declared under `resources:` with their kind).
+void print_example(const mimic::StageSpec& s) {
+  std::string line = "  " + s.name() + ": {plugin: " + s.name();
+  if (s.role == mimic::StageRole::source) line += ", policy: block";
+  std::string inputs;
+  for (const auto& p : s.inputs())
+    if (!p.optional) inputs += (inputs.empty() ? "" : ", ") + p.name + ": STAGE." + p.name;
+  if (!inputs.empty()) line += ", inputs: {" + inputs + "}";
+  std::string resources;
+  for (const auto& p : s.params()) {
+    if (p.type == mimic::ParamType::resource) {
+      line += ", " + p.name + ": " + p.name;
+      resources += "  " + p.name + ": {kind: " + p.resource_kind + "}\n";
+    } else if (p.required) {
+      line +=
+          ", " + p.name + ": " +
+          (p.type == mimic::ParamType::choice && !p.choices.empty() ? p.choices.front() : "VALUE");
+    }
+  }
+  std::cout << "\nexample:\n";
+  if (!resources.empty()) std::cout << "resources:\n" << resources;
+  std::cout << "stages:\n" << line << "}\n";
+}
+
 int cmd_describe(const Args& a) {
   if (a.positional.size() != 1) return usage_error("describe takes one stage kind");
   mimic::Registry registry(a.plugin_dirs);
@@ -121,6 +173,7 @@ int cmd_describe(const Args& a) {
     print_ports(s.outputs());
     std::cout << "\nparameters:\n";
     print_params(s.params());
+    print_example(s);
     return kExitOk;
   }
   if (const auto* f = registry.require_resource(kind)) {
@@ -220,11 +273,15 @@ int cmd_validate_or_run(const Args& a, bool run) {
   }
   mimic::RunOptions options;
   options.progress = !a.quiet;
+  options.strict = a.strict;
+  options.max_lost_fraction = a.max_lost_percent / 100.0;
   mimic::RunResult result = mimic::run_pipeline(pipeline, options);
   if (!result.ok) {
-    std::cerr << "mimic: " << result.error << "\n";
+    // the error first, then what the run did before it (the summary counts later warnings)
+    std::cerr << "mimic: " << result.error << "\n" << result.summary;
     return kExitFailed;
   }
+  std::cerr << result.summary;
   if (result.stopped && !a.quiet)
     std::cerr << "mimic: stopped on request; every stage finished and wrote its outputs\n";
   return kExitOk;
@@ -247,8 +304,7 @@ int main(int argc, char** argv) {
       return &args[++i];
     };
     if (s == "--help" || s == "-h") {
-      std::cout << kUsage;
-      return kExitOk;
+      a.help = true;
     } else if (s == "--version") {
       std::cout << "mimic " << MIMIC_VERSION_STRING << " (plugin ABI " << MIMIC_ABI_MAJOR << "."
                 << MIMIC_ABI_MINOR << ", " << MIMIC_TOOLCHAIN << ")\n";
@@ -267,6 +323,15 @@ int main(int argc, char** argv) {
       a.plugin_dirs.emplace_back(*v);
     } else if (s == "--quiet" || s == "-q") {
       a.quiet = true;
+    } else if (s == "--strict") {
+      a.strict = true;
+    } else if (s == "--max-lost") {
+      const std::string* v = value("--max-lost");
+      char* end = nullptr;
+      const double pct = v ? std::strtod(v->c_str(), &end) : -1;
+      if (!v || end == v->c_str() || *end != '\0' || !(pct >= 0 && pct <= 100))
+        return usage_error("--max-lost needs a percentage from 0 to 100");
+      a.max_lost_percent = pct;
     } else if (s == "--broken") {
       a.broken = true;
     } else if (!s.empty() && s[0] == '-') {
@@ -276,6 +341,10 @@ int main(int argc, char** argv) {
     } else {
       a.positional.push_back(s);
     }
+  }
+  if (a.help) {
+    std::cout << (a.command == "run" ? kRunUsage : kUsage);
+    return kExitOk;
   }
   if (a.command == "run") return cmd_validate_or_run(a, true);
   if (a.command == "validate") return cmd_validate_or_run(a, false);

@@ -7,6 +7,8 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "mimic/text_format.hpp"
 #include "param_convert.hpp"
@@ -94,6 +96,41 @@ SourceLoc override_loc(const Override& o) {
   return loc;
 }
 
+// Where the innermost flow bracket ('[' or '{') still open before line `stop_line` (1-based) was
+// opened, as {line, column}; {0, 0} when none is. yaml-cpp reports an unclosed bracket where it
+// gave up, often lines later, so the message names both places. Quotes and comments are skipped.
+std::pair<int, int> unclosed_bracket(const std::string& text, int stop_line) {
+  std::vector<std::pair<int, int>> open;
+  int line = 1, col = 0;
+  char quote = 0;
+  bool comment = false;
+  char prev = '\n';
+  for (char c : text) {
+    ++col;
+    if (c == '\n') {
+      if (++line > stop_line) break;
+      col = 0;
+      comment = false;
+      prev = c;
+      continue;
+    }
+    if (comment) continue;
+    if (quote) {
+      if (c == quote) quote = 0;
+    } else if (c == '#' && (prev == ' ' || prev == '\t' || prev == '\n')) {
+      comment = true;
+    } else if ((c == '"' || c == '\'') && !open.empty()) {
+      quote = c;
+    } else if (c == '[' || c == '{') {
+      open.push_back({line, col});
+    } else if ((c == ']' || c == '}') && !open.empty()) {
+      open.pop_back();
+    }
+    prev = c;
+  }
+  return open.empty() ? std::pair<int, int>{0, 0} : open.back();
+}
+
 class Loader {
  public:
   Loader(const fs::path& file, Registry& registry, Diagnostics& diag)
@@ -110,7 +147,15 @@ class Loader {
       root = YAML::Load(text);
     } catch (const YAML::ParserException& e) {
       SourceLoc loc{display_, e.mark.line + 1, e.mark.column + 1};
-      diag_.error(loc, "YAML syntax error: " + e.msg);
+      std::string msg = "YAML syntax error: " + e.msg;
+      // "end of sequence flow not found", "end of map flow not found"
+      const auto [ol, oc] = e.msg.find("flow") != std::string::npos
+                                ? unclosed_bracket(text, e.mark.line + 1)
+                                : std::pair<int, int>{0, 0};
+      if (ol > 0)
+        msg += "; the bracket opened at " + std::to_string(ol) + ":" + std::to_string(oc) +
+               " is not closed";
+      diag_.error(loc, msg);
       return pipeline;
     } catch (const YAML::Exception& e) {
       diag_.error({display_, 0, 0}, std::string("cannot read YAML: ") + e.what());

@@ -11,17 +11,15 @@
 #include <stdexcept>
 
 #include "mimic/geometry/rotation.hpp"
+#include "mimic/text_format.hpp"
 
 namespace mimic {
 
 std::string format_fixed(double value, int decimals) {
-  if (!std::isfinite(value)) throw std::runtime_error("format_fixed: non-finite number");
-  char buf[64];
   // std::to_chars ignores the locale, unlike printf (a German LC_NUMERIC would write "1,5").
-  auto r = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::fixed, decimals);
-  if (r.ec != std::errc()) throw std::runtime_error("format_fixed: number too large");
-  std::string s(buf, r.ptr);
-  if (s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s.erase(0, 1);
+  if (!std::isfinite(value)) throw std::runtime_error("format_fixed: non-finite number");
+  std::string s;
+  append_fixed(s, value, decimals);
   return s;
 }
 
@@ -155,6 +153,10 @@ size_t count_lines(const std::string& text) {
 
 std::string join_lines(const std::vector<std::string>& lines, const char* eol) {
   std::string s;
+  const size_t eol_size = std::strlen(eol);
+  size_t size = 0;
+  for (const auto& l : lines) size += l.size() + eol_size;
+  s.reserve(size);
   for (const auto& l : lines) {
     s += l;
     s += eol;

@@ -11,6 +11,9 @@
 #include <mutex>
 #include <thread>
 
+#include "mimic/run_summary.hpp"
+#include "mimic/text_format.hpp"
+
 namespace mimic {
 
 namespace {
@@ -92,6 +95,7 @@ struct Shared {
   uint64_t warnings = 0;
   std::ostream* log = nullptr;
   std::atomic<uint64_t> source_packets{0};
+  RunSummary summary;
 };
 
 struct Node : Emitter {
@@ -110,15 +114,25 @@ struct Node : Emitter {
       throw std::logic_error("emitted on output port " + std::to_string(port) +
                              ", which is not declared");
     if (is_source) shared->source_packets.fetch_add(1);
+    shared->summary.observe(stage->name, is_source, p);
     for (int e : out_edges[port]) {
       Edge& edge = shared->edges[e];
       shared->nodes[edge.to]->queue->push(Item{edge.to_port, e, false, p}, edge);
     }
   }
 
+  void summary(const std::string& key, const std::string& line) override {
+    shared->summary.stage_line(stage->name, key, line);
+  }
+  void expect_frames(int64_t total) override { shared->summary.expect_frames(stage->name, total); }
+
   void warn(const std::string& message) override {
+    shared->summary.warning(stage->name, message);
     std::lock_guard lock(shared->mu);
     ++shared->warnings;
+    // After a stage failed, the others' warnings are consequences ("no program arrived"): they
+    // are not printed before the error, only counted in the summary that follows it.
+    if (!shared->error.empty()) return;
     // The first few of each stage are printed; the rest are counted in the summary.
     if (++warned <= 20)
       *shared->log << "\rwarning: stage '" << stage->name << "' (" << stage->kind
@@ -309,10 +323,16 @@ class Progress {
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
       if (elapsed < 1.0) continue;
-      const uint64_t frames = shared_.source_packets.load();
+      const uint64_t frames = shared_.summary.frame_sets();
+      const int64_t total = shared_.summary.expected_frames();
+      const double rate = frames / elapsed;
+      std::string line = std::to_string(frames);
+      if (total > 0) line += strformat(" of %lld", static_cast<long long>(total));
+      line += strformat(" frame sets, %.1f/s, %.1f s elapsed", rate, elapsed);
+      if (total > 0 && rate > 0 && uint64_t(total) > frames)
+        line += strformat(", about %.0f s left", double(uint64_t(total) - frames) / rate);
       std::lock_guard log_lock(shared_.mu);
-      std::fprintf(stderr, "\rmimic: %llu frames, %.1f frames/s, %.1f s elapsed   ",
-                   static_cast<unsigned long long>(frames), frames / elapsed, elapsed);
+      std::fprintf(stderr, "\rmimic: %s   ", line.c_str());
       std::fflush(stderr);
       printed_ = true;
     }
@@ -339,11 +359,27 @@ void run_threads(Shared& shared, const RunOptions& options) {
   progress.stop();
 }
 
-void summarise(const Shared& shared, RunResult& result) {
+void summarise(Shared& shared, const RunOptions& options, RunResult& result) {
   result.stopped = g_signals.load() > 0;
   result.error = shared.error;
   result.ok = shared.error.empty();
   result.source_packets = shared.source_packets.load();
+  result.frame_sets = shared.summary.frame_sets();
+  // A run that loses every pose, or more than the threshold, says so; under --strict it fails.
+  const LostVerdict lost = shared.summary.lost_verdict(options.max_lost_fraction);
+  result.too_many_lost = lost.too_many;
+  if (lost.too_many && result.ok) {
+    const std::string why = "too many poses lost (more than " +
+                            fixed(100.0 * options.max_lost_fraction, 0) + " %): " + lost.why;
+    if (options.strict) {
+      result.ok = false;
+      result.error = why + " (--strict)";
+    } else {
+      shared.summary.warning("mimic", why);
+      ++shared.warnings;
+      *shared.log << "warning: " << why << "\n";
+    }
+  }
   result.warnings = shared.warnings;
   for (const auto& e : shared.edges) {
     result.edges.push_back(e.stats);
@@ -355,6 +391,7 @@ void summarise(const Shared& shared, RunResult& result) {
     if (node->warned > 20)
       *shared.log << "note: stage '" << node->stage->name << "' gave " << node->warned
                   << " warnings; the first 20 were shown\n";
+  result.summary = shared.summary.text(options.max_lost_fraction);
 }
 
 }  // namespace
@@ -377,7 +414,7 @@ RunResult run_pipeline(const Pipeline& pipeline, const RunOptions& options) {
     return result;
   }
   run_threads(shared, options);
-  summarise(shared, result);
+  summarise(shared, options, result);
   return result;
 }
 

@@ -9,3 +9,5 @@ add_dependencies(test_writer_pipeline mimic_cli mimic_plugins)
 mimic_add_test(test_io_triggers SOURCES test_io_triggers.cpp
   LIBRARIES motoman_inform_algo abb_rapid_algo kuka_krl_algo fanuc_ls_algo urscript_algo
             segmenter_algo)
+mimic_add_test(test_golden SOURCES test_golden.cpp
+  LIBRARIES motoman_inform_algo abb_rapid_algo kuka_krl_algo fanuc_ls_algo urscript_algo)

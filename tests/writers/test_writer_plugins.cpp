@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "mimic/harness.hpp"
@@ -36,9 +37,10 @@ std::string slurp(const fs::path& p) {
 
 mimic::RobotProgram run_writer(const std::string& kind, const std::string& params,
                                const mimic::MotionPlan& plan,
-                               std::vector<std::string>* warnings = nullptr) {
+                               std::vector<std::string>* warnings = nullptr,
+                               const std::string& robot = "{}") {
   StageHarness h(kind, params);
-  h.resource("robot", "robot", "{}");  // the demonstrator's defaults
+  h.resource("robot", "robot", robot);  // {}: the demonstrator's defaults
   h.push("plan", mimic::Packet::make(plan));
   h.end();
   auto out = h.outputs<mimic::RobotProgram>("program");
@@ -187,6 +189,44 @@ TEST(ProgramFilesSink, ClearErrors) {
     EXPECT_NE(h.warnings()[0].find("no program"), std::string::npos);
   }
   fs::remove_all(base);
+}
+
+// An output turned on and never off: a warning, and the program switches it off at its end unless
+// the robot resource says outputs_off_at_end: false. Checked in the program as each reader reads
+// it.
+TEST(WriterPlugins, AnOutputLeftOnIsSwitchedOffAtTheEnd) {
+  mimic::MotionPlan plan = mimic::testing::sample_plan(2, 5);
+  // without the last pass's spray OFF (and the wait after it)
+  while (plan.steps.back().kind != mimic::PlanStep::Kind::set_output) plan.steps.pop_back();
+  plan.steps.pop_back();
+  auto last_output = [](const mimic::testing::ReadProgram& r) {
+    for (auto it = r.steps.rbegin(); it != r.steps.rend(); ++it)
+      if (it->kind == mimic::testing::ReadStep::Kind::output) return *it;
+    return mimic::testing::ReadStep{};
+  };
+  const std::vector<std::pair<
+      std::string, std::function<mimic::testing::ReadProgram(const mimic::RobotProgram&)>>>
+      writers = {{"motoman_inform", [](const auto& p) { return mimic::testing::read_motoman(p); }},
+                 {"abb_rapid", [](const auto& p) { return mimic::testing::read_abb(p); }},
+                 {"kuka_krl", [](const auto& p) { return mimic::testing::read_kuka(p); }},
+                 {"fanuc_ls", [](const auto& p) { return mimic::testing::read_fanuc(p); }},
+                 {"urscript", [](const auto& p) { return mimic::testing::read_urscript(p); }}};
+  for (const auto& [kind, read] : writers) {
+    SCOPED_TRACE(kind);
+    std::vector<std::string> warnings;
+    const auto r = read(run_writer(kind, "{}", plan, &warnings));
+    ASSERT_EQ(r.steps.back().kind, mimic::testing::ReadStep::Kind::output);
+    EXPECT_EQ(r.steps.back().output, 1);
+    EXPECT_FALSE(r.steps.back().on);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("output 1 (spray) is turned on at t = "), std::string::npos)
+        << warnings[0];
+    EXPECT_NE(warnings[0].find("switched off at the end"), std::string::npos) << warnings[0];
+    const auto kept = read(run_writer(kind, "{}", plan, &warnings, "{outputs_off_at_end: false}"));
+    EXPECT_TRUE(last_output(kept).on);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("stays on after the program"), std::string::npos) << warnings[0];
+  }
 }
 
 }  // namespace

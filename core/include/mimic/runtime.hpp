@@ -15,7 +15,10 @@ namespace mimic {
 struct RunOptions {
   bool progress = true;         // on stderr, only when it is a terminal and the run exceeds 1 s
   bool handle_signals = true;   // install SIGINT / SIGTERM handlers for the run
-  std::ostream* log = nullptr;  // warnings and the summary; std::cerr when null
+  std::ostream* log = nullptr;  // warnings; std::cerr when null
+  // More poses lost than this share (or every one): a warning, or with `strict` a failure.
+  double max_lost_fraction = 0.5;
+  bool strict = false;
 };
 
 struct EdgeStats {
@@ -30,7 +33,10 @@ struct RunResult {
   std::string error;     // the failing stage and packet, when !ok
   std::vector<EdgeStats> edges;
   uint64_t source_packets = 0;
+  uint64_t frame_sets = 0;  // packets of one frame number from a source are one set
   uint64_t warnings = 0;
+  bool too_many_lost = false;  // see RunOptions::max_lost_fraction
+  std::string summary;         // the block the run ends with (mimic prints it on stderr)
 };
 
 RunResult run_pipeline(const Pipeline& pipeline, const RunOptions& options = {});

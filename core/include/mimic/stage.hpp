@@ -27,6 +27,16 @@ class Emitter {
   void emit(const std::string& port, Packet p);
   // Non-fatal news for the user ("camera 1: frame 42 skipped"), printed on stderr and counted.
   virtual void warn(const std::string& message) = 0;
+  // A line of the summary the run ends with, under `key` ("glitches": "12 removed, worst ...");
+  // a later line with the same key replaces it. Counted facts of known packet types (poses, the
+  // trajectory, the plan, the program) are summarised by the runtime without it.
+  virtual void summary(const std::string& key, const std::string& line) {
+    (void)key;
+    (void)line;
+  }
+  // A source that knows how many frame sets it will produce, for the progress line's total and
+  // time left.
+  virtual void expect_frames(int64_t total) { (void)total; }
   const StageSpec* spec = nullptr;
 };
 

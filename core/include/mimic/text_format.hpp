@@ -15,6 +15,14 @@ std::string strformat(const char* format, ...) __attribute__((format(printf, 1, 
 // `value` with exactly `digits` digits after the point ("%.*f"): fixed(12.345, 1) == "12.3".
 std::string fixed(double value, int digits);
 
+// Appends `value` with exactly `digits` digits after the point (0-17), '.' whatever the locale
+// (std::to_chars), and never "-0.000"; for text written a number at a time (robot programs,
+// CSV). Throws std::runtime_error on a non-finite value.
+void append_fixed(std::string& out, double value, int digits);
+
+// Appends the decimal digits of `value`.
+void append_int(std::string& out, long long value);
+
 // The items with `separator` between them: join({"a", "b"}) == "a, b".
 std::string join(const std::vector<std::string>& items, std::string_view separator = ", ");
 

@@ -9,6 +9,8 @@
 #include <mimic/plugin.hpp>
 #include <mimic/program_files/program_files.hpp>
 #include <mimic/program_text.hpp>
+#include <mimic/run_summary.hpp>
+#include <mimic/text_format.hpp>
 #include <mimic/trajectory_io.hpp>
 #include <optional>
 
@@ -35,17 +37,17 @@ class ProgramFiles : public mimic::Stage {
     s.bind_path("dir", &Options::dir).doc("output folder, created when missing");
   }
   ProgramFiles(const mimic::StageContext&, const Options& o) : dir_(o.dir) {}
-  void process(const mimic::Input& in, mimic::Emitter&) override {
+  void process(const mimic::Input& in, mimic::Emitter& out) override {
     if (in.packet.holds<mimic::RobotProgram>()) {
       const auto& prog = in.packet.get<mimic::RobotProgram>();
       const auto files = mimic::program_files::write_program(prog, dir_);
       size_t lines = 0;
       for (const auto& f : prog.files) lines += mimic::count_lines(f.content);
-      // A summary, not a warning: straight to stderr like the runtime's progress lines.
-      std::fprintf(
-          stderr, "program_files: %s: %zu positions, %zu files, %zu lines written to %s (run %s)\n",
-          prog.language.c_str(), prog.positions, files.size(), lines, dir_.string().c_str(),
-          prog.main_file.c_str());
+      // A line of the run's summary, not a warning.
+      out.summary("files", mimic::strformat("%s: %s, %zu lines written to %s (run %s)",
+                                            prog.language.c_str(),
+                                            mimic::plural(files.size(), "file", "files").c_str(),
+                                            lines, dir_.string().c_str(), prog.main_file.c_str()));
       ++programs_;
     } else if (in.packet.holds<mimic::CalibrationGrid>()) {
       // Kept until the end: grid.csv is written only beside a program that was written.
@@ -63,8 +65,8 @@ class ProgramFiles : public mimic::Stage {
     }
     if (grid_) {
       mimic::write_text_file(dir_ / "grid.csv", mimic::format_grid_csv(grid_->nodes));
-      std::fprintf(stderr, "program_files: %zu grid nodes written to %s\n", grid_->nodes.size(),
-                   (dir_ / "grid.csv").string().c_str());
+      out.summary("grid", mimic::strformat("%zu grid nodes written to %s", grid_->nodes.size(),
+                                           (dir_ / "grid.csv").string().c_str()));
     }
   }
 

@@ -64,8 +64,10 @@ Overlap overlap_of(int camera, int a, int b, const std::vector<ClassFit>& fits,
   return x;
 }
 
+// The ranges it names are those of the samples (the arcs that overlap) and the intervals written
+// for the two classes (the table of the calibration), so that the two can be told apart.
 std::string overlap_warning(const Overlap& x, const std::vector<ClassFit>& fits,
-                            const MarkerModel& marker) {
+                            const std::vector<HueClass>& written, const MarkerModel& marker) {
   const std::string& na = marker.colours[x.a].name;
   const std::string& nb = marker.colours[x.b].name;
   auto range = [](const ClassFit& f) {
@@ -76,13 +78,22 @@ std::string overlap_warning(const Overlap& x, const std::vector<ClassFit>& fits,
     r += "]";
     return r;
   };
+  auto interval = [](const HueClass& h) {
+    std::string r = "[";
+    r += fixed(h.hue_min_deg, 1);
+    r += ", ";
+    r += fixed(h.hue_max_deg, 1);
+    r += "]";
+    return r;
+  };
   auto pct = [](int n, int d) { return d ? fixed(100.0 * n / d, 1) : std::string("0"); };
-  return "camera " + std::to_string(x.camera) + ": classes " + na + " " + range(fits[x.a]) +
-         " and " + nb + " " + range(fits[x.b]) + " overlap over " + fixed(x.overlap_deg, 1) +
-         " deg: " + std::to_string(x.a_in_b) + " " + na + " samples (" + pct(x.a_in_b, x.a_total) +
-         " %) lie in " + nb + "'s range, " + std::to_string(x.b_in_a) + " " + nb + " samples (" +
-         pct(x.b_in_a, x.b_total) + " %) in " + na +
-         "'s; in the overlap the nearest class centre wins (thesis Fig. 5.9)";
+  return "camera " + std::to_string(x.camera) + ": the samples of " + na + " " + range(fits[x.a]) +
+         " and of " + nb + " " + range(fits[x.b]) + " deg (written as " + na + " " +
+         interval(written[size_t(x.a)]) + ", " + nb + " " + interval(written[size_t(x.b)]) +
+         ") overlap over " + fixed(x.overlap_deg, 1) + " deg: " + std::to_string(x.a_in_b) + " " +
+         na + " samples (" + pct(x.a_in_b, x.a_total) + " %) lie in " + nb + "'s range, " +
+         std::to_string(x.b_in_a) + " " + nb + " samples (" + pct(x.b_in_a, x.b_total) + " %) in " +
+         na + "'s; in the overlap the nearest class centre wins (thesis Fig. 5.9)";
 }
 
 // Class c's interval: its arc grown by the margin, at most half-way to the nearest other arc on
@@ -144,9 +155,10 @@ Result fit(const std::vector<HueSample>& samples, int camera_count, const Marker
             hue_arc_overlap_deg(fits[a].lo_deg, fits[a].span_deg, fits[b].lo_deg, fits[b].span_deg);
         if (ov <= 0) continue;
         r.overlaps.push_back(overlap_of(cam, a, b, fits, by_colour, ov));
-        r.warnings.push_back(overlap_warning(r.overlaps.back(), fits, marker));
       }
     for (int c = 0; c < nc; ++c) r.classes[cam].push_back(grown_class(c, fits, marker, o));
+    for (const auto& x : r.overlaps)
+      if (x.camera == cam) r.warnings.push_back(overlap_warning(x, fits, r.classes[cam], marker));
   }
   return r;
 }

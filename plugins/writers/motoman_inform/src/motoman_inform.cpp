@@ -9,6 +9,7 @@
 #include "mimic/geometry/quaternion_interp.hpp"
 #include "mimic/geometry/rotation.hpp"
 #include "mimic/program_text.hpp"
+#include "mimic/text_format.hpp"
 
 namespace mimic::motoman {
 namespace {
@@ -38,33 +39,45 @@ struct JobText {
 
 std::string render(const JobText& job, const MotionPlan& plan, const Options& o,
                    const std::string& date, bool calls_only) {
-  std::vector<std::string> l;
-  l.push_back("/JOB");
-  l.push_back("//NAME " + job.name);
-  l.push_back("//POS");
-  l.push_back("///NPOS " + std::to_string(job.positions) + ",0,0,0,0,0");
+  std::vector<std::string> head, mid;
+  head.push_back("/JOB");
+  head.push_back("//NAME " + job.name);
+  head.push_back("//POS");
+  head.push_back("///NPOS " + std::to_string(job.positions) + ",0,0,0,0,0");
   if (job.positions > 0) {
-    if (plan.in_user_frame) l.push_back("///USER " + std::to_string(o.user_frame));
-    l.push_back("///TOOL " + std::to_string(o.tool));
-    l.push_back(plan.in_user_frame ? "///POSTYPE USER" : "///POSTYPE BASE");
-    l.push_back("///RECTAN");
-    l.push_back(rconf_line(parse_rconf(o.rconf)));
-    l.insert(l.end(), job.pos.begin(), job.pos.end());
+    if (plan.in_user_frame) head.push_back("///USER " + std::to_string(o.user_frame));
+    head.push_back("///TOOL " + std::to_string(o.tool));
+    head.push_back(plan.in_user_frame ? "///POSTYPE USER" : "///POSTYPE BASE");
+    head.push_back("///RECTAN");
+    head.push_back(rconf_line(parse_rconf(o.rconf)));
   }
-  l.push_back("//INST");
-  l.push_back("///DATE " + date);
+  mid.push_back("//INST");
+  mid.push_back("///DATE " + date);
   std::string comm = o.comment.substr(0, 32);
-  if (!comm.empty()) l.push_back("///COMM " + comm);
+  if (!comm.empty()) mid.push_back("///COMM " + comm);
   // RJ: a relative (cartesian) job; it needs the Relative Job function on the controller.
-  l.push_back(calls_only ? "///ATTR SC,RW" : "///ATTR SC,RW,RJ");
+  mid.push_back(calls_only ? "///ATTR SC,RW" : "///ATTR SC,RW,RJ");
   if (!calls_only)
-    l.push_back(plan.in_user_frame ? "///FRAME USER " + std::to_string(o.user_frame)
-                                   : "///FRAME BASE");
-  l.push_back("///GROUP1 RB1");
-  l.push_back("NOP");
-  l.insert(l.end(), job.inst.begin(), job.inst.end());
-  l.push_back("END");
-  return join_lines(l, kEol);
+    mid.push_back(plan.in_user_frame ? "///FRAME USER " + std::to_string(o.user_frame)
+                                     : "///FRAME BASE");
+  mid.push_back("///GROUP1 RB1");
+  mid.push_back("NOP");
+  // One string, reserved once: the C records and instructions are not copied into a list first.
+  using Lines = std::vector<std::string>;
+  const std::initializer_list<const Lines*> parts = {&head, &job.pos, &mid, &job.inst};
+  size_t size = 16;
+  for (const Lines* part : parts)
+    for (const auto& l : *part) size += l.size() + 2;
+  std::string text;
+  text.reserve(size);
+  for (const Lines* part : parts)
+    for (const auto& l : *part) {
+      text += l;
+      text += kEol;
+    }
+  text += "END";
+  text += kEol;
+  return text;
 }
 
 // What the steps of a program adjusted, for the notes.
@@ -80,16 +93,34 @@ void append_step(const PlanStep& st, size_t i, const MotionPlan& plan,
     const auto& m = st.move;
     const Eigen::Vector3d e = euler_xyz_deg_near(m.orientation, prev_euler);
     prev_euler = e;
-    char label[32];
+    char label[16];
     std::snprintf(label, sizeof label, "C%05zu", job.positions++);
-    job.pos.push_back(std::string(label) + "=" + format_fixed(m.position_mm.x(), 3) + "," +
-                      format_fixed(m.position_mm.y(), 3) + "," +
-                      format_fixed(m.position_mm.z(), 3) + "," + format_fixed(e.x(), 4) + "," +
-                      format_fixed(e.y(), 4) + "," + format_fixed(e.z(), 4));
+    // appended a number at a time: this is the writer's inner loop (bench_writers)
+    std::string& c = job.pos.emplace_back();
+    c.reserve(80);
+    c += label;
+    c += '=';
+    append_fixed(c, m.position_mm.x(), 3);
+    c += ',';
+    append_fixed(c, m.position_mm.y(), 3);
+    c += ',';
+    append_fixed(c, m.position_mm.z(), 3);
+    c += ',';
+    append_fixed(c, e.x(), 4);
+    c += ',';
+    append_fixed(c, e.y(), 4);
+    c += ',';
+    append_fixed(c, e.z(), 4);
     // V= has 0.1 mm/s steps, and V=0 is an INFORM error
     const double v = programmed_speed(plan, i, kWriter, 10, plan.max_tcp_speed_mm_s, counts.raised);
-    job.inst.push_back("MOVL " + std::string(label) + " V=" + format_fixed(v, 1) +
-                       " PL=" + std::to_string(pl_level(pl, m.blend_mm)));
+    std::string& mv = job.inst.emplace_back();
+    mv.reserve(32);
+    mv += "MOVL ";
+    mv += label;
+    mv += " V=";
+    append_fixed(mv, v, 1);
+    mv += " PL=";
+    append_int(mv, pl_level(pl, m.blend_mm));
   } else if (st.kind == PlanStep::Kind::set_output) {
     job.inst.push_back("DOUT OT#(" + std::to_string(st.set_output.output) + ") " +
                        (st.set_output.on ? "ON" : "OFF"));
