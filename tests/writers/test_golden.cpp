@@ -101,9 +101,9 @@ void expect_plan(const MotionPlan& plan, const ReadProgram& read, const std::str
   for (size_t i = 0; i < plan.steps.size(); ++i, ++r) {
     ASSERT_LT(r, read.steps.size()) << language << ": the program ends early";
     const auto& p = plan.steps[i];
-    if (p.kind == PlanStep::Kind::move && read.steps[r].kind == ReadStep::Kind::move &&
-        (read.steps[r].position_mm - p.move.position_mm).norm() > 0.01 && r > 0 &&
-        language == "motoman_inform")
+    const auto& here = read.steps[r];
+    if (language == "motoman_inform" && here.kind == ReadStep::Kind::move &&
+        (p.kind != PlanStep::Kind::move || (here.position_mm - p.move.position_mm).norm() > 0.01))
       ++r;  // the zone-entry point
     ASSERT_LT(r, read.steps.size());
     const auto& s = read.steps[r];
