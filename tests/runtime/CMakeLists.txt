@@ -12,3 +12,7 @@ add_test(NAME out_of_tree_plugin
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_plugin.sh ${CMAKE_BINARY_DIR}
           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-plugins)
 set_tests_properties(out_of_tree_plugin PROPERTIES TIMEOUT 900)
+
+# The run summary, and `mimic run --strict` on a run that loses too many poses.
+mimic_add_test(summary_tests SOURCES summary_test.cpp)
+add_dependencies(summary_tests mimic_cli mimic_plugins)
