@@ -15,4 +15,5 @@ set_tests_properties(out_of_tree_plugin PROPERTIES TIMEOUT 900)
 
 # The run summary, and `mimic run --strict` on a run that loses too many poses.
 mimic_add_test(summary_tests SOURCES summary_test.cpp)
-add_dependencies(summary_tests mimic_cli mimic_plugins)
+add_dependencies(summary_tests mimic_cli mimic_plugins mimic_accuracy)
+target_compile_definitions(summary_tests PRIVATE MIMIC_ACCURACY="$<TARGET_FILE:mimic_accuracy>")

@@ -141,3 +141,27 @@ TEST(RunSummaryCli, TheRealErrorComesFirst) {
 }
 
 }  // namespace
+
+namespace {
+
+// What a user types first: the run's own help, the tools the main help names, a stage kind's
+// example.
+TEST(CommandHelp, RunHelpAccuracyHelpAndDescribeExample) {
+  const auto run = mimic_test::run_command(std::string(MIMIC_CLI) + " run --help");
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(run.output.rfind("usage: mimic run FILE", 0), 0u) << run.output;
+  EXPECT_NE(run.output.find("--strict"), std::string::npos) << run.output;
+  const auto main_help = mimic_test::run_command(std::string(MIMIC_CLI) + " --help");
+  EXPECT_NE(main_help.output.find("mimic-accuracy"), std::string::npos) << main_help.output;
+  const auto acc = mimic_test::run_command(std::string(MIMIC_ACCURACY) + " --help");
+  EXPECT_EQ(acc.exit_code, 0) << acc.output;
+  EXPECT_NE(acc.output.find("usage: mimic-accuracy"), std::string::npos) << acc.output;
+  const auto d = mimic_test::run_command(std::string(MIMIC_CLI) + " describe segmenter");
+  EXPECT_NE(d.output.find("example:\nresources:\n  robot: {kind: robot}\nstages:\n  segmenter: "
+                          "{plugin: segmenter, inputs: {trajectory: STAGE.trajectory}, robot: "
+                          "robot}\n"),
+            std::string::npos)
+      << d.output;
+}
+
+}  // namespace

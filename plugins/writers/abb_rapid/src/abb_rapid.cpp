@@ -7,6 +7,7 @@
 
 #include "mimic/geometry/rotation.hpp"
 #include "mimic/program_text.hpp"
+#include "mimic/text_format.hpp"
 
 namespace mimic::abb {
 namespace {
@@ -24,13 +25,20 @@ std::string number_name(double v) {
 // "[x,y,z],[q1,q2,q3,q4]" of a RAPID pose (q1 = w, q1 >= 0).
 std::string pose_text(const Eigen::Vector3d& t, const Eigen::Quaterniond& rotation) {
   const Eigen::Vector4d q = abb_quaternion(rotation);
-  // Appended, not `"[" + format_fixed(...)`: GCC 12 warns falsely (-Wrestrict, bug 105651) on that.
-  std::string s = "[";
-  s += format_fixed(t.x(), 3) + "," + format_fixed(t.y(), 3) + "," + format_fixed(t.z(), 3);
+  // appended a number at a time: this is the writer's inner loop (bench_writers)
+  std::string s;
+  s.reserve(96);
+  s += '[';
+  for (int k = 0; k < 3; ++k) {
+    if (k) s += ',';
+    append_fixed(s, t[k], 3);
+  }
   s += "],[";
-  s += format_fixed(q[0], 8) + "," + format_fixed(q[1], 8) + "," + format_fixed(q[2], 8) + "," +
-       format_fixed(q[3], 8);
-  s += "]";
+  for (int k = 0; k < 4; ++k) {
+    if (k) s += ',';
+    append_fixed(s, q[k], 8);
+  }
+  s += ']';
   return s;
 }
 

@@ -7,6 +7,7 @@
 
 #include "mimic/geometry/rotation.hpp"
 #include "mimic/program_text.hpp"
+#include "mimic/text_format.hpp"
 
 namespace mimic::fanuc {
 namespace {
@@ -24,6 +25,13 @@ std::string padded(double v, int decimals, size_t width) {
   std::string s = format_fixed(v, decimals);
   if (s.size() < width) s.insert(0, width - s.size(), ' ');
   return s;
+}
+
+void append_padded(std::string& out, double v, int decimals, size_t width) {
+  const size_t at = out.size();
+  append_fixed(out, v, decimals);
+  const size_t n = out.size() - at;
+  if (n < width) out.insert(at, width - n, ' ');
 }
 
 std::string program(const std::string& name, const std::string& comment, const std::string& date,
@@ -113,11 +121,20 @@ void append_step(const PlanStep& st, size_t i, const Context& ctx, std::vector<s
     pos.push_back("   GP1:");
     pos.push_back("\tUF : " + std::to_string(ctx.uf) + ", UT : " + std::to_string(o.tool) +
                   ",\t\tCONFIG : '" + o.config + "',");
-    pos.push_back("\tX = " + padded(m.position_mm.x(), 3, 9) +
-                  "  mm,\tY = " + padded(m.position_mm.y(), 3, 9) +
-                  "  mm,\tZ = " + padded(m.position_mm.z(), 3, 9) + "  mm,");
-    pos.push_back("\tW = " + padded(wpr[0], 3, 9) + " deg,\tP = " + padded(wpr[1], 3, 9) +
-                  " deg,\tR = " + padded(wpr[2], 3, 9) + " deg");
+    std::string& xyz = pos.emplace_back("\tX = ");
+    append_padded(xyz, m.position_mm.x(), 3, 9);
+    xyz += "  mm,\tY = ";
+    append_padded(xyz, m.position_mm.y(), 3, 9);
+    xyz += "  mm,\tZ = ";
+    append_padded(xyz, m.position_mm.z(), 3, 9);
+    xyz += "  mm,";
+    std::string& w = pos.emplace_back("\tW = ");
+    append_padded(w, wpr[0], 3, 9);
+    w += " deg,\tP = ";
+    append_padded(w, wpr[1], 3, 9);
+    w += " deg,\tR = ";
+    append_padded(w, wpr[2], 3, 9);
+    w += " deg";
     pos.push_back("};");
   } else if (st.kind == PlanStep::Kind::set_output) {
     const long m = ctx.sp.move_of[i];
