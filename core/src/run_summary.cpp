@@ -104,11 +104,12 @@ void RunSummary::observe(const std::string& stage, bool from_source, const Packe
   }
   if (p.holds<MarkerPose>()) {
     const auto& pose = p.get<MarkerPose>();
+    PoseCount& c = from_source ? source_poses_ : stage_poses_;
     if (pose.status == PoseStatus::lost) {
-      ++poses_lost_;
-      ++lost_by_reason_[pose.lost_reason.empty() ? "without a reason" : pose.lost_reason];
+      ++c.lost;
+      ++c.lost_by_reason[pose.lost_reason.empty() ? "without a reason" : pose.lost_reason];
     } else {
-      ++poses_ok_;
+      ++c.ok;
     }
   } else if (p.holds<Trajectory>()) {
     if (raw_.empty()) raw_ = p;
@@ -163,17 +164,18 @@ int64_t RunSummary::expected_frames() const {
 LostVerdict RunSummary::lost_verdict(double max_lost_fraction) const {
   std::lock_guard lock(mu_);
   LostVerdict v;
-  const uint64_t total = poses_ok_ + poses_lost_;
+  const PoseCount& c = poses();
+  const uint64_t total = c.ok + c.lost;
   if (total == 0) return v;
-  const double lost = double(poses_lost_) / double(total);
-  v.too_many = poses_ok_ == 0 || lost > max_lost_fraction;
+  const double lost = double(c.lost) / double(total);
+  v.too_many = c.ok == 0 || lost > max_lost_fraction;
   // the most frequent reasons first
   std::vector<std::pair<uint64_t, std::string>> reasons;
-  for (const auto& [r, n] : lost_by_reason_) reasons.push_back({n, r});
+  for (const auto& [r, n] : c.lost_by_reason) reasons.push_back({n, r});
   std::sort(reasons.begin(), reasons.end(),
             [](const auto& a, const auto& b) { return a.first > b.first; });
-  v.why = std::to_string(poses_lost_) + " of " + plural(total, "pose", "poses") + " lost (" +
-          percent(double(poses_lost_), double(total)) + ")";
+  v.why = std::to_string(c.lost) + " of " + plural(total, "pose", "poses") + " lost (" +
+          percent(double(c.lost), double(total)) + ")";
   for (size_t i = 0; i < reasons.size() && i < 3; ++i)
     v.why += (i ? ", " : ": ") + std::to_string(reasons[i].first) + " " + reasons[i].second;
   if (reasons.size() > 3) v.why += ", and " + plural(reasons.size() - 3, "other", "others");
@@ -189,10 +191,10 @@ std::string RunSummary::text(double max_lost_fraction) const {
   if (sets > 0 || expected >= 0)
     s += "  frames in:   " + plural(sets, "frame set", "frame sets") +
          (expected >= 0 ? " of " + std::to_string(expected) : std::string()) + "\n";
-  const uint64_t poses = poses_ok_ + poses_lost_;
-  if (poses > 0)
-    s += "  poses:       " + std::to_string(poses_ok_) + " tracked (" +
-         percent(double(poses_ok_), double(poses)) + "), " + lost.why + "\n";
+  const PoseCount& c = poses();
+  if (c.ok + c.lost > 0)
+    s += "  poses:       " + std::to_string(c.ok) + " tracked (" +
+         percent(double(c.ok), double(c.ok + c.lost)) + "), " + lost.why + "\n";
   if (!last_trajectory_.empty()) {
     const auto& t = last_trajectory_.get<Trajectory>();
     s += "  trajectory:  " + trajectory_line(t) + "\n";

@@ -48,8 +48,16 @@ class RunSummary {
   };
   mutable std::mutex mu_;
   std::map<std::string, SourceCount> sources_;
-  uint64_t poses_ok_ = 0, poses_lost_ = 0;
-  std::map<std::string, uint64_t> lost_by_reason_;
+  // Poses from stages (a tracker), and from sources (a recorded pose file, or a renderer's
+  // truth): the sources' count only when no stage emits poses.
+  struct PoseCount {
+    uint64_t ok = 0, lost = 0;
+    std::map<std::string, uint64_t> lost_by_reason;
+  };
+  PoseCount stage_poses_, source_poses_;
+  const PoseCount& poses() const {
+    return stage_poses_.ok + stage_poses_.lost > 0 ? stage_poses_ : source_poses_;
+  }
   Packet raw_, last_trajectory_, plan_;
   std::vector<Packet> programs_;
   std::vector<std::pair<std::string, std::string>> stage_keys_;  // (stage, key) in order

@@ -97,6 +97,7 @@ class ImageFiles : public mimic::Source {
   }
 
   bool produce(mimic::Emitter& out) override {
+    if (next_ == 0) out.expect_frames(int64_t(count_));  // the progress line's total
     if (next_ >= count_) {
       if (!reported_ && bad_ > 0) {
         std::string per;

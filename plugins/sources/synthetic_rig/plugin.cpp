@@ -253,6 +253,7 @@ class SyntheticRig : public mimic::Source {
   }
 
   bool produce(mimic::Emitter& out) override {
+    if (next_ == 0) out.expect_frames(int64_t(count_));  // the progress line's total
     if (next_ >= count_) return false;
     const double t = scenario_.frame_t_s[next_];
     const int64_t frame = scenario_.frame_index[next_];
