@@ -11,6 +11,7 @@
 
 #include "mimic/colour_calibration/colour_calibration.hpp"
 #include "mimic/led_blobs/led_blobs.hpp"
+#include "mimic/text_format.hpp"
 
 using namespace mimic;
 namespace cc = mimic::colour_calibration;
@@ -83,6 +84,15 @@ TEST(ColourCalibration, FitsArcsAndReportsTheYellowRedOverlap) {
     warned |= w.find("red") != std::string::npos && w.find("yellow") != std::string::npos &&
               w.find("overlap") != std::string::npos;
   EXPECT_TRUE(warned);
+  // The warning names the intervals the table holds (camera 0's red), besides the sample arcs.
+  const auto& red0 = r.classes[0][0];
+  const std::string written = "written as red [" + mimic::fixed(red0.hue_min_deg, 1) + ", " +
+                              mimic::fixed(red0.hue_max_deg, 1) + "]";
+  bool named = false;
+  for (const auto& w : r.warnings)
+    named |=
+        w.rfind("camera 0: the samples of red", 0) == 0 && w.find(written) != std::string::npos;
+  EXPECT_TRUE(named) << "no camera 0 overlap warning with '" << written << "'";
   // Every sample lies in its own class; classes that do not overlap stay disjoint after the margin.
   for (const auto& x : s) {
     const auto& hc = r.classes[x.camera][x.colour];
