@@ -2,9 +2,13 @@
 // texts far longer than any fixed buffer.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <mimic/text_format.hpp>
+#include <random>
 #include <sstream>
+#include <stdexcept>
 
 namespace {
 
@@ -41,6 +45,32 @@ TEST(TextFormat, JoinPutsTheSeparatorBetweenItemsOnly) {
   EXPECT_EQ(mimic::join({"a", "b", "c"}), "a, b, c");
   EXPECT_EQ(mimic::join({"a", "", "c"}, " | "), "a |  | c");
   EXPECT_EQ(mimic::join({"x", "y"}, ""), "xy");
+}
+
+// append_fixed (std::to_chars, what the robot-language writers use) against glibc's printf in the
+// C locale, an independent implementation of the same rounding; only "-0.000" differs by design.
+TEST(TextFormat, AppendFixedMatchesPrintfAndNeverWritesMinusZero) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-5000, 5000);
+  for (int i = 0; i < 20000; ++i) {
+    const double v = i % 4 == 0 ? u(rng) * 1e-4 : u(rng);
+    for (int digits : {0, 1, 3, 4, 6, 8}) {
+      std::string got = "x";
+      mimic::append_fixed(got, v, digits);
+      char want[64];
+      std::snprintf(want, sizeof want, "%.*f", digits, v);
+      std::string w = want;
+      if (w[0] == '-' && w.find_first_not_of("-0.") == std::string::npos) w.erase(0, 1);
+      ASSERT_EQ(got, "x" + w) << v << " " << digits;
+    }
+  }
+  std::string z;
+  mimic::append_fixed(z, -0.0004, 3);
+  EXPECT_EQ(z, "0.000");
+  std::string n;
+  mimic::append_int(n, -12345);
+  EXPECT_EQ(n, "-12345");
+  EXPECT_THROW(mimic::append_fixed(z, std::nan(""), 3), std::runtime_error);
 }
 
 }  // namespace
