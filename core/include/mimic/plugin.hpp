@@ -21,7 +21,7 @@
 // spec.hpp, params.hpp, packet.hpp, packets/). A plugin with another major, or a newer minor, is
 // refused.
 #define MIMIC_ABI_MAJOR 2
-#define MIMIC_ABI_MINOR 0
+#define MIMIC_ABI_MINOR 1
 
 // Stage classes cross the boundary as C++ objects, so plugin and core must agree on the compiler
 // family, the C++ standard library ABI and the core version they were built with.

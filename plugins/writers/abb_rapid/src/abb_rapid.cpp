@@ -7,6 +7,7 @@
 
 #include "mimic/geometry/rotation.hpp"
 #include "mimic/program_text.hpp"
+#include "mimic/text_format.hpp"
 
 namespace mimic::abb {
 namespace {
@@ -24,13 +25,20 @@ std::string number_name(double v) {
 // "[x,y,z],[q1,q2,q3,q4]" of a RAPID pose (q1 = w, q1 >= 0).
 std::string pose_text(const Eigen::Vector3d& t, const Eigen::Quaterniond& rotation) {
   const Eigen::Vector4d q = abb_quaternion(rotation);
-  // Appended, not `"[" + format_fixed(...)`: GCC 12 warns falsely (-Wrestrict, bug 105651) on that.
-  std::string s = "[";
-  s += format_fixed(t.x(), 3) + "," + format_fixed(t.y(), 3) + "," + format_fixed(t.z(), 3);
+  // appended a number at a time: this is the writer's inner loop (bench_writers)
+  std::string s;
+  s.reserve(96);
+  s += '[';
+  for (int k = 0; k < 3; ++k) {
+    if (k) s += ',';
+    append_fixed(s, t[k], 3);
+  }
   s += "],[";
-  s += format_fixed(q[0], 8) + "," + format_fixed(q[1], 8) + "," + format_fixed(q[2], 8) + "," +
-       format_fixed(q[3], 8);
-  s += "]";
+  for (int k = 0; k < 4; ++k) {
+    if (k) s += ',';
+    append_fixed(s, q[k], 8);
+  }
+  s += ']';
   return s;
 }
 
@@ -104,8 +112,35 @@ struct Names {
   std::string tool, wobj;
 };
 
-Body body(const MotionPlan& plan, const MotionData& d, size_t b, size_t e, const Names& names,
-          const Options& o, size_t& target) {
+// The zone of every move in mm (0 = fine), for the switch points.
+std::vector<double> zone_mm(const MotionPlan& plan, const MotionData& d) {
+  std::vector<double> z(plan.steps.size(), 0.0);
+  for (size_t i = 0; i < plan.steps.size(); ++i)
+    if (plan.steps[i].kind == PlanStep::Kind::move && d.zone[i] != "fine") z[i] = 1.0;
+  return z;
+}
+
+// A blended switch point: `TriggIO trigK,0\DOp:=..., v;` per output, then `TriggL` with them.
+// Distance 0 without \Start is the end point of the move, which on a fly-by point is the middle
+// of its corner path; a SetDO after a fly-by MoveL would run where the corner path begins.
+void triggered_move(const MotionPlan& plan, const MotionData& d, size_t i, const std::string& pn,
+                    const Names& names, const Options& o, std::vector<std::string>& inst) {
+  std::string trig;
+  int k = 0;
+  for (size_t j = i + 1; j < plan.steps.size() && plan.steps[j].kind == PlanStep::Kind::set_output;
+       ++j) {
+    const auto& so = plan.steps[j].set_output;
+    const std::string t = "trig" + std::to_string(++k);
+    inst.push_back("    TriggIO " + t + ",0\\DOp:=" + o.signal_prefix + std::to_string(so.output) +
+                   "," + (so.on ? "1" : "0") + ";");
+    trig += k == 1 ? t : "\\T" + std::to_string(k) + ":=" + t;
+  }
+  inst.push_back("    TriggL " + pn + "," + d.speed[i] + "," + trig + "," + d.zone[i] + "," +
+                 names.tool + "\\WObj:=" + names.wobj + ";");
+}
+
+Body body(const MotionPlan& plan, const MotionData& d, const SwitchPoints& sp, size_t b, size_t e,
+          const Names& names, const Options& o, size_t& target) {
   Body out;
   for (size_t i = b; i < e; ++i) {
     const auto& st = plan.steps[i];
@@ -118,9 +153,14 @@ Body body(const MotionPlan& plan, const MotionData& d, size_t b, size_t e, const
       out.targets.push_back("  CONST robtarget " + pn + ":=[" +
                             pose_text(st.move.position_mm, st.move.orientation) +
                             ",[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];");
+      if (sp.blended[i]) {
+        triggered_move(plan, d, i, pn, names, o, out.instructions);
+        continue;
+      }
       out.instructions.push_back("    MoveL " + pn + "," + d.speed[i] + "," + d.zone[i] + "," +
                                  names.tool + "\\WObj:=" + names.wobj + ";");
     } else if (st.kind == PlanStep::Kind::set_output) {
+      if (sp.move_of[i] >= 0 && sp.blended[size_t(sp.move_of[i])]) continue;  // triggered
       out.instructions.push_back("    SetDO " + o.signal_prefix +
                                  std::to_string(st.set_output.output) + "," +
                                  (st.set_output.on ? "1" : "0") + ";");
@@ -131,23 +171,42 @@ Body body(const MotionPlan& plan, const MotionData& d, size_t b, size_t e, const
   return out;
 }
 
+// `VAR triggdata trig1;` ... for the most outputs one switch point triggers.
+std::vector<std::string> trigger_lines(const MotionPlan& plan, const SwitchPoints& sp, bool local) {
+  size_t most = 0;
+  for (size_t i = 0; i < plan.steps.size(); ++i) {
+    if (!sp.blended[i]) continue;
+    size_t n = 0;
+    for (size_t j = i + 1;
+         j < plan.steps.size() && plan.steps[j].kind == PlanStep::Kind::set_output; ++j)
+      ++n;
+    most = std::max(most, n);
+  }
+  std::vector<std::string> l;
+  for (size_t k = 1; k <= most; ++k)
+    l.push_back(std::string(local ? "  LOCAL " : "  ") + "VAR triggdata trig" + std::to_string(k) +
+                ";");
+  return l;
+}
+
 void append(std::vector<std::string>& l, const std::vector<std::string>& more) {
   l.insert(l.end(), more.begin(), more.end());
 }
 
-void module_header(std::vector<std::string>& l, const std::string& module) {
+void module_header(std::vector<std::string>& l, const std::string& module, const MotionPlan& plan) {
   l.insert(l.end(), {"%%%", "  VERSION:1", "  LANGUAGE:ENGLISH", "%%%", "", "MODULE " + module,
-                     "  ! generated by mimic from a demonstration (thesis 4.4.3)"});
+                     "  ! " + generated_by(plan)});
 }
 
 // One part module NAME_k.mod: its LOCAL data, its robtargets and PROC NAME_k().
 TextFile part_module(const std::string& name, const MotionPlan& plan, const MotionData& d,
-                     std::pair<size_t, size_t> part, const Names& names, const Options& o,
-                     size_t& target) {
+                     const SwitchPoints& sp, std::pair<size_t, size_t> part, const Names& names,
+                     const Options& o, size_t& target) {
   std::vector<std::string> l;
-  module_header(l, name);
+  module_header(l, name, plan);
   append(l, data_lines(plan, d, part.first, part.second, true));
-  const Body b = body(plan, d, part.first, part.second, names, o, target);
+  append(l, trigger_lines(plan, sp, true));
+  const Body b = body(plan, d, sp, part.first, part.second, names, o, target);
   append(l, b.targets);
   l.push_back("  PROC " + name + "()");
   append(l, b.instructions);
@@ -179,6 +238,7 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
     wobj_decl = user_frame_wobj(names.wobj, plan.base_from_user);
   }
   const MotionData d = motion_data(plan, o);
+  const SwitchPoints sp = switch_points(plan, zone_mm(plan, d));
 
   const size_t budget = size_t(std::max(o.max_lines, 40)) - kOverhead;
   const bool fits = 2 * plan.steps.size() + d.speed_decl.size() + d.zone_decl.size() <= budget;
@@ -191,11 +251,12 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
   prog.language = kWriter;
   size_t target = 0;
   std::vector<std::string> main;
-  module_header(main, base);
+  module_header(main, base, plan);
   if (!wobj_decl.empty()) main.push_back(wobj_decl);
   if (parts.size() == 1) {
     append(main, data_lines(plan, d, 0, plan.steps.size(), false));
-    const Body b = body(plan, d, 0, plan.steps.size(), names, o, target);
+    append(main, trigger_lines(plan, sp, false));
+    const Body b = body(plan, d, sp, 0, plan.steps.size(), names, o, target);
     append(main, b.targets);
     main.push_back("  PROC main()");
     main.push_back("    ConfL\\Off;");
@@ -204,7 +265,7 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
     std::vector<std::string> calls;
     for (size_t p = 0; p < parts.size(); ++p) {
       const std::string pname = base + "_" + std::to_string(p + 1);
-      prog.files.push_back(part_module(pname, plan, d, parts[p], names, o, target));
+      prog.files.push_back(part_module(pname, plan, d, sp, parts[p], names, o, target));
       calls.push_back("    " + pname + ";");
     }
     main.push_back("  PROC main()");

@@ -6,8 +6,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "mimic/geometry/quaternion_interp.hpp"
 #include "mimic/geometry/rotation.hpp"
 #include "mimic/program_text.hpp"
+#include "mimic/text_format.hpp"
 
 namespace mimic::motoman {
 namespace {
@@ -37,33 +39,45 @@ struct JobText {
 
 std::string render(const JobText& job, const MotionPlan& plan, const Options& o,
                    const std::string& date, bool calls_only) {
-  std::vector<std::string> l;
-  l.push_back("/JOB");
-  l.push_back("//NAME " + job.name);
-  l.push_back("//POS");
-  l.push_back("///NPOS " + std::to_string(job.positions) + ",0,0,0,0,0");
+  std::vector<std::string> head, mid;
+  head.push_back("/JOB");
+  head.push_back("//NAME " + job.name);
+  head.push_back("//POS");
+  head.push_back("///NPOS " + std::to_string(job.positions) + ",0,0,0,0,0");
   if (job.positions > 0) {
-    if (plan.in_user_frame) l.push_back("///USER " + std::to_string(o.user_frame));
-    l.push_back("///TOOL " + std::to_string(o.tool));
-    l.push_back(plan.in_user_frame ? "///POSTYPE USER" : "///POSTYPE BASE");
-    l.push_back("///RECTAN");
-    l.push_back(rconf_line(parse_rconf(o.rconf)));
-    l.insert(l.end(), job.pos.begin(), job.pos.end());
+    if (plan.in_user_frame) head.push_back("///USER " + std::to_string(o.user_frame));
+    head.push_back("///TOOL " + std::to_string(o.tool));
+    head.push_back(plan.in_user_frame ? "///POSTYPE USER" : "///POSTYPE BASE");
+    head.push_back("///RECTAN");
+    head.push_back(rconf_line(parse_rconf(o.rconf)));
   }
-  l.push_back("//INST");
-  l.push_back("///DATE " + date);
+  mid.push_back("//INST");
+  mid.push_back("///DATE " + date);
   std::string comm = o.comment.substr(0, 32);
-  if (!comm.empty()) l.push_back("///COMM " + comm);
+  if (!comm.empty()) mid.push_back("///COMM " + comm);
   // RJ: a relative (cartesian) job; it needs the Relative Job function on the controller.
-  l.push_back(calls_only ? "///ATTR SC,RW" : "///ATTR SC,RW,RJ");
+  mid.push_back(calls_only ? "///ATTR SC,RW" : "///ATTR SC,RW,RJ");
   if (!calls_only)
-    l.push_back(plan.in_user_frame ? "///FRAME USER " + std::to_string(o.user_frame)
-                                   : "///FRAME BASE");
-  l.push_back("///GROUP1 RB1");
-  l.push_back("NOP");
-  l.insert(l.end(), job.inst.begin(), job.inst.end());
-  l.push_back("END");
-  return join_lines(l, kEol);
+    mid.push_back(plan.in_user_frame ? "///FRAME USER " + std::to_string(o.user_frame)
+                                     : "///FRAME BASE");
+  mid.push_back("///GROUP1 RB1");
+  mid.push_back("NOP");
+  // One string, reserved once: the C records and instructions are not copied into a list first.
+  using Lines = std::vector<std::string>;
+  const std::initializer_list<const Lines*> parts = {&head, &job.pos, &mid, &job.inst};
+  size_t size = 16;
+  for (const Lines* part : parts)
+    for (const auto& l : *part) size += l.size() + 2;
+  std::string text;
+  text.reserve(size);
+  for (const Lines* part : parts)
+    for (const auto& l : *part) {
+      text += l;
+      text += kEol;
+    }
+  text += "END";
+  text += kEol;
+  return text;
 }
 
 // What the steps of a program adjusted, for the notes.
@@ -79,16 +93,34 @@ void append_step(const PlanStep& st, size_t i, const MotionPlan& plan,
     const auto& m = st.move;
     const Eigen::Vector3d e = euler_xyz_deg_near(m.orientation, prev_euler);
     prev_euler = e;
-    char label[32];
+    char label[16];
     std::snprintf(label, sizeof label, "C%05zu", job.positions++);
-    job.pos.push_back(std::string(label) + "=" + format_fixed(m.position_mm.x(), 3) + "," +
-                      format_fixed(m.position_mm.y(), 3) + "," +
-                      format_fixed(m.position_mm.z(), 3) + "," + format_fixed(e.x(), 4) + "," +
-                      format_fixed(e.y(), 4) + "," + format_fixed(e.z(), 4));
+    // appended a number at a time: this is the writer's inner loop (bench_writers)
+    std::string& c = job.pos.emplace_back();
+    c.reserve(80);
+    c += label;
+    c += '=';
+    append_fixed(c, m.position_mm.x(), 3);
+    c += ',';
+    append_fixed(c, m.position_mm.y(), 3);
+    c += ',';
+    append_fixed(c, m.position_mm.z(), 3);
+    c += ',';
+    append_fixed(c, e.x(), 4);
+    c += ',';
+    append_fixed(c, e.y(), 4);
+    c += ',';
+    append_fixed(c, e.z(), 4);
     // V= has 0.1 mm/s steps, and V=0 is an INFORM error
     const double v = programmed_speed(plan, i, kWriter, 10, plan.max_tcp_speed_mm_s, counts.raised);
-    job.inst.push_back("MOVL " + std::string(label) + " V=" + format_fixed(v, 1) +
-                       " PL=" + std::to_string(pl_level(pl, m.blend_mm)));
+    std::string& mv = job.inst.emplace_back();
+    mv.reserve(32);
+    mv += "MOVL ";
+    mv += label;
+    mv += " V=";
+    append_fixed(mv, v, 1);
+    mv += " PL=";
+    append_int(mv, pl_level(pl, m.blend_mm));
   } else if (st.kind == PlanStep::Kind::set_output) {
     job.inst.push_back("DOUT OT#(" + std::to_string(st.set_output.output) + ") " +
                        (st.set_output.on ? "ON" : "OFF"));
@@ -101,6 +133,52 @@ void append_step(const PlanStep& st, size_t i, const MotionPlan& plan,
       rest = std::round((rest - t) * 100.0) / 100.0;
     }
   }
+}
+
+// Outputs at a blended switch point, where the operator switched. INFORM runs the instruction
+// after `MOVL P PL=k` when the TCP enters P's PL zone, pl_mm[k] before P (thesis §4.4.3, fig. 4.26:
+// at distance tol from the target the controller starts the next instruction). So the
+// outputs go after an added point X on the way to the next target Q, at the distance pl_mm[j] of
+// the largest level j <= k whose distance fits twice into P-Q, and X gets PL=j: the TCP enters
+// X's zone at P. Where no level fits (P-Q shorter than 2 pl_mm[1]), P becomes PL=0: the robot
+// stops there and the outputs switch exactly at P. Returns the plan as written.
+MotionPlan with_zone_entry_points(const MotionPlan& plan, const std::vector<double>& pl,
+                                  size_t& stopped) {
+  std::vector<double> blend(plan.steps.size(), 0.0);
+  for (size_t i = 0; i < plan.steps.size(); ++i)
+    if (plan.steps[i].kind == PlanStep::Kind::move)
+      blend[i] = pl[size_t(pl_level(pl, plan.steps[i].move.blend_mm))];
+  const SwitchPoints sp = switch_points(plan, blend);
+  if (std::none_of(sp.blended.begin(), sp.blended.end(), [](char b) { return b != 0; }))
+    return plan;
+  MotionPlan out = plan;
+  out.steps.clear();
+  out.steps.reserve(plan.steps.size() + 16);
+  for (size_t i = 0; i < plan.steps.size(); ++i) {
+    out.steps.push_back(plan.steps[i]);
+    if (!sp.blended[i]) continue;
+    size_t j = i + 1;  // the next move (switch_points: only outputs lie between)
+    while (plan.steps[j].kind != PlanStep::Kind::move) ++j;
+    const LinearMove& p = plan.steps[i].move;
+    const LinearMove& q = plan.steps[j].move;
+    const double pq = (q.position_mm - p.position_mm).norm();
+    const int level = pl_level(pl, std::min(blend[i], 0.5 * pq));
+    if (level == 0) {
+      out.steps.back().move.blend_mm = 0.0;
+      ++stopped;
+      continue;
+    }
+    PlanStep x = plan.steps[j];
+    const double u = pl[size_t(level)] / pq;
+    x.move.position_mm = p.position_mm + u * (q.position_mm - p.position_mm);
+    Eigen::Quaterniond qq = q.orientation;
+    if (p.orientation.dot(qq) < 0) qq.coeffs() = -qq.coeffs();
+    x.move.orientation = slerp(p.orientation, qq, u);
+    x.move.blend_mm = pl[size_t(level)];
+    x.move.t_s = p.t_s + u * (q.t_s - p.t_s);
+    out.steps.push_back(x);
+  }
+  return out;
 }
 
 }  // namespace
@@ -135,8 +213,8 @@ int pl_level(const std::vector<double>& pl_mm, double blend_mm) {
   return blend_mm <= 0 ? 0 : k;
 }
 
-RobotProgram write(const MotionPlan& plan, const Options& o) {
-  check_plan(plan, kWriter, 1);  // OT#(n) starts at 1
+RobotProgram write(const MotionPlan& demo_plan, const Options& o) {
+  check_plan(demo_plan, kWriter, 1);  // OT#(n) starts at 1
   if (o.name_length < 4 || o.name_length > 32)
     throw std::runtime_error(std::string(kWriter) + ": name_length must be 4-32 characters");
   if (o.user_frame < 1 || o.user_frame > 63)
@@ -144,10 +222,12 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
   if (o.tool < 0 || o.tool > 63)
     throw std::runtime_error(std::string(kWriter) + ": tool must be 0-63");
   parse_rconf(o.rconf);  // throws on a bad one before any text is made
-  const std::vector<double>& pl = !o.pl_mm.empty()      ? o.pl_mm
-                                  : !plan.pl_mm.empty() ? plan.pl_mm
-                                                        : default_pl_mm();
-  const std::string date = o.date.empty() ? utc_now("%Y/%m/%d %H:%M") : o.date;
+  const std::vector<double>& pl_table = !o.pl_mm.empty()           ? o.pl_mm
+                                        : !demo_plan.pl_mm.empty() ? demo_plan.pl_mm
+                                                                   : default_pl_mm();
+  size_t io_stops = 0;
+  const MotionPlan plan = with_zone_entry_points(demo_plan, pl_table, io_stops);
+  const std::string date = o.date.empty() ? header_date("%Y/%m/%d %H:%M") : o.date;
   const size_t L = size_t(o.name_length);
   std::string base = safe_identifier(o.name.empty() ? plan.name : o.name, L, true);
 
@@ -176,7 +256,7 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
       job.name = part_base + "_" + num;
     }
     for (size_t i = parts[p].first; i < parts[p].second; ++i)
-      append_step(plan.steps[i], i, plan, pl, job, prev_euler, counts);
+      append_step(plan.steps[i], i, plan, pl_table, job, prev_euler, counts);
     prog.positions += job.positions;
     jobs.push_back(std::move(job));
   }
@@ -202,6 +282,10 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
                          "); it must be taught as " + describe_frame(plan.base_from_user));
   if (counts.raised)
     prog.notes.push_back(std::to_string(counts.raised) + " speeds below 0.1 mm/s raised to V=0.1");
+  if (io_stops)
+    prog.notes.push_back(std::to_string(io_stops) +
+                         " output switch points stop the robot (PL=0): the next target is too "
+                         "close for a PL zone entry point");
   if (counts.timers_split)
     prog.notes.push_back(std::to_string(counts.timers_split) +
                          " waits longer than 655.35 s written as several TIMERs");
