@@ -1,0 +1,18 @@
+# mimic-fake-cameras: GigE Vision cameras without hardware (Aravis's GigE simulator on loopback
+# addresses, serving the synthetic rig's pictures). Needs Aravis 0.8, like aravis_camera.
+if(NOT TARGET PkgConfig::ARAVIS)
+  message(STATUS "mimic-fake-cameras: Aravis 0.8 not found, tool not built")
+  return()
+endif()
+# The scene and the simulated cameras, for the tool; the launcher, for tests and figures that
+# start the tool as a separate process (as cameras are separate devices).
+add_library(fake_cameras_lib STATIC src/scene_frames.cpp src/server.cpp)
+target_include_directories(fake_cameras_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(fake_cameras_lib PUBLIC mimic synthetic_rig_algo aravis_camera_algo
+  PkgConfig::ARAVIS)
+
+add_executable(mimic_fake_cameras main.cpp src/loopback_aliases.cpp)
+set_target_properties(mimic_fake_cameras PROPERTIES OUTPUT_NAME mimic-fake-cameras
+  INSTALL_RPATH "$ORIGIN/../lib")
+target_link_libraries(mimic_fake_cameras PRIVATE fake_cameras_lib ${CMAKE_DL_LIBS})
+install(TARGETS mimic_fake_cameras RUNTIME DESTINATION ${MIMIC_BIN_DIR})
