@@ -6,7 +6,7 @@
 //     --marker pipelines/markers/dodecahedron20.yaml [--cameras 2] [--address 127.0.0.1|auto]
 //     [--scenario spray] [--seed 1] [--pixel-format bayer_rggb8|rgb8] [--packet-loss 0.05]
 //     [--truth truth.csv] [--remove CAMERA@SECONDS] [--duration SECONDS] [--serial-prefix S]
-//     [--software-fps 25]
+//     [--software-fps 25] [--sensor WIDTHxHEIGHT]
 //
 // Prints one line per camera, "camera <index> <address> <device id>", then "ready", and serves
 // until SIGINT or SIGTERM (or --duration). --truth writes the pose behind every trigger (the
@@ -49,6 +49,7 @@ struct Args {
   double packet_loss = 0.0, duration_s = 0.0, software_fps = 25.0;
   int64_t seed = 1;
   std::optional<std::pair<int, double>> remove;
+  std::optional<std::pair<int, int>> sensor;
 };
 
 [[noreturn]] void usage_error(const std::string& why) {
@@ -56,7 +57,7 @@ struct Args {
             << "\nusage: mimic-fake-cameras --rig FILE --marker FILE [--cameras N] [--address "
                "A|auto] [--scenario NAME] [--seed N] [--pixel-format bayer_rggb8|rgb8] "
                "[--packet-loss RATIO] [--truth FILE] [--remove CAMERA@SECONDS] [--duration S] "
-               "[--serial-prefix S] [--software-fps F]\n";
+               "[--serial-prefix S] [--software-fps F] [--sensor WIDTHxHEIGHT]\n";
   std::exit(2);
 }
 
@@ -89,7 +90,13 @@ Args parse(int argc, char** argv) {
     else if (f == "--duration") a.duration_s = number(f, v);
     else if (f == "--serial-prefix") a.serial_prefix = v;
     else if (f == "--software-fps") a.software_fps = number(f, v);
-    else if (f == "--remove") {
+    else if (f == "--sensor") {
+      const auto x = v.find('x');
+      if (x == std::string::npos) usage_error("--sensor needs WIDTHxHEIGHT, got '" + v + "'");
+      a.sensor = {static_cast<int>(number(f, v.substr(0, x))),
+                  static_cast<int>(number(f, v.substr(x + 1)))};
+      if (a.sensor->first < 1 || a.sensor->second < 1) usage_error("--sensor needs sizes >= 1");
+    } else if (f == "--remove") {
       const auto at = v.find('@');
       if (at == std::string::npos) usage_error("--remove needs CAMERA@SECONDS, got '" + v + "'");
       a.remove = {static_cast<int>(number(f, v.substr(0, at))), number(f, v.substr(at + 1))};
@@ -153,6 +160,9 @@ int serve(const Args& a) {
   o.serial_prefix = a.serial_prefix;
   o.packet_loss = a.packet_loss;
   o.software_fps = a.software_fps;
+  // By default the sensor is the calibrated image: a client asking for more is refused.
+  o.sensor_width = a.sensor ? a.sensor->first : rig.image_width;
+  o.sensor_height = a.sensor ? a.sensor->second : rig.image_height;
   std::vector<std::string> aliases;
   for (int i = 0; i < o.cameras; ++i)
     if (fc::loopback_address(o.base_address, i) != "127.0.0.1")
@@ -165,11 +175,11 @@ int serve(const Args& a) {
     truth.emplace(a.truth, "mimic-fake-cameras");
     truth->stream() << mimic::kPoseCsvHeader << '\n';
   }
-  auto on_frame = [&](const fc::SceneFrame& f) {
+  auto on_frame = [&](const fc::SceneFrame& f, double t_trigger_s) {
     if (!truth) return;
     mimic::MarkerPose p;
     p.frame = f.frame;
-    p.t_s = f.t_trigger_s;
+    p.t_s = t_trigger_s;
     p.position_mm = f.truth.position_mm;
     p.orientation = f.truth.orientation;
     p.status = mimic::PoseStatus::ok;

@@ -33,23 +33,32 @@ SceneFrames::SceneFrames(const RigCalibration& rig, const MarkerModel& marker,
   // The scenario ends one frame period after its last trigger instant.
   if (scenario_.frame_t_s.size() >= 2) {
     const auto n = scenario_.frame_t_s.size();
-    duration_s_ = scenario_.frame_t_s[n - 1] + (scenario_.frame_t_s[n - 1] - scenario_.frame_t_s[0]) /
-                                                   static_cast<double>(n - 1);
+    const double period = (scenario_.frame_t_s[n - 1] - scenario_.frame_t_s[0]) / (n - 1.0);
+    duration_s_ = scenario_.frame_t_s[n - 1] + period;
   }
+  worker_ = std::thread([this] { work(); });
 }
 
-std::shared_ptr<const SceneFrame> SceneFrames::at(int64_t trigger, double t_trigger_s,
-                                                  double period_s, bool* new_frame) {
-  std::lock_guard lock(mu_);
-  if (new_frame) *new_frame = false;
-  for (const auto& f : cache_)
-    if (f->trigger == trigger) return f;
-  if (!first_) first_ = trigger;
+SceneFrames::~SceneFrames() {
+  {
+    std::lock_guard lock(mu_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  worker_.join();
+}
+
+SceneFrames::Entry* SceneFrames::find(int64_t trigger) {
+  for (auto& e : cache_)
+    if (e.frame->trigger == trigger) return &e;
+  return nullptr;
+}
+
+std::shared_ptr<SceneFrame> SceneFrames::render(const Request& r, int64_t first) {
   auto f = std::make_shared<SceneFrame>();
-  f->trigger = trigger;
-  f->frame = trigger - *first_;
-  f->t_trigger_s = t_trigger_s;
-  f->t_scene_s = scene_time_s(trigger, *first_, period_s, duration_s_);
+  f->trigger = r.trigger;
+  f->frame = r.trigger - first;
+  f->t_scene_s = scene_time_s(r.trigger, first, r.period_s, duration_s_);
   // As the synthetic_rig source: the truth is the pose at mid-exposure, where the centroid of a
   // motion-blurred spot lies; the picture integrates `blur_` instants over the exposure.
   const double t = f->t_scene_s;
@@ -61,10 +70,54 @@ std::shared_ptr<const SceneFrame> SceneFrames::at(int64_t trigger, double t_trig
   LedTruth led_truth;
   renderer_.render(f->frame, t, f->truth, samples, scenario_.lit_colour(t + 0.5 * exposure_s_),
                    f->frames, led_truth);
-  cache_.push_back(f);
-  if (cache_.size() > kCachedFrames) cache_.pop_front();
-  if (new_frame) *new_frame = true;
   return f;
+}
+
+void SceneFrames::render_into_cache(std::unique_lock<std::mutex>& lock, const Request& r) {
+  const int64_t first = *first_;
+  lock.unlock();
+  auto f = render(r, first);
+  lock.lock();
+  cache_.push_back(Entry{std::move(f), false});
+  if (cache_.size() > kCachedFrames) cache_.pop_front();
+  rendering_.reset();
+  cv_.notify_all();
+}
+
+std::shared_ptr<const SceneFrame> SceneFrames::at(int64_t trigger, double period_s,
+                                                  bool* first_serve) {
+  std::unique_lock lock(mu_);
+  if (!first_) first_ = trigger;
+  Entry* e = nullptr;
+  while (!(e = find(trigger))) {
+    if (rendering_) {
+      cv_.wait(lock);
+      continue;
+    }
+    rendering_ = trigger;
+    render_into_cache(lock, Request{trigger, period_s});
+  }
+  if (first_serve) *first_serve = !e->served;
+  e->served = true;
+  auto frame = e->frame;
+  if (!find(trigger + 1)) {
+    ahead_ = Request{trigger + 1, period_s};
+    cv_.notify_all();
+  }
+  return frame;
+}
+
+void SceneFrames::work() {
+  std::unique_lock lock(mu_);
+  for (;;) {
+    cv_.wait(lock, [&] { return stop_ || (ahead_ && !rendering_); });
+    if (stop_) return;
+    const Request r = *ahead_;
+    ahead_.reset();
+    if (find(r.trigger)) continue;
+    rendering_ = r.trigger;
+    render_into_cache(lock, r);
+  }
 }
 
 bool fill_buffer(const Image& src, int width, int height, PixelFormat format, uint8_t* dst,

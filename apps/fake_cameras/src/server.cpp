@@ -55,10 +55,15 @@ struct Server::Camera {
       period_s = period_us * 1e-6;
       trigger = trigger_index(t_us, period_us);
       t_trigger_s = static_cast<double>(trigger) * period_s;
+      // The frame carries the trigger instant, as a hardware-triggered camera's timestamp does,
+      // however late this thread got to send it.
+      const auto t_ns = static_cast<guint64>(trigger) * period_us * 1000u;
+      arv_buffer_set_timestamp(buffer, t_ns);
+      arv_buffer_set_system_timestamp(buffer, t_ns);
     }
     bool fresh = false;
-    const auto frame = c->scene->at(trigger, t_trigger_s, period_s, &fresh);
-    if (fresh && c->on_frame && *c->on_frame) (*c->on_frame)(*frame);
+    const auto frame = c->scene->at(trigger, period_s, &fresh);
+    if (fresh && c->on_frame && *c->on_frame) (*c->on_frame)(*frame, t_trigger_s);
     // The simulator allocated the buffer with the payload size; arv_buffer_get_data reports the
     // bytes received, which a buffer being filled does not have yet.
     const size_t size = arv_fake_camera_get_payload(c->fake);
@@ -97,6 +102,15 @@ Server::Server(std::shared_ptr<SceneFrames> scene, const ServerOptions& options,
                                c->address + ":3956 (GVCP port taken by another program, or the "
                                "address is not on the loopback interface)");
     c->fake = arv_gv_fake_camera_get_fake_camera(c->gv);
+    if (options.sensor_width > 0 && options.sensor_height > 0) {
+      // A camera of that sensor, showing all of it.
+      const auto w = static_cast<guint32>(options.sensor_width);
+      const auto h = static_cast<guint32>(options.sensor_height);
+      arv_fake_camera_write_register(c->fake, ARV_FAKE_CAMERA_REGISTER_SENSOR_WIDTH, w);
+      arv_fake_camera_write_register(c->fake, ARV_FAKE_CAMERA_REGISTER_SENSOR_HEIGHT, h);
+      arv_fake_camera_write_register(c->fake, ARV_FAKE_CAMERA_REGISTER_WIDTH, w);
+      arv_fake_camera_write_register(c->fake, ARV_FAKE_CAMERA_REGISTER_HEIGHT, h);
+    }
     arv_fake_camera_set_trigger_frequency(c->fake, options.trigger_poll_hz);
     arv_fake_camera_set_fill_pattern(c->fake, &Camera::fill, c.get());
     cams_.push_back(std::move(c));

@@ -4,5 +4,8 @@ if(NOT TARGET PkgConfig::ARAVIS)
   message(STATUS "aravis_camera: Aravis 0.8 not found, plugin not built")
   return()
 endif()
+# The plain-data half (frame grouping, buffer checks), without Aravis, for tests and tools.
 mimic_add_algo_library(aravis_camera_algo SOURCES src/frame_sync.cpp)
-mimic_add_plugin(aravis_camera SOURCES plugin.cpp LIBRARIES aravis_camera_algo PkgConfig::ARAVIS)
+# The Aravis half (src/camera_device.cpp) belongs to the plugin alone.
+mimic_add_plugin(aravis_camera SOURCES plugin.cpp src/camera_device.cpp
+  LIBRARIES aravis_camera_algo PkgConfig::ARAVIS)

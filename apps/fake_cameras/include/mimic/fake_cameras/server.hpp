@@ -21,6 +21,7 @@ struct ServerOptions {
   int cameras = 2;
   std::string base_address = "127.0.0.1";
   std::string serial_prefix = "MIMIC";  // camera i: serial <prefix><i>, device id Aravis-Fake-...
+  int sensor_width = 0, sensor_height = 0;  // the cameras' sensor size (0: the simulator's 2048)
   double packet_loss = 0.0;             // share of GVSP packets the cameras drop (0..1)
   double software_fps = 25.0;           // frame spacing of the scenario under software triggers
   // How often a camera in software-trigger mode looks for a trigger command (Aravis's simulator
@@ -34,8 +35,9 @@ std::string loopback_address(const std::string& base, int offset);
 
 class Server {
  public:
-  // Called once per new trigger (from a camera's thread) with the frame just rendered.
-  using OnFrame = std::function<void(const SceneFrame&)>;
+  // Called once per trigger (from the thread of the first camera serving it) with its frame and
+  // the trigger's realtime (s since 1970).
+  using OnFrame = std::function<void(const SceneFrame&, double t_trigger_s)>;
   // Starts every camera; throws std::runtime_error naming the camera and address when one cannot
   // listen (its GVCP port 3956 taken, or the address not on loopback).
   Server(std::shared_ptr<SceneFrames> scene, const ServerOptions& options, OnFrame on_frame = {});
