@@ -16,3 +16,8 @@ set_target_properties(mimic_fake_cameras PROPERTIES OUTPUT_NAME mimic-fake-camer
   INSTALL_RPATH "$ORIGIN/../lib")
 target_link_libraries(mimic_fake_cameras PRIVATE fake_cameras_lib ${CMAKE_DL_LIBS})
 install(TARGETS mimic_fake_cameras RUNTIME DESTINATION ${MIMIC_BIN_DIR})
+
+add_library(fake_cameras_launch STATIC src/launch.cpp)
+target_include_directories(fake_cameras_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(fake_cameras_launch PUBLIC
+  MIMIC_FAKE_CAMERAS="$<TARGET_FILE:mimic_fake_cameras>")

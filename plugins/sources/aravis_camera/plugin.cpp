@@ -74,6 +74,7 @@ struct AravisCameraOptions {
   bool packet_resend = true;
   std::optional<double> frame_retention_s;
   std::string time_origin = "first_frame";
+  bool shared_clock = false;
 };
 
 void declare_transport(mimic::StageSpec& s) {
@@ -172,6 +173,11 @@ void declare_options(mimic::StageSpec& s) {
           "t of a frame set: seconds since the first set (first_frame), or the trigger instant "
           "on the host's realtime clock, seconds since 1970 (host_clock), to lay a take beside "
           "other recorded streams");
+  s.bind("shared_clock", &Options::shared_clock)
+      .doc(
+          "the cameras' timestamps run on one clock (IEEE 1588 PTP, or the simulators of "
+          "mimic-fake-cameras): frames are grouped by them as they are, and one offset maps them "
+          "to the host clock; false: each camera's clock is mapped on its own");
 }
 
 mimic::aravis::DeviceSettings device_settings(const AravisCameraOptions& o, int width, int height) {
@@ -224,7 +230,8 @@ class AravisCamera : public mimic::Source {
         trigger_(o.trigger),
         trigger_source_(o.trigger_source),
         buffer_count_(o.buffer_count),
-        host_clock_(o.time_origin == "host_clock") {
+        host_clock_(o.time_origin == "host_clock"),
+        shared_clock_(o.shared_clock) {
     if (tolerance_s_ >= 0.5 / fps_) {
       std::ostringstream s;
       s << "aravis_camera: sync_tolerance_s " << tolerance_s_ << " s must be below half the frame "
@@ -245,6 +252,8 @@ class AravisCamera : public mimic::Source {
       if (rig) check_size(*devices_.back(), *rig);
     }
     grouper_ = std::make_unique<FrameGrouper>(static_cast<int>(devices_.size()), tolerance_s_);
+    // One host mapping per clock: per camera, or one for all when they share a clock.
+    clocks_.resize(o.shared_clock ? 1 : devices_.size());
     consecutive_lost_.assign(devices_.size(), 0);
     for (auto& d : devices_) d->start();
     next_trigger_ = Clock::now();
@@ -344,12 +353,20 @@ class AravisCamera : public mimic::Source {
     return true;
   }
 
+  mimic::aravis::ClockMap& clock_of(const Device& d) {
+    return shared_clock_ ? clocks_[0] : clocks_[static_cast<size_t>(d.index())];
+  }
+
   void take_buffer(Device& d, ArvBuffer* buffer, mimic::Emitter& out) {
-    std::optional<PendingFrame> f = d.take(buffer);
+    std::optional<PendingFrame> f = d.take(buffer, clock_of(d));
     if (!f) {
       out.warn("aravis_camera: " + d.name() + ": incomplete frame without timestamp, discarded");
       return;
     }
+    // On a shared clock the frames of one trigger carry the same timestamp: group them by it,
+    // and map the set onto the host clock when it is taken (place_set), so that an offset
+    // estimate that improves between two cameras' frames cannot split a trigger.
+    if (shared_clock_ && f->t_device_ns != 0) f->t_host_ns = f->t_device_ns;
     if (grouper_->queued(d.index()) >= static_cast<size_t>(buffer_count_)) {
       // A camera faster than the others (or than the trigger) would grow its queue forever.
       grouper_->drop_oldest(d.index());
@@ -425,6 +442,7 @@ class AravisCamera : public mimic::Source {
   void place_set(mimic::FrameSet& set, mimic::aravis::Group& g) {
     if (grouper_->any()) {
       g = grouper_->take();
+      if (shared_clock_ && g.t_host_ns != 0) g.t_host_ns += clocks_[0].offset_ns();
       // Sets lost by every camera before the first frame keep their slots at 1/fps each, so
       // that the time never runs backwards.
       if (!t0_ns_)
@@ -521,10 +539,11 @@ class AravisCamera : public mimic::Source {
   int64_t max_frames_, max_consecutive_lost_;
   std::string trigger_, trigger_source_;
   int64_t buffer_count_;
-  bool host_clock_ = false;
+  bool host_clock_ = false, shared_clock_ = false;
   std::string rig_name_;
   std::vector<std::unique_ptr<Device>> devices_;
   std::unique_ptr<FrameGrouper> grouper_;
+  std::vector<mimic::aravis::ClockMap> clocks_;
   std::vector<int64_t> consecutive_lost_;
   std::vector<std::string> pending_warnings_;
   Clock::time_point next_trigger_;

@@ -337,7 +337,7 @@ ArvBuffer* Device::pop(int64_t timeout_us) {
   return arv_stream_timeout_pop_buffer(stream_, static_cast<guint64>(std::max<int64_t>(timeout_us, 1)));
 }
 
-std::optional<PendingFrame> Device::take(ArvBuffer* buffer) {
+std::optional<PendingFrame> Device::take(ArvBuffer* buffer, ClockMap& clock) {
   Requeue requeue{stream_, buffer};
   const ArvBufferStatus status = arv_buffer_get_status(buffer);
   if (status == ARV_BUFFER_STATUS_SIZE_MISMATCH) {
@@ -371,7 +371,8 @@ std::optional<PendingFrame> Device::take(ArvBuffer* buffer) {
     // Without a timestamp the frame cannot be placed; its set reports the slot as lost.
     if (device_ns == 0) return std::nullopt;
   }
-  f.t_host_ns = clock_.to_host_ns(device_ns, host_ns);
+  f.t_host_ns = clock.to_host_ns(device_ns, host_ns);
+  f.t_device_ns = device_ns;
   return f;
 }
 

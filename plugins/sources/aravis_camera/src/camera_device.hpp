@@ -72,9 +72,10 @@ class Device {
   ArvBuffer* try_pop();
   ArvBuffer* pop(int64_t timeout_us);
   // The frame in a popped buffer, checked against the configuration, and the buffer back to the
-  // stream. nullopt for an incomplete buffer without timestamp (it cannot be placed in a set).
-  // Throws when the camera sent an image larger than its buffer or of another format or size.
-  std::optional<PendingFrame> take(ArvBuffer* buffer);
+  // stream; `clock` maps its timestamp onto the host clock. nullopt for an incomplete buffer
+  // without timestamp (it cannot be placed in a set). Throws when the camera sent an image larger
+  // than its buffer or of another format or size.
+  std::optional<PendingFrame> take(ArvBuffer* buffer, ClockMap& clock);
 
   // Set by Aravis's heartbeat thread when the camera stopped answering its control channel.
   bool control_lost() const { return control_lost_.load(); }
@@ -104,7 +105,6 @@ class Device {
   bool acquiring_ = false, gige_ = false;
   int width_ = 0, height_ = 0;
   PixelFormat format_ = PixelFormat::bayer_rggb8;
-  ClockMap clock_;
   std::atomic<bool> control_lost_{false};
   gulong control_lost_handler_ = 0;
 };

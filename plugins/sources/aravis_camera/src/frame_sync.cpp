@@ -73,6 +73,10 @@ int64_t ClockMap::to_host_ns(int64_t device_ns, int64_t host_ns) {
   return device_ns + *std::min_element(offsets_ns_.begin(), offsets_ns_.end());
 }
 
+int64_t ClockMap::offset_ns() const {
+  return offsets_ns_.empty() ? 0 : *std::min_element(offsets_ns_.begin(), offsets_ns_.end());
+}
+
 FrameGrouper::FrameGrouper(int cameras, double tolerance_s)
     : queues_(static_cast<size_t>(std::max(cameras, 0))),
       tolerance_ns_(static_cast<int64_t>(std::llround(tolerance_s * 1e9))) {

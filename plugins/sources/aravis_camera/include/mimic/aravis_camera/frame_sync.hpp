@@ -54,6 +54,8 @@ class ClockMap {
   // Host time (ns) of a frame's device timestamp; a zero device timestamp (a camera without
   // timestamps) falls back to the host receipt time.
   int64_t to_host_ns(int64_t device_ns, int64_t host_ns);
+  // The current estimate of host - device (ns), 0 before the first timestamped frame.
+  int64_t offset_ns() const;
 
  private:
   size_t window_;
@@ -62,7 +64,8 @@ class ClockMap {
 
 // One camera's frame waiting to be grouped.
 struct PendingFrame {
-  int64_t t_host_ns = 0;  // trigger instant on the host clock (ClockMap)
+  int64_t t_host_ns = 0;    // trigger instant on the host clock (ClockMap)
+  int64_t t_device_ns = 0;  // the camera's own timestamp (0: the camera has none)
   bool ok = true;
   std::string status;  // why not ok (an Aravis buffer status)
   Image image;
