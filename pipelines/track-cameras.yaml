@@ -8,8 +8,9 @@
 # `cameras` lists the Aravis device ids (`arv-tool-0.8` prints them) in the order of the rig
 # calibration; left empty, the first two cameras Aravis finds are used. The rig calibration must
 # be the one of these cameras (rigs/demonstrator.yaml is the simulated demonstrator's).
-# Without a camera, Aravis's simulator can stand in (it shows a ramp, not the marker):
-#   --set cameras.fake=true --set cameras.trigger=software
+# Without a camera: pipelines/track-fake-cameras.yaml runs this chain on the simulated GigE
+# cameras of mimic-fake-cameras (docs/cameras.md), which show the marker. Aravis's in-process
+# simulator can stand in too (it shows a ramp): --set cameras.fake=true --set cameras.trigger=software
 # Stop with Ctrl-C: the source ends, every stage finishes and the CSV is complete.
 version: 1
 description: real cameras (Aravis) -> LED blobs -> epipolar matching -> marker pose -> CSV
@@ -22,9 +23,8 @@ stages:
     # A slow consumer must not stall the cameras' buffers: drop the oldest set instead.
     policy: drop_oldest
     cameras: []
-    camera_count: 2
-    width: 1024
-    height: 768
+    # The cameras must deliver the calibration's image size (1024x768 for the demonstrator).
+    rig: rig
     pixel_format: bayer_rggb8
     exposure_s: 0.003
     fps: 25

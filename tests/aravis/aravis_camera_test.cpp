@@ -7,7 +7,6 @@
 
 #include <mimic/harness.hpp>
 #include <mimic/packets/frames.hpp>
-#include <thread>
 
 namespace {
 
@@ -94,19 +93,31 @@ TEST(AravisCamera, TwoCamerasEverySlotKeptAndEveryLossReported) {
   h.run_source(100);
   auto sets = h.outputs<mimic::FrameSet>("frames");
   ASSERT_EQ(sets.size(), 6u);
-  int lost = 0, both = 0;
+  int lost[2] = {0, 0}, both = 0;
   for (const auto& s : sets) {
     ASSERT_EQ(s.cameras.size(), 2u);
-    for (const auto& c : s.cameras)
-      if (!c.ok) {
-        ++lost;
-        expect_contains(c.status, "camera 'Fake_1'");
+    for (int c = 0; c < 2; ++c)
+      if (!s.cameras[c].ok) {
+        ++lost[c];
+        expect_contains(s.cameras[c].status, "camera 'Fake_1'");
       }
     both += s.cameras[0].ok && s.cameras[1].ok;
   }
-  int warned = 0;
-  for (const auto& w : h.warnings()) warned += w.find("frame lost") != std::string::npos;
-  EXPECT_EQ(warned, lost);  // never silently dropped
+  h.end();
+  // Never silently dropped: the first five losses of a camera one by one, all of them in the
+  // end-of-run report.
+  for (int c = 0; c < 2; ++c) {
+    const std::string who = "(index " + std::to_string(c) + ")";
+    int warned = 0;
+    bool reported = lost[c] == 0;
+    for (const auto& w : h.warnings()) {
+      warned += w.find("frame lost") != std::string::npos && w.find(who) != std::string::npos;
+      reported |= w.find(who + ": " + std::to_string(lost[c]) + " of 6 frames lost") !=
+                  std::string::npos;
+    }
+    EXPECT_EQ(warned, std::min(lost[c], 5)) << "camera " << c;
+    EXPECT_TRUE(reported) << "camera " << c;
+  }
   EXPECT_GT(both, 0);
 }
 
@@ -175,28 +186,8 @@ TEST(AravisCamera, NoTriggerGivesLostFramesThenAClearError) {
   EXPECT_GE(warned, 3);
 }
 
-TEST(AravisCamera, StopRequestEndsALongWait) {
-  // The simulator fires every 2 s (0.5 Hz, aligned to the clock), and timeout_s is 30. The first
-  // produce() waits for a frame and returns it; the stop comes 50 ms later, while the next frame
-  // is still ~2 s away, so only the stop can end the second wait: it must return false without a
-  // frame set. (A faster line could end the wait itself; a slower one makes the simulator's
-  // stream thread take a whole period to shut down.)
-  StageHarness h("aravis_camera",
-                 "{cameras: [Fake_1], trigger: hardware, trigger_source: Line0, "
-                 "fake_trigger_hz: 0.5, width: 64, height: 64, timeout_s: 30, "
-                 "max_consecutive_lost: 0}");
-  ASSERT_TRUE(h.produce());
-  ASSERT_EQ(h.packets("frames").size(), 1u);
-  ASSERT_TRUE(h.outputs<mimic::FrameSet>("frames")[0].cameras[0].ok);
-  std::thread stopper([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    h.request_stop();
-  });
-  const bool more = h.produce();
-  stopper.join();
-  EXPECT_FALSE(more);
-  EXPECT_EQ(h.packets("frames").size(), 1u) << "a frame, not the stop, ended the wait";
-}
+// The stop request ending a wait that no frame can end needs a camera whose trigger never fires,
+// which the in-process simulator cannot be: tests/live (GigeCamera.StopRequestEndsALongWait).
 
 TEST(AravisCamera, MissingCameraIsNamed) {
   StageHarness h("aravis_camera", "{cameras: [Fake_1, NoSuch-Camera-42], trigger: software}");

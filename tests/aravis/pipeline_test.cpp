@@ -1,6 +1,7 @@
 // pipelines/track-cameras.yaml through the mimic command, with Aravis's simulated cameras in place
 // of the real ones: the pipeline validates, runs to max_frames and writes one pose row per frame
 // set (the simulator shows a ramp, not the marker, so every pose is lost; the rows still come).
+// The images are the rig calibration's 1024x768. Tracking the marker over GigE Vision: tests/live.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -35,7 +36,6 @@ TEST(TrackCamerasPipeline, RunsWithSimulatedCameras) {
   std::string out;
   const int rc = run(std::string(MIMIC_CLI) + " run " + kPipeline +
                          " --quiet --set cameras.fake=true --set cameras.trigger=software"
-                         " --set cameras.width=320 --set cameras.height=240"
                          " --set cameras.sync_tolerance_s=0.019 --set cameras.max_frames=6"
                          " --set poses.path=" +
                          csv.string(),

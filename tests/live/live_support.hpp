@@ -23,8 +23,6 @@ inline const std::string kSource = MIMIC_SOURCE_DIR;
 inline const std::string kRig = kSource + "/pipelines/rigs/demonstrator.yaml";
 inline const std::string kMarker = kSource + "/pipelines/markers/dodecahedron20.yaml";
 inline const std::string kTrack = kSource + "/pipelines/track-cameras.yaml";
-// The demonstrator's cameras run at 25 Hz (thesis §5.1).
-inline constexpr double kPeriodS = 1.0 / 25.0;
 
 // A fresh folder per test.
 inline std::filesystem::path test_dir() {
@@ -71,7 +69,7 @@ inline Run run(const std::string& cmd) {
 // mimic run pipelines/track-cameras.yaml on the given cameras: free-running (the simulators
 // start their frames together on the realtime clock, as a sync line would make them), a plain
 // UDP socket and 16000-byte packets (docs/cameras.md), one clock for both simulators (they
-// stamp frames with the realtime clock), set times on the host clock so that they meet the
+// stamp frames with the trigger instant on the realtime clock), and set times on that clock, the
 // truth's.
 inline Run track(const std::string& cameras, const std::filesystem::path& poses,
                  const std::string& more = "") {
@@ -79,7 +77,7 @@ inline Run track(const std::string& cameras, const std::filesystem::path& poses,
              cameras +
              " --set cameras.trigger=free_run --set cameras.packet_socket=false"
              " --set cameras.packet_size_bytes=16000 --set cameras.shared_clock=true"
-             " --set cameras.time_origin=host_clock"
+             " --set cameras.time_origin=camera_clock"
              " --set poses.path=" +
              poses.string() + " " + more);
 }
@@ -96,14 +94,12 @@ struct Comparison {
   double max() const { return error_mm.empty() ? NAN : *std::max_element(error_mm.begin(), error_mm.end()); }
 };
 
-// The truth row of the trigger a frame set at host time `t_s` belongs to: aravis_camera places a
-// set at its trigger instant plus the least transfer delay it has seen (never negative, and
-// below a frame period), so it is the last trigger at or before t_s, less than a period before.
+// The truth row of the trigger a frame set at camera time `t_s` shows: the simulators stamp each
+// frame with its trigger instant, which the truth file holds too (to the microsecond).
 inline const mimic::MarkerPose* trigger_of(double t_s, const std::vector<mimic::MarkerPose>& truth) {
-  const mimic::MarkerPose* best = nullptr;
   for (const auto& t : truth)
-    if (t.t_s <= t_s + 1e-6 && (!best || t.t_s > best->t_s)) best = &t;
-  return best && t_s - best->t_s < kPeriodS ? best : nullptr;
+    if (std::abs(t.t_s - t_s) < 1e-4) return &t;
+  return nullptr;
 }
 
 // Each tracked pose against the truth of its trigger.

@@ -49,6 +49,9 @@ using mimic::aravis::PendingFrame;
 
 // Longest single Aravis wait, so that a stop request is seen promptly.
 constexpr auto kWaitSlice = std::chrono::milliseconds(20);
+// Losses warned one by one per camera; the rest are counted and reported at the end of the run
+// (the runtime prints a stage's first 20 warnings, and the end report must be among them).
+constexpr int kWarningsPerCamera = 5;
 
 struct AravisCameraOptions {
   std::vector<std::string> cameras;
@@ -168,11 +171,13 @@ void declare_options(mimic::StageSpec& s) {
       .doc("a camera losing this many frames in a row stops the run with an error (0: never)");
   s.bind("buffer_count", &Options::buffer_count).range(2, 1000).doc("stream buffers per camera");
   declare_transport(s);
-  s.bind_choice("time_origin", &Options::time_origin, {"first_frame", "host_clock"})
+  s.bind_choice("time_origin", &Options::time_origin,
+                {"first_frame", "host_clock", "camera_clock"})
       .doc(
-          "t of a frame set: seconds since the first set (first_frame), or the trigger instant "
-          "on the host's realtime clock, seconds since 1970 (host_clock), to lay a take beside "
-          "other recorded streams");
+          "t of a frame set: seconds since the first set (first_frame); the trigger instant on "
+          "the host's realtime clock, seconds since 1970 (host_clock), to lay a take beside "
+          "other recorded streams; or the cameras' own timestamp in seconds (camera_clock, with "
+          "shared_clock: PTP time, or the fake cameras' realtime)");
   s.bind("shared_clock", &Options::shared_clock)
       .doc(
           "the cameras' timestamps run on one clock (IEEE 1588 PTP, or the simulators of "
@@ -231,7 +236,12 @@ class AravisCamera : public mimic::Source {
         trigger_source_(o.trigger_source),
         buffer_count_(o.buffer_count),
         host_clock_(o.time_origin == "host_clock"),
+        camera_clock_(o.time_origin == "camera_clock"),
         shared_clock_(o.shared_clock) {
+    if (camera_clock_ && !shared_clock_)
+      throw std::runtime_error(
+          "aravis_camera: time_origin camera_clock needs shared_clock: true (the cameras' "
+          "timestamps are one time only when their clocks are one)");
     if (tolerance_s_ >= 0.5 / fps_) {
       std::ostringstream s;
       s << "aravis_camera: sync_tolerance_s " << tolerance_s_ << " s must be below half the frame "
@@ -255,6 +265,7 @@ class AravisCamera : public mimic::Source {
     // One host mapping per clock: per camera, or one for all when they share a clock.
     clocks_.resize(o.shared_clock ? 1 : devices_.size());
     consecutive_lost_.assign(devices_.size(), 0);
+    warned_.assign(devices_.size(), 0);
     for (auto& d : devices_) d->start();
     next_trigger_ = Clock::now();
   }
@@ -353,14 +364,25 @@ class AravisCamera : public mimic::Source {
     return true;
   }
 
+  // A loss of camera c, warned while its budget lasts.
+  void warn_loss(mimic::Emitter& out, size_t c, const std::string& message) {
+    const int n = ++warned_[c];
+    if (n <= kWarningsPerCamera)
+      out.warn(message);
+    else if (n == kWarningsPerCamera + 1)
+      out.warn("aravis_camera: " + devices_[c]->name() +
+               ": further losses are counted and reported at the end of the run");
+  }
+
   mimic::aravis::ClockMap& clock_of(const Device& d) {
     return shared_clock_ ? clocks_[0] : clocks_[static_cast<size_t>(d.index())];
   }
 
   void take_buffer(Device& d, ArvBuffer* buffer, mimic::Emitter& out) {
     std::optional<PendingFrame> f = d.take(buffer, clock_of(d));
+    const auto c = static_cast<size_t>(d.index());
     if (!f) {
-      out.warn("aravis_camera: " + d.name() + ": incomplete frame without timestamp, discarded");
+      warn_loss(out, c, "aravis_camera: " + d.name() + ": incomplete frame without timestamp, discarded");
       return;
     }
     // On a shared clock the frames of one trigger carry the same timestamp: group them by it,
@@ -372,14 +394,17 @@ class AravisCamera : public mimic::Source {
       grouper_->drop_oldest(d.index());
       ++lost_;
       ++d.losses.discarded;
-      out.warn("aravis_camera: " + d.name() +
-               ": more frames than the other cameras or the trigger rate; oldest queued frame "
-               "discarded (" +
-               std::to_string(lost_) + " lost so far)");
+      warn_loss(out, c,
+                "aravis_camera: " + d.name() +
+                    ": more frames than the other cameras or the trigger rate; oldest queued "
+                    "frame discarded (" +
+                    std::to_string(lost_) + " lost so far)");
     }
     if (!grouper_->add(d.index(), std::move(*f)))
-      out.warn("aravis_camera: " + d.name() +
-               ": a frame arrived after its set was emitted (reported lost there), discarded");
+      warn_loss(out, c,
+                "aravis_camera: " + d.name() +
+                    ": a frame arrived after its set was emitted (reported lost there), "
+                    "discarded");
   }
 
   // Takes what the streams hold without waiting, at most buffer_count per camera, so that a
@@ -442,6 +467,7 @@ class AravisCamera : public mimic::Source {
   void place_set(mimic::FrameSet& set, mimic::aravis::Group& g) {
     if (grouper_->any()) {
       g = grouper_->take();
+      const int64_t t_camera_ns = g.t_host_ns;  // on a shared clock, grouped by camera time
       if (shared_clock_ && g.t_host_ns != 0) g.t_host_ns += clocks_[0].offset_ns();
       // Sets lost by every camera before the first frame keep their slots at 1/fps each, so
       // that the time never runs backwards.
@@ -449,7 +475,9 @@ class AravisCamera : public mimic::Source {
         t0_ns_ = g.t_host_ns - static_cast<int64_t>(std::llround((last_frame_ + 1) / fps_ * 1e9));
       const double t_rel_s = static_cast<double>(g.t_host_ns - *t0_ns_) * 1e-9;
       set.frame = mimic::aravis::frame_index(t_rel_s, fps_, last_frame_);
-      set.t_s = host_clock_ ? static_cast<double>(g.t_host_ns) * 1e-9 : t_rel_s;
+      set.t_s = host_clock_     ? static_cast<double>(g.t_host_ns) * 1e-9
+                : camera_clock_ ? static_cast<double>(t_camera_ns) * 1e-9
+                                : t_rel_s;
     } else {
       // No camera delivered: the trigger instant is unknown, so the set takes the next slot.
       g.slots.resize(devices_.size());
@@ -458,8 +486,8 @@ class AravisCamera : public mimic::Source {
       if (emitted_ > 0)
         set.t_s = last_t_s_ + 1.0 / fps_;
       else
-        set.t_s = host_clock_ ? static_cast<double>(g_get_real_time()) * 1e-6
-                              : static_cast<double>(set.frame) / fps_;
+        set.t_s = host_clock_ || camera_clock_ ? static_cast<double>(g_get_real_time()) * 1e-6
+                                               : static_cast<double>(set.frame) / fps_;
     }
   }
 
@@ -482,7 +510,7 @@ class AravisCamera : public mimic::Source {
     set.cameras.resize(devices_.size());
     mimic::aravis::Group g;
     place_set(set, g);
-    std::vector<std::string> newly_lost;
+    std::vector<std::pair<size_t, std::string>> newly_lost;
     for (size_t c = 0; c < devices_.size(); ++c) {
       auto& slot = set.cameras[c];
       auto& losses = devices_[c]->losses;
@@ -502,15 +530,16 @@ class AravisCamera : public mimic::Source {
       } else {
         ++consecutive_lost_[c];
         ++lost_;
-        newly_lost.push_back(slot.status);
+        newly_lost.emplace_back(c, slot.status);
       }
     }
     last_frame_ = set.frame;
     last_t_s_ = set.t_s;
     ++emitted_;
-    for (const auto& s : newly_lost)
-      out.warn("aravis_camera: frame " + std::to_string(set.frame) + ": " + s + " (" +
-               std::to_string(lost_) + " lost so far)");
+    for (const auto& [c, s] : newly_lost)
+      warn_loss(out, c,
+                "aravis_camera: frame " + std::to_string(set.frame) + ": " + s + " (" +
+                    std::to_string(lost_) + " lost so far)");
     const int64_t frame = set.frame;
     const double t_s = set.t_s;
     out.emit("frames", mimic::Packet::make(std::move(set), frame, t_s));
@@ -539,12 +568,13 @@ class AravisCamera : public mimic::Source {
   int64_t max_frames_, max_consecutive_lost_;
   std::string trigger_, trigger_source_;
   int64_t buffer_count_;
-  bool host_clock_ = false, shared_clock_ = false;
+  bool host_clock_ = false, camera_clock_ = false, shared_clock_ = false;
   std::string rig_name_;
   std::vector<std::unique_ptr<Device>> devices_;
   std::unique_ptr<FrameGrouper> grouper_;
   std::vector<mimic::aravis::ClockMap> clocks_;
   std::vector<int64_t> consecutive_lost_;
+  std::vector<int> warned_;  // loss warnings given, per camera
   std::vector<std::string> pending_warnings_;
   Clock::time_point next_trigger_;
   std::optional<int64_t> t0_ns_;
