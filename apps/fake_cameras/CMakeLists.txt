@@ -21,3 +21,10 @@ add_library(fake_cameras_launch STATIC src/launch.cpp)
 target_include_directories(fake_cameras_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(fake_cameras_launch PUBLIC
   MIMIC_FAKE_CAMERAS="$<TARGET_FILE:mimic_fake_cameras>")
+
+# mimic-live-figures: lost frames, tracking and latency of the live chain on the fake cameras.
+add_executable(mimic_live_figures live_figures.cpp)
+set_target_properties(mimic_live_figures PROPERTIES OUTPUT_NAME mimic-live-figures)
+target_link_libraries(mimic_live_figures PRIVATE mimic fake_cameras_launch)
+target_compile_definitions(mimic_live_figures PRIVATE MIMIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(mimic_live_figures mimic_fake_cameras aravis_camera)

@@ -51,6 +51,11 @@ class StageHarness {
     return out;
   }
   const std::vector<std::string>& warnings() const { return warnings_; }
+  // Forgets the packets and warnings collected so far (a long run that keeps only the latest).
+  void clear() {
+    outputs_.clear();
+    warnings_.clear();
+  }
   const StageSpec& spec() const;
   Registry& registry() { return *registry_; }
   void request_stop() { stop_ = true; }
