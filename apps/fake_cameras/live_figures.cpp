@@ -8,19 +8,21 @@
 //   mimic-live-figures [--frames 1500] [--fps 25] [--packet-loss 0.05] [--packet-size 16000]
 //
 // A measurement, not a test: the figures depend on the machine and its load.
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <mimic/fake_cameras/launch.hpp>
 #include <mimic/harness.hpp>
 #include <mimic/packets/frames.hpp>
 #include <mimic/packets/pose.hpp>
 #include <mimic/trajectory_io.hpp>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 namespace {
@@ -36,11 +38,16 @@ Args parse(int argc, char** argv) {
   Args a;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string f = argv[i], v = argv[i + 1];
-    if (f == "--frames") a.frames = std::stoi(v);
-    else if (f == "--fps") a.fps = std::stod(v);
-    else if (f == "--packet-loss") a.packet_loss = std::stod(v);
-    else if (f == "--packet-size") a.packet_size = std::stoi(v);
-    else if (f == "--source") a.source = v;
+    if (f == "--frames")
+      a.frames = std::stoi(v);
+    else if (f == "--fps")
+      a.fps = std::stod(v);
+    else if (f == "--packet-loss")
+      a.packet_loss = std::stod(v);
+    else if (f == "--packet-size")
+      a.packet_size = std::stoi(v);
+    else if (f == "--source")
+      a.source = v;
     else {
       std::cerr << "mimic-live-figures: unknown option '" << f << "'\n";
       std::exit(2);
@@ -56,8 +63,7 @@ double percentile(std::vector<double> v, double q) {
 }
 
 double now_s() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 void add_resources(mimic::testing::StageHarness& h, const std::string& rig,
@@ -69,17 +75,17 @@ void add_resources(mimic::testing::StageHarness& h, const std::string& rig,
 int measure(const Args& a) {
   const std::string rig = a.source + "/pipelines/rigs/demonstrator.yaml";
   const std::string marker = a.source + "/pipelines/markers/dodecahedron20.yaml";
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("mimic-live-figures-" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("mimic-live-figures-" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const auto truth_file = dir / "truth.csv";
   char loss[32];
   std::snprintf(loss, sizeof loss, "%g", a.packet_loss);
   mimic::fake_cameras::FakeCamerasProcess cams(
-      MIMIC_FAKE_CAMERAS, {"--rig", rig, "--marker", marker, "--address", "auto", "--truth",
-                           truth_file.string(), "--packet-loss", loss, "--serial-prefix",
-                           "F" + std::to_string(getpid()) + "-"});
-  mimic::testing::StageHarness camera(
+      MIMIC_FAKE_CAMERAS,
+      {"--rig", rig, "--marker", marker, "--address", "auto", "--truth", truth_file.string(),
+       "--packet-loss", loss, "--serial-prefix", "F" + std::to_string(getpid()) + "-"});
+  auto camera_stage = std::make_unique<mimic::testing::StageHarness>(
       "aravis_camera",
       "{cameras: [" + cams.address_list() + "], rig: rig, trigger: free_run, fps: " +
           std::to_string(a.fps) + ", sync_tolerance_s: " + std::to_string(0.25 / a.fps) +
@@ -87,6 +93,7 @@ int measure(const Args& a) {
           ", packet_resend: false, shared_clock: true, time_origin: camera_clock, "
           "max_consecutive_lost: 0, max_frames: " +
           std::to_string(a.frames) + "}");
+  auto& camera = *camera_stage;
   add_resources(camera, rig, marker);
   mimic::testing::StageHarness blobs("led_blobs"), match("epipolar_matcher"), pose("marker_pose");
   for (auto* h : {&blobs, &match, &pose}) add_resources(*h, rig, marker);
@@ -114,6 +121,7 @@ int measure(const Args& a) {
   }
   camera.end();
   for (const auto& w : camera.warnings()) std::cerr << "  " << w << "\n";
+  camera_stage.reset();  // closing the cameras talks to them: before they stop
   cams.stop();
   const auto truth = mimic::read_pose_csv(truth_file);
   std::map<long long, const mimic::MarkerPose*> by_us;

@@ -78,18 +78,30 @@ Args parse(int argc, char** argv) {
     if (f == "--help" || f == "-h") usage_error("serves simulated GigE Vision cameras");
     if (i + 1 >= argc) usage_error(f + " needs a value");
     const std::string v = argv[++i];
-    if (f == "--rig") a.rig = v;
-    else if (f == "--marker") a.marker = v;
-    else if (f == "--cameras") a.cameras = static_cast<int>(number(f, v));
-    else if (f == "--address") a.address = v;
-    else if (f == "--scenario") a.scenario = v;
-    else if (f == "--seed") a.seed = static_cast<int64_t>(number(f, v));
-    else if (f == "--pixel-format") a.pixel_format = v;
-    else if (f == "--packet-loss") a.packet_loss = number(f, v);
-    else if (f == "--truth") a.truth = v;
-    else if (f == "--duration") a.duration_s = number(f, v);
-    else if (f == "--serial-prefix") a.serial_prefix = v;
-    else if (f == "--software-fps") a.software_fps = number(f, v);
+    if (f == "--rig")
+      a.rig = v;
+    else if (f == "--marker")
+      a.marker = v;
+    else if (f == "--cameras")
+      a.cameras = static_cast<int>(number(f, v));
+    else if (f == "--address")
+      a.address = v;
+    else if (f == "--scenario")
+      a.scenario = v;
+    else if (f == "--seed")
+      a.seed = static_cast<int64_t>(number(f, v));
+    else if (f == "--pixel-format")
+      a.pixel_format = v;
+    else if (f == "--packet-loss")
+      a.packet_loss = number(f, v);
+    else if (f == "--truth")
+      a.truth = v;
+    else if (f == "--duration")
+      a.duration_s = number(f, v);
+    else if (f == "--serial-prefix")
+      a.serial_prefix = v;
+    else if (f == "--software-fps")
+      a.software_fps = number(f, v);
     else if (f == "--sensor") {
       const auto x = v.find('x');
       if (x == std::string::npos) usage_error("--sensor needs WIDTHxHEIGHT, got '" + v + "'");
@@ -128,11 +140,12 @@ bool gvcp_port_free(const std::string& address) {
 // A block of `n` consecutive loopback addresses whose GVCP port is free, away from 127.0.0.x
 // (where a demonstration may run), chosen at random so that concurrent runs rarely meet.
 std::string free_block(int n) {
-  std::mt19937 rng(static_cast<unsigned>(getpid()) ^
-                   static_cast<unsigned>(std::chrono::steady_clock::now().time_since_epoch().count()));
+  std::mt19937 rng(
+      static_cast<unsigned>(getpid()) ^
+      static_cast<unsigned>(std::chrono::steady_clock::now().time_since_epoch().count()));
   for (int attempt = 0; attempt < 200; ++attempt) {
-    const std::string base = "127." + std::to_string(16 + rng() % 200) + "." +
-                             std::to_string(rng() % 250) + ".1";
+    const std::string base =
+        "127." + std::to_string(16 + rng() % 200) + "." + std::to_string(rng() % 250) + ".1";
     bool free = true;
     for (int i = 0; i < n && free; ++i) free = gvcp_port_free(fc::loopback_address(base, i));
     if (free) return base;
@@ -151,8 +164,8 @@ int serve(const Args& a) {
   mimic::sim::RenderConfig rc;
   rc.format = a.pixel_format == "rgb8" ? mimic::PixelFormat::rgb8 : mimic::PixelFormat::bayer_rggb8;
   rc.seed = static_cast<uint64_t>(a.seed);
-  auto scene = std::make_shared<fc::SceneFrames>(rig, marker, rc,
-                                                 mimic::sim::make_scenario(a.scenario, so));
+  auto scene =
+      std::make_shared<fc::SceneFrames>(rig, marker, rc, mimic::sim::make_scenario(a.scenario, so));
 
   fc::ServerOptions o;
   o.cameras = a.cameras.value_or(static_cast<int>(rig.cameras.size()));
@@ -218,8 +231,8 @@ int serve(const Args& a) {
   for (int i = 0; i < server.cameras(); ++i)
     if (server.unfilled(i) > 0)
       std::cerr << "mimic-fake-cameras: camera " << i << ": " << server.unfilled(i)
-                << " frames sent black (the client set another pixel format than "
-                << a.pixel_format << ")\n";
+                << " frames sent black (the client set another pixel format than " << a.pixel_format
+                << ")\n";
   std::lock_guard lock(truth_mu);
   if (truth) truth->commit();
   return 0;

@@ -112,8 +112,8 @@ TEST(AravisCamera, TwoCamerasEverySlotKeptAndEveryLossReported) {
     bool reported = lost[c] == 0;
     for (const auto& w : h.warnings()) {
       warned += w.find("frame lost") != std::string::npos && w.find(who) != std::string::npos;
-      reported |= w.find(who + ": " + std::to_string(lost[c]) + " of 6 frames lost") !=
-                  std::string::npos;
+      reported |=
+          w.find(who + ": " + std::to_string(lost[c]) + " of 6 frames lost") != std::string::npos;
     }
     EXPECT_EQ(warned, std::min(lost[c], 5)) << "camera " << c;
     EXPECT_TRUE(reported) << "camera " << c;

@@ -30,8 +30,10 @@ std::vector<Eigen::Vector2d> spots(const mimic::Image& img) {
   for (int l = 1; l < n; ++l) {
     double sx = 0, sy = 0, sw = 0;
     const int x0 = stats.at<int>(l, cv::CC_STAT_LEFT), y0 = stats.at<int>(l, cv::CC_STAT_TOP);
-    for (int y = std::max(0, y0 - 2); y < std::min(img.height, y0 + stats.at<int>(l, cv::CC_STAT_HEIGHT) + 2); ++y)
-      for (int x = std::max(0, x0 - 2); x < std::min(img.width, x0 + stats.at<int>(l, cv::CC_STAT_WIDTH) + 2); ++x) {
+    for (int y = std::max(0, y0 - 2);
+         y < std::min(img.height, y0 + stats.at<int>(l, cv::CC_STAT_HEIGHT) + 2); ++y)
+      for (int x = std::max(0, x0 - 2);
+           x < std::min(img.width, x0 + stats.at<int>(l, cv::CC_STAT_WIDTH) + 2); ++x) {
         const double w = std::max(0, raw.at<uint8_t>(y, x) - 5);
         sx += w * x;
         sy += w * y;
@@ -67,14 +69,19 @@ std::string camera_params(const fc::FakeCamerasProcess& cams, const std::string&
 TEST(GigeCamera, FramesOfOneTriggerShowTheSameInstantInEveryCamera) {
   const auto dir = live::test_dir();
   auto cams = live::start_cameras(dir / "truth.csv");
-  StageHarness h("aravis_camera", camera_params(*cams, "trigger: free_run, max_frames: 30, rig: rig"));
-  h.resource("rig", "rig_calibration", "calibration: " + live::kRig);
-  h.run_source(100);
+  std::vector<mimic::FrameSet> sets;
+  {
+    // Closed before the cameras stop: closing talks to them.
+    StageHarness h("aravis_camera",
+                   camera_params(*cams, "trigger: free_run, max_frames: 30, rig: rig"));
+    h.resource("rig", "rig_calibration", "calibration: " + live::kRig);
+    h.run_source(100);
+    sets = h.outputs<mimic::FrameSet>("frames");
+  }
   ASSERT_EQ(cams->stop(), 0);
   const auto rig = mimic::read_rig_calibration(live::kRig);
   const auto marker = mimic::read_marker_model(live::kMarker);
   const auto truth = mimic::read_pose_csv(dir / "truth.csv");
-  const auto sets = h.outputs<mimic::FrameSet>("frames");
   ASSERT_EQ(sets.size(), 30u);
   int checked = 0;
   for (const auto& set : sets) {
@@ -98,8 +105,9 @@ TEST(GigeCamera, StopRequestEndsALongWait) {
   const auto dir = live::test_dir();
   auto cams = live::start_cameras(dir / "truth.csv");
   StageHarness h("aravis_camera",
-                 camera_params(*cams, "trigger: hardware, trigger_source: Line0, timeout_s: 30, "
-                                      "max_consecutive_lost: 0"));
+                 camera_params(*cams,
+                               "trigger: hardware, trigger_source: Line0, timeout_s: 30, "
+                               "max_consecutive_lost: 0"));
   std::thread stopper([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     h.request_stop();
@@ -133,7 +141,7 @@ TEST(FakeScene, FillCropsPadsAndRefusesAnotherFormat) {
   for (int i = 0; i < 12; ++i) src.pixels.push_back(static_cast<uint8_t>(i + 1));
   std::vector<uint8_t> dst(6 * 4, 0xff);
   ASSERT_TRUE(fc::fill_buffer(src, 6, 4, mimic::PixelFormat::bayer_rggb8, dst.data(), dst.size()));
-  const std::vector<uint8_t> want{1, 2, 3,  4,  0, 0, 5, 6, 7, 8, 0, 0,
+  const std::vector<uint8_t> want{1, 2,  3,  4,  0, 0, 5, 6, 7, 8, 0, 0,
                                   9, 10, 11, 12, 0, 0, 0, 0, 0, 0, 0, 0};
   EXPECT_EQ(dst, want);
   std::vector<uint8_t> small(2 * 2);
@@ -171,8 +179,7 @@ TEST(FakeScene, EveryCameraOfATriggerGetsTheSameRenderedInstant) {
   t.position_mm = c->truth.position_mm;
   t.orientation = c->truth.orientation;
   for (int cam = 0; cam < 2; ++cam)
-    EXPECT_LT(mean_distance(spots(c->frames.cameras[cam].image), rig.cameras[cam], marker, t),
-              1.0);
+    EXPECT_LT(mean_distance(spots(c->frames.cameras[cam].image), rig.cameras[cam], marker, t), 1.0);
 }
 
 }  // namespace

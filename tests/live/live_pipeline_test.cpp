@@ -83,13 +83,40 @@ TEST(LivePipeline, CameraThatLeavesEndsTheRunAndKeepsTheTake) {
   EXPECT_LT(c.median(), 0.5);
 }
 
+TEST(LivePipeline, TrackFakeCamerasPipelineRuns) {
+  // The README's pipeline for the fake cameras, on this test's own cameras.
+  const auto dir = test_dir();
+  auto cams = start_cameras(dir / "truth.csv");
+  const auto r = live::run(
+      std::string(MIMIC_CLI) + " run " + live::kSource +
+      "/pipelines/track-fake-cameras.yaml --quiet --set cameras.cameras=" + cams->id_list() +
+      " --set cameras.max_frames=40 --set poses.path=" + (dir / "poses.csv").string());
+  ASSERT_EQ(cams->stop(), 0) << cams->output();
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto poses = mimic::read_pose_csv(dir / "poses.csv");
+  ASSERT_EQ(poses.size(), 40u);
+  // Its times count from the first set, so each pose is held against the nearest point of the
+  // true path: a wrong pose lies off it.
+  const auto truth = mimic::read_pose_csv(dir / "truth.csv");
+  size_t ok = 0;
+  for (const auto& p : poses) {
+    if (p.status != mimic::PoseStatus::ok) continue;
+    ++ok;
+    double nearest = 1e9;
+    for (const auto& t : truth) nearest = std::min(nearest, (p.position_mm - t.position_mm).norm());
+    EXPECT_LT(nearest, 3.0) << "pose of frame " << p.frame;
+  }
+  EXPECT_GE(ok, 20u) << r.output;
+}
+
 TEST(LivePipeline, CameraSmallerThanTheCalibrationIsRefused) {
   const auto dir = test_dir();
   auto cams = start_cameras(dir / "truth.csv", {"--sensor", "800x600"});
   const auto r = track(cams->address_list(), dir / "poses.csv", "--set cameras.max_frames=5");
   EXPECT_EQ(r.status, 1) << r.output;
-  expect_contains(r.output, "camera '" + cams->cameras().at(0).address + "' (index 0) cannot "
-                            "deliver 1024x768 images: its sensor has 800x600 pixels");
+  expect_contains(r.output, "camera '" + cams->cameras().at(0).address +
+                                "' (index 0) cannot "
+                                "deliver 1024x768 images: its sensor has 800x600 pixels");
   EXPECT_FALSE(std::filesystem::exists(dir / "poses.csv"));
 }
 

@@ -41,8 +41,8 @@ inline std::unique_ptr<mimic::fake_cameras::FakeCamerasProcess> start_cameras(
   std::string serial_prefix = "T";
   serial_prefix += std::to_string(getpid());
   serial_prefix += '-';
-  std::vector<std::string> args{"--rig",           kRig,          "--marker", kMarker,
-                                "--address",       "auto",        "--truth",  truth.string(),
+  std::vector<std::string> args{"--rig",           kRig,         "--marker", kMarker,
+                                "--address",       "auto",       "--truth",  truth.string(),
                                 "--serial-prefix", serial_prefix};
   args.insert(args.end(), extra.begin(), extra.end());
   auto p = std::make_unique<mimic::fake_cameras::FakeCamerasProcess>(MIMIC_FAKE_CAMERAS, args);
@@ -73,8 +73,8 @@ inline Run run(const std::string& cmd) {
 // truth's.
 inline Run track(const std::string& cameras, const std::filesystem::path& poses,
                  const std::string& more = "") {
-  return run(std::string(MIMIC_CLI) + " run " + kTrack + " --quiet --set cameras.cameras=" +
-             cameras +
+  return run(std::string(MIMIC_CLI) + " run " + kTrack +
+             " --quiet --set cameras.cameras=" + cameras +
              " --set cameras.trigger=free_run --set cameras.packet_socket=false"
              " --set cameras.packet_size_bytes=16000 --set cameras.shared_clock=true"
              " --set cameras.time_origin=camera_clock"
@@ -91,12 +91,15 @@ struct Comparison {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
   }
-  double max() const { return error_mm.empty() ? NAN : *std::max_element(error_mm.begin(), error_mm.end()); }
+  double max() const {
+    return error_mm.empty() ? NAN : *std::max_element(error_mm.begin(), error_mm.end());
+  }
 };
 
 // The truth row of the trigger a frame set at camera time `t_s` shows: the simulators stamp each
 // frame with its trigger instant, which the truth file holds too (to the microsecond).
-inline const mimic::MarkerPose* trigger_of(double t_s, const std::vector<mimic::MarkerPose>& truth) {
+inline const mimic::MarkerPose* trigger_of(double t_s,
+                                           const std::vector<mimic::MarkerPose>& truth) {
   for (const auto& t : truth)
     if (std::abs(t.t_s - t_s) < 1e-4) return &t;
   return nullptr;

@@ -1,6 +1,8 @@
 // getifaddrs()/freeifaddrs() of this program: the C library's list, then one entry per alias
 // (flags, netmask 255.0.0.0 and broadcast address of the loopback interface). Aravis calls them
 // through the dynamic linker, which finds the program's definitions first.
+#include "mimic/fake_cameras/loopback_aliases.hpp"
+
 #include <arpa/inet.h>
 #include <dlfcn.h>
 #include <ifaddrs.h>
@@ -12,8 +14,6 @@
 #include <mutex>
 #include <stdexcept>
 #include <unordered_set>
-
-#include "mimic/fake_cameras/loopback_aliases.hpp"
 
 namespace {
 

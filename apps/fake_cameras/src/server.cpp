@@ -94,12 +94,13 @@ Server::Server(std::shared_ptr<SceneFrames> scene, const ServerOptions& options,
     c->scene = scene;
     c->options = &options_;
     c->on_frame = &on_frame_;
-    c->gv = ARV_GV_FAKE_CAMERA(g_object_new(
-        ARV_TYPE_GV_FAKE_CAMERA, "interface-name", c->address.c_str(), "serial-number",
-        c->serial.c_str(), "gvsp-lost-ratio", options.packet_loss, nullptr));
+    c->gv = ARV_GV_FAKE_CAMERA(g_object_new(ARV_TYPE_GV_FAKE_CAMERA, "interface-name",
+                                            c->address.c_str(), "serial-number", c->serial.c_str(),
+                                            "gvsp-lost-ratio", options.packet_loss, nullptr));
     if (!c->gv || !arv_gv_fake_camera_is_running(c->gv))
       throw std::runtime_error("fake camera " + std::to_string(i) + " cannot listen on " +
-                               c->address + ":3956 (GVCP port taken by another program, or the "
+                               c->address +
+                               ":3956 (GVCP port taken by another program, or the "
                                "address is not on the loopback interface)");
     c->fake = arv_gv_fake_camera_get_fake_camera(c->gv);
     if (options.sensor_width > 0 && options.sensor_height > 0) {

@@ -171,8 +171,7 @@ void declare_options(mimic::StageSpec& s) {
       .doc("a camera losing this many frames in a row stops the run with an error (0: never)");
   s.bind("buffer_count", &Options::buffer_count).range(2, 1000).doc("stream buffers per camera");
   declare_transport(s);
-  s.bind_choice("time_origin", &Options::time_origin,
-                {"first_frame", "host_clock", "camera_clock"})
+  s.bind_choice("time_origin", &Options::time_origin, {"first_frame", "host_clock", "camera_clock"})
       .doc(
           "t of a frame set: seconds since the first set (first_frame); the trigger instant on "
           "the host's realtime clock, seconds since 1970 (host_clock), to lay a take beside "
@@ -290,7 +289,8 @@ class AravisCamera : public mimic::Source {
       s << "aravis_camera: " << d->name() << ": " << l.lost() << " of " << l.slots
         << " frames lost (" << l.incomplete << " incomplete, " << l.missed
         << " without a frame for the trigger, " << l.discarded << " discarded)";
-      if (d->is_gige()) s << "; GigE Vision: " << missing << " packets missing, " << resent << " resent";
+      if (d->is_gige())
+        s << "; GigE Vision: " << missing << " packets missing, " << resent << " resent";
       out.warn(s.str());
     }
   }
@@ -307,8 +307,8 @@ class AravisCamera : public mimic::Source {
     const size_t count = rig ? rig->cameras.size() : static_cast<size_t>(o.camera_count);
     if (rig && !ids.empty() && ids.size() != count)
       throw std::runtime_error("aravis_camera: " + std::to_string(ids.size()) +
-                               " cameras listed, but the rig calibration '" + rig_name_ +
-                               "' has " + std::to_string(count));
+                               " cameras listed, but the rig calibration '" + rig_name_ + "' has " +
+                               std::to_string(count));
     if (!ids.empty()) return ids;
     // Every opening of Fake_1 is an independent simulated camera.
     if (o.fake) return std::vector<std::string>(count, "Fake_1");
@@ -321,10 +321,9 @@ class AravisCamera : public mimic::Source {
           "check power, cabling and the network interface, or list devices with "
           "arv-tool-0.8)");
     if (seen.size() < count)
-      throw std::runtime_error("aravis_camera: " + std::to_string(count) +
-                               " cameras wanted but Aravis sees only " +
-                               std::to_string(seen.size()) +
-                               " camera(s): " + mimic::aravis::list_or_none(seen));
+      throw std::runtime_error(
+          "aravis_camera: " + std::to_string(count) + " cameras wanted but Aravis sees only " +
+          std::to_string(seen.size()) + " camera(s): " + mimic::aravis::list_or_none(seen));
     seen.resize(count);
     return seen;
   }
@@ -342,10 +341,9 @@ class AravisCamera : public mimic::Source {
   void check_size(const Device& d, const mimic::RigCalibration& rig) const {
     const auto [w, h] = rig_size(rig, static_cast<size_t>(d.index()));
     if (d.width() != w || d.height() != h)
-      throw std::runtime_error("aravis_camera: " + d.name() + " delivers " +
-                               size_text(d.width(), d.height()) +
-                               " images, but the rig calibration '" + rig_name_ + "' says " +
-                               size_text(w, h));
+      throw std::runtime_error(
+          "aravis_camera: " + d.name() + " delivers " + size_text(d.width(), d.height()) +
+          " images, but the rig calibration '" + rig_name_ + "' says " + size_text(w, h));
   }
 
   // Waits until the next trigger instant (slices watch the stop request), then triggers every
@@ -382,7 +380,8 @@ class AravisCamera : public mimic::Source {
     std::optional<PendingFrame> f = d.take(buffer, clock_of(d));
     const auto c = static_cast<size_t>(d.index());
     if (!f) {
-      warn_loss(out, c, "aravis_camera: " + d.name() + ": incomplete frame without timestamp, discarded");
+      warn_loss(out, c,
+                "aravis_camera: " + d.name() + ": incomplete frame without timestamp, discarded");
       return;
     }
     // On a shared clock the frames of one trigger carry the same timestamp: group them by it,

@@ -156,10 +156,10 @@ void Device::configure_gige_stream(const DeviceSettings& s) {
                  static_cast<gint>(s.socket_buffer_bytes), nullptr);
   else
     g_object_set(stream_, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_AUTO, nullptr);
-  g_object_set(stream_, "packet-resend",
-               s.packet_resend ? ARV_GV_STREAM_PACKET_RESEND_ALWAYS
-                               : ARV_GV_STREAM_PACKET_RESEND_NEVER,
-               nullptr);
+  g_object_set(
+      stream_, "packet-resend",
+      s.packet_resend ? ARV_GV_STREAM_PACKET_RESEND_ALWAYS : ARV_GV_STREAM_PACKET_RESEND_NEVER,
+      nullptr);
   if (s.frame_retention_s)
     g_object_set(stream_, "frame-retention", static_cast<guint>(*s.frame_retention_s * 1e6),
                  nullptr);
@@ -209,8 +209,8 @@ void Device::set_pixel_format(PixelFormat f) {
   g_free(codes);
   check(e, "cannot list pixel formats");
   if (!offered)
-    throw std::runtime_error(name() + " has no " + info.genicam_name +
-                             " pixel format (it offers " + list_or_none(formats) + ")");
+    throw std::runtime_error(name() + " has no " + info.genicam_name + " pixel format (it offers " +
+                             list_or_none(formats) + ")");
   arv_camera_set_pixel_format(camera_, static_cast<ArvPixelFormat>(info.pfnc), &e);
   check(e, std::string("cannot set pixel format ") + info.genicam_name);
 }
@@ -334,7 +334,8 @@ void Device::software_trigger() {
 ArvBuffer* Device::try_pop() { return arv_stream_try_pop_buffer(stream_); }
 
 ArvBuffer* Device::pop(int64_t timeout_us) {
-  return arv_stream_timeout_pop_buffer(stream_, static_cast<guint64>(std::max<int64_t>(timeout_us, 1)));
+  return arv_stream_timeout_pop_buffer(stream_,
+                                       static_cast<guint64>(std::max<int64_t>(timeout_us, 1)));
 }
 
 std::optional<PendingFrame> Device::take(ArvBuffer* buffer, ClockMap& clock) {
@@ -344,8 +345,7 @@ std::optional<PendingFrame> Device::take(ArvBuffer* buffer, ClockMap& clock) {
     GError* e = nullptr;
     const guint payload = arv_camera_get_payload(camera_, &e);
     g_clear_error(&e);
-    throw std::runtime_error(name() + " sent an image larger than its " +
-                             std::to_string(payload) +
+    throw std::runtime_error(name() + " sent an image larger than its " + std::to_string(payload) +
                              "-byte buffer (payload size changed while acquiring?)");
   }
   const auto device_ns = static_cast<int64_t>(arv_buffer_get_timestamp(buffer));
@@ -366,8 +366,9 @@ std::optional<PendingFrame> Device::take(ArvBuffer* buffer, ClockMap& clock) {
     f.image = copy_checked(raw, width_, height_, format_, id_);
   } else {
     f.ok = false;
-    f.status = name() + ": frame lost: incomplete (Aravis buffer status: " +
-               buffer_status_name(status) + ")";
+    f.status = name() +
+               ": frame lost: incomplete (Aravis buffer status: " + buffer_status_name(status) +
+               ")";
     // Without a timestamp the frame cannot be placed; its set reports the slot as lost.
     if (device_ns == 0) return std::nullopt;
   }

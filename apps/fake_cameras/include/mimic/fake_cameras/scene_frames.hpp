@@ -12,8 +12,8 @@
 // camera's readout, not the renderer's time, lies between the trigger and the frame leaving it).
 #pragma once
 
-#include <cstdint>
 #include <condition_variable>
+#include <cstdint>
 #include <deque>
 #include <memory>
 #include <mimic/marker_model.hpp>
@@ -40,8 +40,8 @@ struct SceneFrame {
   int64_t trigger = 0;
   int64_t frame = 0;       // triggers since the first one served
   double t_scene_s = 0.0;  // scenario time shown
-  FrameSet frames;           // one image per camera of the rig
-  sim::Pose truth;           // marker pose at mid-exposure
+  FrameSet frames;         // one image per camera of the rig
+  sim::Pose truth;         // marker pose at mid-exposure
 };
 
 class SceneFrames {
@@ -72,7 +72,7 @@ class SceneFrames {
   Entry* find(int64_t trigger);
   // Renders with the lock released; the caller has set rendering_ to the trigger.
   void render_into_cache(std::unique_lock<std::mutex>& lock, const Request& r);
-  std::shared_ptr<SceneFrame> render(const Request& r, int64_t first) ;
+  std::shared_ptr<SceneFrame> render(const Request& r, int64_t first);
   void work();
 
   std::mutex mu_;

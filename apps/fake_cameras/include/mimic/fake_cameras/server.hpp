@@ -22,8 +22,8 @@ struct ServerOptions {
   std::string base_address = "127.0.0.1";
   std::string serial_prefix = "MIMIC";  // camera i: serial <prefix><i>, device id Aravis-Fake-...
   int sensor_width = 0, sensor_height = 0;  // the cameras' sensor size (0: the simulator's 2048)
-  double packet_loss = 0.0;             // share of GVSP packets the cameras drop (0..1)
-  double software_fps = 25.0;           // frame spacing of the scenario under software triggers
+  double packet_loss = 0.0;                 // share of GVSP packets the cameras drop (0..1)
+  double software_fps = 25.0;               // frame spacing of the scenario under software triggers
   // How often a camera in software-trigger mode looks for a trigger command (Aravis's simulator
   // polls): sets the trigger-to-exposure delay, at most 1 / this.
   double trigger_poll_hz = 2000.0;
