@@ -1,5 +1,6 @@
-// The live pipeline (pipelines/track-cameras.yaml: aravis_camera -> led_blobs -> epipolar_matcher
-// -> marker_pose -> poses_csv) against GigE Vision cameras: mimic-fake-cameras serves the
+// The live pipeline (pipelines/track-fake-cameras.yaml, the chain of track-cameras.yaml:
+// aravis_camera -> led_blobs -> epipolar_matcher -> marker_pose -> poses_csv) against GigE Vision
+// cameras: mimic-fake-cameras serves the
 // synthetic rig's pictures from Aravis's GigE simulator on loopback addresses, and aravis_camera
 // discovers and opens them over GVCP/GVSP as it would real cameras. Tracked poses are checked
 // against the renderer's truth, joined by the trigger instant on the realtime clock.
@@ -42,8 +43,7 @@ TEST(LivePipeline, PacketLossIsCountedPerCameraAndPosesStayRight) {
   // arrive incomplete (the simulator does not resend).
   const auto dir = test_dir();
   auto cams = start_cameras(dir / "truth.csv", {"--packet-loss", "0.002"});
-  const auto r = track(cams->address_list(), dir / "poses.csv",
-                       "--set cameras.max_frames=150 --set cameras.packet_resend=false");
+  const auto r = track(cams->address_list(), dir / "poses.csv", "--set cameras.max_frames=150");
   ASSERT_EQ(cams->stop(), 0) << cams->output();
   ASSERT_EQ(r.status, 0) << r.output;  // the run goes on
   const auto poses = mimic::read_pose_csv(dir / "poses.csv");

@@ -22,7 +22,7 @@ namespace live {
 inline const std::string kSource = MIMIC_SOURCE_DIR;
 inline const std::string kRig = kSource + "/pipelines/rigs/demonstrator.yaml";
 inline const std::string kMarker = kSource + "/pipelines/markers/dodecahedron20.yaml";
-inline const std::string kTrack = kSource + "/pipelines/track-cameras.yaml";
+inline const std::string kTrack = kSource + "/pipelines/track-fake-cameras.yaml";
 
 // A fresh folder per test.
 inline std::filesystem::path test_dir() {
@@ -66,20 +66,14 @@ inline Run run(const std::string& cmd) {
   return r;
 }
 
-// mimic run pipelines/track-cameras.yaml on the given cameras: free-running (the simulators
-// start their frames together on the realtime clock, as a sync line would make them), a plain
-// UDP socket and 16000-byte packets (docs/cameras.md), one clock for both simulators (they
-// stamp frames with the trigger instant on the realtime clock), and set times on that clock, the
-// truth's.
+// mimic run pipelines/track-fake-cameras.yaml (track-cameras.yaml's chain, with the loopback
+// transport of docs/cameras.md and free-running cameras on one clock) on the given cameras, set
+// times on the cameras' clock: the trigger instants of the truth file.
 inline Run track(const std::string& cameras, const std::filesystem::path& poses,
                  const std::string& more = "") {
-  return run(std::string(MIMIC_CLI) + " run " + kTrack +
-             " --quiet --set cameras.cameras=" + cameras +
-             " --set cameras.trigger=free_run --set cameras.packet_socket=false"
-             " --set cameras.packet_size_bytes=16000 --set cameras.shared_clock=true"
-             " --set cameras.time_origin=camera_clock"
-             " --set poses.path=" +
-             poses.string() + " " + more);
+  return run(
+      std::string(MIMIC_CLI) + " run " + kTrack + " --quiet --set cameras.cameras=" + cameras +
+      " --set cameras.time_origin=camera_clock --set poses.path=" + poses.string() + " " + more);
 }
 
 struct Comparison {
