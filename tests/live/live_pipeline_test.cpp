@@ -1,9 +1,9 @@
 // The live pipeline (pipelines/track-fake-cameras.yaml, the chain of track-cameras.yaml:
 // aravis_camera -> led_blobs -> epipolar_matcher -> marker_pose -> poses_csv) against GigE Vision
-// cameras: mimic-fake-cameras serves the
-// synthetic rig's pictures from Aravis's GigE simulator on loopback addresses, and aravis_camera
-// discovers and opens them over GVCP/GVSP as it would real cameras. Tracked poses are checked
-// against the renderer's truth, joined by the trigger instant on the realtime clock.
+// cameras: mimic-fake-cameras serves the synthetic rig's pictures from Aravis's GigE simulator on
+// loopback addresses, and aravis_camera discovers and opens them over GVCP/GVSP as it would real
+// cameras. Tracked poses are checked against the renderer's truth, joined by the trigger instant
+// on the cameras' clock.
 #include "live_support.hpp"
 
 namespace {
