@@ -7,6 +7,7 @@
 
 #include <mimic/harness.hpp>
 #include <mimic/packets/frames.hpp>
+#include <vector>
 
 namespace {
 
@@ -195,13 +196,19 @@ TEST(AravisCamera, MissingCameraIsNamed) {
   expect_contains(err, "camera 'NoSuch-Camera-42' not found");
 }
 
+// Only Aravis's in-process simulator is looked at (the plugin shares this process's Aravis), so
+// that cameras on the network - a cell's, or another test's fake GigE cameras - cannot be found.
 TEST(AravisCamera, NoCameraFound) {
+  std::vector<std::string> disabled;
+  for (unsigned i = 0; i < arv_get_n_interfaces(); ++i)
+    if (std::string(arv_get_interface_id(i)) != "Fake") disabled.push_back(arv_get_interface_id(i));
+  for (const auto& id : disabled) arv_disable_interface(id.c_str());
   arv_update_device_list();
   for (unsigned i = 0; i < arv_get_n_devices(); ++i)
-    if (std::string(arv_get_device_id(i)).rfind("Fake", 0) != 0)
-      GTEST_SKIP() << "a real camera is connected: " << arv_get_device_id(i);
+    EXPECT_EQ(std::string(arv_get_device_id(i)).rfind("Fake", 0), 0u) << arv_get_device_id(i);
   StageHarness h("aravis_camera", "{trigger: software}");
   expect_contains(run_error(h), "no camera found");
+  for (const auto& id : disabled) arv_enable_interface(id.c_str());
 }
 
 TEST(AravisCamera, MissingFeaturesAndRangesAreNamed) {
