@@ -1,5 +1,7 @@
 #include "param_convert.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -86,6 +88,45 @@ std::string resolve(const std::string& value, const fs::path& base) {
   fs::path p(value);
   if (p.is_absolute()) return p.lexically_normal().string();
   return (base / p).lexically_normal().string();
+}
+
+// Outputs are where the user is (the current folder); inputs sit beside the pipeline.
+fs::path base_for(const ParamSpec& p, const fs::path& pipeline_base) {
+  if (p.path_use == PathUse::input) return pipeline_base;
+  std::error_code ec;
+  fs::path cwd = fs::current_path(ec);
+  return ec ? pipeline_base : cwd;
+}
+
+// Why the run could not write `path` (empty when it could): the nearest existing ancestor must be
+// a writable folder, an existing file output must be a writable file, an existing folder output a
+// writable folder. Checked at validation so that a run does not fail after all its work.
+std::string output_problem(const fs::path& path, PathUse use) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (fs::exists(st)) {
+    const bool folder = fs::is_directory(st);
+    if (use == PathUse::output_file && folder) return "'" + path.string() + "' is a folder";
+    if (use == PathUse::output_folder && !folder)
+      return "'" + path.string() + "' exists and is not a folder";
+    if (::access(path.c_str(), folder ? W_OK | X_OK : W_OK) != 0)
+      return "'" + path.string() + "' is not writable";
+    return {};
+  }
+  for (fs::path up = path.parent_path(); !up.empty(); up = up.parent_path()) {
+    const fs::file_status ust = fs::status(up, ec);
+    if (!fs::exists(ust)) {
+      if (up == up.parent_path()) break;
+      continue;
+    }
+    if (!fs::is_directory(ust))
+      return "cannot create '" + path.string() + "': '" + up.string() + "' is not a folder";
+    if (::access(up.c_str(), W_OK | X_OK) != 0)
+      return "cannot create '" + path.string() + "': the folder '" + up.string() +
+             "' is not writable";
+    return {};
+  }
+  return {};
 }
 
 using ResourceKinds = std::map<std::string, std::string>;
@@ -202,7 +243,21 @@ class ValueConverter {
   std::optional<ParamValue> text() {
     const bool path = p_.type == ParamType::path;
     if (!n_.IsScalar()) return bad(path ? "a path" : "a string");
-    return path ? resolve(n_.Scalar(), raw_.base_dir) : n_.Scalar();
+    if (p_.non_empty && n_.Scalar().empty()) return empty();
+    if (!path) return n_.Scalar();
+    std::string v = resolve(n_.Scalar(), base_for(p_, raw_.base_dir));
+    if (!writable(v)) return std::nullopt;
+    return v;
+  }
+  std::nullopt_t empty() {
+    diag_.error(raw_.loc, param() + " is empty; the stage needs at least one value");
+    return std::nullopt;
+  }
+  bool writable(const std::string& path) {
+    if (p_.path_use == PathUse::input || path.empty()) return true;
+    const std::string why = output_problem(path, p_.path_use);
+    if (!why.empty()) diag_.error(raw_.loc, param() + ": " + why);
+    return why.empty();
   }
   std::optional<ParamValue> choice() {
     if (n_.IsScalar() &&
@@ -228,9 +283,11 @@ class ValueConverter {
         ok = false;
         continue;
       }
-      v.push_back(paths ? resolve(item.Scalar(), raw_.base_dir) : item.Scalar());
+      v.push_back(paths ? resolve(item.Scalar(), base_for(p_, raw_.base_dir)) : item.Scalar());
+      if (paths && !writable(v.back())) ok = false;
     }
     if (!ok) return std::nullopt;
+    if (p_.non_empty && v.empty()) return empty();
     return v;
   }
   std::optional<ParamValue> reals() {
@@ -282,6 +339,17 @@ class ValueConverter {
   Diagnostics& diag_;
 };
 
+// A default output path is the current folder's too, and must be writable like a given one.
+void check_default_output(const ParamSpec& p, const SourceLoc& owner_loc, const std::string& owner,
+                          ParamValue& v, Diagnostics& diag) {
+  auto* path = std::get_if<std::string>(&v);
+  if (p.type != ParamType::path || p.path_use == PathUse::input || !path || path->empty()) return;
+  *path = resolve(*path, base_for(p, {}));
+  const std::string why = output_problem(*path, p.path_use);
+  if (!why.empty())
+    diag.error(owner_loc, "parameter '" + p.name + "' of " + owner + " (default): " + why);
+}
+
 }  // namespace
 
 Params convert_params(const ParamListSpec& spec, const RawValues& given, const SourceLoc& owner_loc,
@@ -296,6 +364,7 @@ Params convert_params(const ParamListSpec& spec, const RawValues& given, const S
     std::optional<ParamValue> v =
         raw ? ValueConverter(p, *raw, owner, resource_kinds, diag).convert()
             : default_of(p, owner_loc, owner, resource_kinds, diag);
+    if (v && !raw) check_default_output(p, owner_loc, owner, *v, diag);
     if (v) out.set(p.name, std::move(*v));
   }
   return out;

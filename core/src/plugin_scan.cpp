@@ -20,6 +20,7 @@
 #include "mimic/plugin.hpp"
 #include "mimic/plugin_probe.hpp"
 #include "mimic/registry.hpp"
+#include "plugin_report.hpp"
 
 namespace fs = std::filesystem;
 
@@ -38,11 +39,19 @@ std::string signal_text(int sig) {
   return s;
 }
 
-// Registrations are dropped: the child only has to survive them.
-class NullRegistrar : public Registrar {
+PluginScanVerdict verdict(PluginScanVerdict::Kind kind, std::string reason) {
+  PluginScanVerdict v;
+  v.kind = kind;
+  v.reason = std::move(reason);
+  return v;
+}
+
+// The child keeps what the plugin registers, to describe it to the parent.
+class RecordingRegistrar : public Registrar {
  public:
-  void add_stage(StageFactory) override {}
-  void add_resource(ResourceFactory) override {}
+  void add_stage(StageFactory f) override { report.stages.push_back(std::move(f.spec)); }
+  void add_resource(ResourceFactory f) override { report.resources.push_back(std::move(f.spec)); }
+  PluginReport report;
 };
 
 void write_all(int fd, const std::string& s) {
@@ -55,12 +64,22 @@ void write_all(int fd, const std::string& s) {
   }
 }
 
-// The child's work: load, init, report.
+const char* text_or_empty(const char* s) { return s ? s : ""; }
+
+// The child's work: load, init, report what was registered.
 void scan_into(const std::string& file, int fd) {
-  NullRegistrar r;
+  RecordingRegistrar r;
   const mimic_plugin_descriptor* entry = nullptr;
   std::string why = open_plugin(file, r, &entry);
-  write_all(fd, why.empty() ? std::string("ok\n") : "refused\n" + why);
+  if (!why.empty()) {
+    write_all(fd, "refused\n" + why);
+    return;
+  }
+  r.report.name = text_or_empty(entry->name);
+  r.report.doc = text_or_empty(entry->doc);
+  r.report.compiler = text_or_empty(entry->compiler);
+  r.report.role = entry->role && *entry->role ? entry->role : "other";
+  write_all(fd, "ok\n" + write_plugin_report(r.report));
 }
 
 // --- verdict cache ------------------------------------------------------------------------------
@@ -87,12 +106,6 @@ fs::path cache_file() {
   return dir / name.str();
 }
 
-std::string clean(std::string s) {
-  for (char& c : s)
-    if (c == '\t' || c == '\n' || c == '\r') c = ' ';
-  return s;
-}
-
 const char* kind_word(PluginScanVerdict::Kind k) {
   switch (k) {
     case PluginScanVerdict::Kind::ok:
@@ -107,8 +120,9 @@ const char* kind_word(PluginScanVerdict::Kind k) {
 
 using CacheMap = std::map<std::string, std::pair<CacheKey, PluginScanVerdict>>;
 
-// Lines `v1 <tab> size <tab> mtime_ns <tab> kind <tab> reason <tab> path`; any other line is
-// ignored, so a corrupt or foreign cache costs only rescans.
+// Lines `v2 <tab> size <tab> mtime_ns <tab> kind <tab> reason <tab> report <tab> path`, every
+// field escaped (plugin_report.hpp); any other line is ignored, so a corrupt or foreign cache costs
+// only rescans.
 CacheMap read_cache(const fs::path& file) {
   CacheMap m;
   std::ifstream in(file);
@@ -116,21 +130,24 @@ CacheMap read_cache(const fs::path& file) {
   while (std::getline(in, line)) {
     std::vector<std::string> f;
     size_t start = 0;
-    for (int i = 0; i < 5; ++i) {
+    for (;;) {
       size_t tab = line.find('\t', start);
+      auto field = unescape_field(
+          std::string_view(line).substr(start, tab == std::string::npos ? tab : tab - start));
+      if (!field) break;
+      f.push_back(std::move(*field));
       if (tab == std::string::npos) break;
-      f.push_back(line.substr(start, tab - start));
       start = tab + 1;
     }
-    if (f.size() != 5 || f[0] != "v1" || start >= line.size()) continue;
+    if (f.size() != 7 || f[0] != "v2" || f[6].empty()) continue;
     CacheKey k;
-    k.path = line.substr(start);
+    k.path = f[6];
     char* end = nullptr;
     errno = 0;
     k.size = std::strtoull(f[1].c_str(), &end, 10);
-    if (errno || *end) continue;
+    if (errno || *end || f[1].empty()) continue;
     k.mtime_ns = std::strtoll(f[2].c_str(), &end, 10);
-    if (errno || *end) continue;
+    if (errno || *end || f[2].empty()) continue;
     PluginScanVerdict v;
     if (f[3] == "ok")
       v.kind = PluginScanVerdict::Kind::ok;
@@ -141,6 +158,7 @@ CacheMap read_cache(const fs::path& file) {
     else
       continue;
     v.reason = f[4];
+    v.report = f[5];
     m[k.path] = {k, v};
   }
   return m;
@@ -148,7 +166,7 @@ CacheMap read_cache(const fs::path& file) {
 
 // Merges one verdict into the cache file, written beside it and renamed into place.
 void write_cache(const fs::path& file, const CacheKey& k, const PluginScanVerdict& v) {
-  if (file.empty() || k.path.find('\n') != std::string::npos) return;
+  if (file.empty()) return;
   std::error_code ec;
   fs::create_directories(file.parent_path(), ec);
   CacheMap m = read_cache(file);
@@ -158,8 +176,9 @@ void write_cache(const fs::path& file, const CacheKey& k, const PluginScanVerdic
     std::ofstream out(part, std::ios::trunc);
     if (!out) return;
     for (const auto& [_, e] : m)
-      out << "v1\t" << e.first.size << '\t' << e.first.mtime_ns << '\t' << kind_word(e.second.kind)
-          << '\t' << clean(e.second.reason) << '\t' << e.first.path << '\n';
+      out << "v2\t" << e.first.size << '\t' << e.first.mtime_ns << '\t' << kind_word(e.second.kind)
+          << '\t' << escape_field(e.second.reason) << '\t' << escape_field(e.second.report) << '\t'
+          << escape_field(e.first.path) << '\n';
     out.flush();
     if (!out) {
       fs::remove(part, ec);
@@ -176,8 +195,8 @@ PluginScanVerdict run_child(const std::string& file, bool& timed_out) {
   const std::string name = file;
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0)
-    return {PluginScanVerdict::Kind::refused,
-            name + " could not be checked: " + std::strerror(errno) + "."};
+    return verdict(PluginScanVerdict::Kind::refused,
+                   name + " could not be checked: " + std::strerror(errno) + ".");
   const fs::path helper = install_lib_dir() / "mimic" / "mimic-plugin-scanner";
   const bool exec_helper = ::access(helper.c_str(), X_OK) == 0;
   const std::string fd_text = std::to_string(fds[1]);
@@ -185,8 +204,8 @@ PluginScanVerdict run_child(const std::string& file, bool& timed_out) {
   if (pid < 0) {
     ::close(fds[0]);
     ::close(fds[1]);
-    return {PluginScanVerdict::Kind::refused,
-            name + " could not be checked: " + std::strerror(errno) + "."};
+    return verdict(PluginScanVerdict::Kind::refused,
+                   name + " could not be checked: " + std::strerror(errno) + ".");
   }
   if (pid == 0) {
     ::close(fds[0]);
@@ -223,25 +242,37 @@ PluginScanVerdict run_child(const std::string& file, bool& timed_out) {
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;
     reply.append(buf, size_t(n));
+    if (reply.size() > kMaxPluginReportBytes + 64) break;  // a child that floods is cut off
   }
   ::close(fds[0]);
-  if (timed_out) ::kill(pid, SIGKILL);
+  if (timed_out || reply.size() > kMaxPluginReportBytes + 64) ::kill(pid, SIGKILL);
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   if (timed_out)
-    return {PluginScanVerdict::Kind::crashed,
-            name + " did not finish loading within " + std::to_string(kScanTimeoutMs / 1000) +
-                " s (hung in its initialisation); it is skipped."};
+    return verdict(PluginScanVerdict::Kind::crashed,
+                   name + " did not finish loading within " +
+                       std::to_string(kScanTimeoutMs / 1000) +
+                       " s (hung in its initialisation); it is skipped.");
   if (WIFSIGNALED(status))
-    return {PluginScanVerdict::Kind::crashed, name + " crashed while being loaded (" +
-                                                  signal_text(WTERMSIG(status)) +
-                                                  "); it is skipped."};
-  if (reply.rfind("ok\n", 0) == 0) return {PluginScanVerdict::Kind::ok, {}};
-  if (reply.rfind("refused\n", 0) == 0) return {PluginScanVerdict::Kind::refused, reply.substr(8)};
-  return {PluginScanVerdict::Kind::crashed,
-          name + " ended the process while being loaded (exit status " +
-              std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + "); it is skipped."};
+    return verdict(PluginScanVerdict::Kind::crashed, name + " crashed while being loaded (" +
+                                                         signal_text(WTERMSIG(status)) +
+                                                         "); it is skipped.");
+  if (reply.rfind("ok\n", 0) == 0) {
+    // The report is read here once, so that only a readable one is cached as good.
+    std::string why;
+    if (!read_plugin_report(std::string_view(reply).substr(3), why))
+      return verdict(
+          PluginScanVerdict::Kind::refused,
+          name + " loaded but did not describe its stages readably (" + why + "); it is skipped.");
+    return {PluginScanVerdict::Kind::ok, {}, reply.substr(3)};
+  }
+  if (reply.rfind("refused\n", 0) == 0)
+    return verdict(PluginScanVerdict::Kind::refused, reply.substr(8));
+  return verdict(PluginScanVerdict::Kind::crashed,
+                 name + " ended the process while being loaded (exit status " +
+                     std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+                     "); it is skipped.");
 }
 
 }  // namespace
@@ -249,8 +280,8 @@ PluginScanVerdict run_child(const std::string& file, bool& timed_out) {
 PluginScanVerdict scan_plugin(const fs::path& file) {
   struct stat st {};
   if (::stat(file.c_str(), &st) != 0)
-    return {PluginScanVerdict::Kind::refused,
-            file.string() + " cannot be read: " + std::strerror(errno) + "."};
+    return verdict(PluginScanVerdict::Kind::refused,
+                   file.string() + " cannot be read: " + std::strerror(errno) + ".");
   CacheKey key{file.string(), uint64_t(st.st_size),
                int64_t(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec};
   static std::mutex mutex;

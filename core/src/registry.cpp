@@ -1,15 +1,19 @@
 #include "mimic/registry.hpp"
 
 #include <dlfcn.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdlib>
 #include <cstring>
+#include <mutex>
 #include <sstream>
+#include <stdexcept>
 
 #include "mimic/plugin.hpp"
 #include "mimic/plugin_probe.hpp"
+#include "plugin_report.hpp"
 
 namespace fs = std::filesystem;
 
@@ -91,6 +95,119 @@ std::string open_plugin(const std::string& name, Registrar& registrar,
   return {};
 }
 
+// Size and modification time: the file the scanner saw is the file a run opens.
+struct FileStamp {
+  uint64_t size = 0;
+  int64_t mtime_ns = 0;
+  bool operator==(const FileStamp&) const = default;
+};
+
+namespace {
+
+// Why the ELF probe refuses `name`, or nothing when its header allows a scan. The ABI is read from
+// the file before any of its code runs (static constructors included).
+std::string abi_refusal(const std::string& name, const PluginAbiProbe& header) {
+  using Status = PluginAbiProbe::Status;
+  switch (header.status) {
+    case Status::unreadable:
+      return name + " cannot be read: " + header.detail + ".";
+    case Status::not_elf:
+      return name + " is not a shared library (no ELF header).";
+    case Status::wrong_class:
+      return name + " is a 32-bit ELF file; this mimic loads 64-bit plugins only.";
+    case Status::wrong_machine:
+      return name + " is built for another architecture (" + header.detail +
+             "); rebuild it for this machine.";
+    case Status::not_shared:
+      return name + " is an ELF file but not a shared library.";
+    case Status::malformed:
+      return name + " is a damaged shared library: " + header.detail + ".";
+    case Status::no_symbol:
+      return name + " is not a mimic plugin: it exports no '" MIMIC_PLUGIN_ENTRY_SYMBOL
+                    "' symbol (define one with MIMIC_PLUGIN).";
+    case Status::ok:
+      break;
+  }
+  // Same major, plugin minor not newer than ours (the rule GStreamer and OBS converged on).
+  if (header.abi_major != MIMIC_ABI_MAJOR || header.abi_minor > MIMIC_ABI_MINOR)
+    return name + " was built for plugin ABI " + version_text(header.abi_major, header.abi_minor) +
+           " but this mimic expects " + version_text(MIMIC_ABI_MAJOR, MIMIC_ABI_MINOR) +
+           "; rebuild it against this mimic.";
+  if (header.struct_size < offsetof(mimic_plugin_descriptor, init) + sizeof(void*))
+    return name + " has a truncated plugin descriptor (" + std::to_string(header.struct_size) +
+           " bytes).";
+  return {};
+}
+
+FileStamp stamp_of(const std::string& file) {
+  struct stat st {};
+  if (::stat(file.c_str(), &st) != 0) return {};
+  return {uint64_t(st.st_size), int64_t(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec};
+}
+
+}  // namespace
+
+// One plugin library that the scanner described, opened in this process only when a stage or
+// resource of it is built (a run), never for listing, describing or validating.
+class Registry::Library {
+ public:
+  Library(std::string file, FileStamp stamp, PluginReport report)
+      : file_(std::move(file)), stamp_(stamp), report_(std::move(report)) {}
+
+  // The factory the plugin itself registers for `kind`; throws std::runtime_error naming the file
+  // when it cannot be opened or no longer matches its scan.
+  const StageFactory& stage(const std::string& kind) {
+    open();
+    for (const auto& f : real_.stages)
+      if (f.spec.name() == kind) return f;
+    throw std::runtime_error(file_ + " no longer provides stage kind '" + kind + "'");
+  }
+  const ResourceFactory& resource(const std::string& kind) {
+    open();
+    for (const auto& f : real_.resources)
+      if (f.spec.kind() == kind) return f;
+    throw std::runtime_error(file_ + " no longer provides resource kind '" + kind + "'");
+  }
+
+ private:
+  void open() {
+    std::lock_guard lock(mutex_);
+    if (opened_) {
+      if (!error_.empty()) throw std::runtime_error(error_);
+      return;
+    }
+    opened_ = true;
+    error_ = open_checked();
+    if (!error_.empty()) throw std::runtime_error(error_);
+  }
+  // Opens the library only if it is still the file that was scanned, and checks that it
+  // registers exactly what its report said (the declarations validation used).
+  std::string open_checked() {
+    if (!(stamp_of(file_) == stamp_))
+      return file_ + " changed after it was checked; run the command again";
+    const mimic_plugin_descriptor* entry = nullptr;
+    if (std::string why = open_plugin(file_, real_, &entry); !why.empty()) return why;
+    PluginReport now;
+    for (const auto& f : real_.stages) now.stages.push_back(f.spec);
+    for (const auto& f : real_.resources) now.resources.push_back(f.spec);
+    now.name = report_.name;
+    now.doc = report_.doc;
+    now.compiler = report_.compiler;
+    now.role = report_.role;
+    if (write_plugin_report(now) != write_plugin_report(report_))
+      return file_ + " registers other stage declarations than when it was checked";
+    return {};
+  }
+
+  std::string file_;
+  FileStamp stamp_;
+  PluginReport report_;
+  std::mutex mutex_;
+  bool opened_ = false;
+  std::string error_;
+  Collector real_;
+};
+
 bool Registry::load_file(const fs::path& path) {
   std::error_code ec;
   fs::path file = fs::weakly_canonical(path, ec);
@@ -105,82 +222,84 @@ bool Registry::load_file(const fs::path& path) {
     refused_.push_back({name, std::move(reason)});
     return false;
   };
-
   if (!fs::is_regular_file(file, ec)) return refuse(name + " does not exist or is not a file.");
-  // The ABI is read from the file before any of its code runs (static constructors included).
-  using Status = PluginAbiProbe::Status;
-  const PluginAbiProbe header = probe_plugin_abi(file);
-  switch (header.status) {
-    case Status::unreadable:
-      return refuse(name + " cannot be read: " + header.detail + ".");
-    case Status::not_elf:
-      return refuse(name + " is not a shared library (no ELF header).");
-    case Status::wrong_class:
-      return refuse(name + " is a 32-bit ELF file; this mimic loads 64-bit plugins only.");
-    case Status::wrong_machine:
-      return refuse(name + " is built for another architecture (" + header.detail +
-                    "); rebuild it for this machine.");
-    case Status::not_shared:
-      return refuse(name + " is an ELF file but not a shared library.");
-    case Status::malformed:
-      return refuse(name + " is a damaged shared library: " + header.detail + ".");
-    case Status::no_symbol:
-      return refuse(name + " is not a mimic plugin: it exports no '" MIMIC_PLUGIN_ENTRY_SYMBOL
-                           "' symbol (define one with MIMIC_PLUGIN).");
-    case Status::ok:
-      break;
-  }
-  // Same major, plugin minor not newer than ours (the rule GStreamer and OBS converged on).
-  if (header.abi_major != MIMIC_ABI_MAJOR || header.abi_minor > MIMIC_ABI_MINOR)
-    return refuse(name + " was built for plugin ABI " +
-                  version_text(header.abi_major, header.abi_minor) + " but this mimic expects " +
-                  version_text(MIMIC_ABI_MAJOR, MIMIC_ABI_MINOR) +
-                  "; rebuild it against this mimic.");
-  if (header.struct_size < offsetof(mimic_plugin_descriptor, init) + sizeof(void*))
-    return refuse(name + " has a truncated plugin descriptor (" +
-                  std::to_string(header.struct_size) + " bytes).");
+  if (std::string why = abi_refusal(name, probe_plugin_abi(file)); !why.empty()) return refuse(why);
+  const FileStamp stamp = stamp_of(name);
+  PluginReport report;
+  if (std::string why = scan(name, report); !why.empty()) return refuse(why);
+  if (std::string why = clash(name, report); !why.empty()) return refuse(why);
+  admit(name, stamp, std::move(report));
+  return true;
+}
 
-  // Its code runs in a child process first; a crash there refuses the file, not this process.
-  const PluginScanVerdict verdict = scan_plugin(file);
-  if (verdict.kind != PluginScanVerdict::Kind::ok) return refuse(verdict.reason);
+// Runs the plugin's code in a child process (a crash there refuses the file, not this process)
+// and reads back what it registers.
+std::string Registry::scan(const std::string& name, PluginReport& report) {
+  const PluginScanVerdict verdict = scan_plugin(name);
+  if (verdict.kind != PluginScanVerdict::Kind::ok) return verdict.reason;
+  std::string why;
+  auto parsed = read_plugin_report(verdict.report, why);
+  if (!parsed) return name + " did not describe its stages readably (" + why + "); it is skipped.";
+  report = std::move(*parsed);
+  return {};
+}
 
-  Collector c;
-  const mimic_plugin_descriptor* entry = nullptr;
-  if (std::string why = open_plugin(name, c, &entry); !why.empty()) return refuse(why);
-  for (const auto& s : c.stages) {
-    if (s.spec.name().empty()) return refuse(name + " registers a stage kind without a name.");
-    auto it = stages_.find(s.spec.name());
+// Why the kinds `name` registers cannot be admitted: a nameless kind, or one already provided.
+std::string Registry::clash(const std::string& name, const PluginReport& report) const {
+  std::vector<std::string> seen;
+  for (const auto& s : report.stages) {
+    if (s.name().empty()) return name + " registers a stage kind without a name.";
+    auto it = stages_.find(s.name());
     if (it != stages_.end())
-      return refuse(name + " registers stage kind '" + s.spec.name() + "', which " +
-                    it->second.plugin_file + " already provides.");
+      return name + " registers stage kind '" + s.name() + "', which " + it->second.plugin_file +
+             " already provides.";
+    if (std::find(seen.begin(), seen.end(), s.name()) != seen.end())
+      return name + " registers stage kind '" + s.name() + "' twice.";
+    seen.push_back(s.name());
   }
-  for (const auto& r : c.resources) {
-    auto it = resources_.find(r.spec.kind());
+  for (const auto& r : report.resources) {
+    if (r.kind().empty()) return name + " registers a resource kind without a name.";
+    auto it = resources_.find(r.kind());
     if (it != resources_.end())
-      return refuse(name + " registers resource kind '" + r.spec.kind() + "', which " +
-                    it->second.plugin_file + " already provides.");
+      return name + " registers resource kind '" + r.kind() + "', which " + it->second.plugin_file +
+             " already provides.";
+    if (std::find(seen.begin(), seen.end(), r.kind()) != seen.end())
+      return name + " registers resource kind '" + r.kind() + "' twice.";
+    seen.push_back(r.kind());
   }
-  LoadedPlugin info{name,
-                    entry->name ? entry->name : "",
-                    entry->doc ? entry->doc : "",
-                    entry->compiler ? entry->compiler : "",
-                    {},
-                    {},
-                    entry->role && *entry->role ? entry->role : "other"};
-  for (auto& s : c.stages) {
-    s.plugin_file = name;
-    info.stages.push_back(s.spec.name());
-    std::string key = s.spec.name();
-    stages_.emplace(key, std::move(s));
+  return {};
+}
+
+// Enters the plugin's kinds with factories that open the library when first used.
+void Registry::admit(const std::string& name, FileStamp stamp, PluginReport report) {
+  LoadedPlugin info{name, report.name, report.doc, report.compiler, {}, {}, report.role};
+  auto library = std::make_shared<Library>(name, stamp, report);
+  for (auto& spec : report.stages) {
+    StageFactory f;
+    const std::string kind = spec.name();
+    f.spec = std::move(spec);
+    f.plugin_file = name;
+    // The stage is built by the plugin's own factory, with the plugin's own declaration (its
+    // parameter bindings fill the options struct).
+    f.create = [library, kind](const StageContext& ctx) {
+      const StageFactory& real = library->stage(kind);
+      StageContext own = ctx;
+      own.spec = &real.spec;
+      return real.create(own);
+    };
+    info.stages.push_back(kind);
+    stages_.emplace(kind, std::move(f));
   }
-  for (auto& r : c.resources) {
-    r.plugin_file = name;
-    info.resources.push_back(r.spec.kind());
-    std::string key = r.spec.kind();
-    resources_.emplace(key, std::move(r));
+  for (auto& spec : report.resources) {
+    ResourceFactory f;
+    const std::string kind = spec.kind();
+    f.spec = std::move(spec);
+    f.plugin_file = name;
+    f.load = [library, kind](const Params& fields) { return library->resource(kind).load(fields); };
+    info.resources.push_back(kind);
+    resources_.emplace(kind, std::move(f));
   }
   loaded_.push_back(std::move(info));
-  return true;
 }
 
 void Registry::load_all() {

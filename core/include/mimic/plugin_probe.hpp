@@ -61,6 +61,7 @@ struct PluginScanVerdict {
   enum class Kind { ok, refused, crashed };
   Kind kind = Kind::ok;
   std::string reason;  // one sentence naming the file (refused, crashed)
+  std::string report;  // ok: the child's description of the plugin's stage and resource kinds
 };
 
 // Runs dlopen and the plugin's init in a child process (the helper `mimic-plugin-scanner` beside
@@ -69,8 +70,9 @@ struct PluginScanVerdict {
 // ~/.cache/mimic); a missing, unwritable or corrupt cache only costs a new scan.
 PluginScanVerdict scan_plugin(const std::filesystem::path& file);
 
-// The helper's main: `mimic-plugin-scanner --fd N <file>` writes "ok\n" or "refused\n<reason>" to
-// file descriptor N.
+// The helper's main: `mimic-plugin-scanner --fd N <file>` writes "ok\n<report>" or
+// "refused\n<reason>" to file descriptor N. The report lists what the plugin registers (names,
+// ports, parameters), so that the caller lists, describes and validates without opening it.
 int plugin_scanner_main(int argc, char** argv);
 
 // Opens `file` with dlopen (RTLD_NODELETE), checks its toolchain and runs its init into

@@ -13,6 +13,8 @@
 namespace mimic {
 
 class Registrar;
+struct PluginReport;
+struct FileStamp;
 
 struct LoadedPlugin {
   std::string file;
@@ -37,7 +39,9 @@ class Registry {
 
   const std::vector<std::filesystem::path>& search_path() const { return dirs_; }
 
-  // Loads one file; returns false and records a RefusedPlugin when it is refused.
+  // Admits one file; returns false and records a RefusedPlugin when it is refused. The file's
+  // code runs only in a scanner child here; this process opens the library when a stage or
+  // resource of it is first built (StageFactory::create, ResourceFactory::load).
   bool load_file(const std::filesystem::path& file);
   // Loads every plugin in the search path (for `mimic plugins`).
   void load_all();
@@ -55,7 +59,11 @@ class Registry {
 
  private:
   class Collector;
+  class Library;
   void load_builtins();
+  std::string scan(const std::string& file, PluginReport& report);
+  std::string clash(const std::string& file, const PluginReport& report) const;
+  void admit(const std::string& file, FileStamp stamp, PluginReport report);
   bool try_named(const std::string& kind);
   std::vector<std::filesystem::path> dirs_;
   std::map<std::string, StageFactory> stages_;

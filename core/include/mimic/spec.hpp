@@ -21,6 +21,11 @@
 
 namespace mimic {
 
+// What a run does with a path parameter: reads it (resolved against the pipeline's folder, like
+// every input), or writes it (resolved against the current folder, and checked for writability
+// at validation, so that `validate` refuses what the run could not write).
+enum class PathUse : uint8_t { input, output_file, output_folder };
+
 struct ParamSpec {
   std::string name;
   ParamType type = ParamType::real;
@@ -31,6 +36,8 @@ struct ParamSpec {
   std::vector<std::string> choices;  // for choice
   std::string resource_kind;         // for resource
   std::string doc;
+  PathUse path_use = PathUse::input;  // for path and path_list
+  bool non_empty = false;             // string and list types: an empty value is refused
 };
 
 // The handle returned by the declaration helpers, for fluent refinements:
@@ -53,6 +60,20 @@ class ParamRef {
   }
   ParamRef& doc(std::string d) {
     p_->doc = std::move(d);
+    return *this;
+  }
+  // A path the run writes: a file, or a folder it creates (see PathUse).
+  ParamRef& output() {
+    p_->path_use = PathUse::output_file;
+    return *this;
+  }
+  ParamRef& output_folder() {
+    p_->path_use = PathUse::output_folder;
+    return *this;
+  }
+  // An empty string or list is refused at validation, not left to the stage at run start.
+  ParamRef& non_empty() {
+    p_->non_empty = true;
     return *this;
   }
   // No default: the pipeline must give it.
@@ -227,6 +248,8 @@ class ParamListSpec {
   }
 
   const std::vector<ParamSpec>& params() const { return params_; }
+  // A parameter declared in full, as read back from a plugin scan's report.
+  ParamRef add_declared(ParamSpec p) { return add(std::move(p)); }
   const ParamSpec* find_param(const std::string& name) const;
   const std::vector<ParamBinding>& bindings() const { return bindings_; }
 
@@ -304,6 +327,16 @@ class StageSpec : public ParamListSpec {
   StageSpec& output(std::string port, std::string doc = {}) {
     outputs_.push_back({std::move(port), std::string(PacketTraits<T>::name), std::move(doc)});
     outputs_.back().droppable = packet_droppable<T>();
+    return *this;
+  }
+
+  // Ports declared in full, as read back from a plugin scan's report.
+  StageSpec& add_input(PortSpec p) {
+    inputs_.push_back(std::move(p));
+    return *this;
+  }
+  StageSpec& add_output(PortSpec p) {
+    outputs_.push_back(std::move(p));
     return *this;
   }
 

@@ -97,7 +97,9 @@ class Stage {
     (void)out;
   }
   // Every input has ended: emit what was accumulated (an accumulator emits its trajectory here,
-  // and a batch stage after it runs then). Runs once, also after a stop request.
+  // and a batch stage after it runs then). Runs once, also after a stop request that ends a live
+  // source; not after a stop that cuts a finite source short (its outputs would be partial, so
+  // a sink that commits its file here writes nothing final).
   virtual void finish(Emitter& out) { (void)out; }
 };
 

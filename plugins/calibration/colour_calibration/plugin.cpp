@@ -40,9 +40,11 @@ class ColourCalibration : public Stage {
     s.input<BlobSet>("blobs", "blobs of the calibration run (their hue_deg is sampled)");
     s.input<IoEvent>("io", "I/O events; 'lit_colour' (value: colour index) says what is lit");
     s.bind_path("output", &Options::output)
+        .output()
         .required()
         .doc("the calibrated copy of the rig calibration (OpenCV YAML)");
     s.bind_path("samples_csv", &Options::samples_csv)
+        .output()
         .doc("also write every sample: camera,colour,hue_deg,t_s");
     s.bind("signal", &Options::signal)
         .doc("name of the io_event that carries the lit colour index");

@@ -28,7 +28,7 @@ class PivotCalibration : public mimic::Stage {
             "tool-tip calibration: a least-squares pivot fit of poses turning about a fixed "
             "divot, with outlier rejection; writes TOOL.yaml (tip_mm in the marker frame)");
     s.input<mimic::MarkerPose>("poses", "tracked poses; only status ok is used");
-    s.bind_path("path", &Options::path).required().doc("TOOL.yaml to write");
+    s.bind_path("path", &Options::path).output().required().doc("TOOL.yaml to write");
     s.bind("min_poses", &Options::min_poses)
         .range(3, 1000000)
         .doc("fewest tracked poses the fit accepts (after rejecting outliers)");

@@ -21,7 +21,7 @@ class CalibrationFile : public Stage {
             "writes an estimated rig calibration (OpenCV FileStorage YAML, with per-camera fit "
             "figures) and its evaluation report beside it (CALIB.yaml -> CALIB.report.txt)");
     s.input<RigCalibrationResult>("calibration");
-    s.bind_path("path", &Options::path).required().doc("the calibration file to write");
+    s.bind_path("path", &Options::path).output().required().doc("the calibration file to write");
   }
   CalibrationFile(const StageContext&, const Options& o) : path_(o.path) {}
   void process(const Input& in, Emitter&) override {

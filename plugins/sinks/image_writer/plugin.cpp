@@ -20,7 +20,7 @@ class ImageWriter : public mimic::Stage {
     s.name("image_writer")
         .doc("writes per-camera PNG sequences: <dir>/cam<i>/<frame, 6 digits>.png");
     s.input<mimic::FrameSet>("frames");
-    s.bind_path("dir", &Options::dir).required().doc("output folder (created)");
+    s.bind_path("dir", &Options::dir).output_folder().required().doc("output folder (created)");
     s.bind("prefix", &Options::prefix).doc("camera folder prefix");
   }
   ImageWriter(const mimic::StageContext&, const Options& o) : dir_(o.dir), prefix_(o.prefix) {

@@ -19,7 +19,7 @@ class PosesCsv : public mimic::Stage {
   static void declare(mimic::StageSpec& s) {
     s.name("poses_csv").doc("writes marker poses as CSV: " + std::string(mimic::kPoseCsvHeader));
     s.input<mimic::MarkerPose>("pose");
-    s.bind_path("path", &Options::path).required().doc("output CSV file (mm, s)");
+    s.bind_path("path", &Options::path).output().required().doc("output CSV file (mm, s)");
   }
   PosesCsv(const mimic::StageContext&, const Options& o) : out_(o.path, "poses_csv") {
     out_.stream() << mimic::kPoseCsvHeader << '\n';

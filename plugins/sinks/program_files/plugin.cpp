@@ -32,7 +32,7 @@ class ProgramFiles : public mimic::Stage {
     s.optional_input<mimic::Trajectory>("raw", "written as <dir>/raw.csv");
     s.optional_input<mimic::CalibrationGrid>(
         "grid", "the nodes a grid program visits, written as <dir>/grid.csv after the program");
-    s.bind_path("dir", &Options::dir).doc("output folder, created when missing");
+    s.bind_path("dir", &Options::dir).output_folder().doc("output folder, created when missing");
   }
   ProgramFiles(const mimic::StageContext&, const Options& o) : dir_(o.dir) {}
   void process(const mimic::Input& in, mimic::Emitter&) override {

@@ -32,6 +32,7 @@ class ImageFiles : public mimic::Source {
     s.output<mimic::FrameSet>("frames", "one frame per file index, every camera");
     s.bind_paths("paths", &Options::paths)
         .required()
+        .non_empty()
         .doc("one glob per camera (e.g. rec/cam0/*.png), files sorted by name");
     s.bind_choice("pixel_format", &Options::pixel_format,
                   {"auto", "rgb8", "bgr8", "bayer_rggb8", "mono8"})

@@ -196,6 +196,7 @@ class SyntheticRig : public mimic::Source {
         .range(1, 1000)
         .doc("grid/orientations: frames per still pose");
     s.bind_path("write_calibration", &Options::write_calibration)
+        .output()
         .doc("write the true rig calibration (OpenCV YAML) to this file at start");
     s.bind("grid_min_mm", &Options::grid_min_mm)
         .unit("mm")
@@ -220,6 +221,7 @@ class SyntheticRig : public mimic::Source {
             "calibration_grid: colour of the single LED the robot carries (a point source, seen "
             "from every direction; the marker resource is not rendered)");
     s.bind_path("write_grid", &Options::write_grid)
+        .output()
         .doc(
             "calibration_grid: write grid.csv (frame,x,y,z: image index, node the robot "
             "reports, mm) to this file at start");
