@@ -13,7 +13,7 @@ resources:
   rig: {kind: rig_calibration, calibration: rigs/demonstrator.yaml}
   marker: {kind: marker_model, file: markers/dodecahedron20.yaml}
 stages:
-  source: {plugin: image_files, paths: []}
+  source: {plugin: image_files, paths: [], rig: rig}
   detect: {plugin: led_blobs, inputs: {frames: source.frames}, rig: rig, marker: marker}
   match: {plugin: epipolar_matcher, inputs: {blobs: detect.blobs}, rig: rig, marker: marker}
   pose: {plugin: marker_pose, inputs: {candidates: match.candidates}, rig: rig, marker: marker}

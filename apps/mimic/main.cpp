@@ -41,7 +41,8 @@ options:
   --broken               list the plugins that were refused, and why
 
 FILE may also name a shipped pipeline (e.g. demo.yaml). Exit status: 0 success, 2 invalid
-pipeline or arguments, 1 failure while running.
+pipeline or arguments, 1 failure while running, 128+N when signal N (SIGINT 130, SIGTERM 143)
+cut a finite input short (nothing final is written; a live source stopping is a success).
 )";
 
 struct Args {
@@ -224,6 +225,14 @@ int cmd_validate_or_run(const Args& a, bool run) {
   if (!result.ok) {
     std::cerr << "mimic: " << result.error << "\n";
     return kExitFailed;
+  }
+  if (result.cut_short) {
+    // A file source cut short is not a demonstration that ended: `mimic run ... && upload` must
+    // not ship a program built from a part of the input.
+    std::cerr << "mimic: interrupted: " << result.cut_short_by
+              << " was stopped before the end of its input; no stage finished, nothing final "
+                 "was written\n";
+    return result.signal > 0 ? 128 + result.signal : kExitFailed;
   }
   if (result.stopped && !a.quiet)
     std::cerr << "mimic: stopped on request; every stage finished and wrote its outputs\n";

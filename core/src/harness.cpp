@@ -62,10 +62,11 @@ StageHarness::StageHarness(const std::string& kind, const std::string& params_ya
   std::map<std::string, std::string> kinds;
   for (const auto& p : factory_->spec.params())
     if (p.type == ParamType::resource) {
-      std::string name = std::get<std::string>(p.default_value);
+      const auto* def = std::get_if<std::string>(&p.default_value);
+      std::string name = def ? *def : std::string();
       for (const auto& [k, v] : raw)
         if (k == p.name && v.node.IsScalar()) name = v.node.Scalar();
-      kinds[name] = p.resource_kind;
+      if (!name.empty()) kinds[name] = p.resource_kind;
     }
   params_ = detail::convert_params(factory_->spec, raw, {"<harness>", 0, 0}, "stage '" + kind + "'",
                                    kinds, {}, d);
@@ -102,7 +103,8 @@ void StageHarness::resource_of_kind(const std::string& name, const std::string& 
 Stage& StageHarness::stage() {
   if (!stage_) {
     for (const auto& p : factory_->spec.params())
-      if (p.type == ParamType::resource && !resources_.find(params_.string(p.name)))
+      if (p.type == ParamType::resource && params_.has(p.name) &&
+          !resources_.find(params_.string(p.name)))
         throw std::runtime_error("stage '" + name_ + "' needs resource '" + params_.string(p.name) +
                                  "' of kind '" + p.resource_kind +
                                  "'; add it with resource() first");

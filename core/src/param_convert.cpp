@@ -158,7 +158,7 @@ std::optional<ParamValue> default_of(const ParamSpec& p, const SourceLoc& owner_
         .notes.push_back(p.doc.empty() ? "it has no default" : p.name + ": " + p.doc);
     return std::nullopt;
   }
-  if (p.type == ParamType::resource) {
+  if (p.type == ParamType::resource && std::holds_alternative<std::string>(p.default_value)) {
     const std::string& name = std::get<std::string>(p.default_value);
     auto it = kinds.find(name);
     if (it == kinds.end()) {

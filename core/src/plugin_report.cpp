@@ -1,4 +1,4 @@
-#include "plugin_report.hpp"
+#include "mimic/plugin_report.hpp"
 
 #include <charconv>
 #include <cstdint>

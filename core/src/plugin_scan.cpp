@@ -20,7 +20,7 @@
 #include "mimic/plugin.hpp"
 #include "mimic/plugin_probe.hpp"
 #include "mimic/registry.hpp"
-#include "plugin_report.hpp"
+#include "mimic/plugin_report.hpp"
 
 namespace fs = std::filesystem;
 

@@ -13,7 +13,7 @@
 
 #include "mimic/plugin.hpp"
 #include "mimic/plugin_probe.hpp"
-#include "plugin_report.hpp"
+#include "mimic/plugin_report.hpp"
 
 namespace fs = std::filesystem;
 

@@ -17,8 +17,10 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 std::atomic<int> g_signals{0};
+std::atomic<int> g_last_signal{0};
+std::atomic<bool> g_stop_requested{false};  // by a signal or request_stop(), not by a failure
 
-extern "C" void on_stop_signal(int) {
+extern "C" void on_stop_signal(int sig) {
   // First signal: stop the demonstration (sources stop, every stage finishes, outputs are
   // written). Second: the user really means it.
   if (g_signals.fetch_add(1) >= 1) {
@@ -27,6 +29,8 @@ extern "C" void on_stop_signal(int) {
     (void)ignored;
     _exit(130);
   }
+  g_last_signal.store(sig);
+  g_stop_requested.store(true);
   g_stop.store(true);
 }
 
@@ -92,6 +96,10 @@ struct Shared {
   uint64_t warnings = 0;
   std::ostream* log = nullptr;
   std::atomic<uint64_t> source_packets{0};
+  // A finite source stopped before its end: no stage finishes after that (nothing final is
+  // written from a part of the input).
+  std::atomic<bool> cut_short{false};
+  std::string cut_short_by;  // "stage 'source' (pose_csv)", under `mu`
 };
 
 struct Node : Emitter {
@@ -143,7 +151,7 @@ struct Node : Emitter {
   }
 
   void finish_stage() {
-    if (failed) return;
+    if (failed || shared->cut_short.load()) return;
     try {
       instance->finish(*this);
     } catch (const std::exception& e) {
@@ -153,12 +161,27 @@ struct Node : Emitter {
     }
   }
 
+  // A source the runtime stopped calling before it said "end": a live one (policy drop_oldest)
+  // ends a demonstration that way; any other was cut short.
+  void note_stopped_source(bool reached_end) {
+    if (reached_end || failed || !g_stop_requested.load()) return;
+    if (stage->policy == SourcePolicy::drop_oldest) return;
+    std::lock_guard lock(shared->mu);
+    if (shared->cut_short_by.empty())
+      shared->cut_short_by = "stage '" + stage->name + "' (" + stage->kind + ")";
+    shared->cut_short.store(true);
+  }
+
   void run_source() {
     auto* source = static_cast<Source*>(instance.get());
     int64_t last_frame = -1;
+    bool reached_end = false;
     while (!g_stop.load()) {
       try {
-        if (!source->produce(*this)) break;
+        if (!source->produce(*this)) {
+          reached_end = true;
+          break;
+        }
       } catch (const std::exception& e) {
         fail("while producing" +
                  (last_frame >= 0 ? " after frame " + std::to_string(last_frame) : std::string()),
@@ -170,6 +193,7 @@ struct Node : Emitter {
       }
       ++last_frame;
     }
+    note_stopped_source(reached_end);
     finish_stage();
     end_outputs();
   }
@@ -340,7 +364,10 @@ void run_threads(Shared& shared, const RunOptions& options) {
 }
 
 void summarise(const Shared& shared, RunResult& result) {
-  result.stopped = g_signals.load() > 0;
+  result.stopped = g_stop_requested.load();
+  result.signal = g_last_signal.load();
+  result.cut_short = shared.cut_short.load();
+  result.cut_short_by = shared.cut_short_by;
   result.error = shared.error;
   result.ok = shared.error.empty();
   result.source_packets = shared.source_packets.load();
@@ -359,7 +386,10 @@ void summarise(const Shared& shared, RunResult& result) {
 
 }  // namespace
 
-void request_stop() { g_stop.store(true); }
+void request_stop() {
+  g_stop_requested.store(true);
+  g_stop.store(true);
+}
 
 RunResult run_pipeline(const Pipeline& pipeline, const RunOptions& options) {
   RunResult result;
@@ -367,6 +397,8 @@ RunResult run_pipeline(const Pipeline& pipeline, const RunOptions& options) {
   shared.log = options.log ? options.log : &std::cerr;
   g_stop.store(false);
   g_signals.store(0);
+  g_last_signal.store(0);
+  g_stop_requested.store(false);
 
   Resources resources;
   for (const auto& r : pipeline.resources) resources.add(r.name, r.kind, r.value);

@@ -58,6 +58,12 @@ ParamRef ParamListSpec::resource(std::string n, std::string kind) {
   return add(std::move(p));
 }
 
+ParamRef ParamListSpec::optional_resource(std::string n, std::string kind) {
+  ParamSpec p = make(std::move(n), ParamType::resource, std::monostate{});
+  p.resource_kind = std::move(kind);
+  return add(std::move(p));
+}
+
 const ParamSpec* ParamListSpec::find_param(const std::string& name) const {
   for (const auto& p : params_)
     if (p.name == name) return &p;

@@ -182,6 +182,8 @@ class ParamListSpec {
   ParamRef resource(std::string name) {
     return resource(std::move(name), std::string(ResourceTraits<T>::kind));
   }
+  // A resource reference that may stay unset (no default): the stage checks params.has(name).
+  ParamRef optional_resource(std::string name, std::string kind);
 
   // A parameter bound to a member of the options struct O: the type and the default come from the
   // member (its initialiser in O{}), the binding adds unit, range and doc:

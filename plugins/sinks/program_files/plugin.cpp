@@ -2,12 +2,14 @@
 // as dir/filtered.csv and dir/raw.csv and the calibration grid as dir/grid.csv when those optional
 // inputs are connected, so that everything a run produces follows one `--set out.dir=DIR`.
 #include <cstdio>
+#include <map>
 #include <mimic/calibration_grid.hpp>
 #include <mimic/packets/calibration_grid.hpp>
 #include <mimic/packets/robot_program.hpp>
 #include <mimic/packets/trajectory.hpp>
 #include <mimic/plugin.hpp>
 #include <mimic/program_files/program_files.hpp>
+#include <mimic/program_files/program_folder.hpp>
 #include <mimic/program_text.hpp>
 #include <mimic/trajectory_io.hpp>
 #include <optional>
@@ -34,43 +36,44 @@ class ProgramFiles : public mimic::Stage {
         "grid", "the nodes a grid program visits, written as <dir>/grid.csv after the program");
     s.bind_path("dir", &Options::dir).output_folder().doc("output folder, created when missing");
   }
-  ProgramFiles(const mimic::StageContext&, const Options& o) : dir_(o.dir) {}
+  // The folder is locked from the start, so that a second run into it is refused before it
+  // does any work.
+  ProgramFiles(const mimic::StageContext&, const Options& o) : folder_(o.dir) {}
   void process(const mimic::Input& in, mimic::Emitter&) override {
     if (in.packet.holds<mimic::RobotProgram>()) {
-      const auto& prog = in.packet.get<mimic::RobotProgram>();
-      const auto files = mimic::program_files::write_program(prog, dir_);
-      size_t lines = 0;
-      for (const auto& f : prog.files) lines += mimic::count_lines(f.content);
-      // A summary, not a warning: straight to stderr like the runtime's progress lines.
-      std::fprintf(
-          stderr, "program_files: %s: %zu positions, %zu files, %zu lines written to %s (run %s)\n",
-          prog.language.c_str(), prog.positions, files.size(), lines, dir_.string().c_str(),
-          prog.main_file.c_str());
-      ++programs_;
+      program_ = in.packet.get<mimic::RobotProgram>();
     } else if (in.packet.holds<mimic::CalibrationGrid>()) {
-      // Kept until the end: grid.csv is written only beside a program that was written.
       grid_ = in.packet.get<mimic::CalibrationGrid>();
     } else {
       const char* file = *in.port_name == "raw" ? "raw.csv" : "filtered.csv";
-      mimic::write_text_file(dir_ / file,
-                             mimic::format_trajectory_csv(in.packet.get<mimic::Trajectory>()));
+      extras_[file] = mimic::format_trajectory_csv(in.packet.get<mimic::Trajectory>());
     }
   }
+  // Everything goes in one step at the end: the program, the trajectories beside it and the grid
+  // it visits are one set, and a controller never sees a part of it (ProgramFolder).
   void finish(mimic::Emitter& out) override {
-    if (programs_ == 0) {
-      out.warn("program_files: no program arrived; nothing written to " + dir_.string());
+    if (!program_) {
+      out.warn("program_files: no program arrived; nothing written to " + folder_.dir().string());
       return;
     }
-    if (grid_) {
-      mimic::write_text_file(dir_ / "grid.csv", mimic::format_grid_csv(grid_->nodes));
+    const auto files = mimic::program_files::program_set(*program_, extras_, grid_);
+    folder_.commit(files);
+    size_t lines = 0;
+    for (const auto& f : program_->files) lines += mimic::count_lines(f.content);
+    // A summary, not a warning: straight to stderr like the runtime's progress lines.
+    std::fprintf(stderr,
+                 "program_files: %s: %zu positions, %zu files, %zu lines written to %s (run %s)\n",
+                 program_->language.c_str(), program_->positions, program_->files.size(), lines,
+                 folder_.dir().string().c_str(), program_->main_file.c_str());
+    if (grid_)
       std::fprintf(stderr, "program_files: %zu grid nodes written to %s\n", grid_->nodes.size(),
-                   (dir_ / "grid.csv").string().c_str());
-    }
+                   (folder_.dir() / "grid.csv").string().c_str());
   }
 
  private:
-  std::filesystem::path dir_;
-  size_t programs_ = 0;
+  mimic::program_files::ProgramFolder folder_;
+  std::optional<mimic::RobotProgram> program_;
+  std::map<std::string, std::string> extras_;  // filtered.csv, raw.csv
   std::optional<mimic::CalibrationGrid> grid_;
 };
 

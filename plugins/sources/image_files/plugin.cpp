@@ -6,6 +6,7 @@
 #include <mimic/image_files/image_io.hpp>
 #include <mimic/packets/frames.hpp>
 #include <mimic/plugin.hpp>
+#include <mimic/rig_calibration.hpp>
 #include <optional>
 
 namespace {
@@ -52,6 +53,11 @@ class ImageFiles : public mimic::Source {
         .doc(
             "a missing, unreadable or wrongly sized file: stop with an error, or keep the slot "
             "with ok = false, warn and count");
+    s.optional_resource("rig", "rig_calibration")
+        .doc(
+            "the rig calibration the frames are for: one glob per camera of it, and a file of "
+            "another size than its image_width x image_height is an error (found from the PNG or "
+            "JPEG header, before decoding)");
     s.bind("width", &Options::width)
         .at_least(0)
         .unit("px")
@@ -62,8 +68,13 @@ class ImageFiles : public mimic::Source {
         .doc("expected height (0: that of the first good file)");
   }
 
-  ImageFiles(const mimic::StageContext&, const Options& o)
+  ImageFiles(const mimic::StageContext& ctx, const Options& o)
       : skip_(o.on_bad_frame == "skip"), fps_(o.fps), width_(o.width), height_(o.height) {
+    if (ctx.params.has("rig")) {
+      rig_ = ctx.resource<mimic::RigCalibration>("rig");
+      rig_name_ = ctx.params.string("rig");
+      use_rig_size(o);
+    }
     format_.pattern = io::parse_bayer_pattern(o.bayer_pattern);
     if (o.pixel_format != "auto") format_.format = io::parse_pixel_format(o.pixel_format);
     if (format_.format == mimic::PixelFormat::bayer_rggb8 &&
@@ -80,6 +91,11 @@ class ImageFiles : public mimic::Source {
         throw std::runtime_error("image_files: no file matches '" + g + "'");
       count_ = std::max(count_, files_.back().size());
     }
+    if (rig_ && globs.size() != rig_->cameras.size())
+      throw std::runtime_error("image_files: " + std::to_string(globs.size()) +
+                               " glob(s) in 'paths', but the rig calibration '" + rig_name_ +
+                               "' has " + std::to_string(rig_->cameras.size()) +
+                               " cameras (one glob per camera, in its order)");
     for (size_t c = 0; c < files_.size(); ++c)
       if (files_[c].size() != count_ && !skip_)
         throw std::runtime_error("image_files: camera " + std::to_string(c) + " ('" + globs[c] +
@@ -124,6 +140,10 @@ class ImageFiles : public mimic::Source {
       const auto& file = files_[c][next_];
       auto loaded = io::load_image(file, format_, width_, height_);
       if (loaded.contradiction) throw std::runtime_error("image_files: " + loaded.status);
+      // No frame of a camera whose images have another size than its calibration can be used.
+      if (loaded.wrong_size && rig_)
+        throw std::runtime_error("image_files: camera " + std::to_string(c) + ": " + loaded.status +
+                                 " (the image size of the rig calibration '" + rig_name_ + "')");
       if (!loaded.ok) {
         bad(out, c, cf, loaded.status);
         continue;
@@ -162,6 +182,20 @@ class ImageFiles : public mimic::Source {
     out.warn("image_files: frame " + std::to_string(next_) + " skipped: " + status);
   }
 
+  // The expected size is the calibration's; explicit width/height must agree with it.
+  void use_rig_size(const Options& o) {
+    if ((o.width > 0 && o.width != rig_->image_width) ||
+        (o.height > 0 && o.height != rig_->image_height))
+      throw std::runtime_error("image_files: width/height " + std::to_string(o.width) + "x" +
+                               std::to_string(o.height) + " contradict the rig calibration '" +
+                               rig_name_ + "' (" + std::to_string(rig_->image_width) + "x" +
+                               std::to_string(rig_->image_height) + ")");
+    width_ = rig_->image_width;
+    height_ = rig_->image_height;
+  }
+
+  std::shared_ptr<const mimic::RigCalibration> rig_;
+  std::string rig_name_;
   io::ReadFormat format_;
   bool skip_;
   double fps_;

@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "mimic/image_files/image_header.hpp"
+
 namespace fs = std::filesystem;
 
 namespace mimic::image_files {
@@ -102,6 +104,38 @@ int demosaic_code(BayerPattern p) {
   return cv::COLOR_BayerBG2RGB;
 }
 
+// What the header alone decides (PNG and JPEG): a damaged header, more than 8 bits, another size
+// than expected, or more pixels than kMaxDecodedPixels are refused without decoding a pixel.
+bool header_allows_decoding(const ImageHeader& h, const std::string& name, int expect_width,
+                            int expect_height, LoadedImage& r) {
+  using K = ImageHeader::Kind;
+  if (h.kind == K::damaged) {
+    r.status = "file " + name + " is damaged (" + h.problem + ")";
+    return false;
+  }
+  if (h.kind == K::other) return true;
+  const std::string size = std::to_string(h.width) + "x" + std::to_string(h.height);
+  if (h.bit_depth > 8) {
+    r.status = "file " + name + " is not 8-bit per channel (" + std::to_string(h.bit_depth) +
+               " bits by its header)";
+    return false;
+  }
+  if (expect_width > 0 && expect_height > 0 &&
+      (h.width != expect_width || h.height != expect_height)) {
+    r.status = "file " + name + " is " + size + " by its header, expected " +
+               std::to_string(expect_width) + "x" + std::to_string(expect_height) + "; not decoded";
+    r.wrong_size = true;
+    return false;
+  }
+  if (uint64_t(h.width) * uint64_t(h.height) > kMaxDecodedPixels) {
+    r.status = "file " + name + " is " + size + " by its header, more than the " +
+               std::to_string(kMaxDecodedPixels) + " pixels an image may have; not decoded";
+    r.wrong_size = true;
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 LoadedImage load_image(const fs::path& file, PixelFormat format, int expect_width,
@@ -118,6 +152,8 @@ LoadedImage load_image(const fs::path& file, const ReadFormat& request, int expe
     r.status = "file " + name + " does not exist";
     return r;
   }
+  if (!header_allows_decoding(read_image_header(file), name, expect_width, expect_height, r))
+    return r;
   cv::Mat m;
   try {
     m = cv::imread(name, cv::IMREAD_UNCHANGED);
@@ -137,6 +173,7 @@ LoadedImage load_image(const fs::path& file, const ReadFormat& request, int expe
       (m.cols != expect_width || m.rows != expect_height)) {
     r.status = "file " + name + " is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
                ", expected " + std::to_string(expect_width) + "x" + std::to_string(expect_height);
+    r.wrong_size = true;
     return r;
   }
   const int ch = m.channels();

@@ -22,6 +22,8 @@ struct LoadedImage {
   // The file holds something else than the parameters say (a colour file where a mosaic was
   // asked for, or the other way round): a configuration error, not a bad frame.
   bool contradiction = false;
+  // Another size than expected, or too large to decode (found from the header when it can be).
+  bool wrong_size = false;
   Image image;
 };
 
@@ -39,8 +41,10 @@ struct ReadFormat {
 };
 
 // Decodes an 8-bit image file: rgb8 / bgr8 need a colour file, bayer_rggb8 / mono8 a
-// single-channel file (else `contradiction`). `expect_width/height` > 0 check the size. Never
-// throws for a bad file: the status says what is wrong.
+// single-channel file (else `contradiction`). `expect_width/height` > 0 check the size; for PNG
+// and JPEG the size is read from the header first, and a file of another size, or of more than
+// kMaxDecodedPixels (image_header.hpp), is refused without decoding. Never throws for a bad
+// file: the status says what is wrong.
 LoadedImage load_image(const std::filesystem::path& file, const ReadFormat& format,
                        int expect_width = 0, int expect_height = 0);
 LoadedImage load_image(const std::filesystem::path& file, PixelFormat format, int expect_width = 0,

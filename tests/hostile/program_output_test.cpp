@@ -1,0 +1,355 @@
+// Robot programs written so that a controller never gets a mix, and interrupted runs that are not
+// taken for successes. Each case runs the real `mimic` command on the shipped
+// program-from-trajectory pipeline (MOTOMAN jobs split by max_lines) and looks at the folder with
+// plain file reads: the reference is a complete run of the same settings into another folder.
+//  - kill -9 at 20 random moments while the program set is written: every time the folder holds
+//    the complete old set or the complete new one (file names and bytes);
+//  - a rerun that makes fewer jobs leaves no stale job, and a file the user put there stays;
+//  - two runs into one folder: the second is refused, the first completes;
+//  - SIGINT / SIGTERM on a finite source: exit 128 + signal, nothing final written; the same
+//    signal on a live source: exit 0, outputs written.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hostile/hostile_util.hpp"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Snapshot = std::map<std::string, std::string>;  // file name -> bytes
+
+// Every regular file of `dir` (not the manifest), by name.
+Snapshot snapshot(const fs::path& dir) {
+  Snapshot s;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_regular_file() && e.path().filename() != ".mimic-manifest")
+      s[e.path().filename().string()] = mimic_test::read_file(e.path());
+  return s;
+}
+
+std::string pipeline() {
+  return std::string(MIMIC_SOURCE_DIR) + "/pipelines/program-from-trajectory.yaml";
+}
+
+// The arguments of `mimic run` writing MOTOMAN jobs of at most `max_lines` lines into `dir`.
+std::vector<std::string> run_args(const fs::path& dir, int max_lines) {
+  return {MIMIC_CLI,  "run",
+          pipeline(), "--quiet",
+          "--set",    "out.dir=" + dir.string(),
+          "--set",    "writer.max_lines=" + std::to_string(max_lines),
+          "--set",    "writer.date=2026/12/15 10:00"};
+}
+
+struct Child {
+  pid_t pid = -1;
+  int wait() const {
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+};
+
+// Starts `args` with stdout and stderr into `log`.
+Child spawn(const std::vector<std::string>& args, const fs::path& log) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  Child c;
+  const int r = posix_spawn(&c.pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  EXPECT_EQ(r, 0) << "cannot start " << args[0];
+  return c;
+}
+
+int run_to_end(const std::vector<std::string>& args, const fs::path& log) {
+  return spawn(args, log).wait();
+}
+
+// A temporary program set beside `dir` (the writer's work in progress).
+bool set_in_progress(const fs::path& dir) {
+  const std::string prefix = "." + dir.filename().string() + ".mimic-set-";
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir.parent_path(), ec))
+    if (e.path().filename().string().rfind(prefix, 0) == 0) return true;
+  return false;
+}
+
+size_t jobs_in(const Snapshot& s) {
+  size_t n = 0;
+  for (const auto& [name, _] : s) n += name.size() > 4 && name.substr(name.size() - 4) == ".JBI";
+  return n;
+}
+
+class ProgramOutput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = mimic_test::temp_dir("program-output");
+    ::setenv("XDG_CACHE_HOME", (root_ / "cache").c_str(), 1);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+  fs::path root_;
+};
+
+TEST_F(ProgramOutput, KillNineWhileWritingLeavesTheOldOrTheNewProgram) {
+  constexpr int kMany = 40, kFew = 400;  // max_lines: many short jobs, or a few long ones
+  // The references: complete runs into folders of their own.
+  ASSERT_EQ(run_to_end(run_args(root_ / "ref_many", kMany), root_ / "ref_many.log"), 0)
+      << mimic_test::read_file(root_ / "ref_many.log");
+  ASSERT_EQ(run_to_end(run_args(root_ / "ref_few", kFew), root_ / "ref_few.log"), 0)
+      << mimic_test::read_file(root_ / "ref_few.log");
+  const Snapshot many = snapshot(root_ / "ref_many"), few = snapshot(root_ / "ref_few");
+  ASSERT_GT(jobs_in(many), jobs_in(few) + 3) << "the two settings must differ in job count";
+  ASSERT_GE(jobs_in(few), 2u);
+
+  const fs::path dir = root_ / "robot";
+  ASSERT_EQ(run_to_end(run_args(dir, kMany), root_ / "first.log"), 0);
+  ASSERT_EQ(snapshot(dir), many);
+
+  // How long a run takes, to spread the kills over it.
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(run_to_end(run_args(root_ / "timing", kFew), root_ / "timing.log"), 0);
+  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::mt19937_64 rng(1215);
+  int old_kept = 0, new_whole = 0, mixed = 0, during_write = 0;
+  for (int i = 0; i < 20; ++i) {
+    const bool has_many = snapshot(dir) == many;
+    Child c = spawn(run_args(dir, has_many ? kFew : kMany), root_ / "killed.log");
+    // Half the kills at a random moment of the whole run, half at a random moment after the
+    // new set started to be written (polled every 0.2 ms).
+    const auto start = std::chrono::steady_clock::now();
+    if (i % 2 == 0) {
+      std::uniform_real_distribution<double> at(0.0, run_s);
+      std::this_thread::sleep_for(std::chrono::duration<double>(at(rng)));
+    } else {
+      while (!set_in_progress(dir) &&
+             std::chrono::steady_clock::now() - start < std::chrono::seconds(60))
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      std::uniform_int_distribution<int> us(0, 3000);
+      std::this_thread::sleep_for(std::chrono::microseconds(us(rng)));
+    }
+    during_write += set_in_progress(dir);
+    ::kill(c.pid, SIGKILL);
+    c.wait();
+    const Snapshot now = snapshot(dir);
+    if (now == (has_many ? many : few))
+      ++old_kept;
+    else if (now == (has_many ? few : many))
+      ++new_whole;
+    else
+      ++mixed;
+    EXPECT_TRUE(now == many || now == few)
+        << "kill " << i << ": the folder holds " << now.size() << " files, neither program";
+  }
+  std::printf(
+      "kill -9 during program writing: 20 kills, %d while the new set was being written; "
+      "old program kept %d, new program whole %d, mixed %d\n",
+      during_write, old_kept, new_whole, mixed);
+  EXPECT_EQ(mixed, 0);
+  // The next run clears what the killed ones left beside the folder.
+  ASSERT_EQ(run_to_end(run_args(dir, kFew), root_ / "after.log"), 0);
+  EXPECT_EQ(snapshot(dir), few);
+  EXPECT_FALSE(set_in_progress(dir));
+}
+
+TEST_F(ProgramOutput, RerunWithFewerJobsLeavesNoStaleJobAndKeepsTheUsersFiles) {
+  const fs::path dir = root_ / "robot";
+  ASSERT_EQ(run_to_end(run_args(dir, 40), root_ / "a.log"), 0);
+  const size_t before = jobs_in(snapshot(dir));
+  std::ofstream(dir / "NOTES.TXT") << "cell 3, spray gun B\n";
+  fs::create_directories(dir / "backup");
+  std::ofstream(dir / "backup" / "OLD.JBI") << "/JOB\n";
+  ASSERT_EQ(run_to_end(run_args(dir, 400), root_ / "b.log"), 0)
+      << mimic_test::read_file(root_ / "b.log");
+  ASSERT_EQ(run_to_end(run_args(root_ / "ref", 400), root_ / "ref.log"), 0);
+  Snapshot expected = snapshot(root_ / "ref");
+  expected["NOTES.TXT"] = "cell 3, spray gun B\n";
+  const Snapshot now = snapshot(dir);
+  EXPECT_LT(jobs_in(now), before);
+  EXPECT_EQ(now, expected);
+  EXPECT_EQ(mimic_test::read_file(dir / "backup" / "OLD.JBI"), "/JOB\n");
+}
+
+TEST_F(ProgramOutput, SecondWriterIntoTheSameFolderIsRefused) {
+  const fs::path dir = root_ / "robot";
+  // The first run is slowed by a large input (the shipped poses, 30 times over) so that the
+  // second starts while the first holds the folder.
+  const fs::path poses = root_ / "long.csv";
+  {
+    std::ifstream in(std::string(MIMIC_SOURCE_DIR) + "/pipelines/data/spray_poses.csv");
+    std::string header, line;
+    std::getline(in, header);
+    std::vector<std::string> rows;
+    while (std::getline(in, line)) rows.push_back(line);
+    std::ofstream out(poses);
+    out << header << "\n";
+    int64_t frame = 0;
+    for (int rep = 0; rep < 30; ++rep)
+      for (const auto& r : rows) {
+        const size_t c1 = r.find(','), c2 = r.find(',', c1 + 1);
+        const double t = std::stod(r.substr(c1 + 1, c2 - c1 - 1)) + rep * 80.0;
+        out << frame++ << "," << t << r.substr(c2) << "\n";
+      }
+  }
+  auto args = run_args(dir, 400);
+  args.push_back("--set");
+  args.push_back("source.path=" + poses.string());
+  args.push_back("--set");
+  args.push_back("io.path=" + std::string(MIMIC_SOURCE_DIR) + "/pipelines/data/spray_io.csv");
+  Child first = spawn(args, root_ / "first.log");
+  const fs::path lock = root_ / ".robot.mimic-lock";
+  const auto start = std::chrono::steady_clock::now();
+  while (mimic_test::read_file(lock) != std::to_string(first.pid) + "\n" &&
+         std::chrono::steady_clock::now() - start < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  const int second = run_to_end(run_args(dir, 40), root_ / "second.log");
+  const std::string second_log = mimic_test::read_file(root_ / "second.log");
+  EXPECT_EQ(first.wait(), 0) << mimic_test::read_file(root_ / "first.log");
+  EXPECT_EQ(second, 1) << second_log;
+  EXPECT_NE(second_log.find("another mimic run (pid " + std::to_string(first.pid) +
+                            ") is writing into '" + dir.string() + "'"),
+            std::string::npos)
+      << second_log;
+  EXPECT_GE(jobs_in(snapshot(dir)), 1u);
+}
+
+TEST_F(ProgramOutput, ValidateRefusesAnOutputItCouldNotWrite) {
+  auto r = hostile::mimic("validate " + pipeline() + " --set out.dir=/etc/passwd/x");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("cannot create '/etc/passwd/x': '/etc/passwd' is not a folder"),
+            std::string::npos)
+      << r.output;
+  // The file's line is named, for a value given in the pipeline file too.
+  const fs::path p = root_ / "p.yaml";
+  std::ofstream(p) << "version: 1\nresources:\n  robot: {kind: robot}\nstages:\n"
+                      "  source: {plugin: pose_csv, path: "
+                   << MIMIC_SOURCE_DIR
+                   << "/pipelines/data/spray_poses.csv}\n"
+                      "  collect: {plugin: trajectory_accumulator, inputs: {poses: source.poses}}\n"
+                      "  out: {plugin: trajectory_csv, inputs: {trajectory: collect.trajectory}, "
+                      "path: /etc/passwd/x.csv}\n";
+  r = hostile::mimic("validate " + p.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(p.string() + ":7:"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("valid ("), std::string::npos) << r.output;
+}
+
+TEST_F(ProgramOutput, OutputsResolveAgainstTheCurrentFolderInputsAgainstThePipelines) {
+  // A copy of the shipped pipeline in a folder of its own, run from another folder: the program
+  // lands in the current folder, the pose file is still found beside the pipeline.
+  const fs::path shipped = root_ / "share";
+  fs::create_directories(shipped / "data");
+  fs::copy_file(pipeline(), shipped / "p.yaml");
+  for (const char* f : {"spray_poses.csv", "spray_io.csv"})
+    fs::copy_file(std::string(MIMIC_SOURCE_DIR) + "/pipelines/data/" + f, shipped / "data" / f);
+  const fs::path work = root_ / "work";
+  fs::create_directories(work);
+  auto r = mimic_test::run_command("cd " + hostile::quoted(work.string()) + " && " + MIMIC_CLI +
+                                   " run " + hostile::quoted((shipped / "p.yaml").string()) +
+                                   " --quiet --set writer.date='2026/12/15 10:00'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(work / "out" / "MIMIC.JBI")) << r.output;
+  EXPECT_FALSE(fs::exists(shipped / "out")) << "wrote into the pipeline's folder";
+}
+
+// --- interruption ------------------------------------------------------------------------------
+
+// Starts a run, waits until it has run `after`, sends `sig`, returns the exit status.
+int interrupted(const std::vector<std::string>& args, const fs::path& log, int sig,
+                std::chrono::milliseconds after) {
+  Child c = spawn(args, log);
+  std::this_thread::sleep_for(after);
+  ::kill(c.pid, sig);
+  return c.wait();
+}
+
+// The fixture source (100000 poses, 0.05 ms apart) into a sink that writes at its end.
+std::vector<std::string> fixture_run(const fs::path& out, bool live) {
+  return {MIMIC_CLI,
+          "run",
+          std::string(MIMIC_SOURCE_DIR) + "/tests/hostile/pipelines/" +
+              (live ? "live_pose_source_to_sink.yaml" : "pose_source_to_sink.yaml"),
+          "--quiet",
+          "--plugin-path",
+          MIMIC_TEST_PLUGIN_DIR,
+          "--set",
+          "sink.path=" + out.string()};
+}
+
+TEST_F(ProgramOutput, SignalOnAFiniteSourceIsAFailureThatWritesNothing) {
+  for (int sig : {SIGINT, SIGTERM}) {
+    const fs::path out = root_ / ("finite-" + std::to_string(sig) + ".txt");
+    const int code = interrupted(fixture_run(out, false), root_ / "finite.log", sig,
+                                 std::chrono::milliseconds(500));
+    const std::string log = mimic_test::read_file(root_ / "finite.log");
+    EXPECT_EQ(code, 128 + sig) << log;
+    EXPECT_NE(log.find("interrupted: stage 'source' (test_pose_source) was stopped before the end "
+                       "of its input"),
+              std::string::npos)
+        << log;
+    EXPECT_FALSE(fs::exists(out)) << "an interrupted finite run wrote its output";
+  }
+}
+
+TEST_F(ProgramOutput, SignalOnALiveSourceIsTheNormalEnd) {
+  const fs::path out = root_ / "live.txt";
+  const int code = interrupted(fixture_run(out, true), root_ / "live.log", SIGINT,
+                               std::chrono::milliseconds(500));
+  EXPECT_EQ(code, 0) << mimic_test::read_file(root_ / "live.log");
+  ASSERT_TRUE(fs::exists(out));
+  const std::string text = mimic_test::read_file(out);
+  const size_t poses = size_t(std::count(text.begin(), text.end(), '\n'));
+  EXPECT_GT(poses, 0u);
+  EXPECT_LT(poses, 100000u) << "the source was not stopped";
+}
+
+// The shipped pipeline on a pose file interrupted early: either the file was read to its end
+// before the signal (exit 0, the whole program), or it was cut short (exit 130, no program).
+TEST_F(ProgramOutput, InterruptedProgramFromTrajectoryNeverShipsAPart) {
+  const fs::path dir = root_ / "robot";
+  ASSERT_EQ(run_to_end(run_args(root_ / "ref", 400), root_ / "ref.log"), 0);
+  const Snapshot whole = snapshot(root_ / "ref");
+  int cut = 0, complete = 0;
+  for (int ms : {5, 20, 60, 150}) {
+    fs::remove_all(dir);
+    const int code =
+        interrupted(run_args(dir, 400), root_ / "int.log", SIGINT, std::chrono::milliseconds(ms));
+    const std::string log = mimic_test::read_file(root_ / "int.log");
+    if (code == 130) {
+      ++cut;
+      EXPECT_FALSE(fs::exists(dir)) << log;
+    } else {
+      ++complete;
+      EXPECT_EQ(code, 0) << log;
+      EXPECT_EQ(snapshot(dir), whole) << log;
+    }
+  }
+  std::printf(
+      "SIGINT on program-from-trajectory: %d cut short (exit 130, nothing written), %d "
+      "after the input was read (exit 0, whole program)\n",
+      cut, complete);
+}
+
+}  // namespace
