@@ -87,12 +87,15 @@ int run_to_end(const std::vector<std::string>& args, const fs::path& log) {
   return spawn(args, log).wait();
 }
 
-// A temporary program set beside `dir` (the writer's work in progress).
-bool set_in_progress(const fs::path& dir) {
-  const std::string prefix = "." + dir.filename().string() + ".mimic-set-";
+// A temporary program set beside `dir` (a writer's work in progress; of process `pid` when given).
+bool set_in_progress(const fs::path& dir, pid_t pid = 0) {
+  const std::string prefix =
+      "." + dir.filename().string() + ".mimic-set-" + (pid ? std::to_string(pid) : "");
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir.parent_path(), ec))
-    if (e.path().filename().string().rfind(prefix, 0) == 0) return true;
+  for (const auto& e : fs::directory_iterator(dir.parent_path(), ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix, 0) == 0 && (!pid || name.size() == prefix.size())) return true;
+  }
   return false;
 }
 
@@ -144,13 +147,13 @@ TEST_F(ProgramOutput, KillNineWhileWritingLeavesTheOldOrTheNewProgram) {
       std::uniform_real_distribution<double> at(0.0, run_s);
       std::this_thread::sleep_for(std::chrono::duration<double>(at(rng)));
     } else {
-      while (!set_in_progress(dir) &&
+      while (!set_in_progress(dir, c.pid) &&
              std::chrono::steady_clock::now() - start < std::chrono::seconds(60))
         std::this_thread::sleep_for(std::chrono::microseconds(200));
-      std::uniform_int_distribution<int> us(0, 3000);
+      std::uniform_int_distribution<int> us(0, 20000);
       std::this_thread::sleep_for(std::chrono::microseconds(us(rng)));
     }
-    during_write += set_in_progress(dir);
+    during_write += set_in_progress(dir, c.pid);
     ::kill(c.pid, SIGKILL);
     c.wait();
     const Snapshot now = snapshot(dir);
@@ -243,16 +246,14 @@ TEST_F(ProgramOutput, ValidateRefusesAnOutputItCouldNotWrite) {
       << r.output;
   // The file's line is named, for a value given in the pipeline file too.
   const fs::path p = root_ / "p.yaml";
-  std::ofstream(p) << "version: 1\nresources:\n  robot: {kind: robot}\nstages:\n"
-                      "  source: {plugin: pose_csv, path: "
-                   << MIMIC_SOURCE_DIR
+  std::ofstream(p) << "version: 1\nstages:\n  source: {plugin: pose_csv, path: " << MIMIC_SOURCE_DIR
                    << "/pipelines/data/spray_poses.csv}\n"
                       "  collect: {plugin: trajectory_accumulator, inputs: {poses: source.poses}}\n"
                       "  out: {plugin: trajectory_csv, inputs: {trajectory: collect.trajectory}, "
                       "path: /etc/passwd/x.csv}\n";
   r = hostile::mimic("validate " + p.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(p.string() + ":7:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(p.string() + ":5:"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("valid ("), std::string::npos) << r.output;
 }
 

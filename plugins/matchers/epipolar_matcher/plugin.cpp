@@ -1,4 +1,6 @@
 // epipolar_matcher: blobs of N cameras -> 3D LED candidates (thesis §4.3.1.4).
+#include <algorithm>
+#include <cstdint>
 #include <mimic/epipolar_matcher/epipolar_matching.hpp>
 #include <mimic/marker_model.hpp>
 #include <mimic/packets/blobs.hpp>
@@ -52,10 +54,41 @@ class EpipolarMatcherStage : public mimic::Stage {
   void process(const mimic::Input& in, mimic::Emitter& out) override {
     const auto& blobs = in.packet.get<mimic::BlobSet>();
     mimic::CandidateSet c = matcher_.match(blobs);
+    check_cameras_match(blobs, c, out);
     out.emit("candidates", mimic::Packet::make(std::move(c), blobs.frame, blobs.t_s));
   }
 
  private:
+  // Swapped cameras (or another rig's calibration) look like this from the first frames on: every
+  // camera sees LEDs, but almost no blob lies on the epipolar line of a blob of another camera.
+  // Judged on the first kLeadingSets frame sets in which every camera sees at least 3 blobs;
+  // the first set that matches about a quarter of its blobs ends the check.
+  static constexpr int kLeadingSets = 25;
+  void check_cameras_match(const mimic::BlobSet& blobs, mimic::CandidateSet& c,
+                           mimic::Emitter& out) {
+    if (judged_ || blobs.cameras.size() < 2) return;
+    size_t fewest = SIZE_MAX;
+    for (const auto& cam : blobs.cameras) fewest = std::min(fewest, cam.ok ? cam.blobs.size() : 0);
+    if (fewest < 3) return;
+    if (c.candidates.size() * 4 >= fewest) {
+      judged_ = true;
+      return;
+    }
+    const std::string why = "almost no epipolar match (" + std::to_string(c.candidates.size()) +
+                            " candidates) although every camera sees at least " +
+                            std::to_string(fewest) +
+                            " blobs: are the cameras in another order than in the rig "
+                            "calibration (swapped), or is it another rig's calibration?";
+    if (c.status.empty()) c.status = why;
+    if (++unmatched_sets_ == kLeadingSets) {
+      judged_ = true;
+      out.warn("the first " + std::to_string(kLeadingSets) +
+               " frame sets with LEDs in every camera gave " + why);
+    }
+  }
+  int unmatched_sets_ = 0;
+  bool judged_ = false;
+
   static epipolar::MatcherConfig config(const Options& o, const mimic::MarkerModel& marker) {
     epipolar::MatcherConfig c;
     c.threshold_px = o.threshold_px;

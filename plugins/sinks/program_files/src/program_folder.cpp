@@ -75,10 +75,12 @@ void sync_folder(const fs::path& dir) {
 // back into `dir`, everything else is a copy or mimic's own and goes.
 void drain(const fs::path& old_set, const fs::path& dir) {
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(old_set, ec)) {
-    if (e.is_directory(ec) && !e.is_symlink(ec) && !fs::exists(dir / e.path().filename(), ec))
-      fs::rename(e.path(), dir / e.path().filename(), ec);
-  }
+  std::vector<fs::path> folders;  // collected first: the folder is not changed while listed
+  for (const auto& e : fs::directory_iterator(old_set, ec))
+    if (e.is_directory(ec) && !e.is_symlink(ec)) folders.push_back(e.path());
+  for (const auto& f : folders)
+    if (!fs::exists(fs::symlink_status(dir / f.filename(), ec)))
+      fs::rename(f, dir / f.filename(), ec);
   fs::remove_all(old_set, ec);
 }
 
@@ -146,8 +148,10 @@ ProgramFolder::ProgramFolder(fs::path dir) : dir_(normal_folder(dir)) {
   }
   // We hold the lock: whatever an earlier writer left beside the folder is dead.
   const std::string prefix = beside(dir_, ".mimic-set-").filename().string();
+  std::vector<fs::path> left;
   for (const auto& e : fs::directory_iterator(dir_.parent_path(), ec))
-    if (e.path().filename().string().rfind(prefix, 0) == 0) drain(e.path(), dir_);
+    if (e.path().filename().string().rfind(prefix, 0) == 0) left.push_back(e.path());
+  for (const auto& l : left) drain(l, dir_);
 }
 
 ProgramFolder::~ProgramFolder() {

@@ -1,5 +1,6 @@
 #include "mimic/image_files/image_header.hpp"
 
+#include <algorithm>
 #include <array>
 #include <fstream>
 #include <vector>
