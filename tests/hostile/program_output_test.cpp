@@ -8,6 +8,7 @@
 //  - two runs into one folder: the second is refused, the first completes;
 //  - SIGINT / SIGTERM on a finite source: exit 128 + signal, nothing final written; the same
 //    signal on a live source: exit 0, outputs written.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
