@@ -296,13 +296,11 @@ TEST(PluginFiles, CrashingPluginsAreMarkedBrokenWithTheSignal) {
 }
 
 // 200 copies of a real plugin, each with a few bytes changed at seeded random places: every copy
-// is loaded or listed as refused, and the command never ends by a signal.
-// Known to fail, so not run by default (run it with --gtest_also_run_disabled_tests): a damaged
-// copy whose damage does not show in the scanner child (a heap overwrite that does not crash
-// there) still corrupts the heap of the `mimic` process that then loads it for real, and a few of
-// the 200 seeded copies abort `mimic plugins`. The scan cannot prove a library harmless; listing
-// plugins from the scanner's report instead of loading them in the command is the fix.
-TEST(PluginFiles, DISABLED_RandomlyCorruptedCopiesNeverCrashTheCommand) {
+// is loaded or listed as refused, and the command never ends by a signal. The command lists from
+// the scanner child's report and opens no plugin itself, so a copy whose damage does not show in
+// the child (a heap overwrite that does not crash there) cannot take it down either. A pipeline
+// with a typo'd stage kind beside them still gets its "did you mean".
+TEST(PluginFiles, RandomlyCorruptedCopiesNeverCrashTheCommand) {
   const auto dir = mimic_test::temp_dir("corrupt-plugins");
   std::mt19937_64 rng(20261215);
   const Bytes& real = real_plugin();
@@ -327,6 +325,18 @@ TEST(PluginFiles, DISABLED_RandomlyCorruptedCopiesNeverCrashTheCommand) {
                 listing.output.find(path + "\n") != std::string::npos)
         << name << " is neither loaded nor refused";
   }
+  int loaded = 0;
+  for (size_t at = listing.output.find("corrupt_"); at != std::string::npos;
+       at = listing.output.find("corrupt_", at + 1))
+    ++loaded;
+  std::printf("200 corrupted copies: %d listed as loaded, the others refused; exit %d and %d\n",
+              loaded, r.exit_code, listing.exit_code);
+  const fs::path pipeline = dir / "typo.yaml";
+  std::ofstream(pipeline) << "version: 1\nstages:\n  fill: {plugin: gap_filer}\n";
+  const auto v = hostile::mimic("validate " + hostile::quoted(pipeline.string()) +
+                                " --plugin-path " + hostile::quoted(dir.string()));
+  EXPECT_EQ(v.exit_code, 2) << v.output;
+  EXPECT_NE(v.output.find("did you mean 'gap_filler'"), std::string::npos) << v.output;
   fs::remove_all(dir);
 }
 

@@ -5,6 +5,7 @@
 // OpenCV's projectPoints with the shipped rig calibration (independent of mimic's camera code).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <mimic/harness.hpp>
 #include <mimic/packets/blobs.hpp>
 #include <mimic/packets/candidates.hpp>

@@ -191,12 +191,13 @@ int interrupt_run(const fs::path& pipeline, int signals, int first_after_ms, int
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+// A live source (policy drop_oldest) stopped on request: the normal end of a demonstration.
 TEST(Runtime, SigintStopsTheDemonstrationAndWritesCompleteOutputs) {
   auto dir = mimic_test::temp_dir("sigint");
   std::ofstream(dir / "p.yaml") << R"(
 version: 1
 stages:
-  source: {plugin: test_pose_source, count: 1000000, delay_ms: 1}
+  source: {plugin: test_pose_source, count: 1000000, delay_ms: 1, policy: drop_oldest}
   acc: {plugin: test_accumulator, inputs: {poses: source.poses}}
   sink: {plugin: test_sink, path: traj.txt, inputs: {trajectory: acc.trajectory}}
   raw: {plugin: test_sink, path: raw.txt, inputs: {poses: source.poses}}

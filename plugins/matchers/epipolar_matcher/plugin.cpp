@@ -61,8 +61,9 @@ class EpipolarMatcherStage : public mimic::Stage {
  private:
   // Swapped cameras (or another rig's calibration) look like this from the first frames on: every
   // camera sees LEDs, but almost no blob lies on the epipolar line of a blob of another camera.
-  // Judged on the first kLeadingSets frame sets in which every camera sees at least 3 blobs;
-  // the first set that matches about a quarter of its blobs ends the check.
+  // Judged once, on the first kLeadingSets frame sets in which every camera sees at least 3 blobs:
+  // fewer candidates than a quarter of the blobs of the camera seeing fewest is a warning, and
+  // each such set says why in its status (the pose stage's lost reason).
   static constexpr int kLeadingSets = 25;
   void check_cameras_match(const mimic::BlobSet& blobs, mimic::CandidateSet& c,
                            mimic::Emitter& out) {
@@ -70,23 +71,22 @@ class EpipolarMatcherStage : public mimic::Stage {
     size_t fewest = SIZE_MAX;
     for (const auto& cam : blobs.cameras) fewest = std::min(fewest, cam.ok ? cam.blobs.size() : 0);
     if (fewest < 3) return;
-    if (c.candidates.size() * 4 >= fewest) {
-      judged_ = true;
-      return;
-    }
-    const std::string why = "almost no epipolar match (" + std::to_string(c.candidates.size()) +
-                            " candidates) although every camera sees at least " +
-                            std::to_string(fewest) +
-                            " blobs: are the cameras in another order than in the rig "
-                            "calibration (swapped), or is it another rig's calibration?";
-    if (c.status.empty()) c.status = why;
-    if (++unmatched_sets_ == kLeadingSets) {
-      judged_ = true;
-      out.warn("the first " + std::to_string(kLeadingSets) +
-               " frame sets with LEDs in every camera gave " + why);
-    }
+    const std::string why =
+        "almost no epipolar match although every camera sees LEDs: are the "
+        "cameras in another order than in the rig calibration (swapped), or "
+        "is it another rig's calibration?";
+    if (c.candidates.size() * 4 < fewest && c.status.empty()) c.status = why;
+    leading_candidates_ += c.candidates.size();
+    leading_blobs_ += fewest;
+    if (++leading_sets_ < kLeadingSets) return;
+    judged_ = true;
+    if (leading_candidates_ * 4 < leading_blobs_)
+      out.warn("the first " + std::to_string(kLeadingSets) + " frame sets with LEDs in every " +
+               "camera gave " + std::to_string(leading_candidates_) + " candidates for " +
+               std::to_string(leading_blobs_) + " blobs (of the camera seeing fewest): " + why);
   }
-  int unmatched_sets_ = 0;
+  size_t leading_candidates_ = 0, leading_blobs_ = 0;
+  int leading_sets_ = 0;
   bool judged_ = false;
 
   static epipolar::MatcherConfig config(const Options& o, const mimic::MarkerModel& marker) {
