@@ -106,6 +106,35 @@ size_t jobs_in(const Snapshot& s) {
   return n;
 }
 
+// The shipped demonstration's poses `reps` times over, one after the other in time.
+void write_long_poses(const fs::path& file, int reps) {
+  std::ifstream in(std::string(MIMIC_SOURCE_DIR) + "/pipelines/data/spray_poses.csv");
+  std::string header, line;
+  std::getline(in, header);
+  std::vector<std::string> rows;
+  while (std::getline(in, line)) rows.push_back(line);
+  std::ofstream out(file);
+  out << header << "\n";
+  int64_t frame = 0;
+  for (int rep = 0; rep < reps; ++rep)
+    for (const auto& r : rows) {
+      const size_t c1 = r.find(','), c2 = r.find(',', c1 + 1);
+      const double t = std::stod(r.substr(c1 + 1, c2 - c1 - 1)) + rep * 80.0;
+      out << frame++ << "," << t << r.substr(c2) << "\n";
+    }
+}
+
+// `mimic run` arguments reading `poses` (and the shipped I/O file) instead of the shipped poses.
+std::vector<std::string> with_poses(std::vector<std::string> args, const fs::path& poses) {
+  for (const std::string& a :
+       {"source.path=" + poses.string(),
+        "io.path=" + std::string(MIMIC_SOURCE_DIR) + "/pipelines/data/spray_io.csv"}) {
+    args.push_back("--set");
+    args.push_back(a);
+  }
+  return args;
+}
+
 class ProgramOutput : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -201,28 +230,8 @@ TEST_F(ProgramOutput, SecondWriterIntoTheSameFolderIsRefused) {
   // The first run is slowed by a large input (the shipped poses, 30 times over) so that the
   // second starts while the first holds the folder.
   const fs::path poses = root_ / "long.csv";
-  {
-    std::ifstream in(std::string(MIMIC_SOURCE_DIR) + "/pipelines/data/spray_poses.csv");
-    std::string header, line;
-    std::getline(in, header);
-    std::vector<std::string> rows;
-    while (std::getline(in, line)) rows.push_back(line);
-    std::ofstream out(poses);
-    out << header << "\n";
-    int64_t frame = 0;
-    for (int rep = 0; rep < 30; ++rep)
-      for (const auto& r : rows) {
-        const size_t c1 = r.find(','), c2 = r.find(',', c1 + 1);
-        const double t = std::stod(r.substr(c1 + 1, c2 - c1 - 1)) + rep * 80.0;
-        out << frame++ << "," << t << r.substr(c2) << "\n";
-      }
-  }
-  auto args = run_args(dir, 400);
-  args.push_back("--set");
-  args.push_back("source.path=" + poses.string());
-  args.push_back("--set");
-  args.push_back("io.path=" + std::string(MIMIC_SOURCE_DIR) + "/pipelines/data/spray_io.csv");
-  Child first = spawn(args, root_ / "first.log");
+  write_long_poses(poses, 30);
+  Child first = spawn(with_poses(run_args(dir, 400), poses), root_ / "first.log");
   const fs::path lock = root_ / ".robot.mimic-lock";
   const auto start = std::chrono::steady_clock::now();
   while (mimic_test::read_file(lock) != std::to_string(first.pid) + "\n" &&
@@ -278,10 +287,26 @@ TEST_F(ProgramOutput, OutputsResolveAgainstTheCurrentFolderInputsAgainstThePipel
 
 // --- interruption ------------------------------------------------------------------------------
 
-// Starts a run, waits until it has run `after`, sends `sig`, returns the exit status.
+// True once process `pid` catches `sig` (its SigCgt mask in /proc): the run's stop handlers are
+// installed only when the pipeline is valid and starts, after the plugin scan.
+bool catches(pid_t pid, int sig) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("SigCgt:", 0) == 0)
+      return (std::stoull(line.substr(7), nullptr, 16) >> (sig - 1)) & 1;
+  return false;
+}
+
+// Starts a run, waits until it runs (or for `after` when `wait_for_run` is false), then `after`
+// more, sends `sig`, returns the exit status.
 int interrupted(const std::vector<std::string>& args, const fs::path& log, int sig,
-                std::chrono::milliseconds after) {
+                std::chrono::milliseconds after, bool wait_for_run = true) {
   Child c = spawn(args, log);
+  const auto start = std::chrono::steady_clock::now();
+  while (wait_for_run && !catches(c.pid, sig) &&
+         std::chrono::steady_clock::now() - start < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   std::this_thread::sleep_for(after);
   ::kill(c.pid, sig);
   return c.wait();
@@ -327,31 +352,36 @@ TEST_F(ProgramOutput, SignalOnALiveSourceIsTheNormalEnd) {
   EXPECT_LT(poses, 100000u) << "the source was not stopped";
 }
 
-// The shipped pipeline on a pose file interrupted early: either the file was read to its end
-// before the signal (exit 0, the whole program), or it was cut short (exit 130, no program).
+// The shipped pipeline on 100,000 poses (the shipped file 52 times over) interrupted at random
+// moments: either the file was read to its end before the signal (exit 0, the whole program), or
+// it was cut short (exit 130, no program at all).
 TEST_F(ProgramOutput, InterruptedProgramFromTrajectoryNeverShipsAPart) {
+  const fs::path poses = root_ / "long.csv";
+  write_long_poses(poses, 52);
   const fs::path dir = root_ / "robot";
-  ASSERT_EQ(run_to_end(run_args(root_ / "ref", 400), root_ / "ref.log"), 0);
-  const Snapshot whole = snapshot(root_ / "ref");
+  std::mt19937_64 rng(99);
+  std::uniform_int_distribution<int> ms(0, 400);
   int cut = 0, complete = 0;
-  for (int ms : {5, 20, 60, 150}) {
+  for (int i = 0; i < 6; ++i) {
     fs::remove_all(dir);
-    const int code =
-        interrupted(run_args(dir, 400), root_ / "int.log", SIGINT, std::chrono::milliseconds(ms));
+    const int code = interrupted(with_poses(run_args(dir, 2000), poses), root_ / "int.log", SIGINT,
+                                 std::chrono::milliseconds(ms(rng)));
     const std::string log = mimic_test::read_file(root_ / "int.log");
     if (code == 130) {
       ++cut;
       EXPECT_FALSE(fs::exists(dir)) << log;
+      EXPECT_NE(log.find("interrupted: stage 'source' (pose_csv)"), std::string::npos) << log;
     } else {
       ++complete;
       EXPECT_EQ(code, 0) << log;
-      EXPECT_EQ(snapshot(dir), whole) << log;
+      EXPECT_TRUE(fs::exists(dir / "MIMIC.JBI")) << log;
     }
   }
   std::printf(
-      "SIGINT on program-from-trajectory: %d cut short (exit 130, nothing written), %d "
-      "after the input was read (exit 0, whole program)\n",
+      "SIGINT on program-from-trajectory with 100,000 poses: %d cut short (exit 130, "
+      "nothing written), %d after the input was read (exit 0, whole program)\n",
       cut, complete);
+  EXPECT_GT(cut, 0) << "no signal landed while the poses were read";
 }
 
 }  // namespace

@@ -162,22 +162,24 @@ TEST(ProgramFilesSink, ClearErrors) {
   std::ofstream(base / "a_file") << "x";
   const auto prog = run_writer("urscript", "{}", mimic::testing::sample_plan(1, 3));
   {
-    // the folder cannot be created: a regular file is in the way
-    StageHarness h("program_files", "{dir: '" + (base / "a_file" / "out").string() + "'}");
+    // the folder cannot be created: a regular file is in the way, found at validation
     try {
-      h.push("program", mimic::Packet::make(prog));
+      StageHarness h("program_files", "{dir: '" + (base / "a_file" / "out").string() + "'}");
       FAIL() << "no error";
     } catch (const std::exception& e) {
-      EXPECT_NE(std::string(e.what()).find("a_file"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("a_file' is not a folder"), std::string::npos)
+          << e.what();
     }
   }
   {
-    // a file name with a path in it is refused
+    // a file name with a path in it is refused when the set is written, and nothing is written
     mimic::RobotProgram evil = prog;
     evil.files[0].name = "../escape.script";
     StageHarness h("program_files", "{dir: '" + (base / "out").string() + "'}");
-    EXPECT_THROW(h.push("program", mimic::Packet::make(evil)), std::runtime_error);
+    h.push("program", mimic::Packet::make(evil));
+    EXPECT_THROW(h.end(), std::runtime_error);
     EXPECT_FALSE(fs::exists(base / "escape.script"));
+    EXPECT_FALSE(fs::exists(base / "out"));
   }
   {
     // nothing arrived: a warning, no crash
