@@ -64,9 +64,10 @@ TEST_F(HostileImages, AnotherSizeThanTheCalibrationIsAnErrorNamingFileAndCamera)
     make(kind, small, 640, 480);
     // Even when bad frames are skipped: no frame of that camera could ever be used.
     const auto r = run(" --set source.on_bad_frame=skip");
-    hostile::expect_refused(r, small.string(),
-                            "camera 1: file " + small.string() +
-                                " is 640x480 by its header, expected 1024x768; not decoded");
+    hostile::expect_refused(
+        r, small.string(),
+        "camera 1: file " + small.string() +
+            " is 640x480, expected 1024x768 (read from its header; not decoded)");
     EXPECT_NE(r.output.find("the image size of the rig calibration 'rig'"), std::string::npos)
         << r.output;
   }
@@ -78,12 +79,14 @@ TEST_F(HostileImages, DecompressionBombIsRefusedFromItsHeader) {
   make("bomb", bomb, 20000, 20000);
   ASSERT_LT(fs::file_size(bomb), 2u << 20);
   const auto r = run();
-  hostile::expect_refused(r, bomb.string(), "is 20000x20000 by its header");
+  hostile::expect_refused(r, bomb.string(),
+                          "is 20000x20000, expected 1024x768 (read from its header; not decoded)");
   // Without a calibration to compare with, the pixel cap refuses it, still undecoded.
   const io::LoadedImage loaded = io::load_image(bomb, io::ReadFormat{});
   EXPECT_FALSE(loaded.ok);
   EXPECT_TRUE(loaded.wrong_size);
-  EXPECT_NE(loaded.status.find("20000x20000 by its header, more than the 268435456 pixels"),
+  EXPECT_NE(loaded.status.find("is 20000x20000, more than the 268435456 pixels an image may have "
+                               "(read from its header; not decoded)"),
             std::string::npos)
       << loaded.status;
 }

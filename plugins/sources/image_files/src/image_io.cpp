@@ -110,26 +110,27 @@ bool header_allows_decoding(const ImageHeader& h, const std::string& name, int e
                             int expect_height, LoadedImage& r) {
   using K = ImageHeader::Kind;
   if (h.kind == K::damaged) {
-    r.status = "file " + name + " is damaged (" + h.problem + ")";
+    r.status = "file " + name + " is unreadable (" + h.problem + ")";
     return false;
   }
   if (h.kind == K::other) return true;
   const std::string size = std::to_string(h.width) + "x" + std::to_string(h.height);
+  const std::string unread = " (read from its header; not decoded)";
   if (h.bit_depth > 8) {
     r.status = "file " + name + " is not 8-bit per channel (" + std::to_string(h.bit_depth) +
-               " bits by its header)";
+               " bits)" + unread;
     return false;
   }
   if (expect_width > 0 && expect_height > 0 &&
       (h.width != expect_width || h.height != expect_height)) {
-    r.status = "file " + name + " is " + size + " by its header, expected " +
-               std::to_string(expect_width) + "x" + std::to_string(expect_height) + "; not decoded";
+    r.status = "file " + name + " is " + size + ", expected " + std::to_string(expect_width) + "x" +
+               std::to_string(expect_height) + unread;
     r.wrong_size = true;
     return false;
   }
   if (uint64_t(h.width) * uint64_t(h.height) > kMaxDecodedPixels) {
-    r.status = "file " + name + " is " + size + " by its header, more than the " +
-               std::to_string(kMaxDecodedPixels) + " pixels an image may have; not decoded";
+    r.status = "file " + name + " is " + size + ", more than the " +
+               std::to_string(kMaxDecodedPixels) + " pixels an image may have" + unread;
     r.wrong_size = true;
     return false;
   }
