@@ -19,8 +19,8 @@
 
 #include "mimic/plugin.hpp"
 #include "mimic/plugin_probe.hpp"
-#include "mimic/registry.hpp"
 #include "mimic/plugin_report.hpp"
+#include "mimic/registry.hpp"
 
 namespace fs = std::filesystem;
 

@@ -20,7 +20,10 @@ class BlobsCsv : public Stage {
   static void declare(StageSpec& s) {
     s.name("blobs_csv").doc("writes blobs as CSV: frame,camera,u,v,area,intensity,hue_deg,colour");
     s.input<BlobSet>("blobs", "blobs per camera (cameras with ok = false write no rows)");
-    s.bind_path("path", &Options::path).output().required().doc("the CSV file to write (overwritten)");
+    s.bind_path("path", &Options::path)
+        .output()
+        .required()
+        .doc("the CSV file to write (overwritten)");
     s.resource("marker", "marker_model").doc("names of the colour classes");
   }
   BlobsCsv(const StageContext& ctx, const Options& o) : out_(o.path, "blobs_csv") {

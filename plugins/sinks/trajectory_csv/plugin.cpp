@@ -16,7 +16,10 @@ class TrajectoryCsv : public mimic::Stage {
     s.name("trajectory_csv")
         .doc("writes a trajectory: frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s,source");
     s.input<mimic::Trajectory>("trajectory");
-    s.bind_path("path", &Options::path).output().required().doc("output file (its folder is created)");
+    s.bind_path("path", &Options::path)
+        .output()
+        .required()
+        .doc("output file (its folder is created)");
   }
   TrajectoryCsv(const mimic::StageContext&, const Options& o) : path_(o.path) {}
   void process(const mimic::Input& in, mimic::Emitter&) override {
