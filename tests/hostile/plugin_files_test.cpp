@@ -329,7 +329,7 @@ TEST(PluginFiles, RandomlyCorruptedCopiesNeverCrashTheCommand) {
   for (size_t at = listing.output.find("corrupt_"); at != std::string::npos;
        at = listing.output.find("corrupt_", at + 1))
     ++loaded;
-  auto count = [&](const std::string& what) {
+  auto refusals = [&](const std::string& what) {
     int n = 0;
     for (size_t at = r.output.find(what); at != std::string::npos; at = r.output.find(what, at + 1))
       ++n;
@@ -338,8 +338,8 @@ TEST(PluginFiles, RandomlyCorruptedCopiesNeverCrashTheCommand) {
   std::printf(
       "200 corrupted copies: %d loaded; refused: %d by the ELF probe (damaged), %d crashed "
       "in the scanner child, %d registering an already provided kind; exit %d and %d\n",
-      loaded, count("is a damaged shared library") + count("is not a"), count("crashed while"),
-      count("already provides"), r.exit_code, listing.exit_code);
+      loaded, refusals("is a damaged shared library") + refusals("is not a"),
+      refusals("crashed while"), refusals("already provides"), r.exit_code, listing.exit_code);
   const fs::path pipeline = dir / "typo.yaml";
   std::ofstream(pipeline) << "version: 1\nstages:\n  fill: {plugin: gap_filer}\n";
   const auto v = hostile::mimic("validate " + hostile::quoted(pipeline.string()) +
