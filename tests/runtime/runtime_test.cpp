@@ -181,6 +181,18 @@ int interrupt_run(const fs::path& pipeline, int signals, int first_after_ms, int
           MIMIC_TEST_PLUGIN_DIR, static_cast<char*>(nullptr));
     _exit(127);
   }
+  // The count starts when the run has installed its stop handlers (SigCgt in /proc), after the
+  // plugin scan, whose length depends on the machine's load.
+  const auto start = std::chrono::steady_clock::now();
+  for (bool caught = false;
+       !caught && std::chrono::steady_clock::now() - start < std::chrono::seconds(60);) {
+    std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+    std::string line;
+    while (std::getline(status, line))
+      if (line.rfind("SigCgt:", 0) == 0)
+        caught = (std::stoull(line.substr(7), nullptr, 16) >> (SIGINT - 1)) & 1;
+    if (!caught) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   std::this_thread::sleep_for(std::chrono::milliseconds(first_after_ms));
   for (int i = 0; i < signals; ++i) {
     kill(pid, SIGINT);
