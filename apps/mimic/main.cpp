@@ -56,7 +56,9 @@ options:
   --broken               list the plugins that were refused, and why
 
 FILE may also name a shipped pipeline (e.g. demo.yaml). Exit status: 0 success, 2 invalid
-pipeline or arguments, 1 failure while running. Every run ends with a summary on stderr.
+pipeline or arguments, 1 failure while running, 128+N when signal N (SIGINT 130, SIGTERM 143)
+cut a finite input short (nothing final is written; a live source stopping is a success). Every
+run ends with a summary on stderr.
 
 further tools: mimic-accuracy (tracking accuracy against a ground truth; mimic-accuracy --help)
 )";
@@ -77,7 +79,8 @@ stages did, the program and its timing, and the warnings by kind.
   --strict               losing every pose, or more than --max-lost, is a failure (exit 1)
   --max-lost PERCENT     the share of lost poses that is too many (default 50)
 
-Exit status: 0 success, 2 invalid pipeline or arguments, 1 failure while running.
+Exit status: 0 success, 2 invalid pipeline or arguments, 1 failure while running, 128+N when
+signal N (SIGINT 130, SIGTERM 143) cut a finite input short: nothing final is written.
 )";
 
 struct Args {
@@ -290,6 +293,15 @@ int cmd_validate_or_run(const Args& a, bool run) {
     // the error first, then what the run did before it (the summary counts later warnings)
     std::cerr << "mimic: " << result.error << "\n" << result.summary;
     return kExitFailed;
+  }
+  if (result.cut_short) {
+    // A file source cut short is not a demonstration that ended: `mimic run ... && upload` must
+    // not ship a program built from a part of the input.
+    std::cerr << "mimic: interrupted: " << result.cut_short_by
+              << " was stopped before the end of its input; no stage finished, nothing final "
+                 "was written\n"
+              << result.summary;
+    return result.signal > 0 ? 128 + result.signal : kExitFailed;
   }
   std::cerr << result.summary;
   if (result.stopped && !a.quiet)

@@ -20,8 +20,8 @@
 // Bumped on any change to the entry struct or to the C++ types that cross the boundary (stage.hpp,
 // spec.hpp, params.hpp, packet.hpp, packets/). A plugin with another major, or a newer minor, is
 // refused.
-#define MIMIC_ABI_MAJOR 2
-#define MIMIC_ABI_MINOR 1
+#define MIMIC_ABI_MAJOR 3
+#define MIMIC_ABI_MINOR 0
 
 // Stage classes cross the boundary as C++ objects, so plugin and core must agree on the compiler
 // family, the C++ standard library ABI and the core version they were built with.

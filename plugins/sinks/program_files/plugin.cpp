@@ -4,6 +4,7 @@
 // the poses and the plan connected it also writes what the take report reads (poses.csv, io.csv,
 // summary.yaml; mimic/report.hpp) and, unless `report: false`, the report itself as report.html.
 #include <cstdio>
+#include <map>
 #include <mimic/calibration_grid.hpp>
 #include <mimic/packets/calibration_grid.hpp>
 #include <mimic/packets/motion_plan.hpp>
@@ -12,6 +13,7 @@
 #include <mimic/packets/trajectory.hpp>
 #include <mimic/plugin.hpp>
 #include <mimic/program_files/program_files.hpp>
+#include <mimic/program_files/program_folder.hpp>
 #include <mimic/program_text.hpp>
 #include <mimic/report.hpp>
 #include <mimic/run_summary.hpp>
@@ -43,71 +45,71 @@ class ProgramFiles : public mimic::Stage {
     s.optional_input<mimic::MarkerPose>("poses", "every frame's pose, written as <dir>/poses.csv");
     s.optional_input<mimic::MotionPlan>(
         "plan", "the plan behind the program: its segments go into <dir>/summary.yaml");
-    s.bind_path("dir", &Options::dir).doc("output folder, created when missing");
+    s.bind_path("dir", &Options::dir).output_folder().doc("output folder, created when missing");
     s.bind("report", &Options::report)
         .doc("also write <dir>/report.html, the take report (mimic report), beside the program");
   }
-  ProgramFiles(const mimic::StageContext&, const Options& o) : dir_(o.dir), report_(o.report) {}
-  void process(const mimic::Input& in, mimic::Emitter& out) override {
+  // The folder is locked from the start, so that a second run into it is refused before it
+  // does any work.
+  ProgramFiles(const mimic::StageContext&, const Options& o) : folder_(o.dir), report_(o.report) {}
+  void process(const mimic::Input& in, mimic::Emitter&) override {
     if (in.packet.holds<mimic::RobotProgram>()) {
-      const auto& prog = in.packet.get<mimic::RobotProgram>();
-      const auto files = mimic::program_files::write_program(prog, dir_);
-      size_t lines = 0;
-      for (const auto& f : prog.files) lines += mimic::count_lines(f.content);
-      // A line of the run's summary, not a warning.
-      out.summary("files", mimic::strformat("%s: %s, %zu lines written to %s (run %s)",
-                                            prog.language.c_str(),
-                                            mimic::plural(files.size(), "file", "files").c_str(),
-                                            lines, dir_.string().c_str(), prog.main_file.c_str()));
-      ++programs_;
-      program_ = prog;
+      program_ = in.packet.get<mimic::RobotProgram>();
     } else if (in.packet.holds<mimic::MarkerPose>()) {
       poses_.push_back(in.packet.get<mimic::MarkerPose>());
     } else if (in.packet.holds<mimic::MotionPlan>()) {
       plan_ = in.packet.get<mimic::MotionPlan>();
     } else if (in.packet.holds<mimic::CalibrationGrid>()) {
-      // Kept until the end: grid.csv is written only beside a program that was written.
       grid_ = in.packet.get<mimic::CalibrationGrid>();
     } else {
       const char* file = *in.port_name == "raw" ? "raw.csv" : "filtered.csv";
       const auto& trajectory = in.packet.get<mimic::Trajectory>();
-      mimic::write_text_file(dir_ / file, mimic::format_trajectory_csv(trajectory));
+      extras_[file] = mimic::format_trajectory_csv(trajectory);
       if (*in.port_name == "raw" || io_.empty()) io_ = trajectory.io;
     }
   }
+  // Everything goes in one step at the end: the program, the trajectories beside it and the grid
+  // it visits are one set, and a controller never sees a part of it (ProgramFolder).
   void finish(mimic::Emitter& out) override {
-    if (programs_ == 0) {
-      out.warn("program_files: no program arrived; nothing written to " + dir_.string());
+    if (!program_) {
+      out.warn("program_files: no program arrived; nothing written to " + folder_.dir().string());
       return;
     }
-    if (grid_) {
-      mimic::write_text_file(dir_ / "grid.csv", mimic::format_grid_csv(grid_->nodes));
+    // What the take report reads travels with the program (thesis §4.4: the operator checks the
+    // path and the program before the robot moves).
+    if (!poses_.empty()) extras_["poses.csv"] = mimic::format_pose_csv(poses_);
+    extras_["io.csv"] = mimic::format_io_csv(io_);
+    extras_["summary.yaml"] = mimic::report::format_summary(*program_, plan_ ? &*plan_ : nullptr);
+    const auto files = mimic::program_files::program_set(*program_, extras_, grid_);
+    folder_.commit(files);
+    size_t lines = 0;
+    for (const auto& f : program_->files) lines += mimic::count_lines(f.content);
+    // A line of the run's summary, not a warning.
+    out.summary("files", mimic::strformat(
+                             "%s: %s, %zu lines written to %s (run %s)", program_->language.c_str(),
+                             mimic::plural(files.size(), "file", "files").c_str(), lines,
+                             folder_.dir().string().c_str(), program_->main_file.c_str()));
+    if (grid_)
       out.summary("grid", mimic::strformat("%zu grid nodes written to %s", grid_->nodes.size(),
-                                           (dir_ / "grid.csv").string().c_str()));
-    }
-    write_take_files(out);
+                                           (folder_.dir() / "grid.csv").string().c_str()));
+    write_report(out);
   }
 
  private:
-  std::filesystem::path dir_;
-  size_t programs_ = 0;
+  mimic::program_files::ProgramFolder folder_;
+  std::optional<mimic::RobotProgram> program_;
+  std::map<std::string, std::string> extras_;  // filtered.csv, raw.csv
   std::optional<mimic::CalibrationGrid> grid_;
   bool report_ = true;
-  std::optional<mimic::RobotProgram> program_;
   std::optional<mimic::MotionPlan> plan_;
   std::vector<mimic::MarkerPose> poses_;
   std::vector<mimic::IoEvent> io_;
 
-  // What the take report reads beside the program, then the report (thesis §4.4: the operator
-  // checks the path and the program before the robot moves).
-  void write_take_files(mimic::Emitter& out) {
-    if (!poses_.empty()) mimic::write_text_file(dir_ / "poses.csv", mimic::format_pose_csv(poses_));
-    mimic::write_text_file(dir_ / "io.csv", mimic::format_io_csv(io_));
-    mimic::write_text_file(dir_ / "summary.yaml",
-                           mimic::report::format_summary(*program_, plan_ ? &*plan_ : nullptr));
+  // The report, made from the committed folder; it is a view of the set, not part of it.
+  void write_report(mimic::Emitter& out) {
     if (!report_) return;
     try {
-      mimic::report::write_report(dir_, dir_ / "report.html");
+      mimic::report::write_report(folder_.dir(), folder_.dir() / "report.html");
     } catch (const std::exception& e) {
       // The program is written and valid; a report that cannot be made must not hide it.
       out.warn(std::string("program_files: no report.html: ") + e.what());
