@@ -35,4 +35,4 @@ stages:
     plugin: program_files
     inputs: {program: writer.program, trajectory: smooth.trajectory, raw: collect.trajectory,
              poses: pose.pose, plan: segment.plan}
-    dir: ../out
+    dir: out

@@ -25,5 +25,5 @@ stages:
   recorder:
     plugin: recorder
     inputs: {frames: cameras.frames, blobs: blobs.blobs, pose: pose.pose}
-    dir: ../takes
+    dir: takes
   live: {plugin: mqtt_poses, inputs: {pose: pose.pose}, topic: mimic/poses, qos: 0}

@@ -30,7 +30,7 @@ stages:
     scenario: calibration_grid
     rig: true_rig
     policy: block
-    write_grid: ../out/calibration-grid/grid.csv
-    write_calibration: ../out/calibration-grid/calibration-true.yaml
-  frames: {plugin: image_writer, inputs: {frames: source.frames}, dir: ../out/calibration-grid}
-  truth: {plugin: poses_csv, inputs: {pose: source.truth}, path: ../out/calibration-grid/truth.csv}
+    write_grid: out/calibration-grid/grid.csv
+    write_calibration: out/calibration-grid/calibration-true.yaml
+  frames: {plugin: image_writer, inputs: {frames: source.frames}, dir: out/calibration-grid}
+  truth: {plugin: poses_csv, inputs: {pose: source.truth}, path: out/calibration-grid/truth.csv}

@@ -32,7 +32,9 @@ class LiveFeed : public mimic::Stage {
     s.optional_input<mimic::MarkerPose>("pose", "tracked poses");
     s.optional_input<mimic::BlobSet>("blobs", "blobs found per camera");
     s.optional_input<mimic::IoEvent>("io", "I/O changes");
-    s.bind_path("path", &Options::path).doc("JSON-lines file; unset: the stage writes nothing");
+    s.bind_path("path", &Options::path)
+        .output()
+        .doc("JSON-lines file; unset: the stage writes nothing");
     s.bind("max_rate_hz", &Options::max_rate_hz)
         .unit("1/s")
         .range(0.1, 1000)

@@ -87,8 +87,11 @@ class Recorder : public mimic::Stage {
     s.optional_input<mimic::MarkerPose>("pose", "marker poses");
     s.optional_input<mimic::IoEvent>("io", "I/O events");
     s.bind_path("path", &Options::path)
+        .output()
         .doc("the take file (unset: dir/take-<UTC time>-<pid>.sqlite); never overwritten");
-    s.bind_path("dir", &Options::dir).doc("folder for takes named by time, when path is unset");
+    s.bind_path("dir", &Options::dir)
+        .output_folder()
+        .doc("folder for takes named by time, when path is unset");
     s.bind("note", &Options::note).doc("the operator's note, kept with the take");
     s.bind("images", &Options::images).doc("also record every frame's pixels (large)");
     s.bind("commit_period_s", &Options::commit_period_s)

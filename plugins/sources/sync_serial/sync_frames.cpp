@@ -33,7 +33,9 @@ class SyncFrames : public mimic::Stage {
     s.input<ss::SyncTicks>("ticks", "the device's trigger count (sync_serial.ticks)");
     s.optional_input<mimic::IoEvent>("events", "the device's input edges (sync_serial.events)");
     s.output<mimic::IoEvent>("events", "the same edges at the t_s of the frame they fell in");
-    s.bind_path("path", &Options::path).doc("also write the re-timed events as an I/O CSV here");
+    s.bind_path("path", &Options::path)
+        .output()
+        .doc("also write the re-timed events as an I/O CSV here");
   }
   SyncFrames(const mimic::StageContext&, const Options& o) : path_(o.path), matcher_(0.04) {}
 
