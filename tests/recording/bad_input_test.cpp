@@ -15,17 +15,7 @@ using namespace take_test;
 namespace rec = mimic::recorder;
 
 std::string replay_pipeline(const fs::path& take) {
-  return "version: 1\n"
-         "resources:\n"
-         "  rig: {kind: rig_calibration, calibration: " +
-         src("pipelines/rigs/demonstrator.yaml") +
-         "}\n"
-         "  marker: {kind: marker_model, file: " +
-         src("pipelines/markers/dodecahedron20.yaml") +
-         "}\n"
-         "stages:\n"
-         "  source: {plugin: recording, path: " +
-         take.string() +
+  return demonstrator_head() + "  source: {plugin: recording, path: " + take.string() +
          "}\n"
          "  match: {plugin: epipolar_matcher, inputs: {blobs: source.blobs}}\n"
          "  pose: {plugin: marker_pose, inputs: {candidates: match.candidates}}\n"

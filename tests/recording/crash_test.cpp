@@ -20,15 +20,7 @@ namespace rec = mimic::recorder;
 // The grid sweep (3050 frame sets), rendered as the demonstration renders it; frame sets reach
 // the recorder every few milliseconds.
 std::string kill_pipeline(const fs::path& take) {
-  return "version: 1\n"
-         "resources:\n"
-         "  rig: {kind: rig_calibration, calibration: " +
-         src("pipelines/rigs/demonstrator.yaml") +
-         "}\n"
-         "  marker: {kind: marker_model, file: " +
-         src("pipelines/markers/dodecahedron20.yaml") +
-         "}\n"
-         "stages:\n"
+  return demonstrator_head() +
          "  source: {plugin: synthetic_rig, scenario: spray, policy: block, blur_samples: 1, "
          "noise: false}\n"
          "  detect: {plugin: led_blobs, inputs: {frames: source.frames}}\n"

@@ -35,6 +35,19 @@ inline fs::path fresh_dir(const std::string& name) {
 
 inline std::string src(const std::string& rel) { return std::string(MIMIC_SOURCE_DIR) + "/" + rel; }
 
+// The head of a test pipeline: the demonstrator's rig and marker as its resources.
+inline std::string demonstrator_head() {
+  return "version: 1\n"
+         "resources:\n"
+         "  rig: {kind: rig_calibration, calibration: " +
+         src("pipelines/rigs/demonstrator.yaml") +
+         "}\n"
+         "  marker: {kind: marker_model, file: " +
+         src("pipelines/markers/dodecahedron20.yaml") +
+         "}\n"
+         "stages:\n";
+}
+
 inline fs::path write_text(const fs::path& p, const std::string& text) {
   std::ofstream(p) << text;
   return p;
