@@ -11,7 +11,7 @@
 #include "mimic/packets/io_event.hpp"
 #include "mimic/packets/pose.hpp"
 #include "mimic/run_summary.hpp"
-#include "test_util.hpp"
+#include "support/command.hpp"
 
 namespace {
 
