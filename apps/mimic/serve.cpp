@@ -322,6 +322,9 @@ void Panel::start(const httplib::Request& req, httplib::Response& res) {
   set("out.dir=" + dir.string());
   set("live.path=" + (dir / "live.jsonl").string());
   set(std::string("live.realtime=") + (realtime ? "true" : "false"));
+  // The shipped synthetic demo is played as a live session: Stop ends the demonstration and its
+  // program is written, as with cameras (a replay cut short would write nothing final).
+  if (o_.pipeline == "demo.yaml") set("source.live=true");
   if (!writer.empty()) set("writer.plugin=" + writer);
   const pid_t pid = spawn(args, dir / "run.log");
   if (pid < 0) return send_error(res, 500, "cannot start the demonstration: fork failed");

@@ -54,7 +54,8 @@ std::vector<std::string> run_args(const fs::path& dir, int max_lines) {
           pipeline(), "--quiet",
           "--set",    "out.dir=" + dir.string(),
           "--set",    "writer.max_lines=" + std::to_string(max_lines),
-          "--set",    "writer.date=2026/12/15 10:00"};
+          "--set",    "writer.date=2026/12/15 10:00",
+          "--set",    "out.report=false"};  // the report names its folder; the set is the subject
 }
 
 struct Child {

@@ -54,6 +54,7 @@ std::vector<mimic::MarkerPose> poses_of(const fs::path& take) {
 std::map<std::string, std::string> files_in(const fs::path& dir) {
   std::map<std::string, std::string> out;
   for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".JBI") continue;  // the program (the take files describe a run)
     std::string text = mimic_test::read_file(e.path());
     const auto at = text.find("///DATE ");
     if (at != std::string::npos) text.erase(at, text.find('\n', at) + 1 - at);
