@@ -6,7 +6,6 @@
 // `rig`; a pipeline that declares the true cell as a second resource (e.g. `true_rig`) and gives
 // `source: {rig: true_rig}` renders from it while tracking reads an estimated calibration. Without
 // that, both name the resource `rig` and the renderer's truth is what tracking reads.
-#include <atomic>
 #include <mimic/calibration_grid.hpp>
 #include <mimic/marker_model.hpp>
 #include <mimic/packets/frames.hpp>
@@ -246,8 +245,7 @@ class SyntheticRig : public mimic::Source {
             o.scenario, scenario_options(o, static_cast<int>(marker_->colours.size())),
             o.poses.value_or(std::string()))),
         exposure_s_(o.exposure_s),
-        blur_(static_cast<int>(o.blur_samples)),
-        stop_(o.live ? ctx.stop_requested : nullptr) {
+        blur_(static_cast<int>(o.blur_samples)) {
     count_ = scenario_.frame_t_s.size();
     if (o.frame_count > 0) count_ = std::min(count_, static_cast<size_t>(o.frame_count));
     if (o.write_grid) {
@@ -265,7 +263,6 @@ class SyntheticRig : public mimic::Source {
   bool produce(mimic::Emitter& out) override {
     if (next_ == 0) out.expect_frames(int64_t(count_));  // the progress line's total
     if (next_ >= count_) return false;
-    if (stop_ && stop_->load()) return false;  // a live session ends where the operator stops it
     const double t = scenario_.frame_t_s[next_];
     const int64_t frame = scenario_.frame_index[next_];
     // I/O events up to this trigger instant; after the last frame, those within its period.
@@ -306,7 +303,6 @@ class SyntheticRig : public mimic::Source {
   size_t count_ = 0, next_ = 0, event_ = 0;
   double exposure_s_ = 0.003;
   int blur_ = 1;
-  const std::atomic<bool>* stop_ = nullptr;  // live: the run's stop request
 };
 
 }  // namespace
