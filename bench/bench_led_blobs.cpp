@@ -106,18 +106,8 @@ std::vector<Blob> opencv_blobs(const Image& img, const led_blobs::DetectorParams
   return out;
 }
 
-std::map<std::string, std::vector<double>> g_ms;  // per-frame times of each benchmark
-
-template <typename F>
-void timed(benchmark::State& state, const std::string& name, F&& f) {
-  auto& v = g_ms[name];
-  for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    v.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-  }
-}
+using bench::median;
+using bench::timed;
 
 void BM_led_blobs(benchmark::State& state, bool bayer) {
   const Data& d = data();
@@ -145,12 +135,6 @@ BENCHMARK_CAPTURE(BM_led_blobs, bayer, true)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_opencv, bayer, true)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_led_blobs, rgb, false)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_opencv, rgb, false)->Unit(benchmark::kMicrosecond);
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 // Same blobs? Count per frame, and every OpenCV blob has one of ours within 0.5 px.
 void compare(const char* what, const std::vector<Image>& frames) {
@@ -191,8 +175,8 @@ int main(int argc, char** argv) {
       "core)\n",
       2 * kFrames);
   for (const char* f : {"bayer", "rgb"}) {
-    const double ours = median(g_ms[std::string("led_blobs ") + f]);
-    const double ref = median(g_ms[std::string("opencv ") + f]);
+    const double ours = median(bench::timings_ms()[std::string("led_blobs ") + f]);
+    const double ref = median(bench::timings_ms()[std::string("opencv ") + f]);
     std::printf("%-6s led_blobs %.4f ms   opencv %.4f ms   ratio %.1fx\n", f, ours, ref,
                 ours > 0 ? ref / ours : 0.0);
   }

@@ -24,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.hpp"
+
 using namespace mimic;
 namespace fs = std::filesystem;
 
@@ -93,24 +95,8 @@ const Data& data() {
   return d;
 }
 
-std::map<std::string, std::vector<double>> g_ms;
-
-template <typename F>
-void timed(benchmark::State& state, const std::string& name, F&& f) {
-  auto& v = g_ms[name];
-  for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    v.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-  }
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
+using bench::median;
+using bench::timed;
 
 void BM_detect_frame_set(benchmark::State& state) {
   const Data& d = data();
@@ -241,9 +227,9 @@ int main(int argc, char** argv) {
   data();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  const double det = median(g_ms["detect"]);
-  const double blobs = median(g_ms["record blobs"]);
-  const double images = median(g_ms["record images"]);
+  const double det = median(bench::timings_ms()["detect"]);
+  const double blobs = median(bench::timings_ms()["record blobs"]);
+  const double images = median(bench::timings_ms()["record images"]);
   if (det > 0) {
     std::printf("\nmedian per frame set (2 cameras 1024x768 Bayer):\n");
     std::printf("  detection (baseline)      %.4f ms\n", det);
@@ -252,7 +238,8 @@ int main(int argc, char** argv) {
     if (images > 0)
       std::printf("  record images+blobs+pose  %.4f ms   %.3f x detection\n", images, images / det);
   }
-  const double rb = median(g_ms["replay blobs"]), rp = median(g_ms["replay poses"]);
+  const double rb = median(bench::timings_ms()["replay blobs"]),
+               rp = median(bench::timings_ms()["replay poses"]);
   if (rb > 0 && rp > 0)
     std::printf(
         "60 s take -> MOTOMAN program: from blobs %.0f ms wall, from poses (baseline) %.0f ms, "
