@@ -96,10 +96,12 @@ try:
     check("the start note is kept", info["note"] == "first pass", info["note"])
     rep = expect("report", srv.request("GET", f"/api/takes/{take}/report"), 200)
     check("report is HTML with SVG and no script", b"<svg" in rep and b"<script" not in rep)
-    # Nothing recorded is lost: every frame the live feed counted is in poses.csv.
+    # Nothing recorded is lost: every frame the live feed counted is in poses.csv (a frame set
+    # already on its way when Stop came may follow the last live count).
     with open(os.path.join(work, "takes", take, "poses.csv")) as f:
         rows = sum(1 for line in f) - 1
-    check("poses.csv holds every frame counted live", rows == st["frames"], (rows, st["frames"]))
+    check("poses.csv holds every frame counted live", st["frames"] <= rows <= st["frames"] + 8,
+          (rows, st["frames"]))
     expect("note: malformed", srv.request("POST", f"/api/takes/{take}/note", '{"note": 3}'), 400)
     expect("note", srv.request("POST", f"/api/takes/{take}/note", '{"note": "checked"}'), 200)
     expect("program: unknown writer", srv.request("POST", f"/api/takes/{take}/program", '{"writer": "nope"}'), 400)
