@@ -180,12 +180,15 @@ class Fields {
     out = w == "1";
     return true;
   }
-  bool real(double& out) {
+  // A whole field as a number (std::from_chars: locale-independent, nothing left over).
+  template <typename T>
+  bool number(T& out) {
     std::string w;
     if (!word(w) || w.empty()) return false;
     auto r = std::from_chars(w.data(), w.data() + w.size(), out);
     return r.ec == std::errc() && r.ptr == w.data() + w.size();
   }
+  bool real(double& out) { return number(out); }
   bool opt_real(std::optional<double>& out) {
     if (i_ < f_.size() && f_[i_].empty()) {
       ++i_;
@@ -197,12 +200,7 @@ class Fields {
     out = v;
     return true;
   }
-  bool integer(int64_t& out) {
-    std::string w;
-    if (!word(w) || w.empty()) return false;
-    auto r = std::from_chars(w.data(), w.data() + w.size(), out);
-    return r.ec == std::errc() && r.ptr == w.data() + w.size();
-  }
+  bool integer(int64_t& out) { return number(out); }
   // A list length, at most the fields that remain.
   bool count(size_t& out) {
     int64_t n = 0;

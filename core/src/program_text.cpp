@@ -237,6 +237,9 @@ void switch_off_at_end(MotionPlan& plan, const std::vector<OutputLeftOn>& left) 
 
 SwitchPoints switch_points(const MotionPlan& plan, const std::vector<double>& blend_mm) {
   const size_t n = plan.steps.size();
+  if (blend_mm.size() != n)
+    throw std::logic_error("switch_points: " + std::to_string(blend_mm.size()) +
+                           " blend distances for " + std::to_string(n) + " plan steps");
   SwitchPoints sp{std::vector<long>(n, -1), std::vector<char>(n, 0)};
   long last_move = -1;
   for (size_t i = 0; i < n; ++i) {

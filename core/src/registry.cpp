@@ -244,29 +244,32 @@ std::string Registry::scan(const std::string& name, PluginReport& report) {
   return {};
 }
 
+namespace {
+// Why `plugin` may not register the `what` kind `kind` (empty, or already provided by a file in
+// `known` or earlier in the same plugin, listed in `seen`); empty when it may.
+template <typename Known>
+std::string kind_clash(const std::string& plugin, const char* what, const std::string& kind,
+                       const Known& known, std::vector<std::string>& seen) {
+  if (kind.empty()) return plugin + " registers a " + what + " kind without a name.";
+  auto it = known.find(kind);
+  if (it != known.end())
+    return plugin + " registers " + what + " kind '" + kind + "', which " + it->second.plugin_file +
+           " already provides.";
+  if (std::find(seen.begin(), seen.end(), kind) != seen.end())
+    return plugin + " registers " + what + " kind '" + kind + "' twice.";
+  seen.push_back(kind);
+  return {};
+}
+}  // namespace
+
 // Why the kinds `name` registers cannot be admitted: a nameless kind, or one already provided.
 std::string Registry::clash(const std::string& name, const PluginReport& report) const {
   std::vector<std::string> seen;
-  for (const auto& s : report.stages) {
-    if (s.name().empty()) return name + " registers a stage kind without a name.";
-    auto it = stages_.find(s.name());
-    if (it != stages_.end())
-      return name + " registers stage kind '" + s.name() + "', which " + it->second.plugin_file +
-             " already provides.";
-    if (std::find(seen.begin(), seen.end(), s.name()) != seen.end())
-      return name + " registers stage kind '" + s.name() + "' twice.";
-    seen.push_back(s.name());
-  }
-  for (const auto& r : report.resources) {
-    if (r.kind().empty()) return name + " registers a resource kind without a name.";
-    auto it = resources_.find(r.kind());
-    if (it != resources_.end())
-      return name + " registers resource kind '" + r.kind() + "', which " + it->second.plugin_file +
-             " already provides.";
-    if (std::find(seen.begin(), seen.end(), r.kind()) != seen.end())
-      return name + " registers resource kind '" + r.kind() + "' twice.";
-    seen.push_back(r.kind());
-  }
+  for (const auto& s : report.stages)
+    if (auto why = kind_clash(name, "stage", s.name(), stages_, seen); !why.empty()) return why;
+  for (const auto& r : report.resources)
+    if (auto why = kind_clash(name, "resource", r.kind(), resources_, seen); !why.empty())
+      return why;
   return {};
 }
 

@@ -2,6 +2,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <fstream>
 #include <mimic/csv_table.hpp>
 #include <mimic/program_text.hpp>
@@ -48,6 +49,14 @@ std::vector<TrajectorySample> read_samples(const fs::path& file) {
 }
 
 std::string read_text(const fs::path& file) { return csv::read_all(file, "take"); }
+
+// The whole of `text` as a number.
+template <typename T>
+bool whole_number(const std::string& text, T& out) {
+  const char* end = text.data() + text.size();
+  const auto r = std::from_chars(text.data(), end, out);
+  return r.ec == std::errc() && r.ptr == end;
+}
 
 std::mutex g_sources_mutex;
 std::vector<std::shared_ptr<const TakeSource>>& sources() {
@@ -194,7 +203,12 @@ std::vector<CameraResidual> parse_residuals(const std::string& log) {
   std::vector<CameraResidual> out;
   for (auto it = std::sregex_iterator(log.begin(), log.end(), re); it != std::sregex_iterator();
        ++it) {
-    CameraResidual r{std::stoi((*it)[1]), std::stod((*it)[2]), std::stod((*it)[3])};
+    // std::from_chars: independent of the locale (std::stod is not), and a camera number too
+    // large for an int is skipped instead of throwing std::out_of_range.
+    CameraResidual r{};
+    if (!whole_number((*it)[1].str(), r.camera) || !whole_number((*it)[2].str(), r.median_px) ||
+        !whole_number((*it)[3].str(), r.p95_px))
+      continue;
     auto same = std::find_if(out.begin(), out.end(),
                              [&](const CameraResidual& c) { return c.camera == r.camera; });
     if (same != out.end())

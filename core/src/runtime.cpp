@@ -175,14 +175,12 @@ struct Node : Emitter {
     }
   }
 
-  // A source the runtime stopped calling before it said "end": a live one (policy drop_oldest,
-  // or a source with `live: true`, a session played as live) ends a demonstration that way; any
-  // other was cut short.
+  // A source the runtime stopped calling before it said "end": a live one (Source::live(), or
+  // run with policy drop_oldest) ends a demonstration that way; any other was cut short.
   void note_stopped_source(bool reached_end) {
     if (reached_end || failed || !g_stop_requested.load()) return;
     if (stage->policy == SourcePolicy::drop_oldest) return;
-    const ParamSpec* live = stage->factory->spec.find_param("live");
-    if (live && live->type == ParamType::boolean && stage->params.boolean("live")) return;
+    if (static_cast<const Source*>(instance.get())->live()) return;
     std::lock_guard lock(shared->mu);
     if (shared->cut_short_by.empty())
       shared->cut_short_by = "stage '" + stage->name + "' (" + stage->kind + ")";

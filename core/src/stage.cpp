@@ -49,6 +49,10 @@ void StageContext::check_resource_param(const std::string& param, std::string_vi
                            p->resource_kind + "' but reads it as a '" + std::string(kind) + "'");
 }
 
+std::string StageContext::resource_name(const std::string& param) const {
+  return params.has(param) ? params.string(param) : std::string();
+}
+
 namespace detail {
 void write_error(mimic_error_buffer* error, const char* text) {
   if (!error || !error->text || error->capacity == 0) return;

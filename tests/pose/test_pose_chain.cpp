@@ -11,6 +11,7 @@
 #include <random>
 #include <string>
 
+#include "mimic/diagnostics.hpp"
 #include "mimic/epipolar_matcher/epipolar_matching.hpp"
 #include "mimic/harness.hpp"
 #include "mimic/marker_model.hpp"
@@ -306,7 +307,7 @@ TEST(BadInput, AllBlobsOneColourNeverGivesAWrongPose) {
     for (auto& b : cam.blobs) b.colour = ch.marker.colour_index("green");
   const Both r = estimate_both(ch, ch.matcher.match(blobs));
   // Work is bounded by counts, not by time.
-  EXPECT_LE(r.thesis_dbg.fits, 2 * ch.refined.config().max_fits);
+  EXPECT_LE(r.thesis_dbg.fits, 2 * ch.refined.config().thesis.max_fits);
   EXPECT_LE(r.model_dbg.hypotheses, ch.model.config().max_hypotheses);
   expect_right_or_lost(r.thesis, r.thesis_dbg, kBadInputQ, kBadInputX);
   expect_right_or_lost(r.model, r.model_dbg, kBadInputQ, kBadInputX);
@@ -357,7 +358,7 @@ TEST(BadInput, TwoHundredBlobsPerImageTakeBoundedWorkAndNoWrongPose) {
         cam.blobs.push_back(b);
       }
     const Both r = estimate_both(ch, ch.matcher.match(blobs));
-    EXPECT_LE(r.thesis_dbg.fits, 2 * ch.refined.config().max_fits);
+    EXPECT_LE(r.thesis_dbg.fits, 2 * ch.refined.config().thesis.max_fits);
     EXPECT_LE(r.model_dbg.hypotheses, ch.model.config().max_hypotheses);
     EXPECT_LE(r.model_dbg.verified, ch.model.config().verified_hypotheses);
     expect_right_or_lost(r.thesis, r.thesis_dbg, kBadInputQ, kBadInputX);
@@ -462,6 +463,22 @@ TEST(Plugins, MatcherPoseAndCsvThroughTheirSharedObjects) {
     EXPECT_LT((poses[0].position_mm - x).norm(), 5.0) << refine;
     EXPECT_LT(mimic::marker_pose::orientation_error_deg(poses[0].orientation, q), 3.0) << refine;
     EXPECT_GE(poses[0].leds_used, 4);
+  }
+  // The thesis search's options are bound inside PoseConfig::thesis: validated like any
+  // parameter, and the value given reaches the search (more LEDs required than the marker has
+  // in view: lost for few LEDs, where the default found the pose).
+  EXPECT_THROW(mimic::testing::StageHarness("marker_pose", "{min_leds: 3}"),
+               mimic::ValidationError);
+  {
+    mimic::testing::StageHarness p("marker_pose", "{method: thesis, min_leds: 1000}");
+    p.resource("rig", "rig_calibration", "calibration: " + kRig2.string());
+    p.resource("marker", "marker_model", "file: " + kMarker.string());
+    p.push("candidates", mimic::Packet::make(cands[0], 7, 0.28));
+    p.end();
+    const auto poses = p.outputs<mimic::MarkerPose>("pose");
+    ASSERT_EQ(poses.size(), 1u);
+    EXPECT_EQ(poses[0].status, mimic::PoseStatus::lost);
+    EXPECT_EQ(poses[0].lost_reason, "few LEDs");
   }
 
   const fs::path csv =

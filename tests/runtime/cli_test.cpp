@@ -58,7 +58,7 @@ TEST(Cli, HelpVersionAndBadArguments) {
   EXPECT_NE(h.output.find("mimic run FILE"), std::string::npos);
   auto v = mimic_test::run_command(cli("--version"));
   EXPECT_EQ(v.exit_code, 0);
-  EXPECT_NE(v.output.find("plugin ABI 3.0"), std::string::npos);
+  EXPECT_NE(v.output.find("plugin ABI 4.0"), std::string::npos);
   EXPECT_EQ(mimic_test::run_command(cli("run a.yaml --set nodot")).exit_code, 2);
   EXPECT_EQ(mimic_test::run_command(cli("run")).exit_code, 2);
   EXPECT_EQ(mimic_test::run_command(cli("--frob")).exit_code, 2);

@@ -32,7 +32,7 @@ TEST(Loader, RefusesAbiMismatchBeforeRunningPluginCode) {
   auto* x = refusal(r, "abi_mismatch.so");
   ASSERT_NE(x, nullptr);
   EXPECT_NE(x->reason.find("abi_mismatch.so"), std::string::npos);
-  EXPECT_NE(x->reason.find("built for plugin ABI 99.0 but this mimic expects 3.0"),
+  EXPECT_NE(x->reason.find("built for plugin ABI 99.0 but this mimic expects 4.0"),
             std::string::npos)
       << x->reason;
 }

@@ -224,6 +224,33 @@ stages:
   EXPECT_EQ(lines_of(dir / "raw.txt").size(), size_t(n) + 1);
 }
 
+// Whether a stop ends a demonstration or cuts it short is the source's to say (Source::live()),
+// also under policy block: the same source stopped the same way, live and not.
+TEST(Runtime, ALiveSourceStoppedEndsTheRunAFiniteOneIsCutShort) {
+  for (const bool live : {true, false}) {
+    auto dir = mimic_test::temp_dir(live ? "stop_live" : "stop_finite");
+    std::ofstream(dir / "p.yaml") << "version: 1\nstages:\n"
+                                     "  source: {plugin: test_pose_source, count: 1000000, "
+                                     "delay_ms: 1, policy: block, live: "
+                                  << (live ? "true" : "false")
+                                  << "}\n"
+                                     "  acc: {plugin: test_accumulator, inputs: {poses: "
+                                     "source.poses}}\n"
+                                     "  sink: {plugin: test_sink, path: traj.txt, inputs: "
+                                     "{trajectory: acc.trajectory}}\n";
+    const int code = interrupt_run(dir / "p.yaml", 1, 1500, 0);
+    if (live) {
+      EXPECT_EQ(code, 0);
+      const auto traj = lines_of(dir / "traj.txt");
+      ASSERT_EQ(traj.size(), 2u);
+      EXPECT_EQ(traj[1], "end");
+    } else {
+      EXPECT_EQ(code, 130);
+      EXPECT_FALSE(fs::exists(dir / "traj.txt"));
+    }
+  }
+}
+
 TEST(Runtime, SecondSigintAborts) {
   auto dir = mimic_test::temp_dir("sigint2");
   std::ofstream(dir / "p.yaml") << R"(

@@ -113,6 +113,53 @@ TEST(SpecBind, AnEnumDefaultOutsideTheChoicesIsAPluginBug) {
   EXPECT_THROW(s.bind_choice("mode", &Options::mode, {{"fast", Mode::fast}}), std::logic_error);
 }
 
+// A group of options shared with an algorithm is bound where it lives, inside the stage's struct.
+struct Search {
+  int min_leds = 4;
+  double tol_mm = 6.0;
+  bool partial = true;
+  std::optional<double> cap_mm;
+};
+struct Outer {
+  double huber_px = 1.0;
+  Search search;
+};
+
+TEST(SpecBind, NestedMembersGiveTheirDefaultsAndAreFilled) {
+  mimic::StageSpec s;
+  s.bind("huber_px", &Outer::huber_px);
+  s.bind("min_leds", &Outer::search, &Search::min_leds).range(4, 1000);
+  s.bind("tol_mm", &Outer::search, &Search::tol_mm).unit("mm");
+  s.bind("partial", &Outer::search, &Search::partial);
+  s.bind("cap_mm", &Outer::search, &Search::cap_mm);
+  using mimic::ParamType;
+  EXPECT_EQ(s.find_param("min_leds")->type, ParamType::integer);
+  EXPECT_EQ(std::get<int64_t>(s.find_param("min_leds")->default_value), 4);
+  EXPECT_EQ(*s.find_param("min_leds")->min, 4.0);
+  EXPECT_EQ(*s.find_param("min_leds")->max, 1000.0);
+  EXPECT_EQ(s.find_param("tol_mm")->type, ParamType::real);
+  EXPECT_EQ(std::get<double>(s.find_param("tol_mm")->default_value), 6.0);
+  EXPECT_EQ(s.find_param("tol_mm")->unit, "mm");
+  EXPECT_EQ(std::get<bool>(s.find_param("partial")->default_value), true);
+  EXPECT_TRUE(std::holds_alternative<std::monostate>(s.find_param("cap_mm")->default_value));
+
+  mimic::Params p;
+  p.set("huber_px", 2.5);
+  p.set("min_leds", int64_t{9});
+  p.set("tol_mm", 1.25);
+  p.set("partial", false);
+  const Outer o = s.fill<Outer>(p);
+  EXPECT_EQ(o.huber_px, 2.5);
+  EXPECT_EQ(o.search.min_leds, 9);
+  EXPECT_EQ(o.search.tol_mm, 1.25);
+  EXPECT_FALSE(o.search.partial);
+  EXPECT_FALSE(o.search.cap_mm.has_value());
+  p.set("cap_mm", 30.0);
+  EXPECT_EQ(s.fill<Outer>(p).search.cap_mm, 30.0);
+  // The inner struct alone is another options type: its bindings belong to Outer.
+  EXPECT_THROW(s.fill<Search>(p), std::logic_error);
+}
+
 TEST(SpecBind, FillingAnotherStructIsAPluginBug) {
   struct Other {
     int x = 0;

@@ -20,7 +20,7 @@
 // Bumped on any change to the entry struct or to the C++ types that cross the boundary (stage.hpp,
 // spec.hpp, params.hpp, packet.hpp, packets/). A plugin with another major, or a newer minor, is
 // refused.
-#define MIMIC_ABI_MAJOR 3
+#define MIMIC_ABI_MAJOR 4
 #define MIMIC_ABI_MINOR 0
 
 // Stage classes cross the boundary as C++ objects, so plugin and core must agree on the compiler

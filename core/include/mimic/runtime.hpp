@@ -31,8 +31,9 @@ struct RunResult {
   bool ok = true;
   bool stopped = false;  // ended by a stop request
   int signal = 0;        // the signal that asked for the stop (0: request_stop)
-  // A finite source (a file, a replay; not a live source with policy drop_oldest) was stopped
-  // before its end: no stage finished, so nothing final was written. The run is not a success.
+  // A finite source (a file, a replay: not Source::live() and not run with policy drop_oldest)
+  // was stopped before its end: no stage finished, so nothing final was written. The run is not a
+  // success.
   bool cut_short = false;
   std::string cut_short_by;  // "stage 'source' (pose_csv)"
   std::string error;         // the failing stage and packet, when !ok

@@ -182,8 +182,13 @@ class ParamListSpec {
   ParamRef resource(std::string name) {
     return resource(std::move(name), std::string(ResourceTraits<T>::kind));
   }
-  // A resource reference that may stay unset (no default): the stage checks params.has(name).
+  // A resource reference that may stay unset (no default); the stage reads it with
+  // ctx.optional_resource<T>(name), null when the pipeline names none.
   ParamRef optional_resource(std::string name, std::string kind);
+  template <typename T>
+  ParamRef optional_resource(std::string name) {
+    return optional_resource(std::move(name), std::string(ResourceTraits<T>::kind));
+  }
 
   // A parameter bound to a member of the options struct O: the type and the default come from the
   // member (its initialiser in O{}), the binding adds unit, range and doc:
@@ -191,7 +196,14 @@ class ParamListSpec {
   // A std::optional member is an optional parameter. The stage receives the filled struct.
   template <typename O, typename M>
   ParamRef bind(std::string name, M O::*member) {
-    return bind_as(std::move(name), member, ParamType::real, /*explicit_type=*/false);
+    return bind_as<O, M>(std::move(name), field(member), ParamType::real, /*explicit_type=*/false);
+  }
+  // A member of a nested options struct, so that a group of options shared with an algorithm
+  // (ThesisOptions inside PoseConfig) is declared once:
+  //   s.bind("min_leds", &PoseConfig::thesis, &ThesisOptions::min_leds).range(4, 1000);
+  template <typename O, typename N, typename M>
+  ParamRef bind(std::string name, N O::*outer, M N::*member) {
+    return bind_as<O, M>(std::move(name), field(outer, member), ParamType::real, false);
   }
   // The same for a string member that holds a path (resolved like `path`) or one of `choices`;
   // a std::optional<std::string> member is an optional path.
@@ -199,19 +211,16 @@ class ParamListSpec {
   ParamRef bind_path(std::string name, M O::*member) {
     static_assert(std::is_same_v<typename detail::is_optional<M>::value_type, std::string>,
                   "mimic: bind_path binds a std::string or std::optional<std::string> member");
-    return bind_as(std::move(name), member, ParamType::path, true);
-  }
-  template <typename O>
-  ParamRef bind_path(std::string name, std::optional<std::string> O::*member) {
-    return bind_as(std::move(name), member, ParamType::path, true);
+    return bind_as<O, M>(std::move(name), field(member), ParamType::path, true);
   }
   template <typename O>
   ParamRef bind_paths(std::string name, std::vector<std::string> O::*member) {
-    return bind_as(std::move(name), member, ParamType::path_list, true);
+    return bind_as<O, std::vector<std::string>>(std::move(name), field(member),
+                                                ParamType::path_list, true);
   }
   template <typename O>
   ParamRef bind_choice(std::string name, std::string O::*member, std::vector<std::string> choices) {
-    ParamRef r = bind_as(std::move(name), member, ParamType::choice, true);
+    ParamRef r = bind_as<O, std::string>(std::move(name), field(member), ParamType::choice, true);
     params_.back().choices = std::move(choices);
     return r;
   }
@@ -269,19 +278,31 @@ class ParamListSpec {
   }
 
  private:
+  // The member a binding writes, reached from the options struct O.
   template <typename O, typename M>
-  ParamRef bind_as(std::string name, M O::*member, ParamType type, bool explicit_type) {
+  static auto field(M O::*member) {
+    return [member](O& o) -> M& { return o.*member; };
+  }
+  template <typename O, typename N, typename M>
+  static auto field(N O::*outer, M N::*member) {
+    return [outer, member](O& o) -> M& { return (o.*outer).*member; };
+  }
+
+  template <typename O, typename M, typename Field>
+  ParamRef bind_as(std::string name, Field member_of, ParamType type, bool explicit_type) {
     using V = typename detail::is_optional<M>::value_type;
     ParamSpec p;
     p.name = name;
     p.type = explicit_type ? type : detail::param_type_of<V>();
-    if constexpr (!detail::is_optional<M>::value)
-      p.default_value = detail::to_param_value(O{}.*member);
+    if constexpr (!detail::is_optional<M>::value) {
+      O defaults{};
+      p.default_value = detail::to_param_value(member_of(defaults));
+    }
     ParamBinding b;
     b.name = name;
     b.options_type = typeid(O);
-    b.assign = [member, name](void* options, const Params& params) {
-      auto& target = static_cast<O*>(options)->*member;
+    b.assign = [member_of, name](void* options, const Params& params) {
+      M& target = member_of(*static_cast<O*>(options));
       if constexpr (detail::is_optional<M>::value) {
         if (params.has(name)) target = detail::from_params<V>(params, name);
       } else {

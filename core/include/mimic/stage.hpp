@@ -1,8 +1,8 @@
 // What a plugin author implements. A stage kind is a class with
 //   static void declare(mimic::StageSpec&);          // ports and parameters, once
 //   explicit Kind(const mimic::StageContext&);       // read parameters and resources
-// and overrides of process() / finish() (or produce() for a source). The runtime calls each stage
-// from one thread at a time, so a stage needs no locking of its own state.
+// and overrides of process() / finish() (or produce() and live() for a source). The runtime calls
+// each stage from one thread at a time, so a stage needs no locking of its own state.
 #pragma once
 
 #include <atomic>
@@ -94,6 +94,17 @@ struct StageContext {
     check_resource_param(param, ResourceTraits<T>::kind);
     return resources->get<T>(params.string(param));
   }
+  // The resource named by an optional resource parameter (ParamListSpec::optional_resource), or
+  // null when the pipeline names none; checked like resource().
+  template <typename T>
+  std::shared_ptr<const T> optional_resource(const std::string& param) const {
+    check_resource_param(param, ResourceTraits<T>::kind);
+    if (!params.has(param)) return nullptr;
+    return resources->get<T>(params.string(param));
+  }
+  // The name of the resource a resource parameter names ("" when an optional one is unset), for
+  // messages.
+  std::string resource_name(const std::string& param) const;
   bool stopping() const { return stop_requested && stop_requested->load(); }
   void check_resource_param(const std::string& param, std::string_view kind) const;
   // The stage's options struct, filled from its bound parameters (StageSpec::bind).
@@ -123,6 +134,12 @@ class Source : public Stage {
   // Produce the next packet(s); return false at the end of the stream. Called in a loop on the
   // source's own thread until it returns false or a stop is requested.
   virtual bool produce(Emitter& out) = 0;
+  // Whether a stop request is this source's normal end. A live source (cameras, a hardware link,
+  // a session played as live) has no end of its own: stopping it ends the demonstration, every
+  // stage finishes and writes its outputs. A finite one (a file, a replay) stopped early was cut
+  // short: nothing final is written. A source run with `policy: drop_oldest` counts as live
+  // whatever it answers.
+  virtual bool live() const { return false; }
 };
 
 // How the runtime builds a stage: filled by Registrar::add_stage<T>() from T::declare and T's

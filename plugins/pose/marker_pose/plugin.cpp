@@ -31,32 +31,35 @@ class MarkerPoseStage : public mimic::Stage {
         .doc(
             "minimise the reprojection error of every identified LED in every camera (robust "
             "Levenberg-Marquardt); false: the thesis' sphere centre + Kabsch");
-    s.bind("partial_stars", &Options::partial_stars)
+    s.bind("partial_stars", &Options::thesis, &mimic::marker_pose::ThesisOptions::partial_stars)
         .doc("also identify from an LED with two neighbours when no complete star is seen");
-    s.bind("min_leds", &Options::min_leds).range(4, 1000).doc("fewer identified LEDs: lost");
-    s.bind("radius_tol_mm", &Options::radius_tol_mm)
+    s.bind("min_leds", &Options::thesis, &mimic::marker_pose::ThesisOptions::min_leds)
+        .range(4, 1000)
+        .doc("fewer identified LEDs: lost");
+    s.bind("radius_tol_mm", &Options::thesis, &mimic::marker_pose::ThesisOptions::radius_tol_mm)
         .range(0.01, 100)
         .unit("mm")
         .doc("fitted radius vs the marker's");
-    s.bind("shell_tol_mm", &Options::shell_tol_mm)
+    s.bind("shell_tol_mm", &Options::thesis, &mimic::marker_pose::ThesisOptions::shell_tol_mm)
         .range(0.01, 100)
         .unit("mm")
         .doc("largest distance of an LED from the fitted shell");
-    s.bind("spacing_tol_mm", &Options::spacing_tol_mm)
+    s.bind("spacing_tol_mm", &Options::thesis, &mimic::marker_pose::ThesisOptions::spacing_tol_mm)
         .range(0.01, 100)
         .unit("mm")
         .doc("neighbour distance tolerance");
-    s.bind("ident_tol_mm", &Options::ident_tol_mm)
+    s.bind("ident_tol_mm", &Options::thesis, &mimic::marker_pose::ThesisOptions::ident_tol_mm)
         .range(0.01, 100)
         .unit("mm")
         .doc("predicted-to-observed LED distance of an identification");
-    s.bind("max_candidates", &Options::max_candidates)
+    s.bind("max_candidates", &Options::thesis, &mimic::marker_pose::ThesisOptions::max_candidates)
         .range(4, 63)
         .doc("candidates entering the sphere search (lowest residuals)");
-    s.bind("max_fits", &Options::max_fits)
+    s.bind("max_fits", &Options::thesis, &mimic::marker_pose::ThesisOptions::max_fits)
         .range(1, 10000000)
         .doc("sphere fits per frame before the frame is lost");
-    s.bind("visibility_margin_deg", &Options::visibility_margin_deg)
+    s.bind("visibility_margin_deg", &Options::thesis,
+           &mimic::marker_pose::ThesisOptions::visibility_margin_deg)
         .range(0, 90)
         .unit("deg")
         .doc("slack on the emission cone when rejecting impossible identifications");
@@ -146,7 +149,8 @@ class MarkerPoseStage : public mimic::Stage {
   }
 
   void finish(mimic::Emitter& out) override {
-    if (est_.summary().frames() > 0) out.warn("marker_pose: " + est_.summary().text());
+    // Run statistics, not news that something went wrong: a summary line, not a warning.
+    if (est_.summary().frames() > 0) out.summary("tracking", est_.summary().text());
   }
 
  private:

@@ -56,7 +56,6 @@ constexpr int kWarningsPerCamera = 5;
 struct AravisCameraOptions {
   std::vector<std::string> cameras;
   int camera_count = 2;
-  std::optional<std::string> rig;
   bool fake = false;
   std::optional<double> fake_trigger_hz;
   int width = 0, height = 0;
@@ -113,10 +112,9 @@ void declare_options(mimic::StageSpec& s) {
   s.bind("camera_count", &Options::camera_count)
       .range(1, 32)
       .doc("cameras to open when `cameras` is empty and no rig is given");
-  s.bind("rig", &Options::rig)
-      .doc(
-          "name of the rig_calibration resource the cameras must match: its image size and "
-          "camera count (unset: no check)");
+  s.optional_resource<mimic::RigCalibration>("rig").doc(
+      "the rig calibration the cameras must match: its image size and camera count (unset: no "
+      "check)");
   s.bind("fake", &Options::fake)
       .doc(
           "test/demo aid: with `cameras` empty, open camera_count Aravis simulated cameras "
@@ -248,11 +246,8 @@ class AravisCamera : public mimic::Source {
         << "triggers could be grouped together";
       throw std::runtime_error(s.str());
     }
-    std::shared_ptr<const mimic::RigCalibration> rig;
-    if (o.rig) {
-      rig = ctx.resources->get<mimic::RigCalibration>(*o.rig);
-      rig_name_ = *o.rig;
-    }
+    const auto rig = ctx.optional_resource<mimic::RigCalibration>("rig");
+    rig_name_ = ctx.resource_name("rig");
     const std::vector<std::string> ids = camera_ids(o, rig.get());
     for (size_t i = 0; i < ids.size(); ++i) {
       auto [w, h] = wanted_size(o, rig.get(), i);
@@ -268,6 +263,9 @@ class AravisCamera : public mimic::Source {
     for (auto& d : devices_) d->start();
     next_trigger_ = Clock::now();
   }
+
+  // Cameras have no end of their own: a stop request ends the demonstration.
+  bool live() const override { return true; }
 
   bool produce(mimic::Emitter& out) override {
     for (const auto& w : pending_warnings_) out.warn(w);

@@ -53,11 +53,10 @@ class ImageFiles : public mimic::Source {
         .doc(
             "a missing, unreadable or wrongly sized file: stop with an error, or keep the slot "
             "with ok = false, warn and count");
-    s.optional_resource("rig", "rig_calibration")
-        .doc(
-            "the rig calibration the frames are for: one glob per camera of it, and a file of "
-            "another size than its image_width x image_height is an error (found from the PNG or "
-            "JPEG header, before decoding)");
+    s.optional_resource<mimic::RigCalibration>("rig").doc(
+        "the rig calibration the frames are for: one glob per camera of it, and a file of "
+        "another size than its image_width x image_height is an error (found from the PNG or "
+        "JPEG header, before decoding)");
     s.bind("width", &Options::width)
         .at_least(0)
         .unit("px")
@@ -70,11 +69,9 @@ class ImageFiles : public mimic::Source {
 
   ImageFiles(const mimic::StageContext& ctx, const Options& o)
       : skip_(o.on_bad_frame == "skip"), fps_(o.fps), width_(o.width), height_(o.height) {
-    if (ctx.params.has("rig")) {
-      rig_ = ctx.resource<mimic::RigCalibration>("rig");
-      rig_name_ = ctx.params.string("rig");
-      use_rig_size(o);
-    }
+    rig_ = ctx.optional_resource<mimic::RigCalibration>("rig");
+    rig_name_ = ctx.resource_name("rig");
+    if (rig_) use_rig_size(o);
     format_.pattern = io::parse_bayer_pattern(o.bayer_pattern);
     if (o.pixel_format != "auto") format_.format = io::parse_pixel_format(o.pixel_format);
     if (format_.format == mimic::PixelFormat::bayer_rggb8 &&

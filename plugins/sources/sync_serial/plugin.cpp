@@ -114,6 +114,10 @@ class SyncSerial : public mimic::Source {
 
   // Returns once something was emitted (a tick every frame by default), so that the runtime's
   // count of produce() calls follows the frames; also when a stop is requested.
+  // A hardware link has no end of its own (unless duration_s says so): a stop request ends the
+  // demonstration.
+  bool live() const override { return true; }
+
   bool produce(mimic::Emitter& out) override {
     if (!port_) port_ = std::make_unique<ss::SerialPort>(options_.port);
     const uint64_t before = emitted_;

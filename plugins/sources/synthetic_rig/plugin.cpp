@@ -245,7 +245,8 @@ class SyntheticRig : public mimic::Source {
             o.scenario, scenario_options(o, static_cast<int>(marker_->colours.size())),
             o.poses.value_or(std::string()))),
         exposure_s_(o.exposure_s),
-        blur_(static_cast<int>(o.blur_samples)) {
+        blur_(static_cast<int>(o.blur_samples)),
+        live_(o.live) {
     count_ = scenario_.frame_t_s.size();
     if (o.frame_count > 0) count_ = std::min(count_, static_cast<size_t>(o.frame_count));
     if (o.write_grid) {
@@ -259,6 +260,8 @@ class SyntheticRig : public mimic::Source {
     }
     if (o.write_calibration) mimic::write_rig_calibration(*rig_, *o.write_calibration);
   }
+
+  bool live() const override { return live_; }
 
   bool produce(mimic::Emitter& out) override {
     if (next_ == 0) out.expect_frames(int64_t(count_));  // the progress line's total
@@ -303,6 +306,7 @@ class SyntheticRig : public mimic::Source {
   size_t count_ = 0, next_ = 0, event_ = 0;
   double exposure_s_ = 0.003;
   int blur_ = 1;
+  bool live_ = false;
 };
 
 }  // namespace

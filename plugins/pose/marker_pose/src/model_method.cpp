@@ -70,7 +70,7 @@ double trimmed_rms_px(const ReprojectionCost& cost, const RigidPose& pose,
 
 VerifyOptions verify_options(const PoseConfig& c) {
   VerifyOptions vo;
-  vo.visibility.visibility_margin_deg = c.visibility_margin_deg;
+  vo.visibility.visibility_margin_deg = c.thesis.visibility_margin_deg;
   vo.visibility.miss_margin_deg = c.miss_margin_deg;
   vo.gate_px = c.gate_px;
   vo.miss_weight = c.miss_weight;
@@ -130,7 +130,7 @@ Outcome refine_and_check(const RigidPose& start, double first_gate_px, double ma
   out.rms_px = cost.rms_px(pose, out.obs);
   out.trimmed_rms_px = trimmed_rms_px(cost, pose, out.obs);
   const Verification& v = out.verification;
-  const int min_leds = std::max(4, c.min_leds);
+  const int min_leds = std::max(4, c.thesis.min_leds);
   if (v.leds < min_leds) {
     out.reason = LostReason::few_leds;
     out.detail = std::to_string(v.leds) + " LEDs explained, at least " + std::to_string(min_leds) +
@@ -197,7 +197,7 @@ Outcome identify(const CandidateSet& set, std::span<const CameraImage> images,
                  const MarkerGeometry& marker, std::span<const PinholeCamera> cameras,
                  const PoseConfig& c, PoseDebug& dbg) {
   Outcome out;
-  const std::vector<int> sel = select_candidates(set, c.max_candidates);
+  const std::vector<int> sel = select_candidates(set, c.thesis.max_candidates);
   if (sel.size() < 3) {
     out.reason = sel.empty() ? LostReason::no_input : LostReason::few_leds;
     out.detail =
@@ -211,7 +211,7 @@ Outcome identify(const CandidateSet& set, std::span<const CameraImage> images,
   ho.visibility = verify_options(c).visibility;
   const HypothesisSet hyps = triple_hypotheses(marker, set, sel, conflicts, cameras, ho);
   dbg.hypotheses = static_cast<int>(hyps.items.size());
-  std::vector<Scored> scored = refitted_identities(hyps, marker, set, sel, c.ident_tol_mm);
+  std::vector<Scored> scored = refitted_identities(hyps, marker, set, sel, c.thesis.ident_tol_mm);
   if (scored.empty()) {
     out.reason = hyps.capped ? LostReason::search_cap : LostReason::no_match;
     out.detail = std::to_string(hyps.items.size()) + " hypotheses from " +
@@ -319,19 +319,10 @@ MarkerPose PoseEstimator::estimate_model(const CandidateSet& set, PoseDebug& dbg
     return pose;
   }
   dbg.verification = result.verification;
-  for (const auto& o : result.obs) {
-    const ReprojectionCost cost(pinholes_, config_.huber_px);
-    (*residuals)[o.camera].push_back(cost.residual(result.pose, o).norm());
-  }
+  append_residuals_px(ReprojectionCost(pinholes_, config_.huber_px), result.pose, result.obs,
+                      residuals);
   motion_.update({result.pose, set.t_s, set.frame});
-  Eigen::Quaterniond q(result.pose.R);
-  q = quaternion_positive_w(q.normalized());
-  pose.position_mm = result.pose.t;
-  pose.orientation = q;
-  pose.status = PoseStatus::ok;
-  pose.leds_used = result.verification.leds;
-  pose.rms_px = result.rms_px;
-  return pose;
+  return found_pose(result.pose, result.verification.leds, result.rms_px);
 }
 
 }  // namespace mimic::marker_pose

@@ -137,18 +137,8 @@ MarkerPose PoseEstimator::estimate(const CandidateSet& set, PoseDebug* debug) {
 MarkerPose PoseEstimator::estimate_thesis(const CandidateSet& set, PoseDebug& dbg,
                                           std::vector<std::vector<double>>* residuals) {
   MarkerPose out;
-  ThesisOptions o;
-  o.partial_stars = config_.partial_stars;
-  o.min_leds = config_.min_leds;
-  o.radius_tol_mm = config_.radius_tol_mm;
-  o.shell_tol_mm = config_.shell_tol_mm;
-  o.spacing_tol_mm = config_.spacing_tol_mm;
-  o.ident_tol_mm = config_.ident_tol_mm;
-  o.max_candidates = config_.max_candidates;
-  o.max_fits = config_.max_fits;
-  o.visibility_margin_deg = config_.visibility_margin_deg;
   const ThesisIdentification id =
-      identify_thesis(set, marker_, neighbours_, spacing_mm_, pinholes_, o);
+      identify_thesis(set, marker_, neighbours_, spacing_mm_, pinholes_, config_.thesis);
   dbg.fits = id.fits;
   dbg.hypotheses = id.hypotheses;
   dbg.identified = true;
@@ -176,7 +166,7 @@ MarkerPose PoseEstimator::estimate_thesis(const CandidateSet& set, PoseDebug& db
   }
   std::set<int> used;
   VisibilityOptions vis;
-  vis.visibility_margin_deg = config_.visibility_margin_deg;
+  vis.visibility_margin_deg = config_.thesis.visibility_margin_deg;
   for (const auto& ob : obs) {
     const Eigen::Vector3d w = pose.R * ob.x_marker_mm + pose.t;
     if (led_visibility(w, pose.R * marker_.normal[ob.led], pinholes_[ob.camera].centre_world_mm,
@@ -188,7 +178,7 @@ MarkerPose PoseEstimator::estimate_thesis(const CandidateSet& set, PoseDebug& db
     }
     used.insert(ob.led);
   }
-  const int min_leds = std::max(4, config_.min_leds);
+  const int min_leds = std::max(4, config_.thesis.min_leds);
   if (static_cast<int>(used.size()) < min_leds) {
     dbg.reason = LostReason::few_leds;
     dbg.detail = "only " + std::to_string(used.size()) + " LEDs left after outlier removal";
@@ -200,14 +190,17 @@ MarkerPose PoseEstimator::estimate_thesis(const CandidateSet& set, PoseDebug& db
     dbg.detail = "reprojection residual " + std::to_string(rms) + " px above max_rms_px";
     return out;
   }
-  for (const auto& ob : obs) (*residuals)[ob.camera].push_back(cost.residual(pose, ob).norm());
-  Eigen::Quaterniond q(pose.R);
-  q = quaternion_positive_w(q.normalized());
+  append_residuals_px(cost, pose, obs, residuals);
+  return found_pose(pose, static_cast<int>(used.size()), rms);
+}
+
+MarkerPose found_pose(const RigidPose& pose, int leds_used, double rms_px) {
+  MarkerPose out;
   out.position_mm = pose.t;
-  out.orientation = q;
+  out.orientation = quaternion_positive_w(Eigen::Quaterniond(pose.R).normalized());
   out.status = PoseStatus::ok;
-  out.leds_used = static_cast<int>(used.size());
-  out.rms_px = rms;
+  out.leds_used = leds_used;
+  out.rms_px = rms_px;
   return out;
 }
 

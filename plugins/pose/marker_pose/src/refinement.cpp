@@ -126,4 +126,10 @@ SolveReport solve_pose_lm(const ReprojectionCost& cost,
   return rep;
 }
 
+void append_residuals_px(const ReprojectionCost& cost, const RigidPose& pose,
+                         std::span<const ReprojectionObservation> obs,
+                         std::vector<std::vector<double>>* per_camera) {
+  for (const auto& o : obs) (*per_camera)[o.camera].push_back(cost.residual(pose, o).norm());
+}
+
 }  // namespace mimic::marker_pose

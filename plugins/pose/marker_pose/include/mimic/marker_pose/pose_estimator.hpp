@@ -47,16 +47,9 @@ const char* lost_reason_text(LostReason r);  // "no input", "few LEDs", ...
 struct PoseConfig {
   std::string method = "model";
   bool refine = true;
-  // thesis method
-  bool partial_stars = true;
-  int min_leds = 4;
-  double radius_tol_mm = 4.0;
-  double shell_tol_mm = 4.0;
-  double spacing_tol_mm = 5.0;
-  double ident_tol_mm = 6.0;
-  int max_candidates = 40;
-  int max_fits = 3000;
-  double visibility_margin_deg = 15.0;
+  // the thesis method's search; min_leds, ident_tol_mm, max_candidates and visibility_margin_deg
+  // hold for the model method too
+  ThesisOptions thesis;
   // refinement
   double huber_px = 1.0;
   double outlier_px = 4.0;
@@ -113,6 +106,10 @@ class RunSummary {
   std::array<std::string, kLostReasonCount> example_;  // the first detail of each reason
   std::vector<std::vector<int>> histogram_;            // per camera, 0.01 px bins up to 20 px
 };
+
+// The pose packet of a found pose: status ok, the orientation with w >= 0 (one sign of the double
+// cover, as every pose file writes it).
+MarkerPose found_pose(const RigidPose& pose, int leds_used, double rms_px);
 
 class PoseEstimator {
  public:

@@ -60,6 +60,11 @@ SolveReport solve_pose_lm(const ReprojectionCost& cost,
                           std::span<const ReprojectionObservation> obs, RigidPose* pose,
                           const SolverOptions& options);
 
+// |r| of every observation at `pose` (px), appended to per_camera[o.camera].
+void append_residuals_px(const ReprojectionCost& cost, const RigidPose& pose,
+                         std::span<const ReprojectionObservation> obs,
+                         std::vector<std::vector<double>>* per_camera);
+
 // One observation per matched view of a verification (the blob's undistorted position).
 std::vector<ReprojectionObservation> observations_of(const Verification& v,
                                                      const MarkerGeometry& marker,
