@@ -18,7 +18,7 @@ stages:
   pose: {plugin: marker_pose, inputs: {candidates: match.candidates}, rig: rig, marker: marker}
   collect: {plugin: trajectory_accumulator, inputs: {poses: pose.pose, io: source.io}}
   fill: {plugin: gap_filler, inputs: {trajectory: collect.trajectory}, max_gap_s: 0.5}
-  smooth: {plugin: smoother, inputs: {trajectory: fill.trajectory}, oversample: 1, noise_mm: 0.1}
-  segment: {plugin: segmenter, inputs: {trajectory: smooth.trajectory}, robot: robot, mode: free_hand, tolerance_mm: 10}
+  smooth: {plugin: smoother, inputs: {trajectory: fill.trajectory}, oversample: 1}
+  segment: {plugin: segmenter, inputs: {trajectory: smooth.trajectory}, robot: robot, mode: free_hand}
   writer: {plugin: motoman_inform, inputs: {plan: segment.plan}}
   out: {plugin: program_files, inputs: {program: writer.program, trajectory: smooth.trajectory}, dir: out}

@@ -1,17 +1,23 @@
 # One command for the operator: live cameras -> tracking, every take recorded into one SQLite file
-# in takes/ (docs/recording.md) and every pose published live over MQTT.
+# in takes/ (docs/recording.md) and every pose published live over MQTT. The synchronisation
+# device (docs/sync-device.md) on `io.port` triggers the cameras and flashes the marker; its
+# inputs (the spray gun's trigger) are recorded with the take on the frames' clock, so that the
+# program made from the take switches the tool where the operator did.
 #
 #   build/bin/mimic run pipelines/record.yaml --set recorder.note='door panel, left side' \
-#     [--set cameras.cameras=Basler-21234567,Basler-21234568] [--set live.host=broker.local]
+#     [--set cameras.cameras=Basler-21234567,Basler-21234568] [--set live.host=broker.local] \
+#     [--set io.port=/dev/ttyACM0]
 #
 # Ctrl-C ends the take cleanly, and so does the message `stop` on the MQTT topic mimic/control
 # (mosquitto_pub -t mimic/control -m stop). `mimic takes takes/` lists the takes; a take becomes
 # a program with pipelines/program-from-recording.yaml. The broker's credentials come from the
 # environment (MIMIC_MQTT_USERNAME, MIMIC_MQTT_PASSWORD) or --set live.credentials_file=FILE,
 # never from this file. --set recorder.images=true also keeps the frames' pixels (large).
-# Without cameras: --set cameras.plugin=synthetic_rig renders the demonstrator's spray pass.
+# Without hardware: --set cameras.plugin=synthetic_rig renders the demonstrator's spray pass, and
+# `build/bin/mimic-sync-sim --link /tmp/ttySYNC --press 0:2:1` stands in for the device, its
+# input 0 pressed for 1 s every 2 s: --set io.port=/tmp/ttySYNC
 version: 1
-description: cameras -> LED blobs -> matching -> pose -> take recorder (SQLite) + MQTT stream
+description: cameras + sync device -> LED blobs -> matching -> pose -> take recorder (SQLite) + MQTT stream
 resources:
   rig: {kind: rig_calibration, calibration: rigs/demonstrator.yaml}
   marker: {kind: marker_model, file: markers/dodecahedron20.yaml}
@@ -24,6 +30,8 @@ stages:
   pose: {plugin: marker_pose, inputs: {candidates: candidates.candidates}, rig: rig, marker: marker}
   recorder:
     plugin: recorder
-    inputs: {frames: cameras.frames, blobs: blobs.blobs, pose: pose.pose}
+    inputs: {frames: cameras.frames, blobs: blobs.blobs, pose: pose.pose, io: sync.events}
     dir: takes
   live: {plugin: mqtt_poses, inputs: {pose: pose.pose}, topic: mimic/poses, qos: 0}
+  io: {plugin: sync_serial, port: /dev/ttyACM0, rate_hz: 25, strobe_width_s: 0.003, start_delay_s: 2}
+  sync: {plugin: sync_frames, inputs: {frames: cameras.frames, ticks: io.ticks, events: io.events}}

@@ -3,51 +3,25 @@
 // set (the simulator shows a ramp, not the marker, so every pose is lost; the rows still come).
 // The images are the rig calibration's 1024x768. Tracking the marker over GigE Vision: tests/live.
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <thread>
 #include <vector>
+
+#include "support/command.hpp"
+#include "support/sync_sim.hpp"
 
 namespace {
 
+// The command's exit status, its output appended to `output`.
 int run(const std::string& cmd, std::string& output) {
-  FILE* f = popen((cmd + " 2>&1").c_str(), "r");
-  if (!f) return -1;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, f)) output.append(buf, n);
-  const int status = pclose(f);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const auto r = mimic_test::run_command(cmd);
+  output += r.output;
+  return r.exit_code;
 }
 
 const std::string kPipeline = std::string(MIMIC_SOURCE_DIR) + "/pipelines/track-cameras.yaml";
-
-// The pipeline's synchronisation device (stage `io`): the firmware in simavr behind a pty.
-struct SyncDevice {
-  pid_t pid = -1;
-  std::filesystem::path link;
-  explicit SyncDevice(const std::filesystem::path& dir) : link(dir / "ttySYNC") {
-    std::filesystem::remove(link);
-    pid = fork();
-    if (pid == 0) {
-      const std::string sim = std::string(MIMIC_BINARY_DIR) + "/bin/mimic-sync-sim";
-      execl(sim.c_str(), sim.c_str(), "--link", link.c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    for (int i = 0; i < 500 && !std::filesystem::exists(link); ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  ~SyncDevice() {
-    kill(pid, SIGTERM);
-    waitpid(pid, nullptr, 0);
-  }
-};
 
 TEST(TrackCamerasPipeline, Validates) {
   std::string out;
@@ -59,8 +33,9 @@ TEST(TrackCamerasPipeline, RunsWithSimulatedCameras) {
   std::filesystem::create_directories(dir);
   const auto csv = dir / "poses.csv";
   std::filesystem::remove(csv);
-  SyncDevice device(dir);
-  ASSERT_TRUE(std::filesystem::exists(device.link)) << "mimic-sync-sim did not start";
+  // The pipeline's synchronisation device (stage `io`).
+  mimic_test::SyncSimulator device(dir);
+  ASSERT_TRUE(device.up()) << "mimic-sync-sim did not start";
   std::string out;
   const int rc =
       run(std::string(MIMIC_CLI) + " run " + kPipeline +

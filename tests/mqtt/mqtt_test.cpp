@@ -10,6 +10,7 @@
 #include <mimic/recorder/take.hpp>
 
 #include "mqtt/broker.hpp"
+#include "support/sync_sim.hpp"
 
 namespace {
 
@@ -208,10 +209,14 @@ TEST(MqttPoses, RefusedAndUnreachableBrokersAreClearErrors) {
   }
 }
 
-// pipelines/record.yaml with the synthetic rig standing in for the cameras: the take is recorded
-// and streamed, and ends cleanly on a stop message on the control topic, or on Ctrl-C.
+// pipelines/record.yaml with the synthetic rig standing in for the cameras and mimic-sync-sim for
+// the synchronisation device (input 0 pressed for 0.2 s every 0.5 s): the take is recorded and
+// streamed, holds the operator's presses, and ends cleanly on a stop message on the control
+// topic, or on Ctrl-C.
 void record_and_stop(bool by_mqtt) {
   const auto dir = fresh_dir(by_mqtt ? "record-mqtt" : "record-sigint");
+  mimic_test::SyncSimulator device(dir, {"--press", "0:0.5:0.2"});
+  ASSERT_TRUE(device.up()) << "mimic-sync-sim did not start";
   Broker broker(dir);
   ASSERT_TRUE(broker.start()) << broker.log();
   Subscriber sub(dir / "sub.log", broker.port());
@@ -219,9 +224,12 @@ void record_and_stop(bool by_mqtt) {
   const auto take = dir / "take.sqlite";
   Child run({MIMIC_CLI, "run", "--quiet", take_test::src("pipelines/record.yaml"), "--set",
              "cameras.plugin=synthetic_rig", "--set", "live.port=" + std::to_string(broker.port()),
-             "--set", "recorder.path=" + take.string(), "--set", "recorder.note=stop test"},
+             "--set", "recorder.path=" + take.string(), "--set", "recorder.note=stop test", "--set",
+             "io.port=" + device.link.string(), "--set", "io.start_delay_s=0"},
             dir / "run.log");
-  ASSERT_TRUE(sub.wait_for("mimic/poses", 20, 120)) << mimic_test::read_file(run.log);
+  // At least a second of demonstration, so that the device has seen two presses.
+  ASSERT_TRUE(sub.wait_for("mimic/poses", 30, 120)) << mimic_test::read_file(run.log);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
   if (by_mqtt) {
     const auto r =
         mimic_test::run_command(tool("mosquitto_pub") + " -h 127.0.0.1 -p " +
@@ -240,6 +248,16 @@ void record_and_stop(bool by_mqtt) {
   EXPECT_EQ(s.meta.note, "stop test");
   EXPECT_GT(s.poses_ok, 10);
   std::vector<std::string> damage;
+  // The presses, as the device reported them: alternating spray on/off, the first one on.
+  const auto io = reader.io_events(damage);
+  ASSERT_GE(io.size(), 2u) << mimic_test::read_file(run.log);
+  for (size_t i = 0; i < io.size(); ++i) {
+    EXPECT_EQ(io[i].signal, "spray");
+    EXPECT_EQ(io[i].value, i % 2 == 0 ? 1.0 : 0.0) << i;
+    if (i > 0) {
+      EXPECT_GT(io[i].t_s, io[i - 1].t_s);
+    }
+  }
   const auto poses = reader.poses(damage);
   // Every pose streamed live is in the take, with the same numbers (17 digits on the wire).
   const auto streamed = sub.messages("mimic/poses");

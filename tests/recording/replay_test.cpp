@@ -32,10 +32,9 @@ std::string program_chain(const std::string& poses, const std::string& io, const
   return "  collect: {plugin: trajectory_accumulator, inputs: {poses: " + poses + ", io: " + io +
          "}}\n"
          "  fill: {plugin: gap_filler, inputs: {trajectory: collect.trajectory}, max_gap_s: 0.5}\n"
-         "  smooth: {plugin: smoother, inputs: {trajectory: fill.trajectory}, oversample: 1, "
-         "noise_mm: 0.1}\n"
+         "  smooth: {plugin: smoother, inputs: {trajectory: fill.trajectory}, oversample: 1}\n"
          "  segment: {plugin: segmenter, inputs: {trajectory: smooth.trajectory}, robot: robot, "
-         "mode: free_hand, tolerance_mm: 10}\n"
+         "mode: free_hand}\n"
          "  writer: {plugin: motoman_inform, inputs: {plan: segment.plan}}\n"
          "  out: {plugin: program_files, inputs: {program: writer.program, trajectory: "
          "smooth.trajectory}, dir: " +

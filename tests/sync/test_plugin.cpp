@@ -24,6 +24,8 @@
 #include <sstream>
 #include <thread>
 
+#include "support/sync_sim.hpp"
+
 namespace fs = std::filesystem;
 namespace ss = mimic::sync_serial;
 using mimic::testing::StageHarness;
@@ -37,37 +39,7 @@ fs::path temp_dir(const std::string& name) {
   return d;
 }
 
-// mimic-sync-sim as a child process; the test fails when it does not come up.
-struct Simulator {
-  pid_t pid = -1;
-  fs::path link, truth;
-  Simulator(const fs::path& dir, std::vector<std::string> extra) {
-    link = dir / "ttySYNC";
-    truth = dir / "truth.csv";
-    std::vector<std::string> args = {MIMIC_BINARY_DIR "/bin/mimic-sync-sim", "--link",
-                                     link.string(), "--truth", truth.string()};
-    args.insert(args.end(), extra.begin(), extra.end());
-    pid = ::fork();
-    if (pid == 0) {
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-    for (int i = 0; i < 500 && !fs::exists(link); ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  bool up() const { return fs::exists(link); }
-  void kill(int sig = SIGTERM) {
-    if (pid > 0) {
-      ::kill(pid, sig);
-      ::waitpid(pid, nullptr, 0);
-      pid = -1;
-    }
-  }
-  ~Simulator() { kill(); }
-};
+using Simulator = mimic_test::SyncSimulator;
 
 struct Truth {
   std::vector<double> triggers_s;
@@ -122,7 +94,7 @@ static void check_edges_on_the_trackers_clock(const std::string& name,
                                     ", duration_s: 3, signals: [spray, pedal, gun, unused]}");
   h.run_source();
   h.end();
-  sim.kill();
+  sim.stop();
   const auto events = h.outputs<mimic::IoEvent>("events");
   const auto ticks = h.outputs<ss::SyncTicks>("ticks");
   const Truth truth = read_truth(sim.truth);
@@ -252,7 +224,7 @@ TEST(SyncSerialPlugin, UnpluggedDeviceIsAClearError) {
   ASSERT_TRUE(sim.up());
   StageHarness h("sync_serial", "{port: " + sim.link.string() + ", reply_timeout_s: 0.05}");
   for (int i = 0; i < 10; ++i) ASSERT_TRUE(h.produce());  // ten frames triggered
-  sim.kill(SIGKILL);
+  sim.stop(SIGKILL);
   std::string err;
   try {
     for (int i = 0; i < 1000 && h.produce(); ++i) {
@@ -347,7 +319,7 @@ TEST(SyncSerialPipeline, RunsThroughTheCommandAndReportsUnmatchedTriggers) {
   char buf[512];
   while (std::fgets(buf, sizeof buf, p)) output += buf;
   const int status = ::pclose(p);
-  sim.kill();
+  sim.stop();
   ASSERT_EQ(WEXITSTATUS(status), 0) << output;
   const Truth truth = read_truth(sim.truth);
   const int64_t triggers = static_cast<int64_t>(truth.triggers_s.size());
@@ -378,7 +350,7 @@ TEST(SyncSerialPlugin, SettingTheDeviceRefusesIsAClearError) {
   StageHarness h("sync_serial", "{port: " + sim.link.string() +
                                     ", rate_hz: 50, strobe_delay_s: 0.018, strobe_width_s: 0.003}");
   const std::string err = run_error(h);
-  sim.kill();
+  sim.stop();
   EXPECT_NE(err.find("refuses 'DELAY 18000': range DELAY strobe over 1/4 period or into next "
                      "trigger"),
             std::string::npos)
@@ -431,7 +403,7 @@ TEST(SyncSerialPlugin, StopRequestStopsTheDevice) {
   h.request_stop();
   h.end();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  sim.kill();
+  sim.stop();
   const auto ticks = h.outputs<ss::SyncTicks>("ticks");
   ASSERT_FALSE(ticks.empty());
   EXPECT_TRUE(ticks.back().final);

@@ -3,6 +3,8 @@
 // without a frame, and re-times the device's I/O events onto the frames' own t_s (so a camera clock
 // that drifts against the device's crystal does not shift them; thesis Fig. 4.16).
 #include <algorithm>
+#include <deque>
+#include <limits>
 #include <mimic/packets/frames.hpp>
 #include <mimic/packets/io_event.hpp>
 #include <mimic/plugin.hpp>
@@ -27,8 +29,7 @@ class SyncFrames : public mimic::Stage {
         .doc(
             "matches frame sets to the synchronisation device's triggers by count, reports frames "
             "without a trigger and triggers without a frame, and puts the I/O events on the "
-            "frames' "
-            "clock");
+            "frames' clock");
     s.input<mimic::FrameSet>("frames", "the cameras' frame sets (frame index = trigger count)");
     s.input<ss::SyncTicks>("ticks", "the device's trigger count (sync_serial.ticks)");
     s.optional_input<mimic::IoEvent>("events", "the device's input edges (sync_serial.events)");
@@ -39,21 +40,23 @@ class SyncFrames : public mimic::Stage {
   }
   SyncFrames(const mimic::StageContext&, const Options& o) : path_(o.path), matcher_(0.04) {}
 
-  void process(const mimic::Input& in, mimic::Emitter&) override {
+  void process(const mimic::Input& in, mimic::Emitter& out) override {
     if (in.packet.holds<mimic::FrameSet>()) {
       const auto& f = in.packet.get<mimic::FrameSet>();
       matcher_.frame(f.frame, f.t_s);
+      latest_frame_ = std::max(latest_frame_, f.frame);
     } else if (in.packet.holds<ss::SyncTicks>()) {
       const auto& t = in.packet.get<ss::SyncTicks>();
       matcher_.triggers(t.frames_triggered, t.final, t.period_s);
       period_s_ = t.period_s;
     } else {
-      const auto& e = in.packet.get<mimic::IoEvent>();
-      events_.push_back({e, in.packet.frame()});
+      pending_.push_back({in.packet.get<mimic::IoEvent>(), in.packet.frame()});
     }
+    emit_retimed(out, latest_frame_);
   }
 
   void finish(mimic::Emitter& out) override {
+    emit_retimed(out, std::numeric_limits<int64_t>::max());
     const auto r = matcher_.report();
     if (!r.final_count)
       out.warn("the device's final trigger count did not arrive; matched against its last tick (" +
@@ -63,24 +66,31 @@ class SyncFrames : public mimic::Stage {
                std::to_string(r.frames_without_tick) + " frames without a trigger, " +
                std::to_string(r.ticks_without_frame) + " triggers without a frame, " +
                std::to_string(r.frames_off_time) + " frames off their trigger's time");
-    std::vector<mimic::IoEvent> retimed;
-    for (const auto& [e, frame] : events_) {
-      mimic::IoEvent x = e;
-      const double offset_s = e.t_s - static_cast<double>(frame) * period_s_;
-      x.t_s = matcher_.tracker_time(frame, offset_s);
-      retimed.push_back(x);
-    }
-    std::stable_sort(retimed.begin(), retimed.end(),
-                     [](const auto& a, const auto& b) { return a.t_s < b.t_s; });
-    for (const auto& e : retimed) out.emit("events", mimic::Packet::make(e, -1, e.t_s));
-    if (path_) mimic::write_text_file(*path_, mimic::format_io_csv(retimed));
+    if (path_) mimic::write_text_file(*path_, mimic::format_io_csv(retimed_));
   }
 
  private:
+  // An event is put on the frames' clock once its own frame (or a later one) has arrived, so
+  // that a recorder downstream keeps it even when the run is killed before its end; the device
+  // reports edges in time order, so emitting them in arrival order keeps them sorted.
+  void emit_retimed(mimic::Emitter& out, int64_t up_to_frame) {
+    while (!pending_.empty() && pending_.front().second <= up_to_frame) {
+      const auto& [e, frame] = pending_.front();
+      mimic::IoEvent x = e;
+      const double offset_s = e.t_s - static_cast<double>(frame) * period_s_;
+      x.t_s = matcher_.tracker_time(frame, offset_s);
+      out.emit("events", mimic::Packet::make(x, -1, x.t_s));
+      retimed_.push_back(x);
+      pending_.pop_front();
+    }
+  }
+
   std::optional<std::string> path_;
   ss::FrameMatcher matcher_;
   double period_s_ = 0.04;
-  std::vector<std::pair<mimic::IoEvent, int64_t>> events_;
+  int64_t latest_frame_ = -1;
+  std::deque<std::pair<mimic::IoEvent, int64_t>> pending_;
+  std::vector<mimic::IoEvent> retimed_;
 };
 
 }  // namespace
