@@ -248,14 +248,16 @@ void record_and_stop(bool by_mqtt) {
   EXPECT_EQ(s.meta.note, "stop test");
   EXPECT_GT(s.poses_ok, 10);
   std::vector<std::string> damage;
-  // The presses, as the device reported them: alternating spray on/off, the first one on.
+  // The presses, as the device reported them: the spray input, on and off in turn (the first
+  // edge may be a release: the schedule starts with the simulator, before the run).
   const auto io = reader.io_events(damage);
   ASSERT_GE(io.size(), 2u) << mimic_test::read_file(run.log);
   for (size_t i = 0; i < io.size(); ++i) {
     EXPECT_EQ(io[i].signal, "spray");
-    EXPECT_EQ(io[i].value, i % 2 == 0 ? 1.0 : 0.0) << i;
+    EXPECT_TRUE(io[i].value == 0.0 || io[i].value == 1.0) << io[i].value;
     if (i > 0) {
-      EXPECT_GT(io[i].t_s, io[i - 1].t_s);
+      EXPECT_NE(io[i].value, io[i - 1].value) << i;
+      EXPECT_GT(io[i].t_s, io[i - 1].t_s) << i;
     }
   }
   const auto poses = reader.poses(damage);
