@@ -41,6 +41,7 @@
 #include <thread>
 #include <vector>
 
+#include "mimic/cli/serve_options.hpp"
 #include "serve_assets.hpp"
 
 namespace fs = std::filesystem;
@@ -57,26 +58,6 @@ constexpr size_t kMaxNoteBytes = 8 * 1024;
 constexpr size_t kMaxLiveLines = 200000;  // a 60-minute take at 25 Hz pose + blob lines
 constexpr size_t kReplayLines = 3000;     // what a browser joining late receives first
 constexpr int kMaxStreams = 16;
-
-struct ServeOptions {
-  std::string bind = "127.0.0.1";
-  int port = 8080;
-  std::string token;
-  fs::path takes = "takes";
-  std::string pipeline = "demo.yaml";
-  bool realtime = true;
-  std::vector<std::string> plugin_dirs;
-};
-
-bool is_loopback(const std::string& a) {
-  return a == "127.0.0.1" || a == "localhost" || a == "::1" || a.rfind("127.", 0) == 0;
-}
-
-// A take id or a file name: one path component of safe characters.
-bool safe_component(const std::string& s) {
-  static const std::regex re(R"([A-Za-z0-9_][A-Za-z0-9_.-]{0,127})");
-  return std::regex_match(s, re) && s.find("..") == std::string::npos;
-}
 
 std::string now_id() {
   std::time_t t = std::time(nullptr);
@@ -166,6 +147,9 @@ class Panel {
   void shutdown();
 
  private:
+  void guards(httplib::Server& s);
+  void assets(httplib::Server& s);
+  void api(httplib::Server& s);
   struct Demo {
     std::string take;
     pid_t pid = -1;
@@ -622,14 +606,12 @@ void Panel::program(const httplib::Request& req, httplib::Response& res) {
   send_json(res, 200, take_info(*dir));
 }
 
-void Panel::routes(httplib::Server& s) {
+// Before any route: refused paths and the token; after: a message for every error the server
+// raises itself, and an exception's text instead of a dropped connection.
+void Panel::guards(httplib::Server& s) {
   s.set_payload_max_length(kMaxBodyBytes);
   s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
-    // The decoded path: "..", "." or an empty component (an absolute path pasted after a
-    // slash) never names a take or a file.
-    const std::string& p = req.path;
-    if (p.find("/../") != std::string::npos || p.find("/./") != std::string::npos ||
-        p.find("//") != std::string::npos || p.ends_with("/..") || p.ends_with("/.")) {
+    if (path_refused(req.path)) {
       send_error(res, 400, "path refused: '..', '.' and absolute paths do not name a take file");
       return httplib::Server::HandlerResponse::Handled;
     }
@@ -641,12 +623,7 @@ void Panel::routes(httplib::Server& s) {
   });
   s.set_error_handler([](const httplib::Request&, httplib::Response& res) {
     if (!res.body.empty()) return;
-    const char* why = res.status == 413   ? "the request body is too large (at most 64 KiB)"
-                      : res.status == 404 ? "no such page"
-                      : res.status == 400 ? "malformed request (a POST needs a Content-Length, "
-                                            "0 for no body)"
-                                          : "request refused";
-    send_error(res, res.status, why);
+    send_error(res, res.status, http_error_text(res.status));
   });
   s.set_exception_handler(
       [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
@@ -659,6 +636,9 @@ void Panel::routes(httplib::Server& s) {
         }
         send_error(res, 500, what);
       });
+}
+
+void Panel::assets(httplib::Server& s) {
   auto asset = [&s](const char* path, const char* type, const std::string_view& text) {
     s.Get(path, [type, text](const httplib::Request&, httplib::Response& res) {
       res.set_header("Cache-Control", "no-store");
@@ -668,19 +648,26 @@ void Panel::routes(httplib::Server& s) {
   asset("/", "text/html; charset=utf-8", serve_assets::kPanelHtml);
   asset("/panel.js", "text/javascript; charset=utf-8", serve_assets::kPanelJs);
   asset("/panel.css", "text/css; charset=utf-8", serve_assets::kPanelCss);
+}
+
+// Every take folder of a safe name, newest first (take ids sort by their UTC time).
+std::vector<fs::path> take_dirs(const fs::path& takes) {
+  std::error_code ec;
+  std::vector<fs::path> dirs;
+  for (const auto& e : fs::directory_iterator(takes, ec))
+    if (e.is_directory() && safe_component(e.path().filename().string())) dirs.push_back(e.path());
+  std::sort(dirs.rbegin(), dirs.rend());
+  return dirs;
+}
+
+void Panel::api(httplib::Server& s) {
   s.Get("/api/status", [this](const httplib::Request&, httplib::Response& r) { status(r); });
   s.Post("/api/start", [this](const httplib::Request& q, httplib::Response& r) { start(q, r); });
   s.Post("/api/stop", [this](const httplib::Request&, httplib::Response& r) { stop(r); });
   s.Get("/api/live", [this](const httplib::Request& q, httplib::Response& r) { stream(q, r); });
   s.Get("/api/takes", [this](const httplib::Request&, httplib::Response& r) {
     json list = json::array();
-    std::error_code ec;
-    std::vector<fs::path> dirs;
-    for (const auto& e : fs::directory_iterator(takes_, ec))
-      if (e.is_directory() && safe_component(e.path().filename().string()))
-        dirs.push_back(e.path());
-    std::sort(dirs.rbegin(), dirs.rend());  // newest first
-    for (const auto& d : dirs) list.push_back(take_info(d));
+    for (const auto& d : take_dirs(takes_)) list.push_back(take_info(d));
     send_json(r, 200, list);
   });
   s.Get(R"(/api/takes/([^/]+))", [this](const httplib::Request& q, httplib::Response& r) {
@@ -696,6 +683,12 @@ void Panel::routes(httplib::Server& s) {
          [this](const httplib::Request& q, httplib::Response& r) { note(q, r); });
   s.Post(R"(/api/takes/([^/]+)/program)",
          [this](const httplib::Request& q, httplib::Response& r) { program(q, r); });
+}
+
+void Panel::routes(httplib::Server& s) {
+  guards(s);
+  assets(s);
+  api(s);
 }
 
 void Panel::shutdown() {
@@ -716,62 +709,10 @@ int usage(const std::string& why) {
   return 2;
 }
 
-}  // namespace
-
-int serve_command(const std::vector<std::string>& args) {
-  ServeOptions o;
-  if (const char* t = std::getenv("MIMIC_SERVE_TOKEN")) o.token = t;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> const std::string* { return i + 1 < args.size() ? &args[++i] : nullptr; };
-    const std::string* v = nullptr;
-    if (a == "--help" || a == "-h") {
-      std::cout << "mimic serve: the operator's panel at http://ADDR:PORT/ (default "
-                   "127.0.0.1:8080)\n  --bind ADDR      address to listen on; other than "
-                   "loopback needs --token\n  --port N         TCP port (0: any free one, "
-                   "printed)\n  --token T        token every API request must carry "
-                   "(or $MIMIC_SERVE_TOKEN)\n  --takes DIR      where takes are kept (default "
-                   "./takes)\n  --pipeline FILE  the demonstration to run (default demo.yaml)\n"
-                   "  --fast           do not pace synthetic demonstrations to real time\n";
-      return 0;
-    } else if (a == "--bind") {
-      if (!(v = value())) return usage("--bind needs an address");
-      o.bind = *v;
-    } else if (a == "--port") {
-      if (!(v = value())) return usage("--port needs a number");
-      char* end = nullptr;
-      const long p = std::strtol(v->c_str(), &end, 10);
-      if (*end || p < 0 || p > 65535) return usage("--port '" + *v + "' is not a port number");
-      o.port = static_cast<int>(p);
-    } else if (a == "--token") {
-      if (!(v = value()) || v->empty()) return usage("--token needs a value");
-      o.token = *v;
-    } else if (a == "--takes") {
-      if (!(v = value())) return usage("--takes needs a folder");
-      o.takes = *v;
-    } else if (a == "--pipeline") {
-      if (!(v = value())) return usage("--pipeline needs a file");
-      o.pipeline = *v;
-    } else if (a == "--plugin-path") {
-      if (!(v = value())) return usage("--plugin-path needs a folder");
-      o.plugin_dirs.push_back(*v);
-    } else if (a == "--fast") {
-      o.realtime = false;
-    } else {
-      return usage("unknown argument '" + a + "'");
-    }
-  }
-  if (!is_loopback(o.bind) && o.token.empty())
-    return usage("binding to " + o.bind +
-                 " (not the loopback) needs a token: --token T or $MIMIC_SERVE_TOKEN");
-  // A pipeline given as a relative file is resolved now: the children run from this folder too,
-  // but a shipped name (demo.yaml) must stay a name for `mimic run` to find it.
-  std::error_code ec;
-  if (fs::exists(o.pipeline, ec)) o.pipeline = fs::absolute(o.pipeline).string();
-
-  // SIGINT / SIGTERM go to one thread that stops the server; the children get them back.
-  // A shell starts background commands with SIGINT ignored, and an ignored signal never reaches
-  // sigwait: the default disposition comes back first (the children install their own handlers).
+// SIGINT / SIGTERM go to one thread that stops the server; the children get them back.
+// A shell starts background commands with SIGINT ignored, and an ignored signal never reaches
+// sigwait: the default disposition comes back first (the children install their own handlers).
+sigset_t block_stop_signals() {
   signal(SIGINT, SIG_DFL);
   signal(SIGTERM, SIG_DFL);
   sigset_t stop_signals;
@@ -780,45 +721,67 @@ int serve_command(const std::vector<std::string>& args) {
   sigaddset(&stop_signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   signal(SIGPIPE, SIG_IGN);
+  return stop_signals;
+}
 
-  try {
-    Panel panel(o);
-    httplib::Server server;
-    server.new_task_queue = [] { return new httplib::ThreadPool(kMaxStreams + 8); };
-    server.set_read_timeout(10, 0);
-    panel.routes(server);
-    int port = o.port;
-    if (port == 0) {
-      port = server.bind_to_any_port(o.bind);
-    } else if (!server.bind_to_port(o.bind, port)) {
-      port = -1;
-    }
-    if (port < 0) {
-      std::cerr << "mimic: serve: cannot listen on " << o.bind << ":" << o.port
-                << " (in use, or not an address of this machine)\n";
-      return 1;
-    }
-    std::cout << "mimic serve: http://" << o.bind << ":" << port << "/ (takes in "
-              << fs::weakly_canonical(o.takes).string() << ")" << std::endl;
-    // The signal thread is joined before the panel and the server go: when the server ends by
-    // itself (a listening error), a SIGTERM to this process releases the thread's sigwait.
-    std::atomic<bool> signalled{false};
-    std::thread signals([&] {
-      int sig = 0;
-      sigwait(&stop_signals, &sig);
-      signalled = true;
-      panel.shutdown();
-      server.stop();
-    });
-    server.listen_after_bind();
-    if (!signalled) kill(getpid(), SIGTERM);
-    signals.join();
+// The port listened on (the one asked for, or any free one for 0), or -1.
+int bind_server(httplib::Server& server, const ServeOptions& o) {
+  if (o.port == 0) return server.bind_to_any_port(o.bind);
+  return server.bind_to_port(o.bind, o.port) ? o.port : -1;
+}
+
+int run_panel(const ServeOptions& o, const sigset_t& stop_signals) {
+  Panel panel(o);
+  httplib::Server server;
+  server.new_task_queue = [] { return new httplib::ThreadPool(kMaxStreams + 8); };
+  server.set_read_timeout(10, 0);
+  panel.routes(server);
+  const int port = bind_server(server, o);
+  if (port < 0) {
+    std::cerr << "mimic: serve: cannot listen on " << o.bind << ":" << o.port
+              << " (in use, or not an address of this machine)\n";
+    return 1;
+  }
+  std::cout << "mimic serve: http://" << o.bind << ":" << port << "/ (takes in "
+            << fs::weakly_canonical(o.takes).string() << ")" << std::endl;
+  // The signal thread is joined before the panel and the server go: when the server ends by
+  // itself (a listening error), a SIGTERM to this process releases the thread's sigwait.
+  std::atomic<bool> signalled{false};
+  std::thread signals([&] {
+    int sig = 0;
+    sigwait(&stop_signals, &sig);
+    signalled = true;
     panel.shutdown();
+    server.stop();
+  });
+  server.listen_after_bind();
+  if (!signalled) kill(getpid(), SIGTERM);
+  signals.join();
+  panel.shutdown();
+  return 0;
+}
+
+}  // namespace
+
+int serve_command(const std::vector<std::string>& args) {
+  ServeArgs parsed = parse_serve_args(args, std::getenv("MIMIC_SERVE_TOKEN"));
+  if (parsed.help) {
+    std::cout << kServeHelp;
+    return 0;
+  }
+  if (!parsed.problem.empty()) return usage(parsed.problem);
+  ServeOptions& o = parsed.options;
+  // A pipeline given as a relative file is resolved now: the children run from this folder too,
+  // but a shipped name (demo.yaml) must stay a name for `mimic run` to find it.
+  std::error_code ec;
+  if (fs::exists(o.pipeline, ec)) o.pipeline = fs::absolute(o.pipeline).string();
+  const sigset_t stop_signals = block_stop_signals();
+  try {
+    return run_panel(o, stop_signals);
   } catch (const std::exception& e) {
     std::cerr << "mimic: serve: " << e.what() << "\n";
     return 1;
   }
-  return 0;
 }
 
 }  // namespace mimic::cli
