@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <mimic/report.hpp>
+#include <mimic/report_plot.hpp>
 #include <numeric>
 #include <sstream>
 
@@ -92,109 +93,111 @@ Plot make_plot(std::string id, std::string title, std::string x_label, std::stri
 
 constexpr int kLeft = 62, kRight = 12, kTop = 34, kBottom = 40;
 
-// Tick positions at 1, 2 or 5 times a power of ten, about `n` of them.
-std::vector<double> ticks(double lo, double hi, int n) {
-  std::vector<double> out;
-  const double span = hi - lo;
-  if (!(span > 0)) return {lo};
-  const double raw = span / n, p = std::pow(10.0, std::floor(std::log10(raw)));
-  const double step = raw / p < 1.5 ? p : raw / p < 3.5 ? 2 * p : raw / p < 7.5 ? 5 * p : 10 * p;
-  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * span; v += step) out.push_back(v);
-  return out;
-}
-
-int tick_decimals(const std::vector<double>& t) {
-  if (t.size() < 2) return 1;
-  const double step = t[1] - t[0];
-  return step >= 1 ? 0 : std::min(4, static_cast<int>(std::ceil(-std::log10(step))));
-}
-
-std::string svg_plot(const Plot& p, size_t max_points) {
-  Range xr, yr;
+// The data's extents (finite values only) and the longest series.
+struct Extent {
+  Range x, y;
   size_t points = 0;
+};
+
+Extent data_extent(const Plot& p) {
+  Extent e;
   for (const auto& s : p.series) {
-    for (double v : s.x) xr.add(v);
-    for (double v : s.y) yr.add(v);
-    points = std::max(points, s.x.size());
+    for (double v : s.x) e.x.add(v);
+    for (double v : s.y) e.y.add(v);
+    e.points = std::max(e.points, s.x.size());
   }
-  for (const auto& v : p.vlines) xr.add(v.x);
-  std::ostringstream o;
-  if (xr.empty() || yr.empty()) {
-    o << "<p class=\"none\">" << esc(p.title) << ": no data in this take.</p>\n";
-    return o.str();
-  }
-  // The view: the data's range (padded when flat), widened on one axis for an equal aspect.
-  double vx0 = xr.lo, vx1 = xr.hi, vy0 = yr.lo, vy1 = yr.hi;
-  if (vx1 - vx0 < 1e-9) vx0 -= 1, vx1 += 1;
-  if (vy1 - vy0 < 1e-9) vy0 -= 1, vy1 += 1;
-  const double pw = p.width - kLeft - kRight, ph = p.height - kTop - kBottom;
-  if (p.equal_aspect) {
-    const double sx = (vx1 - vx0) / pw, sy = (vy1 - vy0) / ph;
-    if (sx > sy) {
-      const double c = (vy0 + vy1) / 2, h = sx * ph / 2;
-      vy0 = c - h, vy1 = c + h;
-    } else {
-      const double c = (vx0 + vx1) / 2, h = sy * pw / 2;
-      vx0 = c - h, vx1 = c + h;
-    }
-  }
-  auto px = [&](double x) { return kLeft + (x - vx0) / (vx1 - vx0) * pw; };
-  auto py = [&](double y) { return kTop + (vy1 - y) / (vy1 - vy0) * ph; };
+  for (const auto& v : p.vlines) e.x.add(v.x);
+  return e;
+}
+
+// The <svg> element with the attributes a test reads the plot by, the title and the frame.
+void svg_open(std::ostream& o, const Plot& p, const Extent& e, const PlotView& v) {
+  const double pw = v.box.width_px, ph = v.box.height_px;
   o << "<figure><svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\" id=\"" << p.id
     << "\" data-plot=\"" << p.id << "\" viewBox=\"0 0 " << p.width << " " << p.height
-    << "\" width=\"" << p.width << "\" height=\"" << p.height << "\" data-points=\"" << points
-    << "\" data-x-min=\"" << num(xr.lo, 4) << "\" data-x-max=\"" << num(xr.hi, 4)
-    << "\" data-y-min=\"" << num(yr.lo, 4) << "\" data-y-max=\"" << num(yr.hi, 4)
-    << "\" data-view=\"" << num(vx0, 4) << " " << num(vx1, 4) << " " << num(vy0, 4) << " "
-    << num(vy1, 4) << "\" data-box=\"" << kLeft << " " << kTop << " " << pw << " " << ph << "\">\n";
+    << "\" width=\"" << p.width << "\" height=\"" << p.height << "\" data-points=\"" << e.points
+    << "\" data-x-min=\"" << num(e.x.lo, 4) << "\" data-x-max=\"" << num(e.x.hi, 4)
+    << "\" data-y-min=\"" << num(e.y.lo, 4) << "\" data-y-max=\"" << num(e.y.hi, 4)
+    << "\" data-view=\"" << num(v.x0, 4) << " " << num(v.x1, 4) << " " << num(v.y0, 4) << " "
+    << num(v.y1, 4) << "\" data-box=\"" << kLeft << " " << kTop << " " << pw << " " << ph
+    << "\">\n";
   o << "<text class=\"title\" x=\"" << kLeft << "\" y=\"14\">" << esc(p.title) << "</text>\n";
   o << "<rect class=\"frame\" x=\"" << kLeft << "\" y=\"" << kTop << "\" width=\"" << pw
     << "\" height=\"" << ph << "\"/>\n";
-  for (const auto& b : p.bands)
-    o << "<rect class=\"band\" x=\"" << num(px(b.x0), 1) << "\" y=\"" << kTop << "\" width=\""
-      << num(std::max(0.5, px(b.x1) - px(b.x0)), 1) << "\" height=\"" << ph << "\"/>\n";
-  if (p.show_axes) {
-    const auto xt = ticks(vx0, vx1, 6), yt = ticks(vy0, vy1, 5);
-    const int xd = tick_decimals(xt), yd = tick_decimals(yt);
-    for (double t : xt)
-      o << "<line class=\"grid\" x1=\"" << num(px(t), 1) << "\" x2=\"" << num(px(t), 1)
-        << "\" y1=\"" << kTop << "\" y2=\"" << kTop + ph << "\"/><text class=\"tick\" x=\""
-        << num(px(t), 1) << "\" y=\"" << kTop + ph + 14 << "\" text-anchor=\"middle\">"
-        << num(t, xd) << "</text>\n";
-    for (double t : yt)
-      o << "<line class=\"grid\" y1=\"" << num(py(t), 1) << "\" y2=\"" << num(py(t), 1)
-        << "\" x1=\"" << kLeft << "\" x2=\"" << kLeft + pw << "\"/><text class=\"tick\" x=\""
-        << kLeft - 4 << "\" y=\"" << num(py(t) + 4, 1) << "\" text-anchor=\"end\">" << num(t, yd)
-        << "</text>\n";
-  }
-  o << "<text class=\"label\" x=\"" << kLeft + pw / 2 << "\" y=\"" << p.height - 6
+}
+
+void svg_axes(std::ostream& o, const PlotView& v) {
+  const double pw = v.box.width_px, ph = v.box.height_px;
+  const auto xt = plot_ticks(v.x0, v.x1, 6), yt = plot_ticks(v.y0, v.y1, 5);
+  const int xd = tick_decimals(xt), yd = tick_decimals(yt);
+  for (double t : xt)
+    o << "<line class=\"grid\" x1=\"" << num(v.px(t), 1) << "\" x2=\"" << num(v.px(t), 1)
+      << "\" y1=\"" << kTop << "\" y2=\"" << kTop + ph << "\"/><text class=\"tick\" x=\""
+      << num(v.px(t), 1) << "\" y=\"" << kTop + ph + 14 << "\" text-anchor=\"middle\">"
+      << num(t, xd) << "</text>\n";
+  for (double t : yt)
+    o << "<line class=\"grid\" y1=\"" << num(v.py(t), 1) << "\" y2=\"" << num(v.py(t), 1)
+      << "\" x1=\"" << kLeft << "\" x2=\"" << kLeft + pw << "\"/><text class=\"tick\" x=\""
+      << kLeft - 4 << "\" y=\"" << num(v.py(t) + 4, 1) << "\" text-anchor=\"end\">" << num(t, yd)
+      << "</text>\n";
+}
+
+void svg_labels(std::ostream& o, const Plot& p, const PlotView& v) {
+  o << "<text class=\"label\" x=\"" << kLeft + v.box.width_px / 2 << "\" y=\"" << p.height - 6
     << "\" text-anchor=\"middle\">" << esc(p.x_label) << "</text>\n";
-  o << "<text class=\"label\" transform=\"translate(14 " << kTop + ph / 2
+  o << "<text class=\"label\" transform=\"translate(14 " << kTop + v.box.height_px / 2
     << ") rotate(-90)\" text-anchor=\"middle\">" << esc(p.y_label) << "</text>\n";
-  for (const auto& v : p.vlines)
-    o << "<line class=\"" << v.css << "\" x1=\"" << num(px(v.x), 1) << "\" x2=\"" << num(px(v.x), 1)
-      << "\" y1=\"" << kTop << "\" y2=\"" << kTop + ph << "\"><title>" << esc(v.label)
-      << "</title></line>\n";
-  for (const auto& s : p.series) {
-    const auto keep = decimate({s.x, s.y}, max_points);
-    o << "<path class=\"" << s.css << "\" data-series=\"" << s.name << "\" data-points=\""
-      << s.x.size() << "\" data-drawn=\"" << keep.size() << "\" d=\"";
-    bool first = true;
-    for (size_t i : keep) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
-      o << (first || s.dots ? "M" : "L") << num(px(s.x[i]), 1) << " " << num(py(s.y[i]), 1)
-        << (s.dots ? "h0" : "");
-      first = false;
-    }
-    o << "\"/>\n";
+}
+
+// A series as one path: kept samples only (decimated), non-finite ones left out; dots are
+// separate zero-length segments ("M x y h0"), lines one polyline.
+void svg_series(std::ostream& o, const Series& s, const PlotView& v, size_t max_points) {
+  const auto keep = decimate({s.x, s.y}, max_points);
+  o << "<path class=\"" << s.css << "\" data-series=\"" << s.name << "\" data-points=\""
+    << s.x.size() << "\" data-drawn=\"" << keep.size() << "\" d=\"";
+  bool first = true;
+  for (size_t i : keep) {
+    if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+    o << (first || s.dots ? "M" : "L") << num(v.px(s.x[i]), 1) << " " << num(v.py(s.y[i]), 1)
+      << (s.dots ? "h0" : "");
+    first = false;
   }
-  // Legend
-  double lx = kLeft + pw - 8;
+  o << "\"/>\n";
+}
+
+// Series names right-aligned from the top-right corner, the last series rightmost.
+void svg_legend(std::ostream& o, const Plot& p, const PlotView& v) {
+  double lx = kLeft + v.box.width_px - 8;
   for (auto it = p.series.rbegin(); it != p.series.rend(); ++it) {
     o << "<text class=\"legend " << it->css << "-t\" x=\"" << num(lx, 1) << "\" y=\"28\""
       << " text-anchor=\"end\">" << esc(it->name) << "</text>\n";
     lx -= 9.0 * static_cast<double>(it->name.size()) + 14;
   }
+}
+
+std::string svg_plot(const Plot& p, size_t max_points) {
+  const Extent e = data_extent(p);
+  std::ostringstream o;
+  if (e.x.empty() || e.y.empty()) {
+    o << "<p class=\"none\">" << esc(p.title) << ": no data in this take.</p>\n";
+    return o.str();
+  }
+  const PlotBox box{kLeft, kTop, double(p.width - kLeft - kRight),
+                    double(p.height - kTop - kBottom)};
+  const PlotView v = plot_view(e.x.lo, e.x.hi, e.y.lo, e.y.hi, box, p.equal_aspect);
+  svg_open(o, p, e, v);
+  for (const auto& b : p.bands)
+    o << "<rect class=\"band\" x=\"" << num(v.px(b.x0), 1) << "\" y=\"" << kTop << "\" width=\""
+      << num(std::max(0.5, v.px(b.x1) - v.px(b.x0)), 1) << "\" height=\"" << box.height_px
+      << "\"/>\n";
+  if (p.show_axes) svg_axes(o, v);
+  svg_labels(o, p, v);
+  for (const auto& l : p.vlines)
+    o << "<line class=\"" << l.css << "\" x1=\"" << num(v.px(l.x), 1) << "\" x2=\""
+      << num(v.px(l.x), 1) << "\" y1=\"" << kTop << "\" y2=\"" << kTop + box.height_px
+      << "\"><title>" << esc(l.label) << "</title></line>\n";
+  for (const auto& s : p.series) svg_series(o, s, v, max_points);
+  svg_legend(o, p, v);
   o << "</svg></figure>\n";
   return o.str();
 }
@@ -503,6 +506,39 @@ td,th{border:1px solid #ccc;padding:2px 8px;text-align:left}th{background:#f4f4f
 .none{color:#777}.notes{color:#555})";
 
 }  // namespace
+
+PlotView plot_view(double x_lo, double x_hi, double y_lo, double y_hi, const PlotBox& box,
+                   bool equal_aspect) {
+  PlotView v{x_lo, x_hi, y_lo, y_hi, box};
+  if (v.x1 - v.x0 < 1e-9) v.x0 -= 1, v.x1 += 1;
+  if (v.y1 - v.y0 < 1e-9) v.y0 -= 1, v.y1 += 1;
+  if (!equal_aspect) return v;
+  const double sx = (v.x1 - v.x0) / box.width_px, sy = (v.y1 - v.y0) / box.height_px;
+  if (sx > sy) {
+    const double c = (v.y0 + v.y1) / 2, h = sx * box.height_px / 2;
+    v.y0 = c - h, v.y1 = c + h;
+  } else {
+    const double c = (v.x0 + v.x1) / 2, h = sy * box.width_px / 2;
+    v.x0 = c - h, v.x1 = c + h;
+  }
+  return v;
+}
+
+std::vector<double> plot_ticks(double lo, double hi, int n) {
+  std::vector<double> out;
+  const double span = hi - lo;
+  if (!(span > 0)) return {lo};
+  const double raw = span / n, p = std::pow(10.0, std::floor(std::log10(raw)));
+  const double step = raw / p < 1.5 ? p : raw / p < 3.5 ? 2 * p : raw / p < 7.5 ? 5 * p : 10 * p;
+  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * span; v += step) out.push_back(v);
+  return out;
+}
+
+int tick_decimals(const std::vector<double>& t) {
+  if (t.size() < 2) return 1;
+  const double step = t[1] - t[0];
+  return step >= 1 ? 0 : std::min(4, static_cast<int>(std::ceil(-std::log10(step))));
+}
 
 std::vector<size_t> decimate(const std::vector<std::vector<double>>& keys, size_t max_points) {
   const size_t n = keys.empty() ? 0 : keys[0].size();
