@@ -20,6 +20,7 @@
 #include "mimic/plugin.hpp"
 #include "mimic/plugin_probe.hpp"
 #include "mimic/plugin_report.hpp"
+#include "mimic/plugin_scan_reply.hpp"
 #include "mimic/registry.hpp"
 
 namespace fs = std::filesystem;
@@ -191,91 +192,110 @@ void write_cache(const fs::path& file, const CacheKey& k, const PluginScanVerdic
 
 // --- the child ----------------------------------------------------------------------------------
 
-PluginScanVerdict run_child(const std::string& file, bool& timed_out) {
-  const std::string name = file;
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0)
-    return verdict(PluginScanVerdict::Kind::refused,
-                   name + " could not be checked: " + std::strerror(errno) + ".");
+// Forks the child that loads `file` and writes its reply to `reply_fd`: the scanner helper when
+// it is installed, else this process's own copy (scan_into). -1 when fork fails.
+pid_t start_scanner(const std::string& file, int read_fd, int reply_fd) {
   const fs::path helper = install_lib_dir() / "mimic" / "mimic-plugin-scanner";
   const bool exec_helper = ::access(helper.c_str(), X_OK) == 0;
-  const std::string fd_text = std::to_string(fds[1]);
-  pid_t pid = ::fork();
-  if (pid < 0) {
-    ::close(fds[0]);
-    ::close(fds[1]);
-    return verdict(PluginScanVerdict::Kind::refused,
-                   name + " could not be checked: " + std::strerror(errno) + ".");
+  const std::string fd_text = std::to_string(reply_fd);
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;
+  ::close(read_fd);
+  // The plugin's own output must not mix into the caller's stdout (a listing, a program).
+  int devnull = ::open("/dev/null", O_WRONLY);
+  if (devnull >= 0) ::dup2(devnull, STDOUT_FILENO);
+  if (exec_helper) {
+    ::fcntl(reply_fd, F_SETFD, 0);
+    const char* argv[] = {helper.c_str(), "--fd", fd_text.c_str(), file.c_str(), nullptr};
+    ::execv(helper.c_str(), const_cast<char* const*>(argv));
   }
-  if (pid == 0) {
-    ::close(fds[0]);
-    // The plugin's own output must not mix into the caller's stdout (a listing, a program).
-    int devnull = ::open("/dev/null", O_WRONLY);
-    if (devnull >= 0) ::dup2(devnull, STDOUT_FILENO);
-    if (exec_helper) {
-      ::fcntl(fds[1], F_SETFD, 0);
-      const char* argv[] = {helper.c_str(), "--fd", fd_text.c_str(), file.c_str(), nullptr};
-      ::execv(helper.c_str(), const_cast<char* const*>(argv));
-    }
-    scan_into(file, fds[1]);
-    ::_exit(0);
-  }
-  ::close(fds[1]);
-  std::string reply;
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::milliseconds(kScanTimeoutMs);
-  timed_out = false;
+  scan_into(file, reply_fd);
+  ::_exit(0);
+}
+
+// Reads until the child closes the pipe, the deadline passes, or it writes more than a report
+// may hold.
+ScanReply read_reply(int fd, std::chrono::milliseconds timeout) {
+  ScanReply r;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
     auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
                     deadline - std::chrono::steady_clock::now())
                     .count();
     if (left <= 0) {
-      timed_out = true;
-      break;
+      r.timed_out = true;
+      return r;
     }
-    pollfd p{fds[0], POLLIN, 0};
-    int r = ::poll(&p, 1, int(left));
-    if (r < 0 && errno == EINTR) continue;
-    if (r == 0) continue;
+    pollfd p{fd, POLLIN, 0};
+    int n_ready = ::poll(&p, 1, int(left));
+    if (n_ready < 0 && errno == EINTR) continue;
+    if (n_ready == 0) continue;
     char buf[4096];
-    ssize_t n = ::read(fds[0], buf, sizeof buf);
+    ssize_t n = ::read(fd, buf, sizeof buf);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    reply.append(buf, size_t(n));
-    if (reply.size() > kMaxPluginReportBytes + 64) break;  // a child that floods is cut off
+    if (n <= 0) return r;
+    r.text.append(buf, size_t(n));
+    if (r.text.size() > kMaxPluginReportBytes + 64) {
+      r.flooded = true;
+      return r;
+    }
   }
+}
+
+PluginScanVerdict run_child(const std::string& file, bool& timed_out) {
+  timed_out = false;
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0)
+    return verdict(PluginScanVerdict::Kind::refused,
+                   file + " could not be checked: " + std::strerror(errno) + ".");
+  const pid_t pid = start_scanner(file, fds[0], fds[1]);
+  if (pid < 0) {
+    const int err = errno;
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return verdict(PluginScanVerdict::Kind::refused,
+                   file + " could not be checked: " + std::strerror(err) + ".");
+  }
+  ::close(fds[1]);
+  const ScanReply reply = read_reply(fds[0], std::chrono::milliseconds(kScanTimeoutMs));
   ::close(fds[0]);
-  if (timed_out || reply.size() > kMaxPluginReportBytes + 64) ::kill(pid, SIGKILL);
+  timed_out = reply.timed_out;
+  if (reply.timed_out || reply.flooded) ::kill(pid, SIGKILL);
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  if (timed_out)
+  return scan_verdict(file, reply, status, kScanTimeoutMs / 1000);
+}
+
+}  // namespace
+
+PluginScanVerdict scan_verdict(const std::string& name, const ScanReply& reply, int status,
+                               int timeout_s) {
+  if (reply.timed_out)
     return verdict(PluginScanVerdict::Kind::crashed,
-                   name + " did not finish loading within " +
-                       std::to_string(kScanTimeoutMs / 1000) +
+                   name + " did not finish loading within " + std::to_string(timeout_s) +
                        " s (hung in its initialisation); it is skipped.");
   if (WIFSIGNALED(status))
     return verdict(PluginScanVerdict::Kind::crashed, name + " crashed while being loaded (" +
                                                          signal_text(WTERMSIG(status)) +
                                                          "); it is skipped.");
-  if (reply.rfind("ok\n", 0) == 0) {
+  const std::string& text = reply.text;
+  if (text.rfind("ok\n", 0) == 0) {
     // The report is read here once, so that only a readable one is cached as good.
     std::string why;
-    if (!read_plugin_report(std::string_view(reply).substr(3), why))
+    if (!read_plugin_report(std::string_view(text).substr(3), why))
       return verdict(
           PluginScanVerdict::Kind::refused,
           name + " loaded but did not describe its stages readably (" + why + "); it is skipped.");
-    return {PluginScanVerdict::Kind::ok, {}, reply.substr(3)};
+    return {PluginScanVerdict::Kind::ok, {}, text.substr(3)};
   }
-  if (reply.rfind("refused\n", 0) == 0)
-    return verdict(PluginScanVerdict::Kind::refused, reply.substr(8));
+  if (text.rfind("refused\n", 0) == 0)
+    return verdict(PluginScanVerdict::Kind::refused, text.substr(8));
   return verdict(PluginScanVerdict::Kind::crashed,
                  name + " ended the process while being loaded (exit status " +
                      std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
                      "); it is skipped.");
 }
-
-}  // namespace
 
 PluginScanVerdict scan_plugin(const fs::path& file) {
   struct stat st {};

@@ -13,3 +13,4 @@ target_compile_definitions(hostile_tests PRIVATE
   MIMIC_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test-plugins"
   MIMIC_CRASH_PLUGIN_DIR="${CMAKE_BINARY_DIR}/crash-plugins"
   MIMIC_HOSTILE_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus")
+mimic_add_test(scan_verdict_tests SOURCES scan_verdict_test.cpp)
