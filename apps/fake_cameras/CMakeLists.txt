@@ -6,7 +6,7 @@ if(NOT TARGET PkgConfig::ARAVIS)
 endif()
 # The scene and the simulated cameras, for the tool; the launcher, for tests and figures that
 # start the tool as a separate process (as cameras are separate devices).
-add_library(fake_cameras_lib STATIC src/scene_frames.cpp src/server.cpp)
+add_library(fake_cameras_lib STATIC src/scene_frames.cpp src/server.cpp src/tool_args.cpp)
 target_include_directories(fake_cameras_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fake_cameras_lib PUBLIC mimic synthetic_rig_algo aravis_camera_algo
   PkgConfig::ARAVIS)

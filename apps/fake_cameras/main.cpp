@@ -36,21 +36,11 @@
 #include "mimic/fake_cameras/loopback_aliases.hpp"
 #include "mimic/fake_cameras/scene_frames.hpp"
 #include "mimic/fake_cameras/server.hpp"
+#include "mimic/fake_cameras/tool_args.hpp"
 
 namespace fc = mimic::fake_cameras;
 
 namespace {
-
-struct Args {
-  std::string rig, marker, scenario = "spray", pixel_format = "bayer_rggb8", truth;
-  std::optional<int> cameras;
-  std::string address = "127.0.0.1";
-  std::string serial_prefix = "MIMIC";
-  double packet_loss = 0.0, duration_s = 0.0, software_fps = 25.0;
-  int64_t seed = 1;
-  std::optional<std::pair<int, double>> remove;
-  std::optional<std::pair<int, int>> sensor;
-};
 
 [[noreturn]] void usage_error(const std::string& why) {
   std::cerr << "mimic-fake-cameras: " << why
@@ -59,69 +49,6 @@ struct Args {
                "[--packet-loss RATIO] [--truth FILE] [--remove CAMERA@SECONDS] [--duration S] "
                "[--serial-prefix S] [--software-fps F] [--sensor WIDTHxHEIGHT]\n";
   std::exit(2);
-}
-
-double number(const std::string& flag, const std::string& text) {
-  try {
-    size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size()) return v;
-  } catch (const std::exception&) {
-  }
-  usage_error(flag + " needs a number, got '" + text + "'");
-}
-
-Args parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string f = argv[i];
-    if (f == "--help" || f == "-h") usage_error("serves simulated GigE Vision cameras");
-    if (i + 1 >= argc) usage_error(f + " needs a value");
-    const std::string v = argv[++i];
-    if (f == "--rig")
-      a.rig = v;
-    else if (f == "--marker")
-      a.marker = v;
-    else if (f == "--cameras")
-      a.cameras = static_cast<int>(number(f, v));
-    else if (f == "--address")
-      a.address = v;
-    else if (f == "--scenario")
-      a.scenario = v;
-    else if (f == "--seed")
-      a.seed = static_cast<int64_t>(number(f, v));
-    else if (f == "--pixel-format")
-      a.pixel_format = v;
-    else if (f == "--packet-loss")
-      a.packet_loss = number(f, v);
-    else if (f == "--truth")
-      a.truth = v;
-    else if (f == "--duration")
-      a.duration_s = number(f, v);
-    else if (f == "--serial-prefix")
-      a.serial_prefix = v;
-    else if (f == "--software-fps")
-      a.software_fps = number(f, v);
-    else if (f == "--sensor") {
-      const auto x = v.find('x');
-      if (x == std::string::npos) usage_error("--sensor needs WIDTHxHEIGHT, got '" + v + "'");
-      a.sensor = {static_cast<int>(number(f, v.substr(0, x))),
-                  static_cast<int>(number(f, v.substr(x + 1)))};
-      if (a.sensor->first < 1 || a.sensor->second < 1) usage_error("--sensor needs sizes >= 1");
-    } else if (f == "--remove") {
-      const auto at = v.find('@');
-      if (at == std::string::npos) usage_error("--remove needs CAMERA@SECONDS, got '" + v + "'");
-      a.remove = {static_cast<int>(number(f, v.substr(0, at))), number(f, v.substr(at + 1))};
-    } else
-      usage_error("unknown option '" + f + "'");
-  }
-  if (a.rig.empty() || a.marker.empty()) usage_error("--rig and --marker are required");
-  if (a.pixel_format != "bayer_rggb8" && a.pixel_format != "rgb8")
-    usage_error("--pixel-format is bayer_rggb8 or rgb8, not '" + a.pixel_format + "'");
-  if (!(a.packet_loss >= 0.0 && a.packet_loss <= 1.0))
-    usage_error("--packet-loss is a ratio in [0, 1]");
-  if (!(a.software_fps > 0.0)) usage_error("--software-fps must be > 0");
-  return a;
 }
 
 // Whether UDP port 3956 (GVCP) is free on `address`.
@@ -154,9 +81,8 @@ std::string free_block(int n) {
                            " loopback addresses with UDP port 3956 free");
 }
 
-int serve(const Args& a) {
-  const auto rig = mimic::read_rig_calibration(a.rig);
-  const auto marker = mimic::read_marker_model(a.marker);
+std::shared_ptr<fc::SceneFrames> make_scene(const fc::ToolArgs& a, const mimic::RigCalibration& rig,
+                                            const mimic::MarkerModel& marker) {
   mimic::sim::ScenarioOptions so;
   so.fps = a.software_fps;
   so.seed = static_cast<uint64_t>(a.seed);
@@ -164,61 +90,57 @@ int serve(const Args& a) {
   mimic::sim::RenderConfig rc;
   rc.format = a.pixel_format == "rgb8" ? mimic::PixelFormat::rgb8 : mimic::PixelFormat::bayer_rggb8;
   rc.seed = static_cast<uint64_t>(a.seed);
-  auto scene =
-      std::make_shared<fc::SceneFrames>(rig, marker, rc, mimic::sim::make_scenario(a.scenario, so));
+  return std::make_shared<fc::SceneFrames>(rig, marker, rc,
+                                           mimic::sim::make_scenario(a.scenario, so));
+}
 
-  fc::ServerOptions o;
-  o.cameras = a.cameras.value_or(static_cast<int>(rig.cameras.size()));
-  o.base_address = a.address == "auto" ? free_block(o.cameras) : a.address;
-  o.serial_prefix = a.serial_prefix;
-  o.packet_loss = a.packet_loss;
-  o.software_fps = a.software_fps;
-  // By default the sensor is the calibrated image: a client asking for more is refused.
-  o.sensor_width = a.sensor ? a.sensor->first : rig.image_width;
-  o.sensor_height = a.sensor ? a.sensor->second : rig.image_height;
-  std::vector<std::string> aliases;
-  for (int i = 0; i < o.cameras; ++i)
-    if (fc::loopback_address(o.base_address, i) != "127.0.0.1")
-      aliases.push_back(fc::loopback_address(o.base_address, i));
-  fc::set_loopback_aliases(aliases);
-
-  std::optional<mimic::PartFile> truth;
-  std::mutex truth_mu;
-  if (!a.truth.empty()) {
-    truth.emplace(a.truth, "mimic-fake-cameras");
-    truth->stream() << mimic::kPoseCsvHeader << '\n';
+// --truth: the pose behind every trigger, one pose-CSV row each, committed at the end.
+class TruthLog {
+ public:
+  explicit TruthLog(const std::string& file) {
+    if (file.empty()) return;
+    out_.emplace(file, "mimic-fake-cameras");
+    out_->stream() << mimic::kPoseCsvHeader << '\n';
   }
-  auto on_frame = [&](const fc::SceneFrame& f, double t_trigger_s) {
-    if (!truth) return;
+  void add(const fc::SceneFrame& f, double t_trigger_s) {
+    if (!out_) return;
     mimic::MarkerPose p;
     p.frame = f.frame;
     p.t_s = t_trigger_s;
     p.position_mm = f.truth.position_mm;
     p.orientation = f.truth.orientation;
     p.status = mimic::PoseStatus::ok;
-    std::lock_guard lock(truth_mu);
-    truth->stream() << mimic::format_pose_row(p) << '\n';
-  };
+    std::lock_guard lock(mu_);
+    out_->stream() << mimic::format_pose_row(p) << '\n';
+  }
+  void commit() {
+    std::lock_guard lock(mu_);
+    if (out_) out_->commit();
+  }
 
-  // Signals are taken synchronously by this thread; every other thread (Aravis's) blocks them.
+ private:
+  std::optional<mimic::PartFile> out_;
+  std::mutex mu_;
+};
+
+// Signals are taken synchronously by the main thread; every other thread (Aravis's) blocks them.
+sigset_t block_stop_signals() {
   sigset_t signals;
   sigemptyset(&signals);
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  return signals;
+}
 
-  fc::Server server(scene, o, on_frame);
-  for (int i = 0; i < server.cameras(); ++i)
-    std::printf("camera %d %s %s\n", i, server.address(i).c_str(), server.device_id(i).c_str());
-  std::printf("ready\n");
-  std::fflush(stdout);
-
+// Until a signal or --duration; takes a camera off the network at --remove.
+void serve_until_stopped(fc::Server& server, const fc::ToolArgs& a, const sigset_t& signals) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   bool removed = false;
   for (;;) {
     const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-    if (a.duration_s > 0 && elapsed >= a.duration_s) break;
+    if (a.duration_s > 0 && elapsed >= a.duration_s) return;
     if (a.remove && !removed && elapsed >= a.remove->second) {
       server.remove(a.remove->first);
       removed = true;
@@ -226,24 +148,44 @@ int serve(const Args& a) {
       std::fflush(stdout);
     }
     const timespec slice{0, 20'000'000};
-    if (sigtimedwait(&signals, nullptr, &slice) > 0) break;
+    if (sigtimedwait(&signals, nullptr, &slice) > 0) return;
   }
+}
+
+int serve(const fc::ToolArgs& a) {
+  const auto rig = mimic::read_rig_calibration(a.rig);
+  const auto marker = mimic::read_marker_model(a.marker);
+  auto scene = make_scene(a, rig, marker);
+  const int cameras = a.cameras.value_or(static_cast<int>(rig.cameras.size()));
+  const fc::ServerOptions o =
+      fc::server_options(a, rig, a.address == "auto" ? free_block(cameras) : a.address);
+  fc::set_loopback_aliases(fc::alias_addresses(o));
+  TruthLog truth(a.truth);
+  const sigset_t signals = block_stop_signals();
+  fc::Server server(scene, o, [&](const fc::SceneFrame& f, double t) { truth.add(f, t); });
+  for (int i = 0; i < server.cameras(); ++i)
+    std::printf("camera %d %s %s\n", i, server.address(i).c_str(), server.device_id(i).c_str());
+  std::printf("ready\n");
+  std::fflush(stdout);
+  serve_until_stopped(server, a, signals);
   for (int i = 0; i < server.cameras(); ++i)
     if (server.unfilled(i) > 0)
       std::cerr << "mimic-fake-cameras: camera " << i << ": " << server.unfilled(i)
                 << " frames sent black (the client set another pixel format than " << a.pixel_format
                 << ")\n";
-  std::lock_guard lock(truth_mu);
-  if (truth) truth->commit();
+  truth.commit();
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Args a = parse(argc, argv);
-  if (a.remove && (a.remove->first < 0 || a.remove->second < 0))
-    usage_error("--remove needs a camera index >= 0 and seconds >= 0");
+  fc::ToolArgs a;
+  try {
+    a = fc::parse_tool_args(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const fc::UsageError& e) {
+    usage_error(e.what());
+  }
   try {
     return serve(a);
   } catch (const std::exception& e) {

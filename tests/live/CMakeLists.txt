@@ -20,3 +20,4 @@ endif()
 mimic_add_test(live_tests SOURCES live_pipeline_test.cpp gige_camera_test.cpp
   LIBRARIES fake_cameras_launch fake_cameras_lib ${OpenCV_LIBS})
 add_dependencies(live_tests mimic_cli ${_live_targets})
+mimic_add_test(fake_camera_args_tests SOURCES test_fake_camera_args.cpp LIBRARIES fake_cameras_lib)

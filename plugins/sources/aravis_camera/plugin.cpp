@@ -28,6 +28,7 @@
 #include <cmath>
 #include <memory>
 #include <mimic/aravis_camera/frame_sync.hpp>
+#include <mimic/mosaic_check.hpp>
 #include <mimic/packets/frames.hpp>
 #include <mimic/plugin.hpp>
 #include <mimic/rig_calibration.hpp>
@@ -265,6 +266,7 @@ class AravisCamera : public mimic::Source {
     clocks_.resize(o.shared_clock ? 1 : devices_.size());
     consecutive_lost_.assign(devices_.size(), 0);
     warned_.assign(devices_.size(), 0);
+    mono_checked_.assign(devices_.size(), 0);
     for (auto& d : devices_) d->start();
     next_trigger_ = Clock::now();
   }
@@ -519,6 +521,8 @@ class AravisCamera : public mimic::Source {
         slot.ok = g.slots[c]->ok;
         slot.status = std::move(g.slots[c]->status);
         if (!slot.ok) ++losses.incomplete;
+        if (slot.ok && slot.image.format == mimic::PixelFormat::mono8)
+          check_mono(out, c, slot.image);
       } else {
         slot.ok = false;
         slot.status = missing_status(c, g);
@@ -544,6 +548,22 @@ class AravisCamera : public mimic::Source {
     out.emit("frames", mimic::Packet::make(std::move(set), frame, t_s));
     check_consecutive_losses();
   }
+
+  // A colour camera's raw mosaic read as mono8 loses the marker's colours: warned once per
+  // camera, from the first frames bright enough to tell (the check reads every 4th row).
+  void check_mono(mimic::Emitter& out, size_t c, const mimic::Image& image) {
+    if (mono_checked_[c] >= kMonoFramesChecked) return;
+    const auto e =
+        mimic::mosaic_evidence(image.pixels.data(), image.width, image.height, image.stride_bytes);
+    ++mono_checked_[c];
+    if (e.samples >= mimic::kMosaicMinSamples) mono_checked_[c] = kMonoFramesChecked;
+    if (e.looks_like_mosaic)
+      out.warn("aravis_camera: " +
+               mimic::mosaic_read_as_mono_warning(
+                   devices_[c]->name(), e,
+                   "set pixel_format: bayer_rggb8 (or rgb8) for a colour camera"));
+  }
+  static constexpr int kMonoFramesChecked = 25;
 
   void check_consecutive_losses() {
     for (size_t c = 0; c < devices_.size(); ++c) {
@@ -573,7 +593,8 @@ class AravisCamera : public mimic::Source {
   std::unique_ptr<FrameGrouper> grouper_;
   std::vector<mimic::aravis::ClockMap> clocks_;
   std::vector<int64_t> consecutive_lost_;
-  std::vector<int> warned_;  // loss warnings given, per camera
+  std::vector<int> warned_;        // loss warnings given, per camera
+  std::vector<int> mono_checked_;  // per camera: frames looked at for a mosaic
   std::vector<std::string> pending_warnings_;
   Clock::time_point next_trigger_;
   std::optional<int64_t> t0_ns_;
