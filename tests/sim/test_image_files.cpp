@@ -356,3 +356,17 @@ TEST(ImageFiles, FormatFromTheFile) {
   const std::string msg = run_error(h);
   EXPECT_NE(msg.find("small/0.png is 4x4, expected 8x6"), std::string::npos) << msg;
 }
+
+TEST(ImageFiles, DecodedFormatFollowsTheRequestElseTheFile) {
+  namespace io = mimic::image_files;
+  using mimic::PixelFormat;
+  const io::ReadFormat rggb_auto{std::nullopt, io::BayerPattern::rggb};
+  const io::ReadFormat gbrg_auto{std::nullopt, io::BayerPattern::gbrg};
+  EXPECT_EQ(io::decoded_format(rggb_auto, 1), PixelFormat::bayer_rggb8);  // passed on raw
+  EXPECT_EQ(io::decoded_format(gbrg_auto, 1), PixelFormat::rgb8);         // demosaiced
+  EXPECT_EQ(io::decoded_format(rggb_auto, 3), PixelFormat::rgb8);
+  EXPECT_EQ(io::decoded_format(gbrg_auto, 4), PixelFormat::rgb8);
+  for (const auto f : {PixelFormat::mono8, PixelFormat::bgr8, PixelFormat::rgb8})
+    for (int ch : {1, 3})
+      EXPECT_EQ(io::decoded_format(io::ReadFormat{f, io::BayerPattern::rggb}, ch), f);
+}

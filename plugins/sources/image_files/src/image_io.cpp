@@ -144,85 +144,111 @@ LoadedImage load_image(const fs::path& file, PixelFormat format, int expect_widt
   return load_image(file, ReadFormat{format, BayerPattern::rggb}, expect_width, expect_height);
 }
 
-LoadedImage load_image(const fs::path& file, const ReadFormat& request, int expect_width,
-                       int expect_height) {
-  LoadedImage r;
+namespace {
+
+// The file decoded as it is (8 bits per channel, of the expected size), or empty with r.status.
+cv::Mat decode(const fs::path& file, int expect_width, int expect_height, LoadedImage& r) {
   const std::string name = file.string();
   std::error_code ec;
   if (!fs::exists(file, ec)) {
     r.status = "file " + name + " does not exist";
-    return r;
+    return {};
   }
   if (!header_allows_decoding(read_image_header(file), name, expect_width, expect_height, r))
-    return r;
+    return {};
   cv::Mat m;
   try {
     m = cv::imread(name, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     r.status = "file " + name + " is unreadable (" + e.msg + ")";
-    return r;
+    return {};
   }
   if (m.empty()) {
     r.status = "file " + name + " is unreadable or not an image";
-    return r;
+    return {};
   }
   if (m.depth() != CV_8U) {
     r.status = "file " + name + " is not 8-bit per channel";
-    return r;
+    return {};
   }
   if (expect_width > 0 && expect_height > 0 &&
       (m.cols != expect_width || m.rows != expect_height)) {
     r.status = "file " + name + " is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
                ", expected " + std::to_string(expect_width) + "x" + std::to_string(expect_height);
     r.wrong_size = true;
-    return r;
+    return {};
   }
   const int ch = m.channels();
   if (ch != 1 && ch != 3 && ch != 4) {
     r.status = "file " + name + " has " + std::to_string(ch) + " channels (1, 3 or 4 are read)";
-    return r;
+    return {};
   }
-  PixelFormat format;
-  if (request.format) {
-    format = *request.format;
-  } else if (ch == 1) {
-    format = request.pattern == BayerPattern::rggb ? PixelFormat::bayer_rggb8 : PixelFormat::rgb8;
-  } else {
-    format = PixelFormat::rgb8;
-  }
+  return m;
+}
+
+// `m` (1, 3 or 4 channels, OpenCV's BGR order) as `format`, or empty with r.status and
+// r.contradiction when the file holds another kind of image than asked for.
+cv::Mat convert(const cv::Mat& m, const ReadFormat& request, PixelFormat format,
+                const std::string& name, LoadedImage& r) {
+  const int ch = m.channels();
   const bool colour = format == PixelFormat::rgb8 || format == PixelFormat::bgr8;
   cv::Mat out;
   if (!request.format && ch == 1 && colour) {
     cv::cvtColor(m, out, demosaic_code(request.pattern));
-  } else if (colour) {
-    if (ch == 1) {
-      r.status = "file " + name +
-                 " has 1 channel (a raw mosaic or grey), expected a colour image for " +
-                 to_string(format);
-      r.contradiction = true;
-      return r;
-    }
-    if (ch == 4)
-      cv::cvtColor(m, out, cv::COLOR_BGRA2BGR);
-    else
-      out = m;
-    if (format == PixelFormat::rgb8) cv::cvtColor(out, out, cv::COLOR_BGR2RGB);
-  } else {
-    if (ch != 1) {
-      r.status = "file " + name + " has " + std::to_string(ch) + " channels, expected 1 for " +
-                 to_string(format);
-      r.contradiction = true;
-      return r;
-    }
-    out = m;
+    return out;
   }
-  r.image.width = out.cols;
-  r.image.height = out.rows;
-  r.image.format = format;
-  r.image.stride_bytes = out.cols * channels(format);
-  r.image.pixels.resize(static_cast<size_t>(r.image.stride_bytes) * out.rows);
-  for (int y = 0; y < out.rows; ++y)
-    std::copy_n(out.ptr<uint8_t>(y), r.image.stride_bytes, r.image.row(y));
+  if (colour && ch == 1) {
+    r.status = "file " + name +
+               " has 1 channel (a raw mosaic or grey), expected a colour image for " +
+               to_string(format);
+    r.contradiction = true;
+    return {};
+  }
+  if (!colour && ch != 1) {
+    r.status = "file " + name + " has " + std::to_string(ch) + " channels, expected 1 for " +
+               to_string(format);
+    r.contradiction = true;
+    return {};
+  }
+  if (!colour) return m;
+  if (ch == 4)
+    cv::cvtColor(m, out, cv::COLOR_BGRA2BGR);
+  else
+    out = m;
+  if (format == PixelFormat::rgb8) cv::cvtColor(out, out, cv::COLOR_BGR2RGB);
+  return out;
+}
+
+// Rows copied out of OpenCV's (possibly padded) layout into a packed mimic::Image.
+Image packed_image(const cv::Mat& m, PixelFormat format) {
+  Image img;
+  img.width = m.cols;
+  img.height = m.rows;
+  img.format = format;
+  img.stride_bytes = m.cols * channels(format);
+  img.pixels.resize(static_cast<size_t>(img.stride_bytes) * m.rows);
+  for (int y = 0; y < m.rows; ++y) std::copy_n(m.ptr<uint8_t>(y), img.stride_bytes, img.row(y));
+  return img;
+}
+
+}  // namespace
+
+PixelFormat decoded_format(const ReadFormat& request, int file_channels) {
+  if (request.format) return *request.format;
+  if (file_channels == 1)
+    return request.pattern == BayerPattern::rggb ? PixelFormat::bayer_rggb8 : PixelFormat::rgb8;
+  return PixelFormat::rgb8;
+}
+
+LoadedImage load_image(const fs::path& file, const ReadFormat& request, int expect_width,
+                       int expect_height) {
+  LoadedImage r;
+  const cv::Mat m = decode(file, expect_width, expect_height, r);
+  if (m.empty()) return r;
+  const PixelFormat format = decoded_format(request, m.channels());
+  const cv::Mat out = convert(m, request, format, file.string(), r);
+  if (out.empty()) return r;
+  r.image = packed_image(out, format);
   r.ok = true;
   return r;
 }

@@ -40,6 +40,10 @@ struct ReadFormat {
   BayerPattern pattern = BayerPattern::rggb;
 };
 
+// What a file of `file_channels` channels is decoded as: the requested format, else (auto) RGGB
+// mosaics stay raw (bayer_rggb8), other patterns and colour files become rgb8.
+PixelFormat decoded_format(const ReadFormat& request, int file_channels);
+
 // Decodes an 8-bit image file: rgb8 / bgr8 need a colour file, bayer_rggb8 / mono8 a
 // single-channel file (else `contradiction`). `expect_width/height` > 0 check the size; for PNG
 // and JPEG the size is read from the header first, and a file of another size, or of more than
