@@ -145,4 +145,31 @@ TEST(BadTake, ImagesAskedOfATakeWithout) {
   }
 }
 
+// A row's camera index out of 0..4096 (set by Python's sqlite3) is refused naming the frame and
+// the index as stored, not a wrapped unsigned value.
+TEST(BadTake, CameraIndexOutOfRangeIsNamed) {
+  const auto dir = fresh_dir("bad-camera-index");
+  const auto f = dir / "take.sqlite";
+  record(f, 3);
+  python_sql(f,
+             "UPDATE blobs SET camera=-1 WHERE frame=1 AND camera=1;"
+             "UPDATE blobs SET camera=5000 WHERE frame=2 AND camera=1;");
+  rec::TakeReader reader(f);
+  std::string damage;
+  const auto ok = reader.read_frame(0, false, damage);
+  ASSERT_TRUE(ok) << damage;
+  EXPECT_EQ(ok->blobs.size(), 2u);
+  for (const auto& [frame, index] : {std::pair{1, "-1"}, std::pair{2, "5000"}}) {
+    try {
+      reader.read_frame(frame, false, damage);
+      ADD_FAILURE() << "frame " << frame << " read with camera index " << index;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(f.string() + ": frame " + std::to_string(frame) +
+                                           ": camera index " + index),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 }  // namespace

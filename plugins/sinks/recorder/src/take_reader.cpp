@@ -145,6 +145,21 @@ std::vector<int64_t> TakeReader::frame_numbers(bool images, std::vector<std::str
   return out;
 }
 
+namespace {
+
+// A row's camera, grown into `slots`; an index outside 0..kMaxCameraIndex is a damaged take.
+constexpr int64_t kMaxCameraIndex = 4096;
+template <typename T>
+T& camera_slot(std::vector<T>& slots, int64_t camera, const std::string& where) {
+  if (camera < 0 || camera > kMaxCameraIndex)
+    throw std::runtime_error(where + ": camera index " + std::to_string(camera));
+  const auto c = static_cast<size_t>(camera);
+  if (slots.size() <= c) slots.resize(c + 1);
+  return slots[c];
+}
+
+}  // namespace
+
 std::optional<TakeFrame> TakeReader::read_frame(int64_t frame, bool with_images,
                                                 std::string& damage) {
   auto& m = *impl_;
@@ -160,12 +175,11 @@ std::optional<TakeFrame> TakeReader::read_frame(int64_t frame, bool with_images,
     }
     f.t_s = t.col_real(0);
   }
+  // Reset first: a damaged row of the previous frame may have ended its reading mid-way.
+  m.blobs.reset();
   m.blobs.bind(1, frame);
   while (m.blobs.step()) {
-    const auto camera = static_cast<size_t>(m.blobs.col_int(0));
-    if (camera > 4096) throw std::runtime_error(where + ": camera index " + std::to_string(camera));
-    if (f.blobs.size() <= camera) f.blobs.resize(camera + 1);
-    CameraBlobs& cb = f.blobs[camera];
+    CameraBlobs& cb = camera_slot(f.blobs, m.blobs.col_int(0), where);
     cb.ok = m.blobs.col_int(1) != 0;
     cb.status = m.blobs.col_text(2);
     cb.blobs = unpack_blobs(m.blobs.col_blob(4), m.blobs.col_bytes(4), where);
@@ -179,12 +193,11 @@ std::optional<TakeFrame> TakeReader::read_frame(int64_t frame, bool with_images,
     return std::nullopt;
   }
   if (!with_images) return f;
+  m.images.reset();
   m.images.bind(1, frame);
   while (m.images.step()) {
-    const auto camera = static_cast<size_t>(m.images.col_int(0));
-    if (camera > 4096) throw std::runtime_error(where + ": camera index " + std::to_string(camera));
-    if (f.images.size() <= camera) f.images.resize(camera + 1);
-    CameraFrame& cf = f.images[camera];
+    const int64_t camera = m.images.col_int(0);
+    CameraFrame& cf = camera_slot(f.images, camera, where);
     cf.ok = m.images.col_int(1) != 0;
     cf.status = m.images.col_text(2);
     Image& im = cf.image;
