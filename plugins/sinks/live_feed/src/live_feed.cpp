@@ -2,7 +2,6 @@
 
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 
 namespace mimic::live_feed {
 
@@ -14,23 +13,6 @@ std::string num(double v, int decimals) {
   return std::string(buf, r.ptr);
 }
 }  // namespace
-
-std::string json_string(const std::string& s) {
-  std::string o = "\"";
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += static_cast<char>(c);
-    } else if (c < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      o += buf;
-    } else {
-      o += static_cast<char>(c);
-    }
-  }
-  return o + "\"";
-}
 
 std::string pose_line(const MarkerPose& p, const Counts& c) {
   const bool ok = p.status == PoseStatus::ok;

@@ -2,6 +2,7 @@
 #include "mimic/synthetic_rig/scenario.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -53,19 +54,21 @@ struct Jitter {
       for (double& v : p) v = u(rng);
   }
   Eigen::Vector3d position(double t) const {
-    Eigen::Vector3d d;
-    for (int k = 0; k < 3; ++k)
-      d[k] = 0.6 * std::sin(2 * std::numbers::pi * 1.3 * t + phase[0][k]) +
-             0.4 * std::sin(2 * std::numbers::pi * 3.7 * t + phase[1][k]) +
-             0.25 * std::sin(2 * std::numbers::pi * 8.9 * t + phase[2][k]);
-    return d;
+    return sines(t, {0.6, 0.4, 0.25}, {1.3, 3.7, 8.9}, 0);
   }
   Eigen::Vector3d angles_deg(double t) const {
+    return sines(t, {0.3, 0.2, 0.1}, {0.9, 2.9, 7.1}, 3);
+  }
+
+ private:
+  // Per axis k: sum over i of amplitude[i] sin(2 pi f_hz[i] t + phase[first + i][k]).
+  Eigen::Vector3d sines(double t, const std::array<double, 3>& amplitude,
+                        const std::array<double, 3>& f_hz, int first) const {
     Eigen::Vector3d d;
     for (int k = 0; k < 3; ++k)
-      d[k] = 0.3 * std::sin(2 * std::numbers::pi * 0.9 * t + phase[3][k]) +
-             0.2 * std::sin(2 * std::numbers::pi * 2.9 * t + phase[4][k]) +
-             0.1 * std::sin(2 * std::numbers::pi * 7.1 * t + phase[5][k]);
+      d[k] = amplitude[0] * std::sin(2 * std::numbers::pi * f_hz[0] * t + phase[first][k]) +
+             amplitude[1] * std::sin(2 * std::numbers::pi * f_hz[1] * t + phase[first + 1][k]) +
+             amplitude[2] * std::sin(2 * std::numbers::pi * f_hz[2] * t + phase[first + 2][k]);
     return d;
   }
 };

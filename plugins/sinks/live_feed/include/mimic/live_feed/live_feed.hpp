@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <string>
 
+#include "mimic/json_text.hpp"
 #include "mimic/packets/blobs.hpp"
 #include "mimic/packets/io_event.hpp"
 #include "mimic/packets/pose.hpp"
@@ -24,8 +25,7 @@ std::string pose_line(const MarkerPose& pose, const Counts& counts);
 std::string blobs_line(const BlobSet& blobs);
 std::string io_line(const IoEvent& event);
 std::string end_line(const Counts& counts);
-// A JSON string literal (quotes, backslashes and control characters escaped).
-std::string json_string(const std::string& s);
+using mimic::json_string;  // core's (json_text.hpp)
 
 // Lets at most `max_rate_hz` lines a second through, by the data's time (not the wall clock).
 class RateLimit {

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "mimic/json_text.hpp"
 #include "mimic/packets/pose.hpp"
 
 namespace mimic::mqtt {
@@ -19,8 +20,7 @@ namespace mimic::mqtt {
 //  "leds":..,"rms_px":..,"lost_reason":".."}; numbers with 17 significant digits (exact),
 // NaN as null.
 std::string pose_json(const MarkerPose& pose);
-// `s` as a JSON string literal, quotes included.
-std::string json_string(const std::string& s);
+using mimic::json_string;  // core's (json_text.hpp)
 
 struct Credentials {
   std::string username, password;
