@@ -96,6 +96,19 @@ std::optional<json> body_object(const httplib::Request& req, httplib::Response& 
   }
 }
 
+// The one string member `key` of a body that holds nothing else; sends 400 with `shape` (what the
+// body should look like) and returns nullopt otherwise.
+std::optional<std::string> only_string(const httplib::Request& req, httplib::Response& res,
+                                       const std::string& key, const std::string& shape) {
+  auto body = body_object(req, res);
+  if (!body) return std::nullopt;
+  if (!body->contains(key) || !(*body)[key].is_string() || body->size() != 1) {
+    send_error(res, 400, shape);
+    return std::nullopt;
+  }
+  return (*body)[key].get<std::string>();
+}
+
 // Runs `args` with stdout and stderr appended to `log`; returns the child's pid (or -1).
 pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
   std::vector<char*> argv;
@@ -549,11 +562,9 @@ void Panel::note(const httplib::Request& req, httplib::Response& res) {
   const std::string id = req.matches[1];
   auto dir = take_dir(id);
   if (!dir) return send_error(res, 404, "no take '" + id + "'");
-  auto body = body_object(req, res);
-  if (!body) return;
-  if (!body->contains("note") || !(*body)["note"].is_string() || body->size() != 1)
-    return send_error(res, 400, "a note is {\"note\": \"text\"}");
-  const std::string text = (*body)["note"];
+  const auto note = only_string(req, res, "note", "a note is {\"note\": \"text\"}");
+  if (!note) return;
+  const std::string& text = *note;
   if (text.size() > kMaxNoteBytes) return send_error(res, 413, "a note is at most 8 KiB");
   write_text_file(*dir / "note.txt", text);
   std::error_code ec;
@@ -573,11 +584,10 @@ void Panel::program(const httplib::Request& req, httplib::Response& res) {
   const std::string id = req.matches[1];
   auto dir = take_dir(id);
   if (!dir) return send_error(res, 404, "no take '" + id + "'");
-  auto body = body_object(req, res);
-  if (!body) return;
-  if (!body->contains("writer") || !(*body)["writer"].is_string() || body->size() != 1)
-    return send_error(res, 400, "a program request is {\"writer\": \"abb_rapid\"}");
-  const std::string writer = (*body)["writer"];
+  const auto asked =
+      only_string(req, res, "writer", "a program request is {\"writer\": \"abb_rapid\"}");
+  if (!asked) return;
+  const std::string& writer = *asked;
   if (std::find(kWriters.begin(), kWriters.end(), writer) == kWriters.end())
     return send_error(res, 400, "unknown robot back-end '" + writer + "'");
   {
