@@ -172,4 +172,20 @@ TEST(BadTake, CameraIndexOutOfRangeIsNamed) {
   }
 }
 
+// A meta time that is not a number (edited by Python's sqlite3) is refused naming file and key.
+TEST(BadTake, MetaTimeNotANumberIsNamed) {
+  const auto dir = fresh_dir("bad-meta-time");
+  const auto f = dir / "take.sqlite";
+  record(f, 2);
+  python_sql(f, "UPDATE meta SET value=\"soon\" WHERE key=\"start_unix_s\";");
+  try {
+    rec::TakeReader reader(f);
+    ADD_FAILURE() << "a take with start_unix_s 'soon' was opened";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(f.string() + ": meta start_unix_s is 'soon'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace

@@ -27,8 +27,7 @@ class SyncFrames : public mimic::Stage {
         .doc(
             "matches frame sets to the synchronisation device's triggers by count, reports frames "
             "without a trigger and triggers without a frame, and puts the I/O events on the "
-            "frames' "
-            "clock");
+            "frames' clock");
     s.input<mimic::FrameSet>("frames", "the cameras' frame sets (frame index = trigger count)");
     s.input<ss::SyncTicks>("ticks", "the device's trigger count (sync_serial.ticks)");
     s.optional_input<mimic::IoEvent>("events", "the device's input edges (sync_serial.events)");

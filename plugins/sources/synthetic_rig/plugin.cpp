@@ -1,4 +1,4 @@
-// synthetic_rig: the virtual demonstrator. A thin adapter from the options onto
+// synthetic_rig: the virtual demonstrator. Its options drive
 // <mimic/synthetic_rig/scenario.hpp> (the scripted demonstration) and
 // <mimic/synthetic_rig/render.hpp> (image formation).
 //

@@ -3,6 +3,7 @@
 // the damage still replays.
 #include <sqlite3.h>
 
+#include <charconv>
 #include <fstream>
 #include <map>
 
@@ -69,6 +70,19 @@ struct TakeReader::Impl {
     }
     return s.col_int(0);
   }
+  // A time in the meta table, absent or a number; anything else is a damaged take.
+  std::optional<double> meta_seconds(const std::map<std::string, std::string>& kv,
+                                     const std::string& key) const {
+    const auto it = kv.find(key);
+    if (it == kv.end()) return std::nullopt;
+    const std::string& text = it->second;
+    double v = 0;
+    const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size())
+      throw std::runtime_error(path.string() + ": meta " + key + " is '" + text +
+                               "', not a time in seconds (a damaged take)");
+    return v;
+  }
   void read_meta() {
     sql::Stmt s(*db, "SELECT key, value FROM meta");
     std::map<std::string, std::string> kv;
@@ -80,10 +94,9 @@ struct TakeReader::Impl {
     meta.pipeline_file = kv["pipeline_file"];
     meta.pipeline_text = kv["pipeline_text"];
     meta.command = kv["command"];
-    meta.start_unix_s = kv.count("start_unix_s") ? std::stod(kv["start_unix_s"]) : 0.0;
-    if (kv.count("stop_unix_s")) meta.stop_unix_s = std::stod(kv["stop_unix_s"]);
-    if (kv.count("last_commit_unix_s"))
-      meta.last_commit_unix_s = std::stod(kv["last_commit_unix_s"]);
+    meta.start_unix_s = meta_seconds(kv, "start_unix_s").value_or(0.0);
+    meta.stop_unix_s = meta_seconds(kv, "stop_unix_s");
+    meta.last_commit_unix_s = meta_seconds(kv, "last_commit_unix_s");
     meta.stop_reason = kv["stop_reason"];
     sql::Stmt f(*db, "SELECT role, path, sha256, content FROM files ORDER BY rowid");
     while (f.step()) {
