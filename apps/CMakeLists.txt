@@ -1,9 +1,11 @@
 add_executable(mimic_cli mimic/main.cpp mimic/takes.cpp mimic/report_command.cpp)
 set_target_properties(mimic_cli PROPERTIES OUTPUT_NAME mimic INSTALL_RPATH "$ORIGIN/../lib")
 target_link_libraries(mimic_cli PRIVATE mimic recorder_algo)
-# `mimic serve`'s command line and request rules, plain data (tests link it).
+# The subcommands' declarations (mimic/include/mimic/cli), and `mimic serve`'s command line and
+# request rules on plain data (tests link it).
 add_library(mimic_serve_options STATIC mimic/src/serve_options.cpp)
 target_include_directories(mimic_serve_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mimic/include)
+target_link_libraries(mimic_cli PRIVATE mimic_serve_options)
 # `mimic serve`: Debian's cpp-httplib and nlohmann-json; the panel's web files are embedded as
 # they are (no build step). Without them the command says so.
 find_package(nlohmann_json QUIET)
@@ -19,7 +21,6 @@ if(HTTPLIB_FOUND AND nlohmann_json_FOUND)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${web}/panel.html
     ${web}/panel.css ${web}/panel.js ${web}/serve_assets.hpp.in)
   target_sources(mimic_cli PRIVATE mimic/serve.cpp)
-  target_link_libraries(mimic_cli PRIVATE mimic_serve_options)
   target_include_directories(mimic_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
   target_link_libraries(mimic_cli PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
 else()

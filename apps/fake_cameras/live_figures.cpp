@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -30,29 +31,46 @@ namespace {
 struct Args {
   int frames = 1500;
   double fps = 25.0, packet_loss = 0.0;
-  int packet_size = 16000;
+  int packet_size_bytes = 16000;
   std::string source = MIMIC_SOURCE_DIR;
 };
 
+[[noreturn]] void usage_error(const std::string& why) {
+  std::cerr << "mimic-live-figures: " << why
+            << "\nusage: mimic-live-figures [--frames N] [--fps F] [--packet-loss RATIO] "
+               "[--packet-size BYTES] [--source DIR]\n";
+  std::exit(2);
+}
+
+double number(const std::string& flag, const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end) usage_error(flag + " needs a number, got '" + text + "'");
+  return v;
+}
+
 Args parse(int argc, char** argv) {
   Args a;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string f = argv[i], v = argv[i + 1];
+  for (int i = 1; i < argc; i += 2) {
+    const std::string f = argv[i];
+    if (i + 1 >= argc) usage_error(f + " needs a value");
+    const std::string v = argv[i + 1];
     if (f == "--frames")
-      a.frames = std::stoi(v);
+      a.frames = static_cast<int>(number(f, v));
     else if (f == "--fps")
-      a.fps = std::stod(v);
+      a.fps = number(f, v);
     else if (f == "--packet-loss")
-      a.packet_loss = std::stod(v);
+      a.packet_loss = number(f, v);
     else if (f == "--packet-size")
-      a.packet_size = std::stoi(v);
+      a.packet_size_bytes = static_cast<int>(number(f, v));
     else if (f == "--source")
       a.source = v;
-    else {
-      std::cerr << "mimic-live-figures: unknown option '" << f << "'\n";
-      std::exit(2);
-    }
+    else
+      usage_error("unknown option '" + f + "'");
   }
+  if (a.frames < 1 || !(a.fps > 0) || !(a.packet_loss >= 0 && a.packet_loss <= 1) ||
+      a.packet_size_bytes < 0 || a.packet_size_bytes > 65000)
+    usage_error("--frames >= 1, --fps > 0, --packet-loss in [0, 1], --packet-size 0..65000");
   return a;
 }
 
@@ -89,7 +107,7 @@ int measure(const Args& a) {
       "aravis_camera",
       "{cameras: [" + cams.address_list() + "], rig: rig, trigger: free_run, fps: " +
           std::to_string(a.fps) + ", sync_tolerance_s: " + std::to_string(0.25 / a.fps) +
-          ", packet_socket: false, packet_size_bytes: " + std::to_string(a.packet_size) +
+          ", packet_socket: false, packet_size_bytes: " + std::to_string(a.packet_size_bytes) +
           ", packet_resend: false, shared_clock: true, time_origin: camera_clock, "
           "max_consecutive_lost: 0, max_frames: " +
           std::to_string(a.frames) + "}");

@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <mimic/cli/commands.hpp>
 #include <mimic/pipeline.hpp>
 #include <mimic/plugin.hpp>
 #include <mimic/registry.hpp>
@@ -16,13 +17,6 @@
 #include <vector>
 
 namespace fs = std::filesystem;
-
-// Commands in files of their own: takes.cpp, report_command.cpp, serve.cpp.
-namespace mimic::cli {
-int takes_command(const std::vector<std::string>& args);
-int report_command(const std::vector<std::string>& args);
-int serve_command(const std::vector<std::string>& args);
-}  // namespace mimic::cli
 
 namespace {
 

@@ -1,5 +1,6 @@
 // `mimic report TAKE -o FILE.html`: the take report (mimic/report.hpp) of an output folder.
 #include <iostream>
+#include <mimic/cli/commands.hpp>
 #include <mimic/report.hpp>
 #include <string>
 #include <vector>

@@ -41,6 +41,7 @@
 #include <thread>
 #include <vector>
 
+#include "mimic/cli/commands.hpp"
 #include "mimic/cli/serve_options.hpp"
 #include "serve_assets.hpp"
 

@@ -1,5 +1,6 @@
 // `mimic serve` in a build without cpp-httplib or nlohmann-json (see .ci/setup).
 #include <iostream>
+#include <mimic/cli/commands.hpp>
 #include <string>
 #include <vector>
 

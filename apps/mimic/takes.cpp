@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <mimic/cli/commands.hpp>
 #include <mimic/recorder/take.hpp>
 #include <sstream>
 #include <string>
@@ -44,6 +45,10 @@ int takes_command(const std::vector<std::string>& args) {
     if (fs::is_directory(a, ec)) {
       for (const auto& e : fs::directory_iterator(a, ec))
         if (e.is_regular_file() && e.path().extension() == ".sqlite") files.push_back(e.path());
+      if (ec) {
+        std::cerr << "mimic: " << a << ": cannot list the folder: " << ec.message() << "\n";
+        return 2;
+      }
     } else if (fs::is_regular_file(a, ec)) {
       files.emplace_back(a);
     } else {
