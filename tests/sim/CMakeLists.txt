@@ -13,5 +13,6 @@ add_dependencies(sim_calibration_grid mimic_cli synthetic_rig image_writer poses
 mimic_add_test(sim_emission_cone SOURCES test_emission_cone.cpp)
 add_dependencies(sim_emission_cone mimic_cli synthetic_rig image_writer poses_csv)
 # The Bayer-read-as-mono check, on pictures rendered by OpenCV/numpy (make_mosaic_images.py).
-mimic_add_test(sim_mosaic_check SOURCES test_mosaic_check.cpp LIBRARIES ${OpenCV_LIBS})
+mimic_add_test(sim_mosaic_check SOURCES test_mosaic_check.cpp LIBRARIES synthetic_rig_algo
+  ${OpenCV_LIBS})
 add_dependencies(sim_mosaic_check image_files)

@@ -261,7 +261,6 @@ class AravisCamera : public mimic::Source {
     clocks_.resize(o.shared_clock ? 1 : devices_.size());
     consecutive_lost_.assign(devices_.size(), 0);
     warned_.assign(devices_.size(), 0);
-    mono_checked_.assign(devices_.size(), 0);
     for (auto& d : devices_) d->start();
     next_trigger_ = Clock::now();
   }
@@ -519,8 +518,7 @@ class AravisCamera : public mimic::Source {
         slot.ok = g.slots[c]->ok;
         slot.status = std::move(g.slots[c]->status);
         if (!slot.ok) ++losses.incomplete;
-        if (slot.ok && slot.image.format == mimic::PixelFormat::mono8)
-          check_mono(out, c, slot.image);
+        if (slot.ok) check_mono(out, c, slot.image);
       } else {
         slot.ok = false;
         slot.status = missing_status(c, g);
@@ -547,21 +545,14 @@ class AravisCamera : public mimic::Source {
     check_consecutive_losses();
   }
 
-  // A colour camera's raw mosaic read as mono8 loses the marker's colours: warned once per
-  // camera, from the first frames bright enough to tell (the check reads every 4th row).
+  // A colour camera's raw mosaic read as mono8 loses the marker's colours: warned once per camera.
   void check_mono(mimic::Emitter& out, size_t c, const mimic::Image& image) {
-    if (mono_checked_[c] >= kMonoFramesChecked) return;
-    const auto e =
-        mimic::mosaic_evidence(image.pixels.data(), image.width, image.height, image.stride_bytes);
-    ++mono_checked_[c];
-    if (e.samples >= mimic::kMosaicMinSamples) mono_checked_[c] = kMonoFramesChecked;
-    if (e.looks_like_mosaic)
+    if (const auto e = mosaic_watch_.check(c, image))
       out.warn("aravis_camera: " +
                mimic::mosaic_read_as_mono_warning(
-                   devices_[c]->name(), e,
+                   devices_[c]->name(), *e,
                    "set pixel_format: bayer_rggb8 (or rgb8) for a colour camera"));
   }
-  static constexpr int kMonoFramesChecked = 25;
 
   void check_consecutive_losses() {
     for (size_t c = 0; c < devices_.size(); ++c) {
@@ -591,8 +582,8 @@ class AravisCamera : public mimic::Source {
   std::unique_ptr<FrameGrouper> grouper_;
   std::vector<mimic::aravis::ClockMap> clocks_;
   std::vector<int64_t> consecutive_lost_;
-  std::vector<int> warned_;        // loss warnings given, per camera
-  std::vector<int> mono_checked_;  // per camera: frames looked at for a mosaic
+  std::vector<int> warned_;  // loss warnings given, per camera
+  mimic::MosaicWatch mosaic_watch_;
   std::vector<std::string> pending_warnings_;
   Clock::time_point next_trigger_;
   std::optional<int64_t> t0_ns_;

@@ -108,7 +108,6 @@ class ImageFiles : public mimic::Source {
                                  std::to_string(count_) + " frames");
     }
     formats_.resize(files_.size());
-    mono_checked_.assign(files_.size(), 0);
     first_file_.resize(files_.size());
   }
 
@@ -163,7 +162,7 @@ class ImageFiles : public mimic::Source {
         width_ = loaded.image.width;
         height_ = loaded.image.height;
       }
-      if (loaded.image.format == mimic::PixelFormat::mono8) check_mono(out, c, file, loaded.image);
+      check_mono(out, c, file, loaded.image);
       cf.image = std::move(loaded.image);
     }
     const int64_t frame = fs.frame;
@@ -174,23 +173,16 @@ class ImageFiles : public mimic::Source {
   }
 
  private:
-  // A colour camera's raw mosaic read as mono8 loses the marker's colours: warned once per
-  // camera, from the first frames bright enough to tell (the check reads every 4th row).
+  // A colour camera's raw mosaic read as mono8 loses the marker's colours: warned once per camera.
   void check_mono(mimic::Emitter& out, size_t camera, const std::filesystem::path& file,
                   const mimic::Image& image) {
-    if (mono_checked_[camera] >= kMonoFramesChecked) return;
-    const auto e =
-        mimic::mosaic_evidence(image.pixels.data(), image.width, image.height, image.stride_bytes);
-    ++mono_checked_[camera];
-    if (e.samples >= mimic::kMosaicMinSamples) mono_checked_[camera] = kMonoFramesChecked;
-    if (e.looks_like_mosaic)
+    if (const auto e = mosaic_watch_.check(camera, image))
       out.warn(
           "image_files: camera " + std::to_string(camera) + ": " +
           mimic::mosaic_read_as_mono_warning(
-              "file " + file.string(), e,
+              "file " + file.string(), *e,
               "set pixel_format: auto (or bayer_rggb8) and bayer_pattern to read it in colour"));
   }
-  static constexpr int kMonoFramesChecked = 25;
 
   void bad(mimic::Emitter& out, size_t camera, mimic::CameraFrame& cf, const std::string& status) {
     if (!skip_) throw std::runtime_error("image_files: " + status);
@@ -226,7 +218,7 @@ class ImageFiles : public mimic::Source {
   size_t count_ = 0, next_ = 0, bad_ = 0;
   std::map<size_t, size_t> bad_per_camera_;
   bool reported_ = false;
-  std::vector<int> mono_checked_;  // per camera: frames looked at for a mosaic
+  mimic::MosaicWatch mosaic_watch_;
 };
 
 }  // namespace
