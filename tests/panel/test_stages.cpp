@@ -200,4 +200,17 @@ TEST(TakeSource, AnAddedSourceIsReadBeforeTheFolders) {
   }
 }
 
+// A write that fails after the file opened (the disk full: Linux's /dev/full) names the file.
+TEST(LiveFeed, AFailedWriteNamesTheFile) {
+  StageHarness h("live_feed", "{path: /dev/full}");
+  try {
+    h.push("pose", mimic::Packet::make(pose(0, 0.0, true)));
+    FAIL() << "a write to /dev/full must fail";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("live_feed: cannot write '/dev/full': No space left"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace

@@ -45,6 +45,7 @@ class LiveFeed : public mimic::Stage {
   LiveFeed(const mimic::StageContext&, const Options& o)
       : pose_rate_(o.max_rate_hz), blob_rate_(o.max_rate_hz), realtime_(o.realtime) {
     if (!o.path) return;
+    path_ = *o.path;
     file_ = std::fopen(o.path->c_str(), "w");
     if (!file_)
       throw std::runtime_error("live_feed: cannot write '" + *o.path +
@@ -74,7 +75,8 @@ class LiveFeed : public mimic::Stage {
     if (!file_) return;
     if (std::fputs(line.c_str(), file_) < 0 || std::fputc('\n', file_) < 0 ||
         std::fflush(file_) != 0)
-      throw std::runtime_error("live_feed: write failed: " + std::string(std::strerror(errno)));
+      throw std::runtime_error("live_feed: cannot write '" + path_ +
+                               "': " + std::string(std::strerror(errno)));
   }
   // Sleeps until the wall clock has advanced as far as the demonstration's time since its first
   // frame (never before: a slow chain is not made slower).
@@ -91,6 +93,7 @@ class LiveFeed : public mimic::Stage {
     if (due > now) std::this_thread::sleep_until(due);
   }
 
+  std::string path_;
   std::FILE* file_ = nullptr;
   mimic::live_feed::Counts counts_;
   mimic::live_feed::RateLimit pose_rate_, blob_rate_;
