@@ -28,6 +28,7 @@
 #include <cmath>
 #include <memory>
 #include <mimic/aravis_camera/frame_sync.hpp>
+#include <mimic/mosaic_check.hpp>
 #include <mimic/packets/frames.hpp>
 #include <mimic/plugin.hpp>
 #include <mimic/rig_calibration.hpp>
@@ -517,6 +518,7 @@ class AravisCamera : public mimic::Source {
         slot.ok = g.slots[c]->ok;
         slot.status = std::move(g.slots[c]->status);
         if (!slot.ok) ++losses.incomplete;
+        if (slot.ok) check_mono(out, c, slot.image);
       } else {
         slot.ok = false;
         slot.status = missing_status(c, g);
@@ -541,6 +543,15 @@ class AravisCamera : public mimic::Source {
     const double t_s = set.t_s;
     out.emit("frames", mimic::Packet::make(std::move(set), frame, t_s));
     check_consecutive_losses();
+  }
+
+  // A colour camera's raw mosaic read as mono8 loses the marker's colours: warned once per camera.
+  void check_mono(mimic::Emitter& out, size_t c, const mimic::Image& image) {
+    if (const auto e = mosaic_watch_.check(c, image))
+      out.warn("aravis_camera: " +
+               mimic::mosaic_read_as_mono_warning(
+                   devices_[c]->name(), *e,
+                   "set pixel_format: bayer_rggb8 (or rgb8) for a colour camera"));
   }
 
   void check_consecutive_losses() {
@@ -572,6 +583,7 @@ class AravisCamera : public mimic::Source {
   std::vector<mimic::aravis::ClockMap> clocks_;
   std::vector<int64_t> consecutive_lost_;
   std::vector<int> warned_;  // loss warnings given, per camera
+  mimic::MosaicWatch mosaic_watch_;
   std::vector<std::string> pending_warnings_;
   Clock::time_point next_trigger_;
   std::optional<int64_t> t0_ns_;

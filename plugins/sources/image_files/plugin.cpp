@@ -4,6 +4,7 @@
 #include <array>
 #include <map>
 #include <mimic/image_files/image_io.hpp>
+#include <mimic/mosaic_check.hpp>
 #include <mimic/packets/frames.hpp>
 #include <mimic/plugin.hpp>
 #include <mimic/rig_calibration.hpp>
@@ -161,6 +162,7 @@ class ImageFiles : public mimic::Source {
         width_ = loaded.image.width;
         height_ = loaded.image.height;
       }
+      check_mono(out, c, file, loaded.image);
       cf.image = std::move(loaded.image);
     }
     const int64_t frame = fs.frame;
@@ -171,6 +173,17 @@ class ImageFiles : public mimic::Source {
   }
 
  private:
+  // A colour camera's raw mosaic read as mono8 loses the marker's colours: warned once per camera.
+  void check_mono(mimic::Emitter& out, size_t camera, const std::filesystem::path& file,
+                  const mimic::Image& image) {
+    if (const auto e = mosaic_watch_.check(camera, image))
+      out.warn(
+          "image_files: camera " + std::to_string(camera) + ": " +
+          mimic::mosaic_read_as_mono_warning(
+              "file " + file.string(), *e,
+              "set pixel_format: auto (or bayer_rggb8) and bayer_pattern to read it in colour"));
+  }
+
   void bad(mimic::Emitter& out, size_t camera, mimic::CameraFrame& cf, const std::string& status) {
     if (!skip_) throw std::runtime_error("image_files: " + status);
     cf.ok = false;
@@ -205,6 +218,7 @@ class ImageFiles : public mimic::Source {
   size_t count_ = 0, next_ = 0, bad_ = 0;
   std::map<size_t, size_t> bad_per_camera_;
   bool reported_ = false;
+  mimic::MosaicWatch mosaic_watch_;
 };
 
 }  // namespace
