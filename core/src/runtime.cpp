@@ -11,6 +11,7 @@
 #include <mutex>
 #include <thread>
 
+#include "mimic/packets/pose.hpp"
 #include "mimic/run_summary.hpp"
 #include "mimic/text_format.hpp"
 
@@ -104,6 +105,14 @@ struct Shared {
   // written from a part of the input).
   std::atomic<bool> cut_short{false};
   std::string cut_short_by;  // "stage 'source' (pose_csv)", under `mu`
+  // --strict: a sink downstream of the poses finishes (commits its files) only once every stage
+  // with outputs has ended and the lost-pose verdict passes; else it is withheld, as after a cut.
+  bool strict = false;
+  double max_lost_fraction = 0.5;
+  std::mutex producers_mu;
+  std::condition_variable producers_done;
+  int producers_running = 0;          // stages with output ports still running, under the mutex
+  std::vector<std::string> withheld;  // "stage 'out' (program_files)", under `mu`
 };
 
 struct Node : Emitter {
@@ -115,6 +124,7 @@ struct Node : Emitter {
   int in_edges = 0;
   bool is_source = false;
   bool failed = false;
+  bool emitted_poses = false;  // read by sinks after every producer has ended
   uint64_t warned = 0;
 
   void emit(int port, Packet p) override {
@@ -122,6 +132,7 @@ struct Node : Emitter {
       throw std::logic_error("emitted on output port " + std::to_string(port) +
                              ", which is not declared");
     if (is_source) shared->source_packets.fetch_add(1);
+    if (p.holds<MarkerPose>()) emitted_poses = true;
     shared->summary.observe(stage->name, is_source, p);
     for (int e : out_edges[port]) {
       Edge& edge = shared->edges[e];
@@ -164,8 +175,52 @@ struct Node : Emitter {
       }
   }
 
+  bool is_sink() const { return !is_source && out_edges.empty(); }
+
+  // Whether a stage upstream of this one (or this one) emitted poses.
+  bool downstream_of_poses() const {
+    std::vector<const PipelineStage*> todo{stage};
+    std::vector<bool> seen(shared->nodes.size(), false);
+    while (!todo.empty()) {
+      const PipelineStage* s = todo.back();
+      todo.pop_back();
+      for (const auto& c : s->inputs) {
+        if (seen[size_t(c.from_stage_index)]) continue;
+        seen[size_t(c.from_stage_index)] = true;
+        const Node& from = *shared->nodes[size_t(c.from_stage_index)];
+        if (from.emitted_poses) return true;
+        todo.push_back(from.stage);
+      }
+    }
+    return false;
+  }
+
+  // --strict: a sink's finish commits what the run made, so it waits for the verdict, known
+  // once every stage with outputs has ended; a failing verdict withholds it (the folder keeps its
+  // previous set) when the sink depends on the poses.
+  bool withheld_by_verdict() {
+    if (!shared->strict || !is_sink()) return false;
+    {
+      std::unique_lock lock(shared->producers_mu);
+      shared->producers_done.wait(lock, [&] { return shared->producers_running == 0; });
+    }
+    if (!shared->summary.lost_verdict(shared->max_lost_fraction).too_many) return false;
+    if (!downstream_of_poses()) return false;
+    std::lock_guard lock(shared->mu);
+    shared->withheld.push_back("stage '" + stage->name + "' (" + stage->kind + ")");
+    return true;
+  }
+
+  // A stage with outputs has ended (its end of stream is sent).
+  void producer_ended() {
+    if (is_sink()) return;
+    std::lock_guard lock(shared->producers_mu);
+    --shared->producers_running;
+    shared->producers_done.notify_all();
+  }
+
   void finish_stage() {
-    if (failed || shared->cut_short.load()) return;
+    if (failed || shared->cut_short.load() || withheld_by_verdict()) return;
     try {
       instance->finish(*this);
     } catch (const std::exception& e) {
@@ -213,6 +268,7 @@ struct Node : Emitter {
     note_stopped_source(reached_end);
     finish_stage();
     end_outputs();
+    producer_ended();
   }
 
   void run_stage() {
@@ -235,6 +291,7 @@ struct Node : Emitter {
     }
     finish_stage();
     end_outputs();
+    producer_ended();
   }
 };
 
@@ -405,6 +462,9 @@ void summarise(Shared& shared, const RunOptions& options, RunResult& result) {
     if (options.strict) {
       result.ok = false;
       result.error = why + " (--strict)";
+      for (size_t i = 0; i < shared.withheld.size(); ++i)
+        result.error += (i ? ", " : "; nothing written by ") + shared.withheld[i];
+      if (!shared.withheld.empty()) result.error += " (its folder keeps the previous outputs)";
     } else {
       shared.summary.warning("mimic", why);
       ++shared.warnings;
@@ -444,6 +504,9 @@ RunResult run_pipeline(const Pipeline& pipeline, const RunOptions& options) {
   Resources resources;
   for (const auto& r : pipeline.resources) resources.add(r.name, r.kind, r.value);
   build_graph(pipeline, shared);
+  shared.strict = options.strict;
+  shared.max_lost_fraction = options.max_lost_fraction;
+  for (const auto& node : shared.nodes) shared.producers_running += node->is_sink() ? 0 : 1;
   result.error = create_stages(shared, resources, pipeline);
   if (!result.error.empty()) {
     result.ok = false;

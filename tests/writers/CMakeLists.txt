@@ -11,3 +11,9 @@ mimic_add_test(test_io_triggers SOURCES test_io_triggers.cpp
             segmenter_algo)
 mimic_add_test(test_golden SOURCES test_golden.cpp
   LIBRARIES motoman_inform_algo abb_rapid_algo kuka_krl_algo fanuc_ls_algo urscript_algo)
+mimic_add_test(test_segmenter_triggers SOURCES test_segmenter_triggers.cpp
+  LIBRARIES motoman_inform_algo abb_rapid_algo kuka_krl_algo fanuc_ls_algo urscript_algo
+            segmenter_algo)
+# `mimic run --strict` withholds the commit of a run whose verdict fails.
+mimic_add_test(test_strict_commit SOURCES test_strict_commit.cpp)
+add_dependencies(test_strict_commit mimic_cli mimic_plugins)

@@ -583,8 +583,9 @@ inline ReadProgram read_kuka(const RobotProgram& prog, size_t max_lines = 1400) 
           s.blend_mm = 0;
         }
         out.steps.push_back(s);
+        const long lin = long(out.steps.size()) - 1;  // every pending TRIGGER belongs to this LIN
         for (auto& p : pending) {
-          p.move = long(out.steps.size()) - 1;
+          p.move = lin;
           out.steps.push_back(p);
         }
         pending.clear();
@@ -844,8 +845,9 @@ inline ReadProgram read_urscript(const RobotProgram& prog) {
       s.file = f.name;
       out.steps.push_back(s);
       ++npos;
+      const long move = long(out.steps.size()) - 1;  // every pending thread belongs to this move
       for (auto& p : pending) {
-        p.move = long(out.steps.size()) - 1;
+        p.move = move;
         out.steps.push_back(p);
       }
       pending.clear();

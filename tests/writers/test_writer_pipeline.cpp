@@ -47,7 +47,7 @@ TEST(WriterPipeline, SprayDemonstrationInEveryLanguage) {
        ".script",
        [](const auto& p) { return mimic::testing::read_urscript(p); }},
   };
-  size_t moves_first = 0;
+  size_t moves_first = 0, motoman_moves = 0, motoman_outputs = 0;
   double time_first = 0;
   for (const auto& c : cases) {
     SCOPED_TRACE(c.kind);
@@ -91,14 +91,23 @@ TEST(WriterPipeline, SprayDemonstrationInEveryLanguage) {
     EXPECT_GT(moves, 50u);
     EXPECT_EQ(positions, moves);
     EXPECT_GE(outputs, 2u);  // spray on and off at least once
-    if (moves_first == 0) moves_first = moves;
-    EXPECT_EQ(moves, moves_first);  // one plan, every language the same moves
+    if (c.kind == "motoman_inform") {
+      // one plan, every language the same moves; MOTOMAN adds a zone-entry point after each
+      // switch point passed blended (its outputs run where the TCP enters that point's PL zone)
+      motoman_moves = moves;
+      motoman_outputs = outputs;
+    } else {
+      if (moves_first == 0) moves_first = moves;
+      EXPECT_EQ(moves, moves_first);
+    }
     std::cout << "  " << c.kind << ": " << positions << " positions, " << prog.files.size()
               << " files, " << lines << " lines, " << outputs << " spray switches, main "
               << prog.main_file << "\n";
     const std::string csv = slurp(dir / "filtered.csv");
     EXPECT_EQ(csv.rfind("frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s,source\n", 0), 0u);
   }
+  EXPECT_GE(motoman_moves, moves_first);
+  EXPECT_LE(motoman_moves, moves_first + motoman_outputs);
   fs::remove_all(base);
   for (const auto& c : cases) fs::remove(base.string() + "_" + c.kind + ".log");
 }

@@ -41,6 +41,10 @@ class Segmenter : public mimic::Stage {
         .unit("mm")
         .range(0, 500)
         .doc("blending tolerance; compensation points M', M'' (eq. 4.37) where the path turns");
+    s.bind("blend_at_io", &Options::blend_at_io)
+        .doc(
+            "pass I/O switches blended and switch the output on the path (positioned I/O); a fine "
+            "point stays at the end and before a stop; false: stop at every switch");
     s.bind("compensation_angle_deg", &Options::compensation_angle_deg)
         .unit("deg")
         .range(0, 180)

@@ -80,8 +80,10 @@ class Builder {
     at_ = n.p;
   }
 
-  // A motion segment over the nodes [a, b] (the robot is at node a already).
-  void motion(const std::vector<Node>& nodes, size_t a, size_t b, bool bridge = false) {
+  // A motion segment over the nodes [a, b] (the robot is at node a already). flows: the robot
+  // goes on moving after node b (an I/O switch passed blended), else it stops exactly there.
+  void motion(const std::vector<Node>& nodes, size_t a, size_t b, bool bridge = false,
+              bool flows = false) {
     PlanSegment seg;
     seg.kind = PlanSegment::Kind::motion;
     seg.begin_s = nodes[a].t_s;
@@ -89,10 +91,11 @@ class Builder {
     seg.first_step = int(plan_.steps.size());
     Vertices v = opt_.mode == SegmentMode::lines && !bridge && b - a >= 2
                      ? line_vertices(nodes, a, b)
-                     : free_hand_vertices(nodes, a, b);
-    std::vector<Target> targets = compensated_targets(nodes, v);
+                     : free_hand_vertices(nodes, a, b, flows);
+    std::vector<Target> targets = compensated_targets(nodes, v, flows ? opt_.tolerance_mm : 0.0);
     push_targets(nodes, a, v, targets, int(plan_.segments.size()), seg);
     add_io(nodes[b]);  // I/O actions at the end node of the segment
+    from_switch_ = flows;
     finish_segment(seg);
   }
 
@@ -170,12 +173,21 @@ class Builder {
     return v;
   }
 
-  // free_hand: every node a vertex, closer than min_move_mm to the last one merged.
-  Vertices free_hand_vertices(const std::vector<Node>& nodes, size_t a, size_t b) const {
+  // free_hand: every node a vertex, closer than min_move_mm to the last one merged. Next to a
+  // switch point passed blended (the segment's start after a flowing switch, its end when it
+  // flows), nodes closer than twice the blend are merged too: the inserted switch node is often
+  // a fraction of a sample from its neighbours, and a controller reduces a blend to a share of
+  // the shorter neighbouring move (ABB, KUKA: half; MOTOMAN's zone entry needs two PL distances).
+  Vertices free_hand_vertices(const std::vector<Node>& nodes, size_t a, size_t b,
+                              bool flows) const {
     Vertices v;
     Eigen::Vector3d last = at_;
+    const double clear_mm = 2 * opt_.tolerance_mm;
     for (size_t i = a + 1; i <= b; ++i) {
-      if (i < b && (nodes[i].p - last).norm() < opt_.min_move_mm) continue;  // merged
+      if (i < b && ((nodes[i].p - last).norm() < opt_.min_move_mm ||
+                    (from_switch_ && (nodes[i].p - nodes[a].p).norm() < clear_mm) ||
+                    (flows && (nodes[i].p - nodes[b].p).norm() < clear_mm)))
+        continue;  // merged (its time stays in the interval)
       v.idx.push_back(i);
       v.pos.push_back(nodes[i].p);
       last = nodes[i].p;
@@ -183,8 +195,10 @@ class Builder {
     return v;
   }
 
-  // Targets with tolerance compensation (eq. 4.37) at interior vertices that turn.
-  std::vector<Target> compensated_targets(const std::vector<Node>& nodes, const Vertices& v) const {
+  // Targets with tolerance compensation (eq. 4.37) at interior vertices that turn. The segment's
+  // end keeps its exact position (the switch point) with the blend `end_blend_mm`.
+  std::vector<Target> compensated_targets(const std::vector<Node>& nodes, const Vertices& v,
+                                          double end_blend_mm) const {
     std::vector<Target> targets;
     const double tol = opt_.tolerance_mm;
     const double cos_min = std::cos(opt_.compensation_angle_deg * std::numbers::pi / 180.0);
@@ -202,7 +216,8 @@ class Builder {
         targets.push_back({v.pos[k] + tol * din, n.q, n.t_s, n.speed_mm_s, tol, true, int(k)});
         targets.push_back({v.pos[k] + tol * dout, n.q, n.t_s, n.speed_mm_s, tol, true, int(k + 1)});
       } else {
-        targets.push_back({v.pos[k], n.q, n.t_s, n.speed_mm_s, last ? 0.0 : tol, false, int(k)});
+        targets.push_back(
+            {v.pos[k], n.q, n.t_s, n.speed_mm_s, last ? end_blend_mm : tol, false, int(k)});
       }
       prev = v.pos[k];
     }
@@ -285,6 +300,7 @@ class Builder {
   SegmentReport& rep_;
   MotionPlan& plan_;
   Eigen::Vector3d at_ = Eigen::Vector3d::Zero();
+  bool from_switch_ = false;  // the robot passes the current position blended at an I/O switch
   std::map<std::string, int> unmapped_;
 };
 
@@ -434,7 +450,9 @@ std::vector<char> stopped_intervals(const std::vector<Node>& nodes, const Segmen
   return stopped;
 }
 
-// One piece: segments cut at I/O nodes and where a stop begins or ends.
+// One piece: segments cut at I/O nodes and where a stop begins or ends. A motion ending at an I/O
+// switch flows on into the next motion (blend_at_io); it stops exactly at the piece's end and
+// where a stop begins (the operator's dwell).
 void program_piece(Builder& b, std::vector<Node>& nodes, const SegmentOptions& opt) {
   const size_t n = nodes.size();
   const std::vector<char> stopped = stopped_intervals(nodes, opt);
@@ -446,7 +464,8 @@ void program_piece(Builder& b, std::vector<Node>& nodes, const SegmentOptions& o
       // A stop: the robot holds at node a's position (the stop is still by definition).
       b.stop(nodes, a, i);
     } else {
-      b.motion(nodes, a, i);
+      const bool flows = opt.blend_at_io && !nodes[i].io.empty() && i + 1 < n && !stopped[i + 1];
+      b.motion(nodes, a, i, false, flows);
     }
     a = i;
   }

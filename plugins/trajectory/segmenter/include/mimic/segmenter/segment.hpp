@@ -26,6 +26,10 @@ struct SegmentOptions {
   // eq. 4.37 tolerance (blend distance); 0 = fine points only. 5 mm is PL=1 on the demonstrator's
   // PL table, the smallest blend that flows there (2 mm rounded down to PL=0, stop-and-go).
   double tolerance_mm = 5.0;
+  // An I/O switch inside a motion is passed blended (tolerance_mm) and the writers switch the
+  // output on the path at that point (positioned I/O); a fine point stays at the end of each
+  // piece and before a stop (a dwell of at least min_stop_s). false: a fine point at every switch.
+  bool blend_at_io = true;
   double compensation_angle_deg = 20;  // M'/M'' only where the path turns more than this
   double min_move_mm = 0.5;            // free-hand: closer targets are merged (their time is kept)
   double approach_speed_mm_s = 100;    // the move to the first point (no demonstration time)
