@@ -107,12 +107,59 @@ std::vector<IoEvent> read_io_csv(const std::filesystem::path& file) {
 }
 
 namespace {
-// The columns frame..status; the status is appended as it is (any length).
+// printf's "%.<digits>f" of `v`, appended: std::to_chars writes the same correctly rounded digits
+// (also "-0.0000", "nan" and "inf") without parsing a format or a temporary string per number.
+void append_printf_fixed(std::string& s, double v, int digits) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, digits);
+  if (r.ec == std::errc())
+    s.append(buf, r.ptr);
+  else  // beyond 1e40 or so: rare enough for printf
+    s += strformat("%.*f", digits, v);
+}
+
+// The columns frame..status, each followed by ','; the status is appended as it is (any length).
 void append_row(std::string& s, int64_t frame, double t, const Eigen::Vector3d& p,
-                const Eigen::Quaterniond& q, const char* status) {
-  s += strformat("%lld,%.6f,%.4f,%.4f,%.4f,%.8f,%.8f,%.8f,%.8f,", (long long)frame, t, p.x(), p.y(),
-                 p.z(), q.w(), q.x(), q.y(), q.z());
+                const Eigen::Quaterniond& q, std::string_view status) {
+  append_int(s, frame);
+  s += ',';
+  append_printf_fixed(s, t, 6);
+  for (int k = 0; k < 3; ++k) {
+    s += ',';
+    append_printf_fixed(s, p[k], 4);
+  }
+  for (const double c : {q.w(), q.x(), q.y(), q.z()}) {
+    s += ',';
+    append_printf_fixed(s, c, 8);
+  }
+  s += ',';
   s += status;
+}
+
+const char* source_name(SampleSource source) {
+  return source == SampleSource::tracked  ? "tracked"
+         : source == SampleSource::filled ? "filled"
+                                          : "smoothed";
+}
+
+// One pose row without its newline (format_pose_row).
+void append_pose_row(std::string& s, const MarkerPose& p) {
+  const bool ok = p.status == PoseStatus::ok;
+  const double nan = std::nan("");
+  const Eigen::Vector3d x = ok ? p.position_mm : Eigen::Vector3d::Constant(nan);
+  const Eigen::Quaterniond q = ok ? p.orientation : Eigen::Quaterniond(nan, nan, nan, nan);
+  if (ok) {
+    append_row(s, p.frame, p.t_s, x, q, "ok");
+  } else {
+    std::string status = p.lost_reason.empty() ? "lost" : "lost: " + p.lost_reason;
+    for (char& ch : status)
+      if (ch == ',' || ch == '\n' || ch == '\r') ch = ';';
+    append_row(s, p.frame, p.t_s, x, q, status);
+  }
+  s += ',';
+  append_int(s, p.leds_used);
+  s += ',';
+  append_printf_fixed(s, p.rms_px, 4);
 }
 }  // namespace
 
@@ -120,38 +167,40 @@ std::string format_trajectory_csv(const Trajectory& tr) {
   // The pose CSV's columns (so every pose CSV reader takes it), then the speed and where the
   // sample came from; only a tracked sample has an LED count and a residual of its own.
   std::string s = "frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s,source\n";
-  s.reserve(s.size() + tr.sample_count() * 110);
+  s.reserve(s.size() + tr.sample_count() * 128);
   for (const auto& piece : tr.pieces)
     for (const auto& x : piece) {
       append_row(s, x.frame, x.t_s, x.position_mm, x.orientation, "ok");
-      if (x.source == SampleSource::tracked && x.leds_used >= 0)
-        s += strformat(",%d,%.4f", x.leds_used, x.rms_px);
-      else
+      if (x.source == SampleSource::tracked && x.leds_used >= 0) {
+        s += ',';
+        append_int(s, x.leds_used);
+        s += ',';
+        append_printf_fixed(s, x.rms_px, 4);
+      } else {
         s += ",,";
-      s += strformat(",%.4f,%s\n", x.speed_mm_s,
-                     x.source == SampleSource::tracked  ? "tracked"
-                     : x.source == SampleSource::filled ? "filled"
-                                                        : "smoothed");
+      }
+      s += ',';
+      append_printf_fixed(s, x.speed_mm_s, 4);
+      s += ',';
+      s += source_name(x.source);
+      s += '\n';
     }
   return s;
 }
 
 std::string format_pose_row(const MarkerPose& p) {
-  const bool ok = p.status == PoseStatus::ok;
-  const double nan = std::nan("");
-  const Eigen::Vector3d x = ok ? p.position_mm : Eigen::Vector3d::Constant(nan);
-  const Eigen::Quaterniond q = ok ? p.orientation : Eigen::Quaterniond(nan, nan, nan, nan);
-  std::string status = ok ? "ok" : p.lost_reason.empty() ? "lost" : "lost: " + p.lost_reason;
-  for (char& ch : status)
-    if (ch == ',' || ch == '\n' || ch == '\r') ch = ';';
   std::string s;
-  append_row(s, p.frame, p.t_s, x, q, status.c_str());
-  return s + strformat(",%d,%.4f", p.leds_used, p.rms_px);
+  append_pose_row(s, p);
+  return s;
 }
 
 std::string format_pose_csv(const std::vector<MarkerPose>& poses) {
   std::string s = std::string(kPoseCsvHeader) + "\n";
-  for (const auto& p : poses) s += format_pose_row(p) + "\n";
+  s.reserve(s.size() + poses.size() * 128);
+  for (const auto& p : poses) {
+    append_pose_row(s, p);
+    s += '\n';
+  }
   return s;
 }
 

@@ -31,52 +31,51 @@ std::string rconf_line(const std::vector<int>& flags) {
   return s;
 }
 
+// A job's C records and instructions, each a text of CRLF-terminated lines (appended a number
+// at a time, no string per line: this is the writer's inner loop, bench_offline_chain).
 struct JobText {
   std::string name;
-  std::vector<std::string> pos, inst;
+  std::string pos, inst;
   size_t positions = 0;
 };
 
+void append_line(std::string& text, std::string_view line) {
+  text += line;
+  text += kEol;
+}
+
 std::string render(const JobText& job, const MotionPlan& plan, const Options& o,
                    const std::string& date, bool calls_only) {
-  std::vector<std::string> head, mid;
-  head.push_back("/JOB");
-  head.push_back("//NAME " + job.name);
-  head.push_back("//POS");
-  head.push_back("///NPOS " + std::to_string(job.positions) + ",0,0,0,0,0");
+  std::string head, mid;
+  append_line(head, "/JOB");
+  append_line(head, "//NAME " + job.name);
+  append_line(head, "//POS");
+  append_line(head, "///NPOS " + std::to_string(job.positions) + ",0,0,0,0,0");
   if (job.positions > 0) {
-    if (plan.in_user_frame) head.push_back("///USER " + std::to_string(o.user_frame));
-    head.push_back("///TOOL " + std::to_string(o.tool));
-    head.push_back(plan.in_user_frame ? "///POSTYPE USER" : "///POSTYPE BASE");
-    head.push_back("///RECTAN");
-    head.push_back(rconf_line(parse_rconf(o.rconf)));
+    if (plan.in_user_frame) append_line(head, "///USER " + std::to_string(o.user_frame));
+    append_line(head, "///TOOL " + std::to_string(o.tool));
+    append_line(head, plan.in_user_frame ? "///POSTYPE USER" : "///POSTYPE BASE");
+    append_line(head, "///RECTAN");
+    append_line(head, rconf_line(parse_rconf(o.rconf)));
   }
-  mid.push_back("//INST");
-  mid.push_back("///DATE " + date);
+  append_line(mid, "//INST");
+  append_line(mid, "///DATE " + date);
   std::string comm = o.comment.substr(0, 32);
-  if (!comm.empty()) mid.push_back("///COMM " + comm);
+  if (!comm.empty()) append_line(mid, "///COMM " + comm);
   // RJ: a relative (cartesian) job; it needs the Relative Job function on the controller.
-  mid.push_back(calls_only ? "///ATTR SC,RW" : "///ATTR SC,RW,RJ");
+  append_line(mid, calls_only ? "///ATTR SC,RW" : "///ATTR SC,RW,RJ");
   if (!calls_only)
-    mid.push_back(plan.in_user_frame ? "///FRAME USER " + std::to_string(o.user_frame)
-                                     : "///FRAME BASE");
-  mid.push_back("///GROUP1 RB1");
-  mid.push_back("NOP");
-  // One string, reserved once: the C records and instructions are not copied into a list first.
-  using Lines = std::vector<std::string>;
-  const std::initializer_list<const Lines*> parts = {&head, &job.pos, &mid, &job.inst};
-  size_t size = 16;
-  for (const Lines* part : parts)
-    for (const auto& l : *part) size += l.size() + 2;
+    append_line(mid, plan.in_user_frame ? "///FRAME USER " + std::to_string(o.user_frame)
+                                        : "///FRAME BASE");
+  append_line(mid, "///GROUP1 RB1");
+  append_line(mid, "NOP");
   std::string text;
-  text.reserve(size);
-  for (const Lines* part : parts)
-    for (const auto& l : *part) {
-      text += l;
-      text += kEol;
-    }
-  text += "END";
-  text += kEol;
+  text.reserve(head.size() + job.pos.size() + mid.size() + job.inst.size() + 8);
+  text += head;
+  text += job.pos;
+  text += mid;
+  text += job.inst;
+  append_line(text, "END");
   return text;
 }
 
@@ -85,55 +84,84 @@ struct Counts {
   size_t raised = 0, timers_split = 0;
 };
 
-// A move's C record and MOVL, a DOUT, or the TIMERs of a wait (several for a long one).
-void append_step(const PlanStep& st, size_t i, const MotionPlan& plan,
-                 const std::vector<double>& pl, JobText& job, Eigen::Vector3d& prev_euler,
-                 Counts& counts) {
-  if (st.kind == PlanStep::Kind::move) {
-    const auto& m = st.move;
-    const Eigen::Vector3d e = euler_xyz_deg_near(m.orientation, prev_euler);
-    prev_euler = e;
-    char label[16];
-    std::snprintf(label, sizeof label, "C%05zu", job.positions++);
-    // appended a number at a time: this is the writer's inner loop (bench_writers)
-    std::string& c = job.pos.emplace_back();
-    c.reserve(80);
-    c += label;
-    c += '=';
-    append_fixed(c, m.position_mm.x(), 3);
-    c += ',';
-    append_fixed(c, m.position_mm.y(), 3);
-    c += ',';
-    append_fixed(c, m.position_mm.z(), 3);
-    c += ',';
-    append_fixed(c, e.x(), 4);
-    c += ',';
-    append_fixed(c, e.y(), 4);
-    c += ',';
-    append_fixed(c, e.z(), 4);
-    // V= has 0.1 mm/s steps, and V=0 is an INFORM error
-    const double v = programmed_speed(plan, i, kWriter, 10, plan.max_tcp_speed_mm_s, counts.raised);
-    std::string& mv = job.inst.emplace_back();
-    mv.reserve(32);
-    mv += "MOVL ";
-    mv += label;
-    mv += " V=";
-    append_fixed(mv, v, 1);
-    mv += " PL=";
-    append_int(mv, pl_level(pl, m.blend_mm));
-  } else if (st.kind == PlanStep::Kind::set_output) {
-    job.inst.push_back("DOUT OT#(" + std::to_string(st.set_output.output) + ") " +
-                       (st.set_output.on ? "ON" : "OFF"));
-  } else {
-    double rest = std::round(st.wait.duration_s * 100.0) / 100.0;
-    if (rest > kMaxTimer_s) ++counts.timers_split;
-    while (rest > 0.0) {
-      const double t = std::min(rest, kMaxTimer_s);
-      job.inst.push_back("TIMER T=" + format_fixed(t, 2));
-      rest = std::round((rest - t) * 100.0) / 100.0;
-    }
+// One move of the job as written: a plan step (its blend possibly lowered to a fine point) or a
+// zone-entry point after it.
+struct JobMove {
+  const LinearMove* move;
+  size_t speed_step;  // the plan step whose speed it takes
+  double blend_mm;
+};
+
+// A move's C record and MOVL.
+void append_move(const JobMove& jm, const MotionPlan& plan, const std::vector<double>& pl,
+                 JobText& job, Eigen::Vector3d& prev_euler, Counts& counts) {
+  const LinearMove& m = *jm.move;
+  const Eigen::Vector3d e = euler_xyz_deg_near(m.orientation, prev_euler);
+  prev_euler = e;
+  char label[16];
+  const int label_size = std::snprintf(label, sizeof label, "C%05zu", job.positions++);
+  const std::string_view l(label, size_t(label_size));
+  std::string& c = job.pos;
+  c += l;
+  c += '=';
+  append_fixed(c, m.position_mm.x(), 3);
+  c += ',';
+  append_fixed(c, m.position_mm.y(), 3);
+  c += ',';
+  append_fixed(c, m.position_mm.z(), 3);
+  c += ',';
+  append_fixed(c, e.x(), 4);
+  c += ',';
+  append_fixed(c, e.y(), 4);
+  c += ',';
+  append_fixed(c, e.z(), 4);
+  c += kEol;
+  // V= has 0.1 mm/s steps, and V=0 is an INFORM error
+  const double v =
+      programmed_speed(plan, jm.speed_step, kWriter, 10, plan.max_tcp_speed_mm_s, counts.raised);
+  std::string& mv = job.inst;
+  mv += "MOVL ";
+  mv += l;
+  mv += " V=";
+  append_fixed(mv, v, 1);
+  mv += " PL=";
+  append_int(mv, pl_level(pl, jm.blend_mm));
+  mv += kEol;
+}
+
+// A DOUT, or the TIMERs of a wait (several for a long one).
+void append_other(const PlanStep& st, JobText& job, Counts& counts) {
+  if (st.kind == PlanStep::Kind::set_output) {
+    job.inst += "DOUT OT#(";
+    append_int(job.inst, st.set_output.output);
+    job.inst += st.set_output.on ? ") ON" : ") OFF";
+    job.inst += kEol;
+    return;
+  }
+  double rest = std::round(st.wait.duration_s * 100.0) / 100.0;
+  if (rest > kMaxTimer_s) ++counts.timers_split;
+  while (rest > 0.0) {
+    const double t = std::min(rest, kMaxTimer_s);
+    job.inst += "TIMER T=";
+    job.inst += format_fixed(t, 2);
+    job.inst += kEol;
+    rest = std::round((rest - t) * 100.0) / 100.0;
   }
 }
+
+// The job's items in order: each plan step, and the zone-entry point after a blended switch
+// point (a move whose target is not in the plan).
+struct Item {
+  size_t step;
+  long zone_entry = -1;  // index into ZoneEntries::moves
+  bool fine = false;     // a switch point that stops (no zone entry point fits)
+};
+struct ZoneEntries {
+  std::vector<Item> items;
+  std::vector<LinearMove> moves;
+  std::vector<size_t> speed_step;  // per zone entry point: the move it lies on
+  size_t stopped = 0;
+};
 
 // Outputs at a blended switch point, where the operator switched. INFORM runs the instruction
 // after `MOVL P PL=k` when the TCP enters P's PL zone, pl_mm[k] before P (thesis §4.4.3, fig. 4.26:
@@ -141,21 +169,17 @@ void append_step(const PlanStep& st, size_t i, const MotionPlan& plan,
 // outputs go after an added point X on the way to the next target Q, at the distance pl_mm[j] of
 // the largest level j <= k whose distance fits twice into P-Q, and X gets PL=j: the TCP enters
 // X's zone at P. Where no level fits (P-Q shorter than 2 pl_mm[1]), P becomes PL=0: the robot
-// stops there and the outputs switch exactly at P. Returns the plan as written.
-MotionPlan with_zone_entry_points(const MotionPlan& plan, const std::vector<double>& pl,
-                                  size_t& stopped) {
+// stops there and the outputs switch exactly at P.
+ZoneEntries zone_entry_points(const MotionPlan& plan, const std::vector<double>& pl) {
   std::vector<double> blend(plan.steps.size(), 0.0);
   for (size_t i = 0; i < plan.steps.size(); ++i)
     if (plan.steps[i].kind == PlanStep::Kind::move)
       blend[i] = pl[size_t(pl_level(pl, plan.steps[i].move.blend_mm))];
   const SwitchPoints sp = switch_points(plan, blend);
-  if (std::none_of(sp.blended.begin(), sp.blended.end(), [](char b) { return b != 0; }))
-    return plan;
-  MotionPlan out = plan;
-  out.steps.clear();
-  out.steps.reserve(plan.steps.size() + 16);
+  ZoneEntries z;
+  z.items.reserve(plan.steps.size() + 16);
   for (size_t i = 0; i < plan.steps.size(); ++i) {
-    out.steps.push_back(plan.steps[i]);
+    z.items.push_back({i});
     if (!sp.blended[i]) continue;
     size_t j = i + 1;  // the next move (switch_points: only outputs lie between)
     while (plan.steps[j].kind != PlanStep::Kind::move) ++j;
@@ -164,21 +188,38 @@ MotionPlan with_zone_entry_points(const MotionPlan& plan, const std::vector<doub
     const double pq = (q.position_mm - p.position_mm).norm();
     const int level = pl_level(pl, std::min(blend[i], 0.5 * pq));
     if (level == 0) {
-      out.steps.back().move.blend_mm = 0.0;
-      ++stopped;
+      z.items.back().fine = true;
+      ++z.stopped;
       continue;
     }
-    PlanStep x = plan.steps[j];
+    LinearMove x = q;
     const double u = pl[size_t(level)] / pq;
-    x.move.position_mm = p.position_mm + u * (q.position_mm - p.position_mm);
+    x.position_mm = p.position_mm + u * (q.position_mm - p.position_mm);
     Eigen::Quaterniond qq = q.orientation;
     if (p.orientation.dot(qq) < 0) qq.coeffs() = -qq.coeffs();
-    x.move.orientation = slerp(p.orientation, qq, u);
-    x.move.blend_mm = pl[size_t(level)];
-    x.move.t_s = p.t_s + u * (q.t_s - p.t_s);
-    out.steps.push_back(x);
+    x.orientation = slerp(p.orientation, qq, u);
+    x.blend_mm = pl[size_t(level)];
+    x.t_s = p.t_s + u * (q.t_s - p.t_s);
+    z.items.push_back({j, long(z.moves.size())});
+    z.moves.push_back(x);
   }
-  return out;
+  return z;
+}
+
+void append_item(const Item& it, const ZoneEntries& z, const MotionPlan& plan,
+                 const std::vector<double>& pl, JobText& job, Eigen::Vector3d& prev_euler,
+                 Counts& counts) {
+  if (it.zone_entry >= 0) {
+    const LinearMove& x = z.moves[size_t(it.zone_entry)];
+    append_move({&x, it.step, x.blend_mm}, plan, pl, job, prev_euler, counts);
+    return;
+  }
+  const PlanStep& st = plan.steps[it.step];
+  if (st.kind == PlanStep::Kind::move)
+    append_move({&st.move, it.step, it.fine ? 0.0 : st.move.blend_mm}, plan, pl, job, prev_euler,
+                counts);
+  else
+    append_other(st, job, counts);
 }
 
 }  // namespace
@@ -213,8 +254,8 @@ int pl_level(const std::vector<double>& pl_mm, double blend_mm) {
   return blend_mm <= 0 ? 0 : k;
 }
 
-RobotProgram write(const MotionPlan& demo_plan, const Options& o) {
-  check_plan(demo_plan, kWriter, 1);  // OT#(n) starts at 1
+RobotProgram write(const MotionPlan& plan, const Options& o) {
+  check_plan(plan, kWriter, 1);  // OT#(n) starts at 1
   if (o.name_length < 4 || o.name_length > 32)
     throw std::runtime_error(std::string(kWriter) + ": name_length must be 4-32 characters");
   if (o.user_frame < 1 || o.user_frame > 63)
@@ -222,11 +263,11 @@ RobotProgram write(const MotionPlan& demo_plan, const Options& o) {
   if (o.tool < 0 || o.tool > 63)
     throw std::runtime_error(std::string(kWriter) + ": tool must be 0-63");
   parse_rconf(o.rconf);  // throws on a bad one before any text is made
-  const std::vector<double>& pl_table = !o.pl_mm.empty()           ? o.pl_mm
-                                        : !demo_plan.pl_mm.empty() ? demo_plan.pl_mm
-                                                                   : default_pl_mm();
-  size_t io_stops = 0;
-  const MotionPlan plan = with_zone_entry_points(demo_plan, pl_table, io_stops);
+  const std::vector<double>& pl_table = !o.pl_mm.empty()      ? o.pl_mm
+                                        : !plan.pl_mm.empty() ? plan.pl_mm
+                                                              : default_pl_mm();
+  const ZoneEntries zone = zone_entry_points(plan, pl_table);
+  const size_t io_stops = zone.stopped;
   const std::string date = o.date.empty() ? header_date("%Y/%m/%d %H:%M") : o.date;
   const size_t L = size_t(o.name_length);
   std::string base = safe_identifier(o.name.empty() ? plan.name : o.name, L, true);
@@ -236,7 +277,11 @@ RobotProgram write(const MotionPlan& demo_plan, const Options& o) {
   Counts counts;
 
   const size_t budget = size_t(std::max(o.max_lines, 40)) - kHeaderLines;
-  const auto parts = split_steps(plan, budget, 2, 1);  // a move: C record + MOVL
+  std::vector<size_t> costs;  // a move: C record + MOVL
+  costs.reserve(zone.items.size());
+  for (const Item& it : zone.items)
+    costs.push_back(it.zone_entry >= 0 || plan.steps[it.step].kind == PlanStep::Kind::move ? 2 : 1);
+  const auto parts = split_by_cost(costs, budget);
   const int width = std::max(2, decimal_digits(parts.size()));
   if (parts.size() > 1 && L < size_t(width) + 2)
     throw std::runtime_error(std::string(kWriter) + ": " + std::to_string(parts.size()) +
@@ -255,8 +300,10 @@ RobotProgram write(const MotionPlan& demo_plan, const Options& o) {
       num.insert(0, size_t(width) - num.size(), '0');
       job.name = part_base + "_" + num;
     }
+    job.pos.reserve(80 * (parts[p].second - parts[p].first));
+    job.inst.reserve(32 * (parts[p].second - parts[p].first));
     for (size_t i = parts[p].first; i < parts[p].second; ++i)
-      append_step(plan.steps[i], i, plan, pl_table, job, prev_euler, counts);
+      append_item(zone.items[i], zone, plan, pl_table, job, prev_euler, counts);
     prog.positions += job.positions;
     jobs.push_back(std::move(job));
   }
@@ -268,7 +315,7 @@ RobotProgram write(const MotionPlan& demo_plan, const Options& o) {
     main.name = base;
     if (std::any_of(jobs.begin(), jobs.end(), [&](const JobText& j) { return j.name == base; }))
       main.name.back() = main.name.back() == 'M' ? 'N' : 'M';
-    for (const auto& j : jobs) main.inst.push_back("CALL JOB:" + j.name);
+    for (const auto& j : jobs) append_line(main.inst, "CALL JOB:" + j.name);
     prog.files.insert(prog.files.begin(), {main.name + ".JBI", render(main, plan, o, date, true)});
     prog.main_file = main.name + ".JBI";
     prog.notes.push_back("split into " + std::to_string(jobs.size()) + " jobs of at most " +
