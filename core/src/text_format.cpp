@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "mimic/fixed_chars.hpp"
+
 namespace mimic {
 
 std::string strformat(const char* format, ...) {
@@ -30,15 +32,9 @@ std::string fixed(double value, int digits) { return strformat("%.*f", digits, v
 void append_fixed(std::string& out, double value, int digits) {
   if (!std::isfinite(value)) throw std::runtime_error("a non-finite number cannot be written");
   char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::fixed, digits);
-  if (r.ec != std::errc()) throw std::runtime_error("a number too large to be written");
-  const char* b = buf;
-  if (*b == '-') {  // "-0.000" is written "0.000"
-    bool zero = true;
-    for (const char* c = b + 1; c < r.ptr; ++c) zero = zero && (*c == '0' || *c == '.');
-    if (zero) ++b;
-  }
-  out.append(b, size_t(r.ptr - b));
+  const char* end = to_chars_fixed(buf, buf + sizeof buf, value, digits, false);
+  if (!end) throw std::runtime_error("a number too large to be written");
+  out.append(buf, size_t(end - buf));
 }
 
 void append_int(std::string& out, long long value) {

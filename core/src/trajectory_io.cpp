@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "mimic/csv_table.hpp"
+#include "mimic/fixed_chars.hpp"
 #include "mimic/text_format.hpp"
 
 namespace mimic {
@@ -107,13 +108,12 @@ std::vector<IoEvent> read_io_csv(const std::filesystem::path& file) {
 }
 
 namespace {
-// printf's "%.<digits>f" of `v`, appended: std::to_chars writes the same correctly rounded digits
-// (also "-0.0000", "nan" and "inf") without parsing a format or a temporary string per number.
+// printf's "%.<digits>f" of `v`, appended (to_chars_fixed writes the same correctly rounded
+// digits, also "-0.0000", "nan" and "inf", without parsing a format or a string per number).
 void append_printf_fixed(std::string& s, double v, int digits) {
   char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, digits);
-  if (r.ec == std::errc())
-    s.append(buf, r.ptr);
+  if (const char* end = to_chars_fixed(buf, buf + sizeof buf, v, digits))
+    s.append(buf, size_t(end - buf));
   else  // beyond 1e40 or so: rare enough for printf
     s += strformat("%.*f", digits, v);
 }

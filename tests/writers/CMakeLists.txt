@@ -17,3 +17,4 @@ mimic_add_test(test_segmenter_triggers SOURCES test_segmenter_triggers.cpp
 # `mimic run --strict` withholds the commit of a run whose verdict fails.
 mimic_add_test(test_strict_commit SOURCES test_strict_commit.cpp)
 add_dependencies(test_strict_commit mimic_cli mimic_plugins)
+mimic_add_test(test_fixed_chars SOURCES test_fixed_chars.cpp)

@@ -36,96 +36,143 @@ std::string pose_m(const Eigen::Vector3d& p, const Eigen::Vector3d& rv) {
          format_fixed(p.z(), 6) + "," + format_fixed(rv.x(), 6) + "," + format_fixed(rv.y(), 6) +
          "," + format_fixed(rv.z(), 6) + "]";
 }
-}  // namespace
 
-RobotProgram write(const MotionPlan& plan, const Options& o) {
-  check_plan(plan, kWriter, 0);
+void check_options(const Options& o) {
   if (!(o.accel_m_s2 > 0) || !(o.blend_fraction >= 0 && o.blend_fraction <= 0.5))
     throw std::runtime_error(std::string(kWriter) +
                              ": acceleration must be > 0 and the blend fraction in [0, 0.5]");
-  // URScript is case-sensitive; lower case keeps clear of nothing in particular but reads as
-  // the manual's examples do.
+}
+
+// URScript is case-sensitive; lower case keeps clear of nothing in particular but reads as the
+// manual's examples do.
+std::string function_name(const MotionPlan& plan, const Options& o) {
   std::string name = safe_identifier(o.name.empty() ? plan.name : o.name, 32, false, "mimic");
   for (auto& c : name) c = char(std::tolower(static_cast<unsigned char>(c)));
-  const auto lengths = neighbour_lengths(plan);
+  return name;
+}
 
-  RobotProgram prog;
-  prog.language = kWriter;
-  size_t reduced = 0, raised = 0;
+// Per step: the blend radius in metres of a move (limited to blend_fraction of the shorter
+// neighbouring move, never rounded past the limit), 0 for other steps.
+std::vector<double> blend_radii_m(const MotionPlan& plan, const Options& o, size_t& reduced) {
+  const auto lengths = neighbour_lengths(plan);
   std::vector<double> r_m(plan.steps.size(), 0.0);
   for (size_t i = 0; i < plan.steps.size(); ++i) {
     if (plan.steps[i].kind != PlanStep::Kind::move) continue;
     const double r_mm = limited_blend_mm(plan, lengths, i, o.blend_fraction);
     if (r_mm < plan.steps[i].move.blend_mm - 1e-9 && lengths.after_mm[i] > 0) ++reduced;
-    r_m[i] = std::floor(r_mm * 100.0) / 1e5;  // never round past the limit
+    r_m[i] = std::floor(r_mm * 100.0) / 1e5;
   }
-  const SwitchPoints sp = switch_points(plan, r_m);
-  std::string s = "def " + name + "():\n";
-  s += "  # " + generated_by(plan) + "; metres, radians, m/s\n";
+  return r_m;
+}
+
+// The program's text as it is made: the threads of positioned outputs, defined before the body
+// that starts them.
+struct ScriptText {
   std::string threads, body;
-  size_t triggers = 0;
+  size_t triggers = 0, raised = 0, positions = 0;
+};
+
+// The target of move `i` in the base frame, in metres and as a rotation vector (movel poses are
+// in the base frame: a plan in the user frame is mapped back into it).
+std::pair<Eigen::Vector3d, Eigen::Vector3d> base_pose_m(const MotionPlan& plan,
+                                                        const LinearMove& m) {
+  const Eigen::Vector3d p_mm =
+      plan.in_user_frame ? Eigen::Vector3d(plan.base_from_user * m.position_mm) : m.position_mm;
+  const Eigen::Quaterniond q =
+      plan.in_user_frame ? Eigen::Quaterniond(plan.base_from_user.rotation()) * m.orientation
+                         : m.orientation;
+  return {p_mm / 1000.0, rotation_vector(q)};
+}
+
+// The outputs right after a blended switch move, in a thread that waits until the TCP has passed
+// the target p (metres) and then switches them; the body starts it before the movel.
+void append_trigger_thread(const MotionPlan& plan, size_t i, const Eigen::Vector3d& p,
+                           ScriptText& out) {
+  const std::string t = "mimic_io_" + std::to_string(++out.triggers);
+  out.threads +=
+      "  thread " + t + "():\n    mimic_pass(" + pose_m(p, Eigen::Vector3d::Zero()) + ")\n";
+  for (size_t j = i + 1; j < plan.steps.size() && plan.steps[j].kind == PlanStep::Kind::set_output;
+       ++j) {
+    const auto& so = plan.steps[j].set_output;
+    if (so.output >= kStandardOutputs) break;  // append_output names it
+    out.threads += "    " + digital_out(so.output, so.on) + "\n";
+  }
+  out.threads += "  end\n";
+  out.body += "  " + t + "_thread = run " + t + "()\n";
+}
+
+void append_move(const MotionPlan& plan, size_t i, const Options& o, const std::vector<double>& r_m,
+                 const SwitchPoints& sp, ScriptText& out) {
+  const auto& m = plan.steps[i].move;
+  if (m.speed_mm_s > plan.max_tcp_speed_mm_s + 0.005)
+    throw std::runtime_error(std::string(kWriter) + ": step " + std::to_string(i) + ": speed " +
+                             format_fixed(m.speed_mm_s, 1) + " mm/s exceeds the robot's " +
+                             format_fixed(plan.max_tcp_speed_mm_s, 1) + " mm/s");
+  double v_m_s = std::round(m.speed_mm_s * 100.0) / 1e5;  // 0.01 mm/s
+  if (v_m_s < 1e-5) {
+    v_m_s = 1e-5;
+    ++out.raised;
+  }
+  const auto [p, rv] = base_pose_m(plan, m);
+  if (sp.blended[i]) append_trigger_thread(plan, i, p, out);
+  out.body += "  movel(" + pose_m(p, rv) + ", a=" + format_fixed(o.accel_m_s2, 3) +
+              ", v=" + format_fixed(v_m_s, 5) + ", r=" + format_fixed(r_m[i], 5) + ")\n";
+  ++out.positions;
+}
+
+// A plain output line, unless it switches in a trigger thread.
+void append_output(const MotionPlan& plan, size_t i, const SwitchPoints& sp, ScriptText& out) {
+  const int n = plan.steps[i].set_output.output;
+  if (n >= kStandardOutputs)
+    throw std::runtime_error(std::string(kWriter) + ": step " + std::to_string(i) + ": output " +
+                             std::to_string(n) +
+                             " is not a standard digital output (0-7); map the signal to 0-7 "
+                             "in the robot resource");
+  if (sp.move_of[i] >= 0 && sp.blended[size_t(sp.move_of[i])]) return;  // in a thread
+  out.body += "  " + digital_out(n, plan.steps[i].set_output.on) + "\n";
+}
+
+std::vector<std::string> notes(const MotionPlan& plan, const Options& o, size_t reduced,
+                               size_t raised) {
+  std::vector<std::string> n;
+  if (plan.in_user_frame)
+    n.push_back("the plan's user-frame targets were written in the base frame");
+  if (reduced)
+    n.push_back(std::to_string(reduced) + " blend radii reduced to " +
+                format_fixed(100 * o.blend_fraction, 0) + " % of the shorter neighbouring move");
+  if (raised) n.push_back(std::to_string(raised) + " speeds below 0.01 mm/s raised");
+  return n;
+}
+}  // namespace
+
+RobotProgram write(const MotionPlan& plan, const Options& o) {
+  check_plan(plan, kWriter, 0);
+  check_options(o);
+  const std::string name = function_name(plan, o);
+  size_t reduced = 0;
+  const std::vector<double> r_m = blend_radii_m(plan, o, reduced);
+  const SwitchPoints sp = switch_points(plan, r_m);
+  ScriptText text;
   for (size_t i = 0; i < plan.steps.size(); ++i) {
     const auto& st = plan.steps[i];
-    if (st.kind == PlanStep::Kind::move) {
-      const auto& m = st.move;
-      if (m.speed_mm_s > plan.max_tcp_speed_mm_s + 0.005)
-        throw std::runtime_error(std::string(kWriter) + ": step " + std::to_string(i) + ": speed " +
-                                 format_fixed(m.speed_mm_s, 1) + " mm/s exceeds the robot's " +
-                                 format_fixed(plan.max_tcp_speed_mm_s, 1) + " mm/s");
-      double v_m_s = std::round(m.speed_mm_s * 100.0) / 1e5;  // 0.01 mm/s
-      if (v_m_s < 1e-5) {
-        v_m_s = 1e-5;
-        ++raised;
-      }
-      // movel poses are in the base frame: a plan in the user frame is mapped back into it.
-      const Eigen::Vector3d p_mm =
-          plan.in_user_frame ? Eigen::Vector3d(plan.base_from_user * m.position_mm) : m.position_mm;
-      const Eigen::Quaterniond q =
-          plan.in_user_frame ? Eigen::Quaterniond(plan.base_from_user.rotation()) * m.orientation
-                             : m.orientation;
-      const Eigen::Vector3d rv = rotation_vector(q);
-      const Eigen::Vector3d p = p_mm / 1000.0;
-      if (sp.blended[i]) {
-        const std::string t = "mimic_io_" + std::to_string(++triggers);
-        threads +=
-            "  thread " + t + "():\n    mimic_pass(" + pose_m(p, Eigen::Vector3d::Zero()) + ")\n";
-        for (size_t j = i + 1;
-             j < plan.steps.size() && plan.steps[j].kind == PlanStep::Kind::set_output; ++j) {
-          const auto& so = plan.steps[j].set_output;
-          if (so.output >= kStandardOutputs) break;  // the error below names it
-          threads += "    " + digital_out(so.output, so.on) + "\n";
-        }
-        threads += "  end\n";
-        body += "  " + t + "_thread = run " + t + "()\n";
-      }
-      body += "  movel(" + pose_m(p, rv) + ", a=" + format_fixed(o.accel_m_s2, 3) +
-              ", v=" + format_fixed(v_m_s, 5) + ", r=" + format_fixed(r_m[i], 5) + ")\n";
-      ++prog.positions;
-    } else if (st.kind == PlanStep::Kind::set_output) {
-      const int n = st.set_output.output;
-      if (n >= kStandardOutputs)
-        throw std::runtime_error(std::string(kWriter) + ": step " + std::to_string(i) +
-                                 ": output " + std::to_string(n) +
-                                 " is not a standard digital output (0-7); map the signal to 0-7 "
-                                 "in the robot resource");
-      if (sp.move_of[i] >= 0 && sp.blended[size_t(sp.move_of[i])]) continue;  // in a thread
-      body += "  " + digital_out(n, st.set_output.on) + "\n";
-    } else {
-      body += "  sleep(" + format_fixed(st.wait.duration_s, 3) + ")\n";
-    }
+    if (st.kind == PlanStep::Kind::move)
+      append_move(plan, i, o, r_m, sp, text);
+    else if (st.kind == PlanStep::Kind::set_output)
+      append_output(plan, i, sp, text);
+    else
+      text.body += "  sleep(" + format_fixed(st.wait.duration_s, 3) + ")\n";
   }
-  if (triggers) s += kPassFunction + threads;
-  s += body;
+  std::string s = "def " + name + "():\n";
+  s += "  # " + generated_by(plan) + "; metres, radians, m/s\n";
+  if (text.triggers) s += kPassFunction + text.threads;
+  s += text.body;
   s += "end\n" + name + "()\n";
+  RobotProgram prog;
+  prog.language = kWriter;
+  prog.positions = text.positions;
   prog.files.push_back({name + ".script", s});
   prog.main_file = name + ".script";
-  if (plan.in_user_frame)
-    prog.notes.push_back("the plan's user-frame targets were written in the base frame");
-  if (reduced)
-    prog.notes.push_back(std::to_string(reduced) + " blend radii reduced to " +
-                         format_fixed(100 * o.blend_fraction, 0) +
-                         " % of the shorter neighbouring move");
-  if (raised) prog.notes.push_back(std::to_string(raised) + " speeds below 0.01 mm/s raised");
+  prog.notes = notes(plan, o, reduced, text.raised);
   return prog;
 }
 
