@@ -325,7 +325,7 @@ void attach_io(std::vector<Node>& nodes, std::vector<IoEvent> events) {
         n.io.push_back(events[e++]);
       out.push_back(std::move(n));
     }
-    out.push_back(nodes[i]);
+    out.push_back(std::move(nodes[i]));  // nodes[i] is not read again
     while (e < events.size() && events[e].t_s <= nodes[i].t_s + 1e-6)
       out.back().io.push_back(events[e++]);
   }
