@@ -1,6 +1,7 @@
 #include "mimic/motoman_inform/motoman_inform.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -92,15 +93,33 @@ struct JobMove {
   double blend_mm;
 };
 
+// "C%05zu" of n (C00000, C00001, ...), without printf: this runs once per move.
+class PositionLabel {
+ public:
+  explicit PositionLabel(size_t n) {
+    buf_[0] = 'C';
+    char digits[24];
+    const auto r = std::to_chars(digits, digits + sizeof digits, n);
+    const size_t len = size_t(r.ptr - digits), pad = len < 5 ? 5 - len : 0;
+    std::fill(buf_ + 1, buf_ + 1 + pad, '0');
+    std::copy(digits, r.ptr, buf_ + 1 + pad);
+    size_ = 1 + pad + len;
+  }
+  operator std::string_view() const { return {buf_, size_}; }
+
+ private:
+  char buf_[32];
+  size_t size_;
+};
+
 // A move's C record and MOVL.
 void append_move(const JobMove& jm, const MotionPlan& plan, const std::vector<double>& pl,
                  JobText& job, Eigen::Vector3d& prev_euler, Counts& counts) {
   const LinearMove& m = *jm.move;
   const Eigen::Vector3d e = euler_xyz_deg_near(m.orientation, prev_euler);
   prev_euler = e;
-  char label[16];
-  const int label_size = std::snprintf(label, sizeof label, "C%05zu", job.positions++);
-  const std::string_view l(label, size_t(label_size));
+  const PositionLabel label(job.positions++);
+  const std::string_view l = label;
   std::string& c = job.pos;
   c += l;
   c += '=';
