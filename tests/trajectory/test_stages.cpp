@@ -410,7 +410,26 @@ TEST(Smoother, NoiseEstimateAndClosedForms) {
   EXPECT_LT(whittaker_trace(1000, 1e12, 3), 5);
 }
 
-// A world unlike the demonstrations the estimator was tuned on: a swing that is a rounded
+// The columns of one smoothing are independent: 3 columns (positions, a path unrolled for its
+// column count) give the very same numbers as the same 3 beside 2 others (the general path).
+TEST(Smoother, ColumnsAreSolvedAloneWhateverTheirCount) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0, 0.3);
+  std::vector<double> t, y3, y5, w;
+  for (int i = 0; i < 400; ++i) {
+    t.push_back(0.04 * i + 0.001 * (i % 3));
+    w.push_back(i % 7 == 0 ? 0.0 : 1.0);
+    const double a[5] = {900 + 100 * std::sin(0.05 * i) + g(rng), 30 * std::cos(0.03 * i) + g(rng),
+                         200 + g(rng), g(rng), 1e3 * g(rng)};
+    y3.insert(y3.end(), a, a + 3);
+    y5.insert(y5.end(), a, a + 5);
+  }
+  const auto z3 = whittaker_smooth(t, y3, 3, w, 37.5, 3);
+  const auto z5 = whittaker_smooth(t, y5, 5, w, 37.5, 3);
+  for (size_t i = 0; i < t.size(); ++i)
+    for (size_t c = 0; c < 3; ++c) ASSERT_EQ(z3[i * 3 + c], z5[i * 5 + c]) << i << ", " << c;
+}
+
 // square-ish triangle at 0.55 Hz over 600 mm, a 10.3 Hz tremor of 0.4 mm (near the 12.5 Hz Nyquist
 // frequency, where differences of any order keep it), white noise of known sigma per axis.
 struct TremorWorld {

@@ -53,6 +53,15 @@ struct Banded {
   }
   // Solves for every column of x (n x dims, row-major) at once.
   void solve(double* x, size_t dims) const {
+    if (dims == 3) return solve_columns<3>(x, dims);  // positions
+    if (dims == 4) return solve_columns<4>(x, dims);  // quaternions
+    solve_columns<0>(x, dims);
+  }
+  // D > 0: the column count as a constant, so that the column loops unroll (the same operations
+  // in the same order as for D = 0, which takes `dims_any`).
+  template <size_t D>
+  void solve_columns(double* x, size_t dims_any) const {
+    const size_t dims = D > 0 ? D : dims_any;
     for (size_t i = 0; i < n; ++i) {
       const size_t k0 = i >= size_t(B) ? i - size_t(B) : 0;
       for (size_t c = 0; c < dims; ++c) {
