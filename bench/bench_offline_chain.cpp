@@ -16,6 +16,7 @@
 #include <memory>
 #include <numbers>
 
+#include "bench_support.hpp"
 #include "mimic/abb_rapid/abb_rapid.hpp"
 #include "mimic/fanuc_ls/fanuc_ls.hpp"
 #include "mimic/gap_filler/gap_fill.hpp"
@@ -379,42 +380,31 @@ BENCHMARK(BM_WriteMotoman) SIZES;
 BENCHMARK(BM_ChainToPlan) SIZES;
 BENCHMARK(BM_Chain) SIZES;
 
-// Collects the results to print growth ratios and the chain against the baseline.
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const auto& r : runs) {
-      const std::string name = r.benchmark_name();
-      const auto slash = name.find('/');
-      times_[name.substr(0, slash)][std::stoul(name.substr(slash + 1))] =
-          r.GetAdjustedCPUTime();  // in the benchmark's unit (ms); CPU time: the machine is shared
-    }
+// Growth ratios, and the chain against the baseline copy of the same size (CPU time: the machine
+// is shared).
+void print_ratios(const bench::RunTimes& rt) {
+  std::printf(
+      "\n== CPU time, growth per 10x step (time ratio; 10 = linear, goal <= 11) and against the "
+      "baseline copy of the same size ==\n");
+  static const std::map<size_t, double> none;
+  const auto b = rt.sized.find("BM_Baseline_CopyPoses");
+  const auto& base = b == rt.sized.end() ? none : b->second;
+  for (const auto& [name, t] : rt.sized) {
+    if (!t.count(1500)) continue;
+    std::printf("  %-24s 1500: %9.3f ms", name.c_str(), t.at(1500));
+    if (t.count(15000)) std::printf("  15k/1.5k: %6.2f", t.at(15000) / t.at(1500));
+    if (t.count(150000)) std::printf("  150k/15k: %6.2f", t.at(150000) / t.at(15000));
+    for (size_t n : {size_t(1500), size_t(150000)})
+      if (base.count(n) && t.count(n))
+        std::printf("  x baseline at %zu: %8.1f", n, t.at(n) / base.at(n));
+    std::printf("\n");
   }
-  void Finalize() override {
-    ConsoleReporter::Finalize();
-    std::printf(
-        "\n== CPU time, growth per 10x step (time ratio; 10 = linear, goal <= 11) and against the "
-        "baseline copy of the same size ==\n");
-    const auto& base = times_["BM_Baseline_CopyPoses"];
-    for (const auto& [name, t] : times_) {
-      if (!t.count(1500)) continue;
-      std::printf("  %-24s 1500: %9.3f ms", name.c_str(), t.at(1500));
-      if (t.count(15000)) std::printf("  15k/1.5k: %6.2f", t.at(15000) / t.at(1500));
-      if (t.count(150000)) std::printf("  150k/15k: %6.2f", t.at(150000) / t.at(15000));
-      for (size_t n : {size_t(1500), size_t(150000)})
-        if (base.count(n) && t.count(n))
-          std::printf("  x baseline at %zu: %8.1f", n, t.at(n) / base.at(n));
-      std::printf("\n");
-    }
-    for (const char* chain : {"BM_ChainToPlan", "BM_Chain"})
-      if (times_.count(chain) && times_[chain].count(1500))
-        std::printf("  %s at 1500 poses: %.3f ms CPU (goal 5 ms)\n", chain, times_[chain].at(1500));
+  for (const char* chain : {"BM_ChainToPlan", "BM_Chain"}) {
+    const auto c = rt.sized.find(chain);
+    if (c != rt.sized.end() && c->second.count(1500))
+      std::printf("  %s at 1500 poses: %.3f ms CPU (goal 5 ms)\n", chain, c->second.at(1500));
   }
-
- private:
-  std::map<std::string, std::map<size_t, double>> times_;
-};
+}
 
 }  // namespace
 
@@ -454,7 +444,7 @@ int main(int argc, char** argv) {
   if (!bench) return 0;
   int n = int(rest.size());
   benchmark::Initialize(&n, rest.data());
-  RatioReporter reporter;
+  bench::RatioReporter reporter(bench::RatioReporter::Clock::cpu, print_ratios);
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   return 0;

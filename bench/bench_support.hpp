@@ -8,10 +8,12 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdlib>
+#include <functional>
 #include <map>
 #include <mimic/marker_model.hpp>
 #include <mimic/rig_calibration.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace mimic::bench {
@@ -53,5 +55,44 @@ inline double median(std::vector<double> v) {
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
   return v[v.size() / 2];
 }
+
+// Every run's time, by benchmark family and size argument ("BM_X/1500" -> sized["BM_X"][1500]);
+// runs without a size argument under their name in `single`.
+struct RunTimes {
+  std::map<std::string, std::map<std::size_t, double>> sized;
+  std::map<std::string, double> single;
+};
+
+// The console output, then a table of ratios that `table` prints from the collected times
+// (against a baseline of the same run). Times in each benchmark's unit; CPU time where the
+// machine is shared with other work, wall time otherwise.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  enum class Clock { wall, cpu };
+  RatioReporter(Clock clock, std::function<void(const RunTimes&)> table)
+      : clock_(clock), table_(std::move(table)) {}
+
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const auto& r : runs) {
+      const double t = clock_ == Clock::cpu ? r.GetAdjustedCPUTime() : r.GetAdjustedRealTime();
+      const std::string name = r.benchmark_name();
+      const auto slash = name.find('/');
+      if (slash == std::string::npos)
+        times_.single[name] = t;
+      else
+        times_.sized[name.substr(0, slash)][std::stoul(name.substr(slash + 1))] = t;
+    }
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    table_(times_);
+  }
+
+ private:
+  Clock clock_;
+  std::function<void(const RunTimes&)> table_;
+  RunTimes times_;
+};
 
 }  // namespace mimic::bench

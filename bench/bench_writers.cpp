@@ -9,6 +9,7 @@
 #include <map>
 #include <string>
 
+#include "bench_support.hpp"
 #include "mimic/abb_rapid/abb_rapid.hpp"
 #include "mimic/fanuc_ls/fanuc_ls.hpp"
 #include "mimic/kuka_krl/kuka_krl.hpp"
@@ -130,47 +131,28 @@ BENCHMARK(BM_Ur) SIZES;
 BENCHMARK(BM_FormatFixed);
 BENCHMARK(BM_Snprintf);
 
-// Prints each writer's time against the copy of the plan, and the growth from 1.5k to 15k.
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const auto& r : runs) {
-      const std::string name = r.benchmark_name();
-      const auto slash = name.find('/');
-      if (slash == std::string::npos) {
-        single_[name] = r.GetAdjustedRealTime();
-        continue;
-      }
-      times_[name.substr(0, slash)][std::stoul(name.substr(slash + 1))] = r.GetAdjustedRealTime();
-    }
+// Prints each writer's time against the copy of the plan, the growth from 1.5k to 15k, and the
+// formatter against snprintf.
+void print_ratios(const bench::RunTimes& rt) {
+  std::printf("\n== Writers against a copy of the plan (same run) ==\n");
+  const auto base = rt.sized.find("BM_Baseline_CopyPlan");
+  for (const auto& [name, t] : rt.sized) {
+    if (!t.count(1500) || base == rt.sized.end() || !base->second.count(1500)) continue;
+    std::printf("  %-22s 1500: %9.1f us  x copy: %7.1f", name.c_str(), t.at(1500),
+                t.at(1500) / base->second.at(1500));
+    if (t.count(15000)) std::printf("  15k/1.5k growth: %5.2f", t.at(15000) / t.at(1500) / 10);
+    std::printf("\n");
   }
-  void Finalize() override {
-    ConsoleReporter::Finalize();
-    std::printf("\n== Writers against a copy of the plan (same run) ==\n");
-    const auto& base = times_["BM_Baseline_CopyPlan"];
-    for (const auto& [name, t] : times_) {
-      if (!t.count(1500) || !base.count(1500)) continue;
-      std::printf("  %-22s 1500: %9.1f us  x copy: %7.1f", name.c_str(), t.at(1500),
-                  t.at(1500) / base.at(1500));
-      if (t.count(15000)) std::printf("  15k/1.5k growth: %5.2f", t.at(15000) / t.at(1500) / 10);
-      std::printf("\n");
-    }
-    if (single_.count("BM_FormatFixed") && single_.count("BM_Snprintf"))
-      std::printf("  format_fixed against snprintf(\"%%.3f\") + string: %.2f\n",
-                  single_["BM_FormatFixed"] / single_["BM_Snprintf"]);
-  }
-
- private:
-  std::map<std::string, std::map<size_t, double>> times_;
-  std::map<std::string, double> single_;
-};
+  if (rt.single.count("BM_FormatFixed") && rt.single.count("BM_Snprintf"))
+    std::printf("  format_fixed against snprintf(\"%%.3f\") + string: %.2f\n",
+                rt.single.at("BM_FormatFixed") / rt.single.at("BM_Snprintf"));
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
-  RatioReporter reporter;
+  bench::RatioReporter reporter(bench::RatioReporter::Clock::wall, print_ratios);
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   return 0;

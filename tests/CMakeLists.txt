@@ -20,6 +20,31 @@ function(mimic_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
+# mimic_require_targets(<ok_var> <placeholder_test> <what> TARGETS <target>... [HINT <text>])
+# Sets <ok_var> to TRUE when every target is part of the build. Otherwise it adds a test
+# <placeholder_test> that fails naming the missing targets, so that tests which could not be built
+# show in every CTest run instead of silently dropping out.
+function(mimic_require_targets ok_var test_name what)
+  cmake_parse_arguments(ARG "" "HINT" "TARGETS" ${ARGN})
+  set(missing)
+  foreach(t ${ARG_TARGETS})
+    if(NOT TARGET ${t})
+      list(APPEND missing ${t})
+    endif()
+  endforeach()
+  if(NOT missing)
+    set(${ok_var} TRUE PARENT_SCOPE)
+    return()
+  endif()
+  list(JOIN missing ", " missing_text)
+  string(MAKE_C_IDENTIFIER "${test_name}" script)
+  set(script ${CMAKE_CURRENT_BINARY_DIR}/${script}.cmake)
+  file(WRITE ${script}
+    "message(FATAL_ERROR \"${what} were not built: missing ${missing_text} ${ARG_HINT}\")\n")
+  add_test(NAME ${test_name} COMMAND ${CMAKE_COMMAND} -P ${script})
+  set(${ok_var} FALSE PARENT_SCOPE)
+endfunction()
+
 file(GLOB MIMIC_TEST_LISTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
 list(SORT MIMIC_TEST_LISTS)
 foreach(list_file ${MIMIC_TEST_LISTS})

@@ -3,7 +3,6 @@ running demonstration is never disturbed. usage: http_test.py MIMIC WORKDIR"""
 import http.client
 import json
 import os
-import shutil
 import socket
 import subprocess
 import sys
@@ -11,17 +10,9 @@ import time
 
 sys.path.insert(0, os.path.dirname(__file__))
 from serve_util import Server  # noqa: E402
+from check_util import check, finish, setup  # noqa: E402
 
-mimic, work = sys.argv[1], sys.argv[2]
-shutil.rmtree(work, ignore_errors=True)
-os.makedirs(work)
-failures = []
-
-
-def check(what, cond, detail=""):
-    print(("ok   " if cond else "FAIL ") + what + ("" if cond else ": " + str(detail)))
-    if not cond:
-        failures.append(what)
+mimic, work = setup(sys.argv)
 
 
 def expect(what, got, status):
@@ -138,5 +129,4 @@ tdir = os.path.join(work, "takes-interrupted", take)
 status = open(os.path.join(tdir, "status.txt")).read() if os.path.exists(os.path.join(tdir, "status.txt")) else "none"
 check("the interrupted take is complete", status == "ok" and os.path.exists(os.path.join(tdir, "report.html")), status)
 
-print("failures:", len(failures))
-sys.exit(1 if failures else 0)
+finish()

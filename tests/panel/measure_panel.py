@@ -3,7 +3,6 @@ without 3 live views attached, and the report's size and render time for the dem
 usage: measure_panel.py MIMIC WORKDIR [RUNS]"""
 import json
 import os
-import shutil
 import subprocess
 import sys
 import threading
@@ -11,12 +10,22 @@ import time
 import urllib.request
 
 sys.path.insert(0, os.path.dirname(__file__))
+from check_util import setup  # noqa: E402
 from serve_util import Server  # noqa: E402
 
-mimic, work = sys.argv[1], sys.argv[2]
+mimic, work = setup(sys.argv)
 runs = int(sys.argv[3]) if len(sys.argv) > 3 else 3
-shutil.rmtree(work, ignore_errors=True)
-os.makedirs(work)
+
+
+def repeat_csv(src, dst, times, shift):
+    """dst = src's rows `times` over, row k's cells through shift(cells, k)."""
+    with open(src) as f:
+        head, *rows = f.read().splitlines()
+    with open(dst, "w") as f:
+        f.write(head + "\n")
+        for k in range(times):
+            for r in rows:
+                f.write(",".join(shift(r.split(","), k)) + "\n")
 
 
 def reader(base, stop, counts, i):
@@ -78,23 +87,10 @@ try:
     # ten times (program-from-trajectory.yaml, the robot clips the jump back to the start).
     long_dir = os.path.join(work, "long")
     os.makedirs(long_dir)
-    with open(os.path.join(take, "poses.csv")) as f:
-        head, *rows = f.read().splitlines()
-    with open(os.path.join(long_dir, "poses.csv"), "w") as f:
-        f.write(head + "\n")
-        for k in range(10):
-            for r in rows:
-                c = r.split(",")
-                c[0], c[1] = str(int(c[0]) + 1500 * k), f"{float(c[1]) + 60 * k:.6f}"
-                f.write(",".join(c) + "\n")
-    with open(os.path.join(take, "io.csv")) as f:
-        head, *rows = f.read().splitlines()
-    with open(os.path.join(long_dir, "io.csv"), "w") as f:
-        f.write(head + "\n")
-        for k in range(10):
-            for r in rows:
-                t, sig, v = r.split(",")
-                f.write(f"{float(t) + 60 * k:.6f},{sig},{v}\n")
+    repeat_csv(os.path.join(take, "poses.csv"), os.path.join(long_dir, "poses.csv"), 10,
+               lambda c, k: [str(int(c[0]) + 1500 * k), f"{float(c[1]) + 60 * k:.6f}", *c[2:]])
+    repeat_csv(os.path.join(take, "io.csv"), os.path.join(long_dir, "io.csv"), 10,
+               lambda c, k: [f"{float(c[0]) + 60 * k:.6f}", *c[1:]])
     out = os.path.join(long_dir, "take")
     subprocess.run([mimic, "run", "program-from-trajectory.yaml", "--quiet", "--set", "source.path=" + os.path.join(long_dir, "poses.csv"),
                     "--set", "io.path=" + os.path.join(long_dir, "io.csv"), "--set", "out.dir=" + out, "--set", "robot.envelope=clip"],

@@ -4,23 +4,16 @@ usage: report_test.py MIMIC WORKDIR"""
 import math
 import os
 import re
-import shutil
 import subprocess
 import sys
 import time
 
 import numpy as np
 
-mimic, work = sys.argv[1], sys.argv[2]
-shutil.rmtree(work, ignore_errors=True)
-os.makedirs(work)
-failures = []
+sys.path.insert(0, os.path.dirname(__file__))
+from check_util import check, finish, setup  # noqa: E402
 
-
-def check(what, cond, detail=""):
-    print(("ok   " if cond else "FAIL ") + what + ("" if cond else ": " + str(detail)))
-    if not cond:
-        failures.append(what)
+mimic, work = setup(sys.argv)
 
 
 REASONS = ["too few LEDs in view", "residual above limit", "no match"]
@@ -164,5 +157,4 @@ r = subprocess.run([mimic, "report", os.path.join(work, "none"), "-o", out], cap
 check("missing take: exit 1 with the path", r.returncode == 1 and "none" in r.stderr, r.stderr)
 r = subprocess.run([mimic, "report", work], capture_output=True, text=True)
 check("no -o: exit 2", r.returncode == 2, r)
-print("failures:", len(failures))
-sys.exit(1 if failures else 0)
+finish()

@@ -19,8 +19,8 @@
 #include "mimic/motoman_inform/motoman_inform.hpp"
 #include "mimic/program_text.hpp"
 #include "mimic/urscript/urscript.hpp"
-#include "writers/readers.hpp"
 #include "writers/sample_plan.hpp"
+#include "writers/writer_fixture.hpp"
 
 namespace {
 
@@ -28,6 +28,7 @@ namespace fs = std::filesystem;
 using mimic::MotionPlan;
 using mimic::PlanStep;
 using mimic::RobotProgram;
+using mimic::testing::every_writer;
 using mimic::testing::ReadProgram;
 using mimic::testing::ReadStep;
 
@@ -48,27 +49,6 @@ MotionPlan golden_plan() {
       break;
     }
   return plan;
-}
-
-struct Language {
-  std::string name;
-  std::function<RobotProgram(const MotionPlan&)> write;
-  std::function<ReadProgram(const RobotProgram&)> read;
-};
-
-std::vector<Language> languages() {
-  return {
-      {"motoman_inform", [](const MotionPlan& p) { return mimic::motoman::write(p, {}); },
-       [](const RobotProgram& p) { return mimic::testing::read_motoman(p); }},
-      {"abb_rapid", [](const MotionPlan& p) { return mimic::abb::write(p, {}); },
-       [](const RobotProgram& p) { return mimic::testing::read_abb(p); }},
-      {"kuka_krl", [](const MotionPlan& p) { return mimic::kuka::write(p, {}); },
-       [](const RobotProgram& p) { return mimic::testing::read_kuka(p); }},
-      {"fanuc_ls", [](const MotionPlan& p) { return mimic::fanuc::write(p, {}); },
-       [](const RobotProgram& p) { return mimic::testing::read_fanuc(p); }},
-      {"urscript", [](const MotionPlan& p) { return mimic::ur::write(p, {}); },
-       [](const RobotProgram& p) { return mimic::testing::read_urscript(p); }},
-  };
 }
 
 fs::path golden_dir(const std::string& language) {
@@ -134,7 +114,7 @@ class Golden : public ::testing::Test {
 TEST_F(Golden, EveryWriterMatchesItsGoldenFilesAndTheyReadBack) {
   const MotionPlan plan = golden_plan();
   const bool update = std::getenv("MIMIC_UPDATE_GOLDEN") != nullptr;
-  for (const auto& lang : languages()) {
+  for (const auto& lang : every_writer()) {
     const RobotProgram prog = lang.write(plan);
     if (update) {
       fs::remove_all(golden_dir(lang.name));
@@ -162,7 +142,7 @@ TEST_F(Golden, EveryWriterMatchesItsGoldenFilesAndTheyReadBack) {
 
 TEST_F(Golden, SameInputSameBytesAndTheDateFromSourceDateEpoch) {
   const MotionPlan plan = golden_plan();
-  for (const auto& lang : languages()) {
+  for (const auto& lang : every_writer()) {
     const RobotProgram a = lang.write(plan), b = lang.write(plan);
     ASSERT_EQ(a.files.size(), b.files.size());
     for (size_t i = 0; i < a.files.size(); ++i) EXPECT_EQ(a.files[i].content, b.files[i].content);
