@@ -82,9 +82,13 @@ try {
   check("the take appears with status ok", status === "ok", status);
   const programLinks = await page.$$eval("#takes tbody tr a.preview", (as) => as.map((a) => a.textContent));
   check("the take lists its program", programLinks.some((n) => n.endsWith(".JBI")), programLinks);
+  const first = await page.$eval("#takes tbody tr a.preview", (a) => ({dir: a.dataset.dir, name: a.dataset.name}));
   await page.click("#takes tbody tr a.preview");
   await page.waitForFunction(() => document.getElementById("preview").textContent.includes("NOP"));
-  check("program preview shows the job", true);
+  // The preview is the file on disk, byte for byte (read here, not through the server).
+  const shown = await page.$eval("#preview", (e) => e.textContent);
+  const onDisk = fs.readFileSync(path.join(work, "takes", take, first.dir, first.name), "utf8");
+  check("program preview shows the job as written", shown === onDisk, [first, shown.length, onDisk.length]);
 
   const [report] = await Promise.all([context.waitForEvent("page"), page.click("#takes tbody tr a.report")]);
   await report.waitForSelector("svg#plan");

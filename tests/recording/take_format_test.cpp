@@ -144,11 +144,13 @@ TEST(RecorderFile, ReaderRoundTripsBlobRecordsExactly) {
   const auto back = mimic::recorder::unpack_blobs(packed.data(), packed.size(), "test");
   ASSERT_EQ(back.size(), 2u);
   for (size_t i = 0; i < 2; ++i) {
-    EXPECT_TRUE(same_bits(back[i].u_px, blobs[i].u_px) || std::isnan(blobs[i].u_px));
+    EXPECT_TRUE(same_bits(back[i].u_px, blobs[i].u_px) ||
+                (std::isnan(blobs[i].u_px) && std::isnan(back[i].u_px)));
     EXPECT_TRUE(same_bits(back[i].v_px, blobs[i].v_px));
     EXPECT_TRUE(same_bits(back[i].intensity, blobs[i].intensity));
     EXPECT_TRUE(same_bits(back[i].hue_deg, blobs[i].hue_deg));
     EXPECT_EQ(back[i].area_px, blobs[i].area_px);
+    EXPECT_EQ(back[i].peak, blobs[i].peak);
     EXPECT_EQ(back[i].colour, blobs[i].colour);
   }
   EXPECT_THROW(mimic::recorder::unpack_blobs(packed.data(), 47, "test"), std::runtime_error);

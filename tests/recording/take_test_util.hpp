@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -26,12 +27,7 @@ namespace take_test {
 
 namespace fs = std::filesystem;
 
-inline fs::path fresh_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("mimic-take-" + name + "-" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+inline fs::path fresh_dir(const std::string& name) { return mimic_test::temp_dir("take-" + name); }
 
 inline std::string src(const std::string& rel) { return std::string(MIMIC_SOURCE_DIR) + "/" + rel; }
 
@@ -116,27 +112,23 @@ struct Child {
 
 inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-// Every number of two poses, bit for bit.
+// The numbers of a pose, in a fixed order.
+inline std::array<double, 9> numbers(const mimic::MarkerPose& p) {
+  return {p.t_s,
+          p.position_mm.x(),
+          p.position_mm.y(),
+          p.position_mm.z(),
+          p.orientation.w(),
+          p.orientation.x(),
+          p.orientation.y(),
+          p.orientation.z(),
+          p.rms_px};
+}
+
+// Every number of two poses, bit for bit (NaN equal to NaN).
 inline bool identical(const mimic::MarkerPose& a, const mimic::MarkerPose& b) {
-  const double x[] = {a.t_s,
-                      a.position_mm.x(),
-                      a.position_mm.y(),
-                      a.position_mm.z(),
-                      a.orientation.w(),
-                      a.orientation.x(),
-                      a.orientation.y(),
-                      a.orientation.z(),
-                      a.rms_px};
-  const double y[] = {b.t_s,
-                      b.position_mm.x(),
-                      b.position_mm.y(),
-                      b.position_mm.z(),
-                      b.orientation.w(),
-                      b.orientation.x(),
-                      b.orientation.y(),
-                      b.orientation.z(),
-                      b.rms_px};
-  for (size_t i = 0; i < std::size(x); ++i)
+  const auto x = numbers(a), y = numbers(b);
+  for (size_t i = 0; i < x.size(); ++i)
     if (!same_bits(x[i], y[i]) && !(std::isnan(x[i]) && std::isnan(y[i]))) return false;
   return a.frame == b.frame && a.status == b.status && a.leds_used == b.leds_used &&
          a.lost_reason == b.lost_reason;

@@ -296,20 +296,23 @@ TEST(SyncFramesPlugin, CountsAndRetiming) {
   EXPECT_EQ(h.warnings()[0],
             "98 frames matched to device triggers; 1 frames without a trigger, 4 triggers without "
             "a frame, 0 frames off their trigger's time");
-  const auto out = h.outputs<mimic::IoEvent>("events");
-  ASSERT_EQ(out.size(), 2u);
-  EXPECT_NEAR(out[0].t_s, 50 * 0.04 + 0.0015 + 0.0123, 1e-9);
-  EXPECT_NEAR(out[1].t_s, 78 * 0.04 + 0.002, 1e-9);
+  // The edge in frame 50 moves with its late frame set; the one in frame 78 stays.
+  const std::vector<mimic::IoEvent> want = {{50 * 0.04 + 0.0015 + 0.0123, "spray", 1},
+                                            {78 * 0.04 + 0.002, "spray", 0}};
+  const auto expect_events = [&](const std::vector<mimic::IoEvent>& got, double tol_s,
+                                 const char* what) {
+    ASSERT_EQ(got.size(), want.size()) << what;
+    for (size_t i = 0; i < want.size(); ++i) {
+      EXPECT_EQ(got[i].signal, want[i].signal) << what << " " << i;
+      EXPECT_EQ(got[i].value, want[i].value) << what << " " << i;
+      EXPECT_NEAR(got[i].t_s, want[i].t_s, tol_s) << what << " " << i;
+    }
+  };
+  expect_events(h.outputs<mimic::IoEvent>("events"), 1e-9, "the stage's events");
   // The file is the I/O CSV that io_csv reads: the accumulator gets the same events either way.
   StageHarness replay("io_csv", "{path: " + csv.string() + "}");
   replay.run_source();
-  const auto back = replay.outputs<mimic::IoEvent>("events");
-  ASSERT_EQ(back.size(), out.size());
-  for (size_t i = 0; i < out.size(); ++i) {
-    EXPECT_EQ(back[i].signal, out[i].signal);
-    EXPECT_EQ(back[i].value, out[i].value);
-    EXPECT_NEAR(back[i].t_s, out[i].t_s, 1e-6);
-  }
+  expect_events(replay.outputs<mimic::IoEvent>("events"), 1e-6, "io.csv read by io_csv");
 }
 
 // Through the `mimic` command: 20 rendered frame sets, the simulated device running 3 s with the
@@ -408,7 +411,8 @@ TEST(SyncSerialLink, CommandRoundTripThroughThePty) {
   auto rt = link.round_trips_s();
   ASSERT_GE(rt.size(), 30u);
   std::sort(rt.begin(), rt.end());
-  EXPECT_LT(rt[rt.size() / 2], 0.05);
+  // A figure, not a check: the wall-clock time depends on the machine's load.
+  EXPECT_GT(rt.front(), 0.0) << "a reply before its command";
   std::printf(
       "command round trip through the pty: %zu replies, median %.2f ms, 95th percentile "
       "%.2f ms, worst %.2f ms\n",

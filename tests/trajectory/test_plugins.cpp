@@ -15,33 +15,20 @@
 #include "mimic/packets/trajectory.hpp"
 #include "mimic/robot_cell.hpp"
 #include "mimic/trajectory_io.hpp"
+#include "support/command.hpp"
 
 using mimic::testing::StageHarness;
 namespace fs = std::filesystem;
 
 namespace {
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("mimic_traj_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using mimic_test::temp_dir;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
+// Exit status and output (stdout and stderr) of a command.
 int run(const std::string& cmd, std::string* output = nullptr) {
-  const std::string full =
-      cmd + " > " + (fs::temp_directory_path() / "mimic_traj_cmd.txt").string() + " 2>&1";
-  const int rc = std::system(full.c_str());
-  if (output) *output = slurp(fs::temp_directory_path() / "mimic_traj_cmd.txt");
-  return rc;
+  const auto r = mimic_test::run_command(cmd);
+  if (output) *output = r.output;
+  return r.exit_code;
 }
 
 mimic::MarkerPose pose(int64_t f, double t, double x) {
@@ -162,7 +149,7 @@ TEST(Plugins, CsvSourcesAndSink) {
   const fs::path d = temp_dir("sink");
   StageHarness sink("trajectory_csv", "{path: " + (d / "sub" / "t.csv").string() + "}");
   sink.push("trajectory", mimic::Packet::make(line_trajectory(5, 100)));
-  const std::string text = slurp(d / "sub" / "t.csv");
+  const std::string text = mimic_test::read_file(d / "sub" / "t.csv");
   EXPECT_EQ(text.substr(0, text.find('\n')),
             "frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s,source");
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 6);
@@ -235,7 +222,7 @@ TEST(Pipeline, ProgramFromTrajectoryCommandShape) {
   // The filtered trajectory: the pose CSV's columns plus speed, and readable as a pose CSV.
   const auto filtered = mimic::read_pose_csv(out / "filtered.csv");
   EXPECT_EQ(filtered.size(), (1913u - 1) * 4 + 1);
-  const std::string head = slurp(out / "filtered.csv").substr(0, 200);
+  const std::string head = mimic_test::read_file(out / "filtered.csv").substr(0, 200);
   EXPECT_NE(head.find("speed_mm_s"), std::string::npos);
   // A path outside the envelope fails the run with the offending sample named.
   const fs::path shifted = out / "shifted.csv";

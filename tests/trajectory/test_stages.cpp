@@ -206,6 +206,8 @@ TEST(Glitches, InjectedGlitchesAreAllFoundAndNothingElse) {
       const Eigen::Vector3d off = (least_mm + (400 - least_mm) * u01(rng)) * dir.normalized();
       for (size_t k = at; k < at + len; ++k) samples[k].position_mm += off, injected.insert(k);
     }
+    // Some glitches land on every seed, or the checks below would hold for any rejector.
+    ASSERT_GE(injected.size(), 5u) << "seed " << seed;
     std::set<double> injected_t;
     for (size_t k : injected) injected_t.insert(samples[k].t_s);
     Trajectory tr;

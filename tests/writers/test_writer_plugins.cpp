@@ -13,6 +13,7 @@
 #include "mimic/packets/robot_program.hpp"
 #include "mimic/packets/trajectory.hpp"
 #include "mimic/robot_cell.hpp"
+#include "support/command.hpp"
 #include "writers/readers.hpp"
 #include "writers/sample_plan.hpp"
 
@@ -21,18 +22,12 @@ namespace {
 namespace fs = std::filesystem;
 using mimic::testing::StageHarness;
 
+// A path under the temporary folder that does not exist (program_files must create it).
 fs::path temp_dir(const std::string& tag) {
   const fs::path d =
       fs::temp_directory_path() / ("mimic_writer_plugins_" + tag + "_" + std::to_string(getpid()));
   fs::remove_all(d);
   return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 mimic::RobotProgram run_writer(const std::string& kind, const std::string& params,
@@ -133,12 +128,12 @@ TEST(ProgramFilesSink, WritesEveryFileByteForByteAndTheFilteredTrajectory) {
   h.push("trajectory", mimic::Packet::make(traj));
   h.push("raw", mimic::Packet::make(traj));
   h.end();
-  EXPECT_EQ(slurp(dir / "raw.csv"), slurp(dir / "filtered.csv"));
+  EXPECT_EQ(mimic_test::read_file(dir / "raw.csv"), mimic_test::read_file(dir / "filtered.csv"));
   for (const auto& f : prog.files) {
     ASSERT_TRUE(fs::exists(dir / f.name)) << f.name;
-    EXPECT_EQ(slurp(dir / f.name), f.content) << f.name;  // CRLF kept
+    EXPECT_EQ(mimic_test::read_file(dir / f.name), f.content) << f.name;  // CRLF kept
   }
-  const std::string csv = slurp(dir / "filtered.csv");
+  const std::string csv = mimic_test::read_file(dir / "filtered.csv");
   std::istringstream in(csv);
   std::string line;
   std::getline(in, line);
