@@ -78,7 +78,8 @@ TEST_F(Demo, FilteredPathFollowsTheTruePathInTime) {
     }
     return std::sqrt(sum / path.size());
   };
-  // Every tracked sample of raw.csv carries the LEDs it used and its residual.
+  // Every tracked sample of raw.csv carries the LEDs it used and its residual (most are tracked).
+  ASSERT_GT(raw.size(), filtered.size() / 2);
   for (const auto& p : raw) {
     EXPECT_GE(p.leds_used, 4) << "t = " << p.t_s;
     EXPECT_GT(p.rms_px, 0.0) << "t = " << p.t_s;

@@ -60,26 +60,27 @@ inline uint8_t quantise(double v, double noise_sigma, std::mt19937& rng) {
   return static_cast<uint8_t>(std::clamp(std::lround(v), 0L, 255L));
 }
 
-inline Image to_rgb8(const LinearImage& L, double noise_sigma = 0.0, unsigned seed = 1) {
-  std::mt19937 rng(seed);
+// An image of L's size in `format`, `bytes_per_pixel` wide, rows without padding, all zero.
+inline Image sized_like(const LinearImage& L, PixelFormat format, int bytes_per_pixel) {
   Image img;
   img.width = L.width;
   img.height = L.height;
-  img.format = PixelFormat::rgb8;
-  img.stride_bytes = L.width * 3;
+  img.format = format;
+  img.stride_bytes = L.width * bytes_per_pixel;
   img.pixels.resize(static_cast<size_t>(img.stride_bytes) * L.height);
+  return img;
+}
+
+inline Image to_rgb8(const LinearImage& L, double noise_sigma = 0.0, unsigned seed = 1) {
+  std::mt19937 rng(seed);
+  Image img = sized_like(L, PixelFormat::rgb8, 3);
   for (size_t i = 0; i < L.rgb.size(); ++i) img.pixels[i] = quantise(L.rgb[i], noise_sigma, rng);
   return img;
 }
 
 inline Image to_bayer(const LinearImage& L, double noise_sigma = 0.0, unsigned seed = 1) {
   std::mt19937 rng(seed);
-  Image img;
-  img.width = L.width;
-  img.height = L.height;
-  img.format = PixelFormat::bayer_rggb8;
-  img.stride_bytes = L.width;
-  img.pixels.resize(static_cast<size_t>(L.width) * L.height);
+  Image img = sized_like(L, PixelFormat::bayer_rggb8, 1);
   for (int y = 0; y < L.height; ++y)
     for (int x = 0; x < L.width; ++x) {
       const int c = (y % 2 == 0) ? (x % 2 == 0 ? 0 : 1) : (x % 2 == 0 ? 1 : 2);  // R G / G B

@@ -349,18 +349,27 @@ TEST(BadInput, WrongChannelCount) {
   EXPECT_NE(cb.status.find("pixel format"), std::string::npos) << cb.status;
 }
 
+namespace {
+
+// A frame the detector must refuse with the default parameters: not ok, no blobs, the status
+// naming `reason`. Prints the status and the time taken (a figure, not a check).
+void expect_refused(const Image& img, const std::string& reason, const std::string& what) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto cb = detect(img, tp(), default_classes());
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_FALSE(cb.ok) << what;
+  EXPECT_TRUE(cb.blobs.empty()) << what;
+  EXPECT_NE(cb.status.find(reason), std::string::npos) << what << ": " << cb.status;
+  std::printf("%s: '%s' in %.2f ms\n", what.c_str(), cb.status.c_str(), ms);
+}
+
+}  // namespace
+
 TEST(BadInput, AllWhiteFrameIsReportedNotReturned) {
   for (PixelFormat f : {PixelFormat::rgb8, PixelFormat::bayer_rggb8}) {
-    Image img = blank(1024, 768, f, 255);
-    const auto t0 = std::chrono::steady_clock::now();
-    auto cb = detect(img, tp(), default_classes());
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_FALSE(cb.ok);
-    EXPECT_TRUE(cb.blobs.empty());
-    EXPECT_NE(cb.status.find("saturated"), std::string::npos) << cb.status;
-    std::printf("all-white %s: '%s' in %.2f ms\n", f == PixelFormat::rgb8 ? "rgb8" : "bayer",
-                cb.status.c_str(), ms);
+    expect_refused(blank(1024, 768, f, 255), "saturated",
+                   std::string("all-white ") + (f == PixelFormat::rgb8 ? "rgb8" : "bayer"));
   }
 }
 
@@ -375,20 +384,13 @@ TEST(BadInput, TenThousandSpecks) {
       for (int x = 1; x < 1024 && placed < 10000; x += 8, ++placed)
         for (int c = 0; c < bpp; ++c) img.row(y)[x * bpp + c] = 250;
     ASSERT_EQ(placed, 10000);
-    const auto t0 = std::chrono::steady_clock::now();
-    auto cb = detect(img, tp(), default_classes());
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_FALSE(cb.ok);
-    EXPECT_TRUE(cb.blobs.empty());
-    EXPECT_NE(cb.status.find("max_clusters"), std::string::npos) << cb.status;
-    std::printf("10000 specks %s: '%s' in %.2f ms\n", f == PixelFormat::rgb8 ? "rgb8" : "bayer",
-                cb.status.c_str(), ms);
+    expect_refused(img, "max_clusters",
+                   std::string("10000 specks ") + (f == PixelFormat::rgb8 ? "rgb8" : "bayer"));
     // Under the cap, the specks are simply below min_area: ok, no blobs.
     DetectorParams big = tp();
     big.max_clusters = 20000;
     big.max_bright_fraction = 0.2;  // 10,000 Bayer cells are 5.1 % of the image
-    cb = detect(img, big, default_classes());
+    const auto cb = detect(img, big, default_classes());
     EXPECT_TRUE(cb.ok) << cb.status;
     EXPECT_TRUE(cb.blobs.empty()) << cb.blobs.size() << " blobs, first area "
                                   << cb.blobs[0].area_px;

@@ -202,6 +202,8 @@ TEST_F(ProgramOutput, KillNineWhileWritingLeavesTheOldOrTheNewProgram) {
       "old program kept %d, new program whole %d, mixed %d\n",
       during_write, old_kept, new_whole, mixed);
   EXPECT_EQ(mixed, 0);
+  // The kills must have hit the writing, or the check above would hold for any writer.
+  EXPECT_GT(during_write, 0) << "no kill landed while the new program set was written";
   // The next run clears what the killed ones left beside the folder.
   ASSERT_EQ(run_to_end(run_args(dir, kFew), root_ / "after.log"), 0);
   EXPECT_EQ(snapshot(dir), few);

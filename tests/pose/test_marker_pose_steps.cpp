@@ -24,6 +24,7 @@
 #include "mimic/csv_table.hpp"
 #include "mimic/marker_model.hpp"
 #include "mimic/rig_calibration.hpp"
+#include "pose/pose_world.hpp"
 
 namespace {
 
@@ -34,32 +35,20 @@ using Eigen::Vector3d;
 namespace fs = std::filesystem;
 namespace mp = mimic::marker_pose;
 
-const fs::path kSource = MIMIC_SOURCE_DIR;
-const fs::path kRig2 = kSource / "pipelines/rigs/demonstrator.yaml";
-const fs::path kRig4 = kSource / "pipelines/rigs/demonstrator-4cam.yaml";
-const fs::path kMarker85 = kSource / "pipelines/markers/dodecahedron20.yaml";
+using pose_test::kMarker85;
+using pose_test::kRig2;
+using pose_test::kRig4;
+using pose_test::kSource;
 const fs::path kMarker60 = kSource / "tests/pose/data/dodecahedron20-60.yaml";
 
-struct World {
-  mimic::RigCalibration rig;
-  mimic::MarkerModel marker;
-  mimic::epipolar::Matcher matcher;
+// The rig world with the marker's geometry and the pinhole cameras of the pose steps.
+struct World : pose_test::RigWorld {
   mp::MarkerGeometry geometry;
   std::vector<mp::PinholeCamera> cameras;
-  int yellow, red;
-  static mimic::epipolar::MatcherConfig mcfg(const mimic::MarkerModel& m) {
-    mimic::epipolar::MatcherConfig c;
-    c.confusable = {{m.colour_index("yellow"), m.colour_index("red")}};
-    return c;
-  }
   World(const fs::path& rig_file, const fs::path& marker_file)
-      : rig(mimic::read_rig_calibration(rig_file)),
-        marker(mimic::read_marker_model(marker_file)),
-        matcher(rig.cameras, mcfg(marker)),
+      : RigWorld(rig_file, marker_file),
         geometry(mp::MarkerGeometry::from(marker, mcfg(marker).confusable)),
-        cameras(mp::pinhole_cameras(rig.cameras)),
-        yellow(marker.colour_index("yellow")),
-        red(marker.colour_index("red")) {}
+        cameras(mp::pinhole_cameras(rig.cameras)) {}
   mp::PoseEstimator estimator(bool track = true) const {
     mp::PoseConfig c;
     c.track = track;

@@ -16,6 +16,7 @@
 #include "mimic/marker_model.hpp"
 #include "mimic/packets/pose.hpp"
 #include "mimic/rig_calibration.hpp"
+#include "pose/pose_world.hpp"
 
 namespace {
 
@@ -23,24 +24,15 @@ using Eigen::Quaterniond;
 using Eigen::Vector3d;
 namespace fs = std::filesystem;
 
-const fs::path kSource = MIMIC_SOURCE_DIR;
-const fs::path kRig2 = kSource / "pipelines/rigs/demonstrator.yaml";
-const fs::path kRig4 = kSource / "pipelines/rigs/demonstrator-4cam.yaml";
-const fs::path kMarker = kSource / "pipelines/markers/dodecahedron20.yaml";
+using pose_test::kMarker85;
+using pose_test::kRig2;
+using pose_test::kRig4;
 
-struct Chain {
-  mimic::RigCalibration rig;
-  mimic::MarkerModel marker;
-  mimic::epipolar::Matcher matcher;
+// The rig world with the pose estimators compared here.
+struct Chain : pose_test::RigWorld {
   // thesis: sphere fit, stars, Kabsch; refined: the same + reprojection refinement; model: the
   // default method, without tracking (every frame here is an unrelated pose).
   mimic::marker_pose::PoseEstimator thesis, refined, model;
-  int yellow, red;
-  static mimic::epipolar::MatcherConfig mcfg(const mimic::MarkerModel& m) {
-    mimic::epipolar::MatcherConfig c;
-    c.confusable = {{m.colour_index("yellow"), m.colour_index("red")}};
-    return c;
-  }
   static mimic::marker_pose::PoseConfig pcfg(bool refine, const char* method = "thesis") {
     mimic::marker_pose::PoseConfig c;
     c.refine = refine;
@@ -49,14 +41,10 @@ struct Chain {
     return c;
   }
   explicit Chain(const fs::path& rig_file)
-      : rig(mimic::read_rig_calibration(rig_file)),
-        marker(mimic::read_marker_model(kMarker)),
-        matcher(rig.cameras, mcfg(marker)),
+      : RigWorld(rig_file, kMarker85),
         thesis(marker, rig.cameras, pcfg(false)),
         refined(marker, rig.cameras, pcfg(true)),
-        model(marker, rig.cameras, pcfg(true, "model")),
-        yellow(marker.colour_index("yellow")),
-        red(marker.colour_index("red")) {}
+        model(marker, rig.cameras, pcfg(true, "model")) {}
 };
 
 Quaterniond random_orientation(std::mt19937& rng) {
@@ -441,7 +429,7 @@ TEST(Plugins, MatcherPoseAndCsvThroughTheirSharedObjects) {
   mimic::testing::StageHarness m("epipolar_matcher",
                                  "{threshold_px: 2.5, confusable: [yellow:red]}");
   m.resource("rig", "rig_calibration", "calibration: " + kRig2.string());
-  m.resource("marker", "marker_model", "file: " + kMarker.string());
+  m.resource("marker", "marker_model", "file: " + kMarker85.string());
   m.push("blobs", mimic::Packet::make(blobs, 7, 0.28));
   m.end();
   const auto cands = m.outputs<mimic::CandidateSet>("candidates");
@@ -452,7 +440,7 @@ TEST(Plugins, MatcherPoseAndCsvThroughTheirSharedObjects) {
        {"{method: thesis, refine: true}", "{method: thesis, refine: false}", "{}"}) {
     mimic::testing::StageHarness p("marker_pose", refine);
     p.resource("rig", "rig_calibration", "calibration: " + kRig2.string());
-    p.resource("marker", "marker_model", "file: " + kMarker.string());
+    p.resource("marker", "marker_model", "file: " + kMarker85.string());
     p.push("candidates", mimic::Packet::make(cands[0], 7, 0.28));
     p.end();
     const auto poses = p.outputs<mimic::MarkerPose>("pose");
@@ -501,7 +489,7 @@ TEST(Plugins, BadConfusableEntryIsAClearError) {
   try {
     mimic::testing::StageHarness m("epipolar_matcher", "{confusable: [yellow-red]}");
     m.resource("rig", "rig_calibration", "calibration: " + kRig2.string());
-    m.resource("marker", "marker_model", "file: " + kMarker.string());
+    m.resource("marker", "marker_model", "file: " + kMarker85.string());
     m.push("blobs", mimic::Packet::make(mimic::BlobSet{}, 0, 0.0));
     FAIL() << "no error";
   } catch (const std::exception& e) {

@@ -75,15 +75,6 @@ TEST(MarkerModel, ThesisMarkerLoads) {
   EXPECT_EQ(m.index_of(99), -1);
 }
 
-TEST(MarkerModel, HueIntervalsWrap) {
-  EXPECT_TRUE(mimic::hue_in_interval(350, 340, 20));
-  EXPECT_TRUE(mimic::hue_in_interval(5, 340, 20));
-  EXPECT_TRUE(mimic::hue_in_interval(-10, 340, 20));
-  EXPECT_FALSE(mimic::hue_in_interval(25, 340, 20));
-  EXPECT_TRUE(mimic::hue_in_interval(120, 90, 160));
-  EXPECT_FALSE(mimic::hue_in_interval(170, 90, 160));
-}
-
 TEST(MarkerModel, BrokenFilesNameTheLed) {
   const std::string good = read_all(kMarker);
   ASSERT_EQ(error_for(good, "good.yaml"), "(no error)");

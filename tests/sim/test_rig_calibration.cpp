@@ -55,10 +55,18 @@ std::string mat(const std::string& name, int rows, int cols, const std::string& 
          "\n   cols: " + std::to_string(cols) + "\n   dt: d\n   data: [" + data + "]\n";
 }
 
-std::string camera0(const std::string& K = "1700, 0, 512, 0, 1700, 384, 0, 0, 1",
+// Camera 0's entries with the given K and dist entries (whole matrices, of any shape).
+std::string camera0_entries(const std::string& K_entry, const std::string& dist_entry,
+                            const std::string& R = "1, 0, 0, 0, 1, 0, 0, 0, 1") {
+  return K_entry + dist_entry + mat("camera_0_R", 3, 3, R) + mat("camera_0_t", 3, 1, "0, 0, 3000");
+}
+
+const std::string kK0 = "1700, 0, 512, 0, 1700, 384, 0, 0, 1";
+
+std::string camera0(const std::string& K = kK0,
                     const std::string& R = "1, 0, 0, 0, 1, 0, 0, 0, 1") {
-  return mat("camera_0_K", 3, 3, K) + mat("camera_0_dist", 1, 5, "0, 0, 0, 0, 0") +
-         mat("camera_0_R", 3, 3, R) + mat("camera_0_t", 3, 1, "0, 0, 3000");
+  return camera0_entries(mat("camera_0_K", 3, 3, K), mat("camera_0_dist", 1, 5, "0, 0, 0, 0, 0"),
+                         R);
 }
 
 }  // namespace
@@ -168,16 +176,13 @@ TEST(RigCalibration, BadFilesNameTheFileAndKey) {
       {"missing_camera.yaml", head + "camera_count: 2\n" + camera0(),
        "camera 1 is missing (no key camera_1_K)"},
       {"wrong_size.yaml",
-       head + "camera_count: 1\n" + mat("camera_0_K", 2, 3, "1700, 0, 512, 0, 1700, 384") +
-           mat("camera_0_dist", 1, 5, "0, 0, 0, 0, 0") +
-           mat("camera_0_R", 3, 3, "1, 0, 0, 0, 1, 0, 0, 0, 1") +
-           mat("camera_0_t", 3, 1, "0, 0, 3000"),
+       head + "camera_count: 1\n" +
+           camera0_entries(mat("camera_0_K", 2, 3, "1700, 0, 512, 0, 1700, 384"),
+                           mat("camera_0_dist", 1, 5, "0, 0, 0, 0, 0")),
        "camera_0_K is 2x3, expected 3x3"},
       {"wrong_dist.yaml",
-       head + "camera_count: 1\n" + mat("camera_0_K", 3, 3, "1700, 0, 512, 0, 1700, 384, 0, 0, 1") +
-           mat("camera_0_dist", 1, 4, "0, 0, 0, 0") +
-           mat("camera_0_R", 3, 3, "1, 0, 0, 0, 1, 0, 0, 0, 1") +
-           mat("camera_0_t", 3, 1, "0, 0, 3000"),
+       head + "camera_count: 1\n" +
+           camera0_entries(mat("camera_0_K", 3, 3, kK0), mat("camera_0_dist", 1, 4, "0, 0, 0, 0")),
        "camera_0_dist is 1x4, expected 1x5"},
       {"singular_K.yaml", head + "camera_count: 1\n" + camera0("0, 0, 512, 0, 1700, 384, 0, 0, 1"),
        "camera_0_K is not a valid (non-singular)"},

@@ -1,11 +1,11 @@
-# The synchronisation device: the built firmware in simavr, and the host side.
-if(TARGET sync_board)
+# The synchronisation device: the built firmware in simavr, and the host side. Without simavr
+# (or avr-gcc for the firmware) a placeholder test fails, so that the missing tests show.
+mimic_require_targets(_sync_ok SyncDevice.NotBuilt "the synchronisation device tests"
+  TARGETS sync_board mimic_sync_sim
+  HINT "(install gcc-avr avr-libc simavr libsimavr-dev libelf-dev, see .ci/setup, and configure again)")
+if(_sync_ok)
   mimic_add_test(sync_firmware_sim SOURCES test_firmware.cpp LIBRARIES sync_board sync_serial_algo)
-endif()
-if(TARGET sync_board)
   mimic_add_test(sync_link_sim SOURCES test_link_sim.cpp LIBRARIES sync_board sync_serial_algo)
-endif()
-if(TARGET mimic_sync_sim)
   mimic_add_test(sync_plugins SOURCES test_plugin.cpp LIBRARIES sync_serial_algo)
   add_dependencies(sync_plugins sync_serial sync_frames mimic_sync_sim mimic_cli synthetic_rig io_csv)
 endif()

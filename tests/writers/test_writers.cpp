@@ -66,6 +66,17 @@ struct Tolerance {
   double position_mm, angle_rad, speed_mm_s, wait_s;
 };
 
+// Each format's rounding of what it writes, once per language (position, angle, speed, wait).
+// MOTOMAN: V= has 0.1 mm/s resolution; angles 4 decimals -> < 1e-4 deg each.
+constexpr Tolerance kMotoman{0.0006, 5e-6, 0.05 + 1e-9, 0.005 + 1e-9};
+// ABB: orientations as quaternions.
+constexpr Tolerance kAbb{0.0006, 1e-6, 0.05 + 1e-9, 0.0005 + 1e-9};
+// KUKA: $VEL.CP in m/s with 5 decimals = 0.01 mm/s. UR: metres with 6 decimals = 1 um; rotation
+// vector with 6 decimals.
+constexpr Tolerance kKukaUr{0.0006, 5e-6, 0.005 + 1e-9, 0.0005 + 1e-9};
+// Fanuc: whole mm/sec; W/P/R with 3 decimals.
+constexpr Tolerance kFanuc{0.0006, 3e-5, 0.5 + 1e-9, 0.005 + 1e-9};
+
 // Moves, outputs and waits in the plan's order, with positions, orientations (via scipy), speeds
 // and waits within the format's rounding.
 void expect_matches_plan(const MotionPlan& plan, const ReadProgram& read, const Tolerance& tol) {
@@ -156,8 +167,7 @@ TEST(Motoman, SingleJobParsesBackAndMatchesThePlan) {
   const ReadProgram r = mimic::testing::read_motoman(prog, {8, 5000});
   EXPECT_EQ(r.positions.at("SPRAY_DE.JBI"), count_moves(plan));
   EXPECT_EQ(prog.positions, count_moves(plan));
-  // V= has 0.1 mm/s resolution; angles 4 decimals -> < 1e-4 deg each
-  expect_matches_plan(plan, r, {0.0006, 5e-6, 0.05 + 1e-9, 0.005 + 1e-9});
+  expect_matches_plan(plan, r, kMotoman);
   // PL from the plan's table: the largest level not larger than the wanted blend
   size_t m = 0;
   for (size_t i = 0; i < plan.steps.size(); ++i) {
@@ -209,7 +219,7 @@ TEST(Motoman, LongProgramIsSplitIntoNumberedJobsCalledInOrder) {
   size_t total = 0;
   for (const auto& [f, n] : r.positions) total += n;
   EXPECT_EQ(total, count_moves(plan));
-  expect_matches_plan(plan, r, {0.0006, 5e-6, 0.05 + 1e-9, 0.005 + 1e-9});
+  expect_matches_plan(plan, r, kMotoman);
   // a 32-character controller: longer names, still within the limit
   o.name_length = 32;
   o.name = "a very long spray program name for DX200";
@@ -241,7 +251,7 @@ TEST(Abb, ModuleParsesBackAndMatchesThePlan) {
   report("abb_rapid", prog);
   ASSERT_EQ(prog.files.size(), 1u);
   const ReadProgram r = mimic::testing::read_abb(prog);
-  expect_matches_plan(plan, r, {0.0006, 1e-6, 0.05 + 1e-9, 0.0005 + 1e-9});
+  expect_matches_plan(plan, r, kAbb);
   // quaternion order [q1=w, ...], q1 >= 0, unit to the printed precision
   const Neighbours lengths = plan_neighbours(plan);
   for (size_t i = 0; i < r.steps.size(); ++i) {
@@ -275,7 +285,7 @@ TEST(Abb, SplitIntoModules) {
   const ReadProgram r = mimic::testing::read_abb(prog, 150);
   EXPECT_EQ(r.call_order.size(), prog.files.size() - 1);
   EXPECT_EQ(r.call_order.front(), "spray_demo_1");
-  expect_matches_plan(plan, r, {0.0006, 1e-6, 0.05 + 1e-9, 0.0005 + 1e-9});
+  expect_matches_plan(plan, r, kAbb);
 }
 
 // ---------------------------------------------------------------------------------------- KUKA
@@ -290,8 +300,7 @@ TEST(Kuka, SrcDatParseBackAndMatchThePlan) {
   EXPECT_EQ(prog.files[0].name, "spray_demo.src");
   EXPECT_EQ(prog.files[1].name, "spray_demo.dat");
   const ReadProgram r = mimic::testing::read_kuka(prog, 100000);
-  // $VEL.CP in m/s with 5 decimals = 0.01 mm/s
-  expect_matches_plan(plan, r, {0.0006, 5e-6, 0.005 + 1e-9, 0.0005 + 1e-9});
+  expect_matches_plan(plan, r, kKukaUr);
   const Neighbours lengths = plan_neighbours(plan);
   for (size_t i = 0; i < r.steps.size(); ++i) {
     if (r.steps[i].kind == ReadStep::Kind::move && r.steps[i].blend_mm > 0) {
@@ -313,7 +322,7 @@ TEST(Kuka, SplitIntoPrograms) {
   ASSERT_GT(split.files.size(), 4u);
   const ReadProgram r = mimic::testing::read_kuka(split, 100);
   EXPECT_EQ(r.call_order.size() * 2 + 2, split.files.size());
-  expect_matches_plan(plan, r, {0.0006, 5e-6, 0.005 + 1e-9, 0.0005 + 1e-9});
+  expect_matches_plan(plan, r, kKukaUr);
 }
 
 // --------------------------------------------------------------------------------------- Fanuc
@@ -327,8 +336,7 @@ TEST(Fanuc, LsParsesBackAndMatchesThePlan) {
   ASSERT_EQ(prog.files.size(), 1u);
   EXPECT_EQ(prog.files[0].name, "SPRAY_DE.ls");
   const ReadProgram r = mimic::testing::read_fanuc(prog);
-  // whole mm/sec; W/P/R with 3 decimals
-  expect_matches_plan(plan, r, {0.0006, 3e-5, 0.5 + 1e-9, 0.005 + 1e-9});
+  expect_matches_plan(plan, r, kFanuc);
   for (size_t i = 0; i < r.steps.size(); ++i) {
     if (r.steps[i].kind != ReadStep::Kind::move) continue;
     const double b = plan.steps[i].move.blend_mm;
@@ -345,7 +353,7 @@ TEST(Fanuc, SplitIntoCalledPrograms) {
   ASSERT_GT(prog.files.size(), 4u);
   const ReadProgram r = mimic::testing::read_fanuc(prog, 8, 60);
   EXPECT_EQ(r.call_order.size(), prog.files.size() - 1);
-  expect_matches_plan(plan, r, {0.0006, 3e-5, 0.5 + 1e-9, 0.005 + 1e-9});
+  expect_matches_plan(plan, r, kFanuc);
 }
 
 // ------------------------------------------------------------------------------------------ UR
@@ -355,8 +363,7 @@ TEST(Ur, ScriptParsesBackAndMatchesThePlan) {
   const RobotProgram prog = mimic::ur::write(plan, {});
   report("urscript", prog);
   const ReadProgram r = mimic::testing::read_urscript(prog);
-  // metres with 6 decimals = 1 um; rotation vector with 6 decimals
-  expect_matches_plan(plan, r, {0.0006, 5e-6, 0.005 + 1e-9, 0.0005 + 1e-9});
+  expect_matches_plan(plan, r, kKukaUr);
   const Neighbours lengths = plan_neighbours(plan);
   size_t blended = 0;
   for (size_t i = 0; i < r.steps.size(); ++i) {
@@ -405,7 +412,7 @@ TEST(Writers, UserFramePlans) {
     st.move.position_mm = plan.base_from_user * st.move.position_mm;
     st.move.orientation = Eigen::Quaterniond(plan.base_from_user.rotation()) * st.move.orientation;
   }
-  expect_matches_plan(in_base, r, {0.0006, 5e-6, 0.005 + 1e-9, 0.0005 + 1e-9});
+  expect_matches_plan(in_base, r, kKukaUr);
   // the others say which frame to teach
   for (const auto& notes :
        {mimic::motoman::write(plan, {}).notes, mimic::kuka::write(plan, {}).notes,
