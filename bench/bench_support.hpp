@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstddef>
 #include <cstdlib>
@@ -57,7 +58,7 @@ inline double median(std::vector<double> v) {
 }
 
 // Every run's time, by benchmark family and size argument ("BM_X/1500" -> sized["BM_X"][1500]);
-// runs without a size argument under their name in `single`.
+// runs without a number after the family (BM_X, BM_X/rgb) under their whole name in `single`.
 struct RunTimes {
   std::map<std::string, std::map<std::size_t, double>> sized;
   std::map<std::string, double> single;
@@ -78,10 +79,10 @@ class RatioReporter : public benchmark::ConsoleReporter {
       const double t = clock_ == Clock::cpu ? r.GetAdjustedCPUTime() : r.GetAdjustedRealTime();
       const std::string name = r.benchmark_name();
       const auto slash = name.find('/');
-      if (slash == std::string::npos)
-        times_.single[name] = t;
-      else
+      if (slash + 1 < name.size() && std::isdigit(static_cast<unsigned char>(name[slash + 1])))
         times_.sized[name.substr(0, slash)][std::stoul(name.substr(slash + 1))] = t;
+      else
+        times_.single[name] = t;
     }
   }
   void Finalize() override {

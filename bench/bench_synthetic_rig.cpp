@@ -5,6 +5,7 @@
 // then converted to 8 bit. Reported: time per stereo frame and the ratio.
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <mimic/synthetic_rig/render.hpp>
 #include <mimic/synthetic_rig/scenario.hpp>
@@ -26,6 +27,17 @@ Fixture& fixture() {
   return f;
 }
 
+// Frame set i of the spray scenario (cycling), rendered by r with its exposure's poses.
+mimic::FrameSet render_spray(const Fixture& f, mimic::sim::Renderer& r,
+                             const mimic::sim::RenderConfig& cfg, size_t i) {
+  const double t = f.spray.frame_t_s[i % f.spray.frame_t_s.size()];
+  const auto samples = mimic::sim::exposure_poses(f.spray, t, cfg.exposure_s, cfg.blur_samples);
+  mimic::FrameSet frames;
+  mimic::LedTruth truth;
+  r.render(static_cast<int64_t>(i), t, f.spray.pose_at(t + 0.0015), samples, -1, frames, truth);
+  return frames;
+}
+
 void render_frames(benchmark::State& state, mimic::PixelFormat format) {
   auto& f = fixture();
   mimic::sim::RenderConfig cfg;
@@ -33,11 +45,7 @@ void render_frames(benchmark::State& state, mimic::PixelFormat format) {
   mimic::sim::Renderer r(f.rig, f.marker, cfg);
   size_t i = 0;
   for (auto _ : state) {
-    const double t = f.spray.frame_t_s[i % f.spray.frame_t_s.size()];
-    const auto samples = mimic::sim::exposure_poses(f.spray, t, cfg.exposure_s, cfg.blur_samples);
-    mimic::FrameSet frames;
-    mimic::LedTruth truth;
-    r.render(static_cast<int64_t>(i), t, f.spray.pose_at(t + 0.0015), samples, -1, frames, truth);
+    const mimic::FrameSet frames = render_spray(f, r, cfg, i);
     benchmark::DoNotOptimize(frames.cameras[0].image.pixels.data());
     ++i;
   }
@@ -56,12 +64,7 @@ void full_frame_baseline(benchmark::State& state, int channels) {
   cv::Mat noise(h, w, CV_32FC(channels)), out;
   size_t i = 0;
   for (auto _ : state) {
-    const double t = f.spray.frame_t_s[i % f.spray.frame_t_s.size()];
-    const auto samples = mimic::sim::exposure_poses(f.spray, t, cfg.exposure_s, cfg.blur_samples);
-    mimic::FrameSet frames;
-    mimic::LedTruth truth;
-    spots.render(static_cast<int64_t>(i), t, f.spray.pose_at(t + 0.0015), samples, -1, frames,
-                 truth);
+    mimic::FrameSet frames = render_spray(f, spots, cfg, i);
     for (auto& cam : frames.cameras) {
       cv::Mat img(h, w, CV_8UC(channels), cam.image.pixels.data());
       cv::randn(noise, cv::Scalar::all(0.0), cv::Scalar::all(cfg.read_noise_dn));
@@ -83,4 +86,22 @@ BENCHMARK_CAPTURE(render_frames, bayer, mimic::PixelFormat::bayer_rggb8)
 BENCHMARK_CAPTURE(full_frame_baseline, bayer, 1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(render_frames, rgb, mimic::PixelFormat::rgb8)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(full_frame_baseline, rgb, 3)->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+// The renderer against the direct way, per pixel format (same run, wall time).
+void print_ratios(const mimic::bench::RunTimes& rt) {
+  std::printf("\n== Renderer against per-pixel noise over the whole frame (same run) ==\n");
+  for (const char* format : {"bayer", "rgb"}) {
+    const auto ours = rt.single.find(std::string("render_frames/") + format);
+    const auto base = rt.single.find(std::string("full_frame_baseline/") + format);
+    if (ours == rt.single.end() || base == rt.single.end()) continue;
+    std::printf("  %-5s %8.3f ms per stereo frame, baseline %8.3f ms: x %.3f of the baseline\n",
+                format, ours->second, base->second, ours->second / base->second);
+  }
+}
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  mimic::bench::RatioReporter reporter(mimic::bench::RatioReporter::Clock::wall, print_ratios);
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}
