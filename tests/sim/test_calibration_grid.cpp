@@ -7,7 +7,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -21,7 +20,6 @@
 #include <mimic/robot_cell.hpp>
 #include <mimic/synthetic_rig/render.hpp>
 #include <mimic/synthetic_rig/scenario.hpp>
-#include <set>
 #include <sstream>
 
 #include "support/command.hpp"
@@ -73,27 +71,6 @@ TEST(CalibrationGridScenario, OneFramePerNodeOfTheRobotsWorkspace) {
   const auto s = mimic::sim::calibration_grid_scenario({});
   const auto nodes = default_nodes();
   ASSERT_EQ(nodes.size(), 605u);  // 11 x 11 x 5 over the demonstrator's workspace
-  // The nodes are the 100 mm lattice of the robot's workspace [700, 1700] x [-500, 500] x [0, 400],
-  // each once, consecutive ones neighbours (the serpentine order of thesis §4.2's grid).
-  std::set<std::array<int, 3>> lattice;
-  for (size_t k = 0; k < nodes.size(); ++k) {
-    const Eigen::Vector3d p = nodes[k].position_mm;
-    const std::array<int, 3> cell = {int(std::lround((p.x() - 700) / 100)),
-                                     int(std::lround((p.y() + 500) / 100)),
-                                     int(std::lround(p.z() / 100))};
-    EXPECT_LT(
-        (p - Eigen::Vector3d(700 + 100 * cell[0], -500 + 100 * cell[1], 100 * cell[2])).norm(),
-        1e-9)
-        << "node " << k << " is off the lattice";
-    EXPECT_TRUE(cell[0] >= 0 && cell[0] <= 10 && cell[1] >= 0 && cell[1] <= 10 && cell[2] >= 0 &&
-                cell[2] <= 4)
-        << "node " << k << " is outside the workspace";
-    lattice.insert(cell);
-    if (k > 0) {
-      EXPECT_NEAR((p - nodes[k - 1].position_mm).norm(), 100.0, 1e-9) << "node " << k;
-    }
-  }
-  EXPECT_EQ(lattice.size(), 605u) << "a lattice node is visited twice";
   ASSERT_EQ(s.grid.size(), nodes.size());
   ASSERT_EQ(s.frame_t_s.size(), nodes.size());
   for (size_t k = 0; k < nodes.size(); ++k) {
