@@ -1,7 +1,9 @@
 mimic_add_test(test_writers SOURCES test_writers.cpp
   LIBRARIES motoman_inform_algo abb_rapid_algo kuka_krl_algo fanuc_ls_algo urscript_algo
             program_files_algo)
-mimic_add_test(test_writer_plugins SOURCES test_writer_plugins.cpp LIBRARIES program_files_algo)
+mimic_add_test(test_writer_plugins SOURCES test_writer_plugins.cpp
+  LIBRARIES program_files_algo motoman_inform_algo abb_rapid_algo kuka_krl_algo fanuc_ls_algo
+            urscript_algo)
 # the plugin tests load the real .so files
 add_dependencies(test_writer_plugins motoman_inform abb_rapid kuka_krl fanuc_ls urscript program_files)
 mimic_add_test(test_writer_pipeline SOURCES test_writer_pipeline.cpp)

@@ -16,6 +16,7 @@
 #include "support/command.hpp"
 #include "writers/readers.hpp"
 #include "writers/sample_plan.hpp"
+#include "writers/writer_fixture.hpp"
 
 namespace {
 
@@ -201,14 +202,9 @@ TEST(WriterPlugins, AnOutputLeftOnIsSwitchedOffAtTheEnd) {
       if (it->kind == mimic::testing::ReadStep::Kind::output) return *it;
     return mimic::testing::ReadStep{};
   };
-  const std::vector<std::pair<
-      std::string, std::function<mimic::testing::ReadProgram(const mimic::RobotProgram&)>>>
-      writers = {{"motoman_inform", [](const auto& p) { return mimic::testing::read_motoman(p); }},
-                 {"abb_rapid", [](const auto& p) { return mimic::testing::read_abb(p); }},
-                 {"kuka_krl", [](const auto& p) { return mimic::testing::read_kuka(p); }},
-                 {"fanuc_ls", [](const auto& p) { return mimic::testing::read_fanuc(p); }},
-                 {"urscript", [](const auto& p) { return mimic::testing::read_urscript(p); }}};
-  for (const auto& [kind, read] : writers) {
+  for (const auto& w : mimic::testing::every_writer()) {
+    const std::string& kind = w.name;
+    const auto& read = w.read;
     SCOPED_TRACE(kind);
     std::vector<std::string> warnings;
     const auto r = read(run_writer(kind, "{}", plan, &warnings));
