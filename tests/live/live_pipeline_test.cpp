@@ -24,7 +24,7 @@ TEST(LivePipeline, TracksTheMarkerOverGigEVision) {
   // By device id: found through GigE Vision discovery, as a cell's cameras are.
   const auto r = track(cams->id_list(), dir / "poses.csv", "--set cameras.max_frames=100");
   ASSERT_EQ(cams->stop(), 0) << cams->output();
-  ASSERT_EQ(r.status, 0) << r.output;
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto poses = mimic::read_pose_csv(dir / "poses.csv");
   const auto truth = mimic::read_pose_csv(dir / "truth.csv");
   ASSERT_EQ(poses.size(), 100u) << r.output;
@@ -51,7 +51,7 @@ TEST(LivePipeline, PacketLossIsCountedPerCameraAndPosesStayRight) {
   auto cams = start_cameras(dir / "truth.csv", {"--packet-loss", "0.002"});
   const auto r = track(cams->address_list(), dir / "poses.csv", "--set cameras.max_frames=150");
   ASSERT_EQ(cams->stop(), 0) << cams->output();
-  ASSERT_EQ(r.status, 0) << r.output;  // the run goes on
+  ASSERT_EQ(r.exit_code, 0) << r.output;  // the run goes on
   const auto poses = mimic::read_pose_csv(dir / "poses.csv");
   ASSERT_EQ(poses.size(), 150u) << r.output;
   for (int cam = 0; cam < 2; ++cam) {
@@ -76,7 +76,7 @@ TEST(LivePipeline, CameraThatLeavesEndsTheRunAndKeepsTheTake) {
   const auto r = track(cams->address_list(), dir / "poses.csv");  // until it fails
   EXPECT_TRUE(cams->wait_for_line("removed 1", 1.0)) << cams->output();
   ASSERT_EQ(cams->stop(), 0) << cams->output();
-  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_EQ(r.exit_code, 1) << r.output;
   const std::string camera1 = "camera '" + cams->cameras().at(1).address + "' (index 1)";
   expect_contains(r.output, camera1);
   expect_contains(r.output, "left the network");
@@ -98,7 +98,7 @@ TEST(LivePipeline, TrackFakeCamerasPipelineRuns) {
       "/pipelines/track-fake-cameras.yaml --quiet --set cameras.cameras=" + cams->id_list() +
       " --set cameras.max_frames=40 --set poses.path=" + (dir / "poses.csv").string());
   ASSERT_EQ(cams->stop(), 0) << cams->output();
-  ASSERT_EQ(r.status, 0) << r.output;
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto poses = mimic::read_pose_csv(dir / "poses.csv");
   ASSERT_EQ(poses.size(), 40u);
   // Its times count from the first set, so each pose is held against the nearest point of the
@@ -119,7 +119,7 @@ TEST(LivePipeline, CameraSmallerThanTheCalibrationIsRefused) {
   const auto dir = test_dir();
   auto cams = start_cameras(dir / "truth.csv", {"--sensor", "800x600"});
   const auto r = track(cams->address_list(), dir / "poses.csv", "--set cameras.max_frames=5");
-  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_EQ(r.exit_code, 1) << r.output;
   expect_contains(r.output, "camera '" + cams->cameras().at(0).address +
                                 "' (index 0) cannot "
                                 "deliver 1024x768 images: its sensor has 800x600 pixels");
@@ -131,7 +131,7 @@ TEST(LivePipeline, ImageSizeOtherThanTheCalibrationIsRefused) {
   auto cams = start_cameras(dir / "truth.csv");
   const auto r = track(cams->address_list(), dir / "poses.csv",
                        "--set cameras.width=640 --set cameras.height=480");
-  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_EQ(r.exit_code, 1) << r.output;
   expect_contains(r.output,
                   "width x height 640x480 differs from the 1024x768 of camera 0 in the rig "
                   "calibration 'rig'");
@@ -142,7 +142,7 @@ TEST(LivePipeline, MissingCameraIsNamedWithWhatAravisSees) {
   auto cams = start_cameras(dir / "truth.csv");
   const auto r = track(cams->cameras().at(0).device_id + ",Aravis-Fake-NoSuchCamera",
                        dir / "poses.csv", "--set cameras.max_frames=5");
-  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_EQ(r.exit_code, 1) << r.output;
   expect_contains(r.output, "camera 'Aravis-Fake-NoSuchCamera' not found");
   expect_contains(r.output, cams->cameras().at(1).device_id);  // in "Aravis sees: ..."
 }

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "support/command.hpp"
+
 namespace live {
 
 inline const std::string kSource = MIMIC_SOURCE_DIR;
@@ -27,11 +29,7 @@ inline const std::string kTrack = kSource + "/pipelines/track-fake-cameras.yaml"
 // A fresh folder per test.
 inline std::filesystem::path test_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  auto d = std::filesystem::temp_directory_path() /
-           ("mimic-live-" + std::to_string(getpid()) + "-" + info->name());
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
+  return mimic_test::temp_dir(std::string("live-") + info->name());
 }
 
 // Two fake cameras on a free block of loopback addresses, with serials of this process (Aravis
@@ -50,21 +48,9 @@ inline std::unique_ptr<mimic::fake_cameras::FakeCamerasProcess> start_cameras(
   return p;
 }
 
-struct Run {
-  int status = -1;
-  std::string output;
-};
-
-inline Run run(const std::string& cmd) {
-  Run r;
-  FILE* f = popen((cmd + " 2>&1").c_str(), "r");
-  if (!f) return r;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, f)) r.output.append(buf, n);
-  const int status = pclose(f);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+// The mimic command's exit status and output (stdout and stderr).
+using Run = mimic_test::CommandResult;
+inline Run run(const std::string& cmd) { return mimic_test::run_command(cmd); }
 
 // mimic run pipelines/track-fake-cameras.yaml (track-cameras.yaml's chain, with the loopback
 // transport of docs/cameras.md and free-running cameras on one clock) on the given cameras, set

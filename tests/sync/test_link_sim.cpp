@@ -93,6 +93,7 @@ TEST(SyncLinkSim, NoisyCableTenMinutesNothingMismatched) {
   std::vector<uint64_t> trig;
   for (const auto& c : r.board.trigger())
     if (c.level == 1) trig.push_back(c.cycle);
+  ASSERT_FALSE(r.truth.empty()) << "no input edge in " << seconds << " s: nothing to compare";
   ASSERT_EQ(r.edges.size(), r.truth.size());
   int mismatched = 0;
   double worst_us = 0;
