@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "support/command.hpp"
+#include "support/trajectories.hpp"
 
 namespace fs = std::filesystem;
 using mimic::testing::StageHarness;
@@ -121,17 +122,10 @@ TEST(LiveFeed, WithoutAPathWritesNothingAndABadPathIsNamed) {
   }
 }
 
+// A straight pass at 100 mm/s (its speed column filled) with the spray on from 0.2 s to 0.6 s.
 mimic::Trajectory line(int n) {
-  mimic::Trajectory t;
-  t.pieces.emplace_back();
-  for (int i = 0; i < n; ++i) {
-    mimic::TrajectorySample s;
-    s.frame = i;
-    s.t_s = i * 0.04;
-    s.position_mm = {800.0 + 4 * i, 10.0, 200.0};
-    s.speed_mm_s = 100;
-    t.pieces[0].push_back(s);
-  }
+  mimic::Trajectory t = mimic_test::straight_line(n, 100, 10.0);
+  for (auto& s : t.pieces[0]) s.speed_mm_s = 100;
   t.io = {{0.2, "spray", 1}, {0.6, "spray", 0}};
   return t;
 }

@@ -16,6 +16,7 @@
 #include "mimic/robot_cell.hpp"
 #include "mimic/trajectory_io.hpp"
 #include "support/command.hpp"
+#include "support/trajectories.hpp"
 
 using mimic::testing::StageHarness;
 namespace fs = std::filesystem;
@@ -44,26 +45,14 @@ const std::string kData = std::string(MIMIC_SOURCE_DIR) + "/pipelines/data/";
 
 }  // namespace
 
-mimic::Trajectory line_trajectory(int n, double speed_mm_s) {
-  mimic::Trajectory t;
-  t.pieces.emplace_back();
-  for (int i = 0; i < n; ++i) {
-    mimic::TrajectorySample s;
-    s.frame = i;
-    s.t_s = i * 0.04;
-    s.position_mm = {800 + speed_mm_s * s.t_s, 0, 200};
-    t.pieces[0].push_back(s);
-  }
-  t.period_s = 0.04;
-  return t;
-}
+using mimic_test::straight_line;
 
 TEST(RobotResource, DemonstratorDefaultsAndFieldChecks) {
   mimic::testing::StageHarness h("segmenter", "{}");
   h.resource("robot", "robot", "{}");
   // x = 800 .. 1760 mm at 1000 mm/s: the last sample is over 1700 + 50 mm.
   try {
-    h.push("trajectory", mimic::Packet::make(line_trajectory(25, 1000)));
+    h.push("trajectory", mimic::Packet::make(straight_line(25, 1000)));
     FAIL() << "default robot must fail outside its box";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("limit 1750.0 mm"), std::string::npos) << e.what();
@@ -73,7 +62,7 @@ TEST(RobotResource, DemonstratorDefaultsAndFieldChecks) {
   c.resource("robot", "robot",
              "{envelope: clip, workspace_max_mm: [1500, 500, 400], margin_mm: 0, "
              "outputs: [spray=3], max_tcp_speed_mm_s: 800}");
-  c.push("trajectory", mimic::Packet::make(line_trajectory(25, 1000)));
+  c.push("trajectory", mimic::Packet::make(straight_line(25, 1000)));
   const auto plans = c.outputs<mimic::MotionPlan>("plan");
   ASSERT_EQ(plans.size(), 1u);
   for (const auto& s : plans[0].steps)
@@ -148,7 +137,7 @@ TEST(Plugins, CsvSourcesAndSink) {
   }
   const fs::path d = temp_dir("sink");
   StageHarness sink("trajectory_csv", "{path: " + (d / "sub" / "t.csv").string() + "}");
-  sink.push("trajectory", mimic::Packet::make(line_trajectory(5, 100)));
+  sink.push("trajectory", mimic::Packet::make(straight_line(5, 100)));
   const std::string text = mimic_test::read_file(d / "sub" / "t.csv");
   EXPECT_EQ(text.substr(0, text.find('\n')),
             "frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s,source");
@@ -164,7 +153,7 @@ TEST(Plugins, SyntheticSprayPathSource) {
 }
 
 TEST(Plugins, GapFillerRemovesAGlitchAndFillsItsGap) {
-  mimic::Trajectory t = line_trajectory(40, 100);
+  mimic::Trajectory t = straight_line(40, 100);
   t.pieces[0][17].position_mm.y() += 150;  // one sample 150 mm off: a reflection
   StageHarness gap("gap_filler", "{max_gap_s: 0.5}");
   gap.push("trajectory", mimic::Packet::make(t));
