@@ -15,33 +15,21 @@
 #include "mimic/packets/trajectory.hpp"
 #include "mimic/robot_cell.hpp"
 #include "mimic/trajectory_io.hpp"
+#include "support/command.hpp"
+#include "support/trajectories.hpp"
 
 using mimic::testing::StageHarness;
 namespace fs = std::filesystem;
 
 namespace {
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("mimic_traj_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using mimic_test::temp_dir;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
+// Exit status and output (stdout and stderr) of a command.
 int run(const std::string& cmd, std::string* output = nullptr) {
-  const std::string full =
-      cmd + " > " + (fs::temp_directory_path() / "mimic_traj_cmd.txt").string() + " 2>&1";
-  const int rc = std::system(full.c_str());
-  if (output) *output = slurp(fs::temp_directory_path() / "mimic_traj_cmd.txt");
-  return rc;
+  const auto r = mimic_test::run_command(cmd);
+  if (output) *output = r.output;
+  return r.exit_code;
 }
 
 mimic::MarkerPose pose(int64_t f, double t, double x) {
@@ -57,26 +45,14 @@ const std::string kData = std::string(MIMIC_SOURCE_DIR) + "/pipelines/data/";
 
 }  // namespace
 
-mimic::Trajectory line_trajectory(int n, double speed_mm_s) {
-  mimic::Trajectory t;
-  t.pieces.emplace_back();
-  for (int i = 0; i < n; ++i) {
-    mimic::TrajectorySample s;
-    s.frame = i;
-    s.t_s = i * 0.04;
-    s.position_mm = {800 + speed_mm_s * s.t_s, 0, 200};
-    t.pieces[0].push_back(s);
-  }
-  t.period_s = 0.04;
-  return t;
-}
+using mimic_test::straight_line;
 
 TEST(RobotResource, DemonstratorDefaultsAndFieldChecks) {
   mimic::testing::StageHarness h("segmenter", "{}");
   h.resource("robot", "robot", "{}");
   // x = 800 .. 1760 mm at 1000 mm/s: the last sample is over 1700 + 50 mm.
   try {
-    h.push("trajectory", mimic::Packet::make(line_trajectory(25, 1000)));
+    h.push("trajectory", mimic::Packet::make(straight_line(25, 1000)));
     FAIL() << "default robot must fail outside its box";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("limit 1750.0 mm"), std::string::npos) << e.what();
@@ -86,7 +62,7 @@ TEST(RobotResource, DemonstratorDefaultsAndFieldChecks) {
   c.resource("robot", "robot",
              "{envelope: clip, workspace_max_mm: [1500, 500, 400], margin_mm: 0, "
              "outputs: [spray=3], max_tcp_speed_mm_s: 800}");
-  c.push("trajectory", mimic::Packet::make(line_trajectory(25, 1000)));
+  c.push("trajectory", mimic::Packet::make(straight_line(25, 1000)));
   const auto plans = c.outputs<mimic::MotionPlan>("plan");
   ASSERT_EQ(plans.size(), 1u);
   for (const auto& s : plans[0].steps)
@@ -161,8 +137,8 @@ TEST(Plugins, CsvSourcesAndSink) {
   }
   const fs::path d = temp_dir("sink");
   StageHarness sink("trajectory_csv", "{path: " + (d / "sub" / "t.csv").string() + "}");
-  sink.push("trajectory", mimic::Packet::make(line_trajectory(5, 100)));
-  const std::string text = slurp(d / "sub" / "t.csv");
+  sink.push("trajectory", mimic::Packet::make(straight_line(5, 100)));
+  const std::string text = mimic_test::read_file(d / "sub" / "t.csv");
   EXPECT_EQ(text.substr(0, text.find('\n')),
             "frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s,source");
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 6);
@@ -177,7 +153,7 @@ TEST(Plugins, SyntheticSprayPathSource) {
 }
 
 TEST(Plugins, GapFillerRemovesAGlitchAndFillsItsGap) {
-  mimic::Trajectory t = line_trajectory(40, 100);
+  mimic::Trajectory t = straight_line(40, 100);
   t.pieces[0][17].position_mm.y() += 150;  // one sample 150 mm off: a reflection
   StageHarness gap("gap_filler", "{max_gap_s: 0.5}");
   gap.push("trajectory", mimic::Packet::make(t));
@@ -235,7 +211,7 @@ TEST(Pipeline, ProgramFromTrajectoryCommandShape) {
   // The filtered trajectory: the pose CSV's columns plus speed, and readable as a pose CSV.
   const auto filtered = mimic::read_pose_csv(out / "filtered.csv");
   EXPECT_EQ(filtered.size(), (1913u - 1) * 4 + 1);
-  const std::string head = slurp(out / "filtered.csv").substr(0, 200);
+  const std::string head = mimic_test::read_file(out / "filtered.csv").substr(0, 200);
   EXPECT_NE(head.find("speed_mm_s"), std::string::npos);
   // A path outside the envelope fails the run with the offending sample named.
   const fs::path shifted = out / "shifted.csv";

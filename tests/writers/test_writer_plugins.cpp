@@ -13,26 +13,22 @@
 #include "mimic/packets/robot_program.hpp"
 #include "mimic/packets/trajectory.hpp"
 #include "mimic/robot_cell.hpp"
+#include "support/command.hpp"
 #include "writers/readers.hpp"
 #include "writers/sample_plan.hpp"
+#include "writers/writer_fixture.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using mimic::testing::StageHarness;
 
+// A path under the temporary folder that does not exist (program_files must create it).
 fs::path temp_dir(const std::string& tag) {
   const fs::path d =
       fs::temp_directory_path() / ("mimic_writer_plugins_" + tag + "_" + std::to_string(getpid()));
   fs::remove_all(d);
   return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 mimic::RobotProgram run_writer(const std::string& kind, const std::string& params,
@@ -133,12 +129,12 @@ TEST(ProgramFilesSink, WritesEveryFileByteForByteAndTheFilteredTrajectory) {
   h.push("trajectory", mimic::Packet::make(traj));
   h.push("raw", mimic::Packet::make(traj));
   h.end();
-  EXPECT_EQ(slurp(dir / "raw.csv"), slurp(dir / "filtered.csv"));
+  EXPECT_EQ(mimic_test::read_file(dir / "raw.csv"), mimic_test::read_file(dir / "filtered.csv"));
   for (const auto& f : prog.files) {
     ASSERT_TRUE(fs::exists(dir / f.name)) << f.name;
-    EXPECT_EQ(slurp(dir / f.name), f.content) << f.name;  // CRLF kept
+    EXPECT_EQ(mimic_test::read_file(dir / f.name), f.content) << f.name;  // CRLF kept
   }
-  const std::string csv = slurp(dir / "filtered.csv");
+  const std::string csv = mimic_test::read_file(dir / "filtered.csv");
   std::istringstream in(csv);
   std::string line;
   std::getline(in, line);
@@ -206,14 +202,9 @@ TEST(WriterPlugins, AnOutputLeftOnIsSwitchedOffAtTheEnd) {
       if (it->kind == mimic::testing::ReadStep::Kind::output) return *it;
     return mimic::testing::ReadStep{};
   };
-  const std::vector<std::pair<
-      std::string, std::function<mimic::testing::ReadProgram(const mimic::RobotProgram&)>>>
-      writers = {{"motoman_inform", [](const auto& p) { return mimic::testing::read_motoman(p); }},
-                 {"abb_rapid", [](const auto& p) { return mimic::testing::read_abb(p); }},
-                 {"kuka_krl", [](const auto& p) { return mimic::testing::read_kuka(p); }},
-                 {"fanuc_ls", [](const auto& p) { return mimic::testing::read_fanuc(p); }},
-                 {"urscript", [](const auto& p) { return mimic::testing::read_urscript(p); }}};
-  for (const auto& [kind, read] : writers) {
+  for (const auto& w : mimic::testing::every_writer()) {
+    const std::string& kind = w.name;
+    const auto& read = w.read;
     SCOPED_TRACE(kind);
     std::vector<std::string> warnings;
     const auto r = read(run_writer(kind, "{}", plan, &warnings));
