@@ -460,7 +460,7 @@ TEST(Plugins, MatcherPoseAndCsvThroughTheirSharedObjects) {
   {
     mimic::testing::StageHarness p("marker_pose", "{method: thesis, min_leds: 1000}");
     p.resource("rig", "rig_calibration", "calibration: " + kRig2.string());
-    p.resource("marker", "marker_model", "file: " + kMarker.string());
+    p.resource("marker", "marker_model", "file: " + kMarker85.string());
     p.push("candidates", mimic::Packet::make(cands[0], 7, 0.28));
     p.end();
     const auto poses = p.outputs<mimic::MarkerPose>("pose");
