@@ -82,18 +82,15 @@ struct Banded {
   }
 };
 
-// A (n x (b+1)) = lambda P + diag(w), factored; false when not positive definite.
+// A (n x (b+1)) = lambda P + diag(w), factored into `scratch`; false when not positive definite.
 template <int B>
-bool factor_and_solve(size_t n, const std::vector<double>& p, double lambda,
-                      std::span<const double> w, std::vector<double>& scratch, double* z,
-                      size_t dims) {
+bool factor_banded(size_t n, const std::vector<double>& p, double lambda, std::span<const double> w,
+                   std::vector<double>& scratch) {
   scratch.resize(n * (size_t(B) + 1));
   for (size_t i = 0; i < scratch.size(); ++i) scratch[i] = lambda * p[i];
   const Banded<B> a{n, scratch.data()};
   for (size_t i = 0; i < n; ++i) a.at(i, 0) += w[i];
-  if (!a.factor()) return false;
-  a.solve(z, dims);
-  return true;
+  return a.factor();
 }
 
 double factorial(int d) {
@@ -188,36 +185,60 @@ struct Penalty {
           p[(r + size_t(i)) * size_t(d + 1) + size_t(j - i)] += c[i] * c[j];
     }
   }
-  void smooth(std::span<const double> y, int dims, std::span<const double> w, double lambda,
-              std::vector<double>& z) const {
-    z.assign(y.begin(), y.end());
+  // Factors lambda P + diag(w) into `scratch`; the solves that follow reuse it.
+  void factor(std::span<const double> w, double lambda) const {
     if (n <= size_t(order)) return;
-    for (size_t i = 0; i < n; ++i)
-      for (int k = 0; k < dims; ++k) z[i * size_t(dims) + size_t(k)] *= w[i];
     bool ok = false;
     switch (order) {
       case 1:
-        ok = factor_and_solve<1>(n, p, lambda, w, scratch, z.data(), size_t(dims));
+        ok = factor_banded<1>(n, p, lambda, w, scratch);
         break;
       case 2:
-        ok = factor_and_solve<2>(n, p, lambda, w, scratch, z.data(), size_t(dims));
+        ok = factor_banded<2>(n, p, lambda, w, scratch);
         break;
       case 3:
-        ok = factor_and_solve<3>(n, p, lambda, w, scratch, z.data(), size_t(dims));
+        ok = factor_banded<3>(n, p, lambda, w, scratch);
         break;
       case 4:
-        ok = factor_and_solve<4>(n, p, lambda, w, scratch, z.data(), size_t(dims));
+        ok = factor_banded<4>(n, p, lambda, w, scratch);
         break;
       case 5:
-        ok = factor_and_solve<5>(n, p, lambda, w, scratch, z.data(), size_t(dims));
+        ok = factor_banded<5>(n, p, lambda, w, scratch);
         break;
       case 6:
-        ok = factor_and_solve<6>(n, p, lambda, w, scratch, z.data(), size_t(dims));
+        ok = factor_banded<6>(n, p, lambda, w, scratch);
         break;
       default:
         throw std::runtime_error("smoother: order must be 1 to 6");
     }
     if (!ok) throw std::runtime_error("smoother: the smoothing system is singular");
+  }
+  // z = (lambda P + diag(w))^-1 diag(w) y with the matrix of the last factor().
+  void solve(std::span<const double> y, int dims, std::span<const double> w,
+             std::vector<double>& z) const {
+    z.assign(y.begin(), y.end());
+    if (n <= size_t(order)) return;
+    for (size_t i = 0; i < n; ++i)
+      for (int k = 0; k < dims; ++k) z[i * size_t(dims) + size_t(k)] *= w[i];
+    switch (order) {
+      case 1:
+        return Banded<1>{n, scratch.data()}.solve(z.data(), size_t(dims));
+      case 2:
+        return Banded<2>{n, scratch.data()}.solve(z.data(), size_t(dims));
+      case 3:
+        return Banded<3>{n, scratch.data()}.solve(z.data(), size_t(dims));
+      case 4:
+        return Banded<4>{n, scratch.data()}.solve(z.data(), size_t(dims));
+      case 5:
+        return Banded<5>{n, scratch.data()}.solve(z.data(), size_t(dims));
+      default:
+        return Banded<6>{n, scratch.data()}.solve(z.data(), size_t(dims));
+    }
+  }
+  void smooth(std::span<const double> y, int dims, std::span<const double> w, double lambda,
+              std::vector<double>& z) const {
+    factor(w, lambda);
+    solve(y, dims, w, z);
   }
 };
 }  // namespace
@@ -246,44 +267,92 @@ double whittaker_trace(size_t n, double lambda, int order) {
   return double(n) * s / m;
 }
 
+namespace {
+
+// One SURE search: data y (n x dims) with its noise per dimension; the smoothed values at the
+// chosen lambda go to *z_out when given.
+struct SureProblem {
+  std::span<const double> y;
+  int dims = 0;
+  std::span<const double> sigma;
+  std::vector<double>* z_out = nullptr;
+};
+
+// SURE = RSS / sigma^2 + 2 tr(H) per dimension (Stein's unbiased risk estimate).
+double sure_risk(const SureProblem& pb, std::span<const double> w, const std::vector<double>& z,
+                 double trace) {
+  const size_t dims = size_t(pb.dims);
+  double rss = 0;
+  for (size_t i = 0; i < w.size(); ++i)
+    for (size_t k = 0; k < dims; ++k) {
+      const double r = pb.y[i * dims + k] - z[i * dims + k];
+      rss += w[i] * r * r / (pb.sigma[k] * pb.sigma[k]);
+    }
+  return rss + 2.0 * pb.dims * trace;
+}
+
+// The lambda minimising SURE for each problem. All share the times, the weights and the order,
+// hence the matrix lambda P + diag(w): on the coarse grid over log10(lambda) each matrix is
+// factored once for every problem; then a golden-section search around each problem's best grid
+// point (SURE is smooth and, in practice, unimodal there). The smoothed values of the winning
+// evaluation are kept, not solved again.
+std::vector<double> choose_lambdas_sure(const Penalty& pen, std::span<const double> w,
+                                        std::span<const SureProblem> problems) {
+  const size_t n = pen.n, m = problems.size();
+  const int order = pen.order;
+  std::vector<double> best(m, 1e300), best_l(m, 0.0), chosen(m);
+  std::vector<std::vector<double>> z(m), z_best(m);
+  for (double l = -3; l <= 9.0; l += 1.0) {
+    const double lambda = std::pow(10.0, l);
+    pen.factor(w, lambda);
+    const double trace = whittaker_trace(n, lambda, order);
+    for (size_t j = 0; j < m; ++j) {
+      pen.solve(problems[j].y, problems[j].dims, w, z[j]);
+      const double r = sure_risk(problems[j], w, z[j], trace);
+      if (r < best[j]) best[j] = r, best_l[j] = l, std::swap(z[j], z_best[j]);
+    }
+  }
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  std::vector<double> z1, z2;
+  for (size_t j = 0; j < m; ++j) {
+    const SureProblem& pb = problems[j];
+    auto risk = [&](double log_lambda, std::vector<double>& zz) {
+      const double lambda = std::pow(10.0, log_lambda);
+      pen.smooth(pb.y, pb.dims, w, lambda, zz);
+      return sure_risk(pb, w, zz, whittaker_trace(n, lambda, order));
+    };
+    double a = best_l[j] - 1.0, b = best_l[j] + 1.0;
+    double x1 = b - g * (b - a), x2 = a + g * (b - a);
+    double f1 = risk(x1, z1), f2 = risk(x2, z2);
+    for (int it = 0; it < 6; ++it) {
+      if (f1 < f2) {
+        b = x2, x2 = x1, f2 = f1, std::swap(z1, z2), x1 = b - g * (b - a), f1 = risk(x1, z1);
+      } else {
+        a = x1, x1 = x2, f1 = f2, std::swap(z1, z2), x2 = a + g * (b - a), f2 = risk(x2, z2);
+      }
+    }
+    std::vector<double>* z_chosen = &z_best[j];
+    if (std::min(f1, f2) < best[j]) {
+      best_l[j] = f1 < f2 ? x1 : x2;
+      z_chosen = f1 < f2 ? &z1 : &z2;
+    }
+    chosen[j] = std::pow(10.0, best_l[j]);
+    if (!pb.z_out) continue;
+    if (z_chosen->empty())  // no finite risk anywhere: the smoothing at lambda = 1
+      pen.smooth(pb.y, pb.dims, w, chosen[j], *pb.z_out);
+    else
+      std::swap(*pb.z_out, *z_chosen);
+  }
+  return chosen;
+}
+
+}  // namespace
+
 double choose_lambda_sure(std::span<const double> t, std::span<const double> y, int dims,
                           std::span<const double> w, std::span<const double> sigma, int order,
                           std::vector<double>* z_out) {
-  const size_t n = t.size();
-  const Penalty pen(t, order);
-  auto risk = [&](double log_lambda, std::vector<double>& z) {
-    const double lambda = std::pow(10.0, log_lambda);
-    pen.smooth(y, dims, w, lambda, z);
-    double rss = 0;
-    for (size_t i = 0; i < n; ++i)
-      for (int k = 0; k < dims; ++k) {
-        const double r = y[i * size_t(dims) + size_t(k)] - z[i * size_t(dims) + size_t(k)];
-        rss += w[i] * r * r / (sigma[size_t(k)] * sigma[size_t(k)]);
-      }
-    return rss + 2.0 * dims * whittaker_trace(n, lambda, order);
-  };
-  std::vector<double> z;
-  double best = 1e300, best_l = 0;
-  // Coarse grid over log10(lambda), then golden-section search around the best grid point
-  // (SURE is smooth and, in practice, unimodal there).
-  for (double l = -3; l <= 9.0; l += 1.0) {
-    const double r = risk(l, z);
-    if (r < best) best = r, best_l = l;
-  }
-  double a = best_l - 1.0, b = best_l + 1.0;
-  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-  double x1 = b - g * (b - a), x2 = a + g * (b - a);
-  double f1 = risk(x1, z), f2 = risk(x2, z);
-  for (int it = 0; it < 6; ++it) {
-    if (f1 < f2) {
-      b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = risk(x1, z);
-    } else {
-      a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a), f2 = risk(x2, z);
-    }
-  }
-  if (std::min(f1, f2) < best) best_l = f1 < f2 ? x1 : x2;
-  if (z_out) pen.smooth(y, dims, w, std::pow(10.0, best_l), *z_out);
-  return std::pow(10.0, best_l);
+  const SureProblem pb{y, dims, sigma, z_out};
+  return choose_lambdas_sure(Penalty(t, order), w, {&pb, 1})[0];
 }
 
 namespace {
@@ -442,14 +511,16 @@ std::vector<TrajectorySample> time_spline_piece(std::span<const TrajectorySample
   if (n >= size_t(opt.order + 3)) {
     const std::vector<double> sp =
         opt.noise_mm > 0 ? std::vector<double>(3, opt.noise_mm) : noise_sigmas(in, d.y, 3, 1e-4);
-    choose_lambda_sure(d.t, d.y, 3, d.w, sp, opt.order, &z);
+    std::vector<SureProblem> problems{{d.y, 3, sp, &z}};
+    std::vector<double> sq;
     if (opt.orientation == OrientationSmoothing::spline) {
       // quaternion components move by about half the rotation angle
-      const std::vector<double> sq =
-          opt.noise_deg > 0 ? std::vector<double>(4, opt.noise_deg * std::numbers::pi / 180.0 / 2.0)
-                            : noise_sigmas(in, d.yq, 4, 1e-6);
-      choose_lambda_sure(d.t, d.yq, 4, d.w, sq, opt.order, &zq);
+      sq = opt.noise_deg > 0
+               ? std::vector<double>(4, opt.noise_deg * std::numbers::pi / 180.0 / 2.0)
+               : noise_sigmas(in, d.yq, 4, 1e-6);
+      problems.push_back({d.yq, 4, sq, &zq});
     }
+    choose_lambdas_sure(Penalty(d.t, opt.order), d.w, problems);
   }
   std::vector<Eigen::Vector3d> p(n);
   for (size_t i = 0; i < n; ++i) p[i] = {z[i * 3], z[i * 3 + 1], z[i * 3 + 2]};
