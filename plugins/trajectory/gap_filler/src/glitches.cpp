@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <stdexcept>
 
 #include "mimic/text_format.hpp"
@@ -17,7 +18,7 @@ constexpr double kNoiseSigmas = 5.0;  // the noise allowance, in standard deviat
 struct Difference {
   double norm = 0, noise_rms = 0;
 };
-Difference divided_difference(const std::vector<const TrajectorySample*>& s) {
+Difference divided_difference(std::span<const TrajectorySample* const> s) {
   const size_t d = s.size() - 1;
   double factorial = 1;
   for (size_t k = 2; k <= d; ++k) factorial *= double(k);
@@ -65,7 +66,8 @@ std::vector<char> single_sample_spikes(const std::vector<TrajectorySample>& in,
   why.assign(n, Verdict{});
   for (size_t i = 1; i + 1 < n; ++i) {
     if (!(off[i] > 1.5 * std::max(off[i - 1], off[i + 1]))) continue;
-    const Difference d = divided_difference({&in[i - 1], &in[i], &in[i + 1]});
+    const TrajectorySample* const three[3] = {&in[i - 1], &in[i], &in[i + 1]};
+    const Difference d = divided_difference(three);
     if (d.norm > opt.max_acceleration_mm_s2 + kNoiseSigmas * opt.noise_mm * d.noise_rms) {
       spike[i] = 1;
       why[i] = {"acceleration", d.norm};
@@ -79,6 +81,7 @@ std::vector<std::vector<TrajectorySample>> clean_piece(const std::vector<Traject
                                                        const GlitchOptions& opt, GlitchReport& rep,
                                                        std::vector<double>& implausible_t) {
   std::vector<std::vector<TrajectorySample>> out(1);
+  out[0].reserve(in.size());
   std::vector<const TrajectorySample*> tail;  // the last accepted samples, oldest first
   auto accept = [&](const TrajectorySample& s) {
     out.back().push_back(s);
@@ -180,10 +183,11 @@ Verdict check_sample(const std::vector<const TrajectorySample*>& tail, const Tra
                      const GlitchOptions& opt) {
   const double limits[3] = {opt.max_speed_mm_s, opt.max_acceleration_mm_s2, opt.max_jerk_mm_s3};
   static const char* const names[3] = {"speed", "acceleration", "jerk"};
+  const TrajectorySample* s[4];  // the last `order` accepted samples and the next one
   for (size_t order = 1; order <= std::min<size_t>(3, tail.size()); ++order) {
-    std::vector<const TrajectorySample*> s(tail.end() - long(order), tail.end());
-    s.push_back(&next);
-    const Difference d = divided_difference(s);
+    std::copy(tail.end() - long(order), tail.end(), s);
+    s[order] = &next;
+    const Difference d = divided_difference({s, order + 1});
     if (d.norm > limits[order - 1] + kNoiseSigmas * opt.noise_mm * d.noise_rms)
       return {names[order - 1], d.norm};
   }
