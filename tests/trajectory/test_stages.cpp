@@ -2,6 +2,8 @@
 // closed-form paths), and the bad inputs each stage documents.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <iostream>
@@ -428,6 +430,51 @@ TEST(Smoother, ColumnsAreSolvedAloneWhateverTheirCount) {
   const auto z5 = whittaker_smooth(t, y5, 5, w, 37.5, 3);
   for (size_t i = 0; i < t.size(); ++i)
     for (size_t c = 0; c < 3; ++c) ASSERT_EQ(z3[i * 3 + c], z5[i * 5 + c]) << i << ", " << c;
+}
+
+// The banded solver against a dense solve of the same system built from the definition (scaled
+// divided differences, solved by Eigen's dense LDLT), for every order and for lengths where the
+// first and last rows (shorter bands) meet, touch and leave whole-band rows between them.
+TEST(Smoother, BandedSolveMatchesDenseForEveryOrderAndLength) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.5, 1.5);
+  for (int d = 1; d <= 6; ++d)
+    for (int n = d + 1; n <= 3 * d + 4; ++n) {
+      std::vector<double> t, y, w;
+      for (int i = 0; i < n; ++i) {
+        t.push_back(0.04 * i + 0.004 * u(rng));
+        w.push_back(u(rng));
+        y.push_back(100 * std::sin(0.3 * i) + 10 * u(rng));
+        y.push_back(-50 + 20 * u(rng));
+      }
+      std::vector<double> steps;
+      for (int i = 1; i < n; ++i) steps.push_back(t[size_t(i)] - t[size_t(i - 1)]);
+      std::sort(steps.begin(), steps.end());
+      const double h = steps[steps.size() / 2];  // the upper median, as documented
+      double fact = 1;
+      for (int k = 2; k <= d; ++k) fact *= k;
+      Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n - d, n);
+      for (int r = 0; r + d < n; ++r)
+        for (int j = 0; j <= d; ++j) {
+          double prod = 1;
+          for (int m = 0; m <= d; ++m)
+            if (m != j) prod *= t[size_t(r + j)] - t[size_t(r + m)];
+          D(r, r + j) = fact * std::pow(h, d) / prod;
+        }
+      const double lambda = 3.0;
+      Eigen::MatrixXd A = lambda * D.transpose() * D;
+      Eigen::MatrixXd rhs(n, 2);
+      for (int i = 0; i < n; ++i) {
+        A(i, i) += w[size_t(i)];
+        for (int c = 0; c < 2; ++c) rhs(i, c) = w[size_t(i)] * y[size_t(2 * i + c)];
+      }
+      const Eigen::MatrixXd want = A.ldlt().solve(rhs);
+      const auto z = whittaker_smooth(t, y, 2, w, lambda, d);
+      for (int i = 0; i < n; ++i)
+        for (int c = 0; c < 2; ++c)
+          ASSERT_NEAR(z[size_t(2 * i + c)], want(i, c), 1e-7 * (1 + std::abs(want(i, c))))
+              << "order " << d << ", n " << n << ", row " << i << ", column " << c;
+    }
 }
 
 // square-ish triangle at 0.55 Hz over 600 mm, a 10.3 Hz tremor of 0.4 mm (near the 12.5 Hz Nyquist
