@@ -15,8 +15,6 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <mimic/synthetic_rig/render.hpp>
-#include <mimic/synthetic_rig/scenario.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
@@ -26,6 +24,7 @@
 #include "mimic/led_blobs/led_blobs.hpp"
 #include "mimic/marker_model.hpp"
 #include "mimic/rig_calibration.hpp"
+#include "spray_frames.hpp"
 
 using namespace mimic;
 
@@ -45,22 +44,10 @@ const Data& data() {
     const RigCalibration rig = bench::demonstrator_rig();
     const MarkerModel marker = bench::demonstrator_marker();
     d.classes = led_blobs::classes_for_camera(marker, &rig, 0);
-    for (PixelFormat f : {PixelFormat::bayer_rggb8, PixelFormat::rgb8}) {
-      sim::RenderConfig cfg;
-      cfg.format = f;
-      sim::Renderer r(rig, marker, cfg);
-      sim::ScenarioOptions o;
-      const sim::Scenario sc = sim::make_scenario("spray", o);
-      for (int k = 0; k < kFrames; ++k) {
-        const size_t i = (k * 89) % sc.frame_t_s.size();  // spread over the demonstration
-        const double t = sc.frame_t_s[i];
-        FrameSet fs;
-        LedTruth truth;
-        r.render(sc.frame_index[i], t, sc.pose_at(t + 0.0015), {}, -1, fs, truth);
-        for (auto& c : fs.cameras)
+    for (PixelFormat f : {PixelFormat::bayer_rggb8, PixelFormat::rgb8})
+      for (auto& set : bench::spray_frames(f, kFrames))
+        for (auto& c : set.frames.cameras)
           (f == PixelFormat::rgb8 ? d.rgb : d.bayer).push_back(std::move(c.image));
-      }
-    }
     return d;
   }();
   return d;

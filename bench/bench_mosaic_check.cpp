@@ -8,8 +8,6 @@
 
 #include <cstdio>
 #include <mimic/mosaic_check.hpp>
-#include <mimic/synthetic_rig/render.hpp>
-#include <mimic/synthetic_rig/scenario.hpp>
 #include <string>
 #include <vector>
 
@@ -17,6 +15,7 @@
 #include "mimic/led_blobs/led_blobs.hpp"
 #include "mimic/marker_model.hpp"
 #include "mimic/rig_calibration.hpp"
+#include "spray_frames.hpp"
 
 using namespace mimic;
 
@@ -36,18 +35,8 @@ const Data& data() {
     const RigCalibration rig = bench::demonstrator_rig();
     const MarkerModel marker = bench::demonstrator_marker();
     d.classes = led_blobs::classes_for_camera(marker, &rig, 0);
-    sim::RenderConfig cfg;
-    cfg.format = PixelFormat::bayer_rggb8;
-    sim::Renderer r(rig, marker, cfg);
-    const sim::Scenario sc = sim::make_scenario("spray", sim::ScenarioOptions{});
-    for (int k = 0; k < kFrames; ++k) {
-      const size_t i = (k * 89) % sc.frame_t_s.size();
-      const double t = sc.frame_t_s[i];
-      FrameSet fs;
-      LedTruth truth;
-      r.render(sc.frame_index[i], t, sc.pose_at(t + 0.0015), {}, -1, fs, truth);
-      d.bayer.push_back(std::move(fs.cameras[0].image));
-    }
+    for (auto& f : bench::spray_frames(PixelFormat::bayer_rggb8, kFrames))
+      d.bayer.push_back(std::move(f.frames.cameras[0].image));
     return d;
   }();
   return d;

@@ -19,12 +19,11 @@
 #include <map>
 #include <mimic/led_blobs/led_blobs.hpp>
 #include <mimic/recorder/take.hpp>
-#include <mimic/synthetic_rig/render.hpp>
-#include <mimic/synthetic_rig/scenario.hpp>
 #include <string>
 #include <vector>
 
 #include "bench_support.hpp"
+#include "spray_frames.hpp"
 
 using namespace mimic;
 namespace fs = std::filesystem;
@@ -33,14 +32,7 @@ namespace {
 
 constexpr int kFrames = 16;
 
-std::string source_dir() {
-  if (const char* s = std::getenv("MIMIC_SOURCE_DIR")) return s;
-#ifdef MIMIC_SOURCE_DIR
-  return MIMIC_SOURCE_DIR;
-#endif
-  const std::string f = __FILE__;
-  return f.substr(0, f.rfind("/bench/"));
-}
+using bench::source_dir;
 
 fs::path work_dir() {
   static fs::path d = [] {
@@ -62,31 +54,21 @@ struct Data {
 const Data& data() {
   static Data d = [] {
     Data d;
-    const std::string dir = source_dir();
-    const RigCalibration rig = read_rig_calibration(dir + "/pipelines/rigs/demonstrator.yaml");
-    const MarkerModel marker = read_marker_model(dir + "/pipelines/markers/dodecahedron20.yaml");
-    d.classes = led_blobs::classes_for_camera(marker, &rig, 0);
-    sim::Renderer r(rig, marker, sim::RenderConfig{});
-    const sim::Scenario sc = sim::make_scenario("spray", sim::ScenarioOptions{});
-    for (int k = 0; k < kFrames; ++k) {
-      const size_t i = (k * 89) % sc.frame_t_s.size();
-      const double t = sc.frame_t_s[i];
-      FrameSet fs;
-      LedTruth truth;
-      const sim::Pose pose = sc.pose_at(t + 0.0015);
-      r.render(sc.frame_index[i], t, pose, {}, -1, fs, truth);
-      BlobSet bs{fs.frame, fs.t_s, {}};
-      for (const auto& c : fs.cameras)
+    const RigCalibration rig = bench::demonstrator_rig();
+    d.classes = led_blobs::classes_for_camera(bench::demonstrator_marker(), &rig, 0);
+    for (auto& [set, pose] : bench::spray_frames(PixelFormat::bayer_rggb8, kFrames)) {
+      BlobSet bs{set.frame, set.t_s, {}};
+      for (const auto& c : set.cameras)
         bs.cameras.push_back(led_blobs::detect(c.image, d.params, d.classes));
       MarkerPose p;
-      p.frame = fs.frame;
-      p.t_s = t;
+      p.frame = set.frame;
+      p.t_s = set.t_s;
       p.position_mm = pose.position_mm;
       p.orientation = pose.orientation;
       p.status = PoseStatus::ok;
       p.leds_used = 8;
       p.rms_px = 0.1;
-      d.frames.push_back(std::move(fs));
+      d.frames.push_back(std::move(set));
       d.blobs.push_back(std::move(bs));
       d.poses.push_back(p);
     }
