@@ -14,23 +14,25 @@
 #include <functional>
 #include <numbers>
 
-#include "mimic/abb_rapid/abb_rapid.hpp"
-#include "mimic/fanuc_ls/fanuc_ls.hpp"
-#include "mimic/kuka_krl/kuka_krl.hpp"
-#include "mimic/motoman_inform/motoman_inform.hpp"
 #include "mimic/packets/trajectory.hpp"
 #include "mimic/robot_cell.hpp"
 #include "mimic/segmenter/segment.hpp"
-#include "mimic/urscript/urscript.hpp"
 #include "writers/readers.hpp"
+#include "writers/writer_fixture.hpp"
 
 namespace {
 
 using mimic::MotionPlan;
 using mimic::PlanStep;
 using mimic::RobotProgram;
+using mimic::testing::arc_of;
+using mimic::testing::demonstrated_at;
+using mimic::testing::every_writer;
+using mimic::testing::plain_output_position;
+using mimic::testing::ReadLimits;
 using mimic::testing::ReadProgram;
 using mimic::testing::ReadStep;
+using mimic::testing::Truth;
 
 constexpr double kPi = std::numbers::pi;
 
@@ -38,9 +40,7 @@ constexpr double kPi = std::numbers::pi;
 // (up to about 780 mm/s), a dwell of 1.2 s, then one and a quarter loops in 4 s the other way
 // round. The spray switches at instants between samples: on while speeding up, off and on at
 // speed, off during the dwell (a stop), on again and off while slowing down.
-struct Demo {
-  mimic::Trajectory trajectory;
-  std::vector<double> arc_mm;  // arc length at each sample
+struct Demo : mimic::testing::SprayDemo {
   double dwell_begin_s = 0, dwell_end_s = 0;
 };
 
@@ -94,67 +94,6 @@ Demo demonstration() {
   d.trajectory.io = {{0.817, "spray", 1.0}, {2.071, "spray", 0.0}, {2.893, "spray", 1.0},
                      {4.611, "spray", 0.0}, {6.286, "spray", 1.0}, {8.627, "spray", 0.0}};
   return d;
-}
-
-// The demonstrated position, arc length and speed at time t (linear between samples).
-struct Truth {
-  Eigen::Vector3d position_mm;
-  double arc_mm, speed_mm_s;
-};
-Truth demonstrated_at(const Demo& d, double t) {
-  const auto& p = d.trajectory.pieces[0];
-  size_t i = 1;
-  while (i + 1 < p.size() && p[i].t_s < t) ++i;
-  const double dt = p[i].t_s - p[i - 1].t_s, u = (t - p[i - 1].t_s) / dt;
-  return {p[i - 1].position_mm + u * (p[i].position_mm - p[i - 1].position_mm),
-          d.arc_mm[i - 1] + u * (d.arc_mm[i] - d.arc_mm[i - 1]),
-          (d.arc_mm[i] - d.arc_mm[i - 1]) / dt};
-}
-
-// The arc length of the demonstrated path at its point closest to x, searched within 100 mm of
-// arc s0 (the path crosses itself), and the distance to that point.
-std::pair<double, double> arc_of(const Demo& d, const Eigen::Vector3d& x, double s0) {
-  const auto& p = d.trajectory.pieces[0];
-  double best = 1e300, arc = 0;
-  for (size_t i = 1; i < p.size(); ++i) {
-    if (std::abs(d.arc_mm[i] - s0) > 100 && std::abs(d.arc_mm[i - 1] - s0) > 100) continue;
-    const Eigen::Vector3d a = p[i - 1].position_mm, ab = p[i].position_mm - a;
-    const double u =
-        ab.squaredNorm() > 0 ? std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-    const double dist = (a + u * ab - x).norm();
-    if (dist < best) best = dist, arc = d.arc_mm[i - 1] + u * (d.arc_mm[i] - d.arc_mm[i - 1]);
-  }
-  return {arc, best};
-}
-
-struct Language {
-  const char* name;
-  std::function<RobotProgram(const MotionPlan&)> write;
-  std::function<ReadProgram(const RobotProgram&)> read;
-  std::function<double(const ReadStep&)> zone_mm;  // where the blending of a move begins
-};
-
-std::vector<Language> languages(const std::vector<double>& pl_mm) {
-  return {
-      {"motoman_inform", [](const MotionPlan& p) { return mimic::motoman::write(p, {}); },
-       [](const RobotProgram& p) {
-         return mimic::testing::read_motoman(p, {8, 100000});
-       },
-       [pl_mm](const ReadStep& m) { return m.level < 0 ? 0.0 : pl_mm.at(size_t(m.level)); }},
-      {"abb_rapid", [](const MotionPlan& p) { return mimic::abb::write(p, {}); },
-       [](const RobotProgram& p) { return mimic::testing::read_abb(p, 100000); },
-       [](const ReadStep& m) { return std::max(0.0, m.blend_mm); }},
-      {"kuka_krl", [](const MotionPlan& p) { return mimic::kuka::write(p, {}); },
-       [](const RobotProgram& p) { return mimic::testing::read_kuka(p, 100000); },
-       [](const ReadStep& m) { return std::max(0.0, m.blend_mm); }},
-      // CNT is no distance; the writer's model is one CNT step per mm
-      {"fanuc_ls", [](const MotionPlan& p) { return mimic::fanuc::write(p, {}); },
-       [](const RobotProgram& p) { return mimic::testing::read_fanuc(p); },
-       [](const ReadStep& m) { return double(std::max(0, m.level)); }},
-      {"urscript", [](const MotionPlan& p) { return mimic::ur::write(p, {}); },
-       [](const RobotProgram& p) { return mimic::testing::read_urscript(p); },
-       [](const ReadStep& m) { return std::max(0.0, m.blend_mm); }},
-  };
 }
 
 MotionPlan segmented(const Demo& demo, bool blend_at_io = true) {
@@ -221,7 +160,7 @@ TEST(SegmenterTriggers, EveryControllerSwitchesWithinTwoMillimetresOfTheOperator
   std::printf(
       "  switch error per writer: path distance from where the controller fires to the "
       "demonstrated switch point (mm), plan from the segmenter's defaults\n");
-  for (const auto& lang : languages(robot.pl_mm)) {
+  for (const auto& lang : every_writer(ReadLimits::none, robot.pl_mm)) {
     const ReadProgram read = lang.read(lang.write(plan));
     size_t k = 0;
     double worst_path_mm = 0, worst_offset_mm = 0, worst_plain_mm = 0, speed_at_worst = 0;
@@ -247,15 +186,8 @@ TEST(SegmenterTriggers, EveryControllerSwitchesWithinTwoMillimetresOfTheOperator
       // The control, for switches in motion: the robot passes the switch point blended, where a
       // plain output line after its target would fire at the start of its blend, too early.
       {
-        ReadProgram plain = read;
-        auto& o = plain.steps[i];
-        o.trigger = ReadStep::Trigger::plain;  // a plain line right after the switch target
-        double nearest = 1e300;
-        for (size_t j = 0; j < plain.steps.size(); ++j)
-          if (plain.steps[j].kind == ReadStep::Kind::move &&
-              (plain.steps[j].position_mm - truth.position_mm).norm() < nearest)
-            nearest = (plain.steps[j].position_mm - truth.position_mm).norm(), o.move = long(j);
-        const Eigen::Vector3d early = mimic::testing::trigger_position(plain, i, lang.zone_mm);
+        const Eigen::Vector3d early =
+            plain_output_position(read, i, truth.position_mm, lang.zone_mm);
         worst_plain_mm = std::max(worst_plain_mm, (early - truth.position_mm).norm());
         EXPECT_GT(lang.zone_mm(read.steps[size_t(read.steps[i].move)]), 0.0)
             << lang.name << " output " << k << ": the robot must not stop at a switch in motion";
@@ -265,7 +197,8 @@ TEST(SegmenterTriggers, EveryControllerSwitchesWithinTwoMillimetresOfTheOperator
     std::printf(
         "    %-15s %zu outputs: in motion worst %.3f mm along the path (at %.0f mm/s), %.3f mm "
         "away (a plain output line there: %.3f mm); in the dwell %.3f mm away\n",
-        lang.name, k, worst_path_mm, speed_at_worst, worst_offset_mm, worst_plain_mm, dwell_mm);
+        lang.name.c_str(), k, worst_path_mm, speed_at_worst, worst_offset_mm, worst_plain_mm,
+        dwell_mm);
     EXPECT_GT(worst_plain_mm, 2.0) << lang.name << ": the measure must be able to fail";
   }
 }

@@ -42,13 +42,14 @@ enum class ReadLimits { controller, none };
 inline std::vector<Writer> every_writer(ReadLimits limits = ReadLimits::controller,
                                         std::vector<double> pl_mm = {}) {
   const bool none = limits == ReadLimits::none;
-  const auto blend = [](const ReadStep& m) { return m.blend_mm; };
+  // A fine point (blend < 0 or level < 0 as read) has no zone.
+  const auto blend = [](const ReadStep& m) { return std::max(0.0, m.blend_mm); };
   return {
       {"motoman_inform", [](const MotionPlan& p) { return motoman::write(p, {}); },
        [none](const RobotProgram& p) {
          return none ? read_motoman(p, {8, 100000}) : read_motoman(p);
        },
-       [pl_mm](const ReadStep& m) { return pl_mm.at(size_t(m.level)); }},
+       [pl_mm](const ReadStep& m) { return m.level < 0 ? 0.0 : pl_mm.at(size_t(m.level)); }},
       {"abb_rapid", [](const MotionPlan& p) { return abb::write(p, {}); },
        [none](const RobotProgram& p) { return none ? read_abb(p, 100000) : read_abb(p); }, blend},
       {"kuka_krl", [](const MotionPlan& p) { return kuka::write(p, {}); },
@@ -56,7 +57,7 @@ inline std::vector<Writer> every_writer(ReadLimits limits = ReadLimits::controll
       // CNT is no distance; the writer's model is cnt_per_mm = 1 (CNTk rounds about k mm)
       {"fanuc_ls", [](const MotionPlan& p) { return fanuc::write(p, {}); },
        [](const RobotProgram& p) { return read_fanuc(p); },
-       [](const ReadStep& m) { return double(m.level); }},
+       [](const ReadStep& m) { return double(std::max(0, m.level)); }},
       {"urscript", [](const MotionPlan& p) { return ur::write(p, {}); },
        [](const RobotProgram& p) { return read_urscript(p); }, blend},
   };
@@ -116,28 +117,51 @@ inline SprayDemo spray_demonstration() {
   return d;
 }
 
-// The demonstrated position and arc length at time t (linear between samples).
-inline std::pair<Eigen::Vector3d, double> demonstrated_at(const SprayDemo& d, double t) {
+// The demonstrated position, arc length and speed at time t (linear between samples).
+struct Truth {
+  Eigen::Vector3d position_mm;
+  double arc_mm, speed_mm_s;
+};
+inline Truth demonstrated_at(const SprayDemo& d, double t) {
   const auto& p = d.trajectory.pieces[0];
   size_t i = 1;
   while (i + 1 < p.size() && p[i].t_s < t) ++i;
-  const double u = (t - p[i - 1].t_s) / (p[i].t_s - p[i - 1].t_s);
+  const double dt = p[i].t_s - p[i - 1].t_s, u = (t - p[i - 1].t_s) / dt;
   return {p[i - 1].position_mm + u * (p[i].position_mm - p[i - 1].position_mm),
-          d.arc_mm[i - 1] + u * (d.arc_mm[i] - d.arc_mm[i - 1])};
+          d.arc_mm[i - 1] + u * (d.arc_mm[i] - d.arc_mm[i - 1]),
+          (d.arc_mm[i] - d.arc_mm[i - 1]) / dt};
 }
 
-// The arc length of the demonstrated path at its point closest to x, searched near arc s0.
+// The arc length of the demonstrated path at its point closest to x, searched within 100 mm of
+// arc s0 (a path may cross itself), and the distance to that point.
 inline std::pair<double, double> arc_of(const SprayDemo& d, const Eigen::Vector3d& x, double s0) {
   const auto& p = d.trajectory.pieces[0];
   double best = 1e300, arc = 0;
   for (size_t i = 1; i < p.size(); ++i) {
-    if (std::abs(d.arc_mm[i] - s0) > 200) continue;
+    if (std::abs(d.arc_mm[i] - s0) > 100 && std::abs(d.arc_mm[i - 1] - s0) > 100) continue;
     const Eigen::Vector3d a = p[i - 1].position_mm, ab = p[i].position_mm - a;
-    const double u = std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    const double u =
+        ab.squaredNorm() > 0 ? std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
     const double dist = (a + u * ab - x).norm();
     if (dist < best) best = dist, arc = d.arc_mm[i - 1] + u * (d.arc_mm[i] - d.arc_mm[i - 1]);
   }
   return {arc, best};
+}
+
+// The control of a trigger measure: where output step `i` would fire as a plain output line
+// right after the program's target nearest to the demonstrated switch point: with a blended
+// target, at the start of its blend, too early.
+inline Eigen::Vector3d plain_output_position(ReadProgram read, size_t i,
+                                             const Eigen::Vector3d& switch_mm,
+                                             const std::function<double(const ReadStep&)>& zone) {
+  auto& o = read.steps[i];
+  o.trigger = ReadStep::Trigger::plain;
+  double nearest = 1e300;
+  for (size_t j = 0; j < read.steps.size(); ++j)
+    if (read.steps[j].kind == ReadStep::Kind::move &&
+        (read.steps[j].position_mm - switch_mm).norm() < nearest)
+      nearest = (read.steps[j].position_mm - switch_mm).norm(), o.move = long(j);
+  return trigger_position(read, i, zone);
 }
 
 // The segmenter's plan, made to flow through its switch points: it ends a segment at each I/O
@@ -169,22 +193,13 @@ inline Errors measure(const SprayDemo& demo, const Writer& lang, const RobotProg
     if (k >= demo.trajectory.io.size()) break;
     const auto& ev = demo.trajectory.io[k++];
     EXPECT_EQ(read.steps[i].on, ev.value > 0.5) << lang.name << " output " << k;
-    const auto [truth, truth_arc] = demonstrated_at(demo, ev.t_s);
+    const Truth truth = demonstrated_at(demo, ev.t_s);
     const Eigen::Vector3d at = trigger_position(read, i, lang.zone_mm);
-    const auto [arc, offset] = arc_of(demo, at, truth_arc);
-    e.worst_path_mm = std::max(e.worst_path_mm, std::abs(arc - truth_arc));
-    e.worst_offset_mm = std::max(e.worst_offset_mm, (at - truth).norm());
-    // The control: the same output as a plain line right after the target at the switch point.
-    ReadProgram plain = read;
-    auto& o = plain.steps[i];
-    o.trigger = ReadStep::Trigger::plain;
-    double nearest = 1e300;
-    for (size_t j = 0; j < plain.steps.size(); ++j)
-      if (plain.steps[j].kind == ReadStep::Kind::move &&
-          (plain.steps[j].position_mm - truth).norm() < nearest)
-        nearest = (plain.steps[j].position_mm - truth).norm(), o.move = long(j);
-    const Eigen::Vector3d early = trigger_position(plain, i, lang.zone_mm);
-    e.worst_plain_mm = std::max(e.worst_plain_mm, (early - truth).norm());
+    const auto [arc, offset] = arc_of(demo, at, truth.arc_mm);
+    e.worst_path_mm = std::max(e.worst_path_mm, std::abs(arc - truth.arc_mm));
+    e.worst_offset_mm = std::max(e.worst_offset_mm, (at - truth.position_mm).norm());
+    const Eigen::Vector3d early = plain_output_position(read, i, truth.position_mm, lang.zone_mm);
+    e.worst_plain_mm = std::max(e.worst_plain_mm, (early - truth.position_mm).norm());
     ++e.outputs;
   }
   EXPECT_EQ(k, demo.trajectory.io.size()) << lang.name << ": outputs missing";
