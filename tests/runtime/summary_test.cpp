@@ -12,6 +12,7 @@
 #include "mimic/packets/pose.hpp"
 #include "mimic/run_summary.hpp"
 #include "support/command.hpp"
+#include "support/trajectories.hpp"
 
 namespace {
 
@@ -71,12 +72,7 @@ TEST(RunSummaryCli, TooManyLostWarnsOrFailsUnderStrict) {
   const fs::path dir = mimic_test::temp_dir("summary_cli");
   fs::create_directories(dir);
   {
-    std::ofstream f(dir / "poses.csv");
-    f << "frame,t,x,y,z,qw,qx,qy,qz,status\n";
-    for (int i = 0; i < 300; ++i) {
-      f << i << "," << 0.04 * i << "," << 900 + 2.0 * i << ",0,200,0,1,0,0,";
-      f << (i % 3 == 0 ? "ok" : "lost: marker hidden") << "\n";
-    }
+    mimic_test::write_lossy_poses(dir / "poses.csv", 300, 3);
     std::ofstream p(dir / "p.yaml");
     p << "version: 1\nresources:\n  robot: {kind: robot}\nstages:\n"
          "  source: {plugin: pose_csv, path: poses.csv}\n"

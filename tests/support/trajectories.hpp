@@ -1,6 +1,9 @@
 // Trajectories made by hand for the stage tests.
 #pragma once
 
+#include <filesystem>
+#include <fstream>
+
 #include "mimic/packets/trajectory.hpp"
 
 namespace mimic_test {
@@ -18,6 +21,18 @@ inline mimic::Trajectory straight_line(int n, double speed_mm_s, double y_mm = 0
   }
   t.period_s = 0.04;
   return t;
+}
+
+// A pose CSV of n rows at 25 Hz along x from (x0_mm, 0, 200) mm at 50 mm/s, of which only every
+// `ok_every`-th row is tracked (1: every row), the others lost with "marker hidden".
+inline void write_lossy_poses(const std::filesystem::path& file, int n, int ok_every,
+                              double x0_mm = 900.0) {
+  std::ofstream f(file);
+  f << "frame,t,x,y,z,qw,qx,qy,qz,status\n";
+  for (int i = 0; i < n; ++i) {
+    f << i << "," << 0.04 * i << "," << x0_mm + 2.0 * i << ",0,200,0,1,0,0,";
+    f << (i % ok_every == 0 ? "ok" : "lost: marker hidden") << "\n";
+  }
 }
 
 }  // namespace mimic_test

@@ -10,21 +10,11 @@
 #include <string>
 
 #include "support/command.hpp"
+#include "support/trajectories.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-// A pose file along x of which every `lost_every`-th row but one in `lost_every` is lost
-// (lost_every 1: none lost), moving at 50 mm/s.
-void write_poses(const fs::path& file, int lost_every, double x0_mm) {
-  std::ofstream f(file);
-  f << "frame,t,x,y,z,qw,qx,qy,qz,status\n";
-  for (int i = 0; i < 240; ++i) {
-    f << i << "," << 0.04 * i << "," << x0_mm + 2.0 * i << ",0,200,0,1,0,0,";
-    f << (i % lost_every == 0 ? "ok" : "lost: marker hidden") << "\n";
-  }
-}
 
 void write_pipeline(const fs::path& dir) {
   std::ofstream p(dir / "p.yaml");
@@ -53,7 +43,7 @@ TEST(StrictCommit, AFailedVerdictKeepsThePreviousProgramSet) {
       "cd " + dir.string() + " && " + std::string(MIMIC_CLI) + " run p.yaml --quiet";
 
   // A good take: every pose tracked, x from 900 mm.
-  write_poses(dir / "poses.csv", 1, 900);
+  mimic_test::write_lossy_poses(dir / "poses.csv", 240, 1, 900);
   const auto good = mimic_test::run_command(run + " --strict");
   ASSERT_EQ(good.exit_code, 0) << good.output;
   const auto before = contents(dir / "out");
@@ -61,7 +51,7 @@ TEST(StrictCommit, AFailedVerdictKeepsThePreviousProgramSet) {
   ASSERT_TRUE(before.count("filtered.csv")) << good.output;
 
   // A bad take of another path (x from 1000 mm): two of three poses lost, over the 50 % limit.
-  write_poses(dir / "poses.csv", 3, 1000);
+  mimic_test::write_lossy_poses(dir / "poses.csv", 240, 3, 1000);
   const auto strict = mimic_test::run_command(run + " --strict");
   EXPECT_EQ(strict.exit_code, 1) << strict.output;
   EXPECT_NE(strict.output.find("too many poses lost"), std::string::npos) << strict.output;
