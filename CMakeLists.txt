@@ -50,6 +50,7 @@ if(MIMIC_FUZZ)
 endif()
 
 include(cmake/MimicPlugin.cmake)
+include(cmake/MimicFolders.cmake)
 
 add_subdirectory(core)
 add_subdirectory(firmware)

@@ -29,11 +29,4 @@ endif()
 install(TARGETS mimic_cli RUNTIME DESTINATION ${MIMIC_BIN_DIR})
 
 # Further tools, one folder each (apps/<tool>/CMakeLists.txt).
-file(GLOB MIMIC_APP_LISTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
-list(SORT MIMIC_APP_LISTS)
-foreach(list_file ${MIMIC_APP_LISTS})
-  get_filename_component(dir ${list_file} DIRECTORY)
-  if(NOT dir STREQUAL "${CMAKE_CURRENT_SOURCE_DIR}/mimic")
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+mimic_add_subdirectories("*" EXCLUDE "/mimic$")
