@@ -34,16 +34,12 @@ constexpr int kFrames = 16;
 
 struct Data {
   std::vector<Image> bayer, rgb;
-  std::vector<led_blobs::HueInterval> classes;
-  led_blobs::DetectorParams params;
+  bench::SprayDetector detector = bench::spray_detector();
 };
 
 const Data& data() {
   static Data d = [] {
     Data d;
-    const RigCalibration rig = bench::demonstrator_rig();
-    const MarkerModel marker = bench::demonstrator_marker();
-    d.classes = led_blobs::classes_for_camera(marker, &rig, 0);
     for (PixelFormat f : {PixelFormat::bayer_rggb8, PixelFormat::rgb8})
       for (auto& set : bench::spray_frames(f, kFrames))
         for (auto& c : set.frames.cameras)
@@ -102,7 +98,8 @@ void BM_led_blobs(benchmark::State& state, bool bayer) {
   led_blobs::Workspace ws;
   size_t i = 0;
   timed(state, bayer ? "led_blobs bayer" : "led_blobs rgb", [&] {
-    auto cb = led_blobs::detect(frames[i++ % frames.size()], d.params, d.classes, ws);
+    auto cb =
+        led_blobs::detect(frames[i++ % frames.size()], d.detector.params, d.detector.classes, ws);
     benchmark::DoNotOptimize(cb);
   });
 }
@@ -113,7 +110,7 @@ void BM_opencv(benchmark::State& state, bool bayer) {
   OpenCvScratch s;
   size_t i = 0;
   timed(state, bayer ? "opencv bayer" : "opencv rgb", [&] {
-    auto b = opencv_blobs(frames[i++ % frames.size()], d.params, s);
+    auto b = opencv_blobs(frames[i++ % frames.size()], d.detector.params, s);
     benchmark::DoNotOptimize(b);
   });
 }
@@ -130,8 +127,8 @@ void compare(const char* what, const std::vector<Image>& frames) {
   int same_count = 0, matched = 0, total = 0;
   double worst = 0;
   for (const auto& f : frames) {
-    auto ours = led_blobs::detect(f, d.params, d.classes);
-    auto ref = opencv_blobs(f, d.params, s);
+    auto ours = led_blobs::detect(f, d.detector.params, d.detector.classes);
+    auto ref = opencv_blobs(f, d.detector.params, s);
     same_count += ours.blobs.size() == ref.size();
     for (const auto& r : ref) {
       ++total;

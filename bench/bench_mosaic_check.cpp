@@ -25,16 +25,12 @@ constexpr int kFrames = 16;
 
 struct Data {
   std::vector<Image> bayer;
-  std::vector<led_blobs::HueInterval> classes;
-  led_blobs::DetectorParams params;
+  bench::SprayDetector detector = bench::spray_detector();
 };
 
 const Data& data() {
   static Data d = [] {
     Data d;
-    const RigCalibration rig = bench::demonstrator_rig();
-    const MarkerModel marker = bench::demonstrator_marker();
-    d.classes = led_blobs::classes_for_camera(marker, &rig, 0);
     for (auto& f : bench::spray_frames(PixelFormat::bayer_rggb8, kFrames))
       d.bayer.push_back(std::move(f.frames.cameras[0].image));
     return d;
@@ -71,7 +67,8 @@ void BM_led_blobs(benchmark::State& state) {
   led_blobs::Workspace ws;
   size_t i = 0;
   timed(state, "led_blobs", [&] {
-    auto cb = led_blobs::detect(d.bayer[i++ % d.bayer.size()], d.params, d.classes, ws);
+    auto cb =
+        led_blobs::detect(d.bayer[i++ % d.bayer.size()], d.detector.params, d.detector.classes, ws);
     benchmark::DoNotOptimize(cb);
   });
 }

@@ -47,19 +47,16 @@ struct Data {
   std::vector<FrameSet> frames;
   std::vector<BlobSet> blobs;
   std::vector<MarkerPose> poses;
-  std::vector<led_blobs::HueInterval> classes;
-  led_blobs::DetectorParams params;
+  bench::SprayDetector detector = bench::spray_detector();
 };
 
 const Data& data() {
   static Data d = [] {
     Data d;
-    const RigCalibration rig = bench::demonstrator_rig();
-    d.classes = led_blobs::classes_for_camera(bench::demonstrator_marker(), &rig, 0);
     for (auto& [set, pose] : bench::spray_frames(PixelFormat::bayer_rggb8, kFrames)) {
       BlobSet bs{set.frame, set.t_s, {}};
       for (const auto& c : set.cameras)
-        bs.cameras.push_back(led_blobs::detect(c.image, d.params, d.classes));
+        bs.cameras.push_back(led_blobs::detect(c.image, d.detector.params, d.detector.classes));
       MarkerPose p;
       p.frame = set.frame;
       p.t_s = set.t_s;
@@ -87,7 +84,7 @@ void BM_detect_frame_set(benchmark::State& state) {
   timed(state, "detect", [&] {
     const auto& fs = d.frames[i++ % d.frames.size()];
     for (const auto& c : fs.cameras) {
-      auto cb = led_blobs::detect(c.image, d.params, d.classes, ws);
+      auto cb = led_blobs::detect(c.image, d.detector.params, d.detector.classes, ws);
       benchmark::DoNotOptimize(cb);
     }
   });

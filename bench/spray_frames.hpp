@@ -3,6 +3,7 @@
 // that the marker is seen from many sides.
 #pragma once
 
+#include <mimic/led_blobs/led_blobs.hpp>
 #include <mimic/packets/frames.hpp>
 #include <mimic/synthetic_rig/render.hpp>
 #include <mimic/synthetic_rig/scenario.hpp>
@@ -34,6 +35,17 @@ inline std::vector<SprayFrame> spray_frames(PixelFormat format, int count) {
     out.push_back(std::move(f));
   }
   return out;
+}
+
+// The detector as a pipeline runs it on these frames: default settings, the marker's colour
+// classes for camera 0 of the demonstrator rig.
+struct SprayDetector {
+  std::vector<led_blobs::HueInterval> classes;
+  led_blobs::DetectorParams params;
+};
+inline SprayDetector spray_detector() {
+  const RigCalibration rig = demonstrator_rig();
+  return {led_blobs::classes_for_camera(demonstrator_marker(), &rig, 0), {}};
 }
 
 }  // namespace mimic::bench
