@@ -273,8 +273,9 @@ int pl_level(const std::vector<double>& pl_mm, double blend_mm) {
   return blend_mm <= 0 ? 0 : k;
 }
 
-RobotProgram write(const MotionPlan& plan, const Options& o) {
-  check_plan(plan, kWriter, 1);  // OT#(n) starts at 1
+namespace {
+
+void check_options(const Options& o) {
   if (o.name_length < 4 || o.name_length > 32)
     throw std::runtime_error(std::string(kWriter) + ": name_length must be 4-32 characters");
   if (o.user_frame < 1 || o.user_frame > 63)
@@ -282,11 +283,56 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
   if (o.tool < 0 || o.tool > 63)
     throw std::runtime_error(std::string(kWriter) + ": tool must be 0-63");
   parse_rconf(o.rconf);  // throws on a bad one before any text is made
+}
+
+// The name of part job p of a split program: the base cut short, "_", p + 1 in `width` digits.
+std::string part_name(const std::string& part_base, size_t p, int width) {
+  std::string num = std::to_string(p + 1);
+  num.insert(0, size_t(width) - num.size(), '0');
+  return part_base + "_" + num;
+}
+
+// A split program's caller: one CALL JOB per part, in order, under the program's own name (or
+// the name with its last letter changed, when a part already has it).
+void add_caller_job(RobotProgram& prog, const std::vector<JobText>& jobs, const std::string& base,
+                    const MotionPlan& plan, const Options& o, const std::string& date) {
+  JobText main;
+  main.name = base;
+  if (std::any_of(jobs.begin(), jobs.end(), [&](const JobText& j) { return j.name == base; }))
+    main.name.back() = main.name.back() == 'M' ? 'N' : 'M';
+  for (const auto& j : jobs) append_line(main.inst, "CALL JOB:" + j.name);
+  prog.files.insert(prog.files.begin(), {main.name + ".JBI", render(main, plan, o, date, true)});
+  prog.main_file = main.name + ".JBI";
+  prog.notes.push_back("split into " + std::to_string(jobs.size()) + " jobs of at most " +
+                       std::to_string(o.max_lines) + " lines, called in order by " + main.name +
+                       " (blending does not carry across CALL JOB)");
+}
+
+void add_notes(RobotProgram& prog, const MotionPlan& plan, const Options& o, const Counts& counts,
+               size_t io_stops) {
+  if (plan.in_user_frame)
+    prog.notes.push_back("positions are in user frame UF#(" + std::to_string(o.user_frame) +
+                         "); it must be taught as " + describe_frame(plan.base_from_user));
+  if (counts.raised)
+    prog.notes.push_back(std::to_string(counts.raised) + " speeds below 0.1 mm/s raised to V=0.1");
+  if (io_stops)
+    prog.notes.push_back(std::to_string(io_stops) +
+                         " output switch points stop the robot (PL=0): the next target is too "
+                         "close for a PL zone entry point");
+  if (counts.timers_split)
+    prog.notes.push_back(std::to_string(counts.timers_split) +
+                         " waits longer than 655.35 s written as several TIMERs");
+}
+
+}  // namespace
+
+RobotProgram write(const MotionPlan& plan, const Options& o) {
+  check_plan(plan, kWriter, 1);  // OT#(n) starts at 1
+  check_options(o);
   const std::vector<double>& pl_table = !o.pl_mm.empty()      ? o.pl_mm
                                         : !plan.pl_mm.empty() ? plan.pl_mm
                                                               : default_pl_mm();
   const ZoneEntries zone = zone_entry_points(plan, pl_table);
-  const size_t io_stops = zone.stopped;
   const std::string date = o.date.empty() ? header_date("%Y/%m/%d %H:%M") : o.date;
   const size_t L = size_t(o.name_length);
   std::string base = safe_identifier(o.name.empty() ? plan.name : o.name, L, true);
@@ -306,19 +352,13 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
     throw std::runtime_error(std::string(kWriter) + ": " + std::to_string(parts.size()) +
                              " jobs do not get distinct names of " + std::to_string(L) +
                              " characters; raise name_length or max_lines");
-  std::string part_base = base.substr(0, std::min(base.size(), L - size_t(width) - 1));
+  const std::string part_base = base.substr(0, std::min(base.size(), L - size_t(width) - 1));
 
   Eigen::Vector3d prev_euler(0, 0, 0);
   std::vector<JobText> jobs;
   for (size_t p = 0; p < parts.size(); ++p) {
     JobText job;
-    if (parts.size() == 1) {
-      job.name = base;
-    } else {
-      std::string num = std::to_string(p + 1);
-      num.insert(0, size_t(width) - num.size(), '0');
-      job.name = part_base + "_" + num;
-    }
+    job.name = parts.size() == 1 ? base : part_name(part_base, p, width);
     job.pos.reserve(80 * (parts[p].second - parts[p].first));
     job.inst.reserve(32 * (parts[p].second - parts[p].first));
     for (size_t i = parts[p].first; i < parts[p].second; ++i)
@@ -329,32 +369,11 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
   for (const auto& job : jobs)
     prog.files.push_back({job.name + ".JBI", render(job, plan, o, date, false)});
   prog.parts = jobs.size();
-  if (jobs.size() > 1) {
-    JobText main;
-    main.name = base;
-    if (std::any_of(jobs.begin(), jobs.end(), [&](const JobText& j) { return j.name == base; }))
-      main.name.back() = main.name.back() == 'M' ? 'N' : 'M';
-    for (const auto& j : jobs) append_line(main.inst, "CALL JOB:" + j.name);
-    prog.files.insert(prog.files.begin(), {main.name + ".JBI", render(main, plan, o, date, true)});
-    prog.main_file = main.name + ".JBI";
-    prog.notes.push_back("split into " + std::to_string(jobs.size()) + " jobs of at most " +
-                         std::to_string(o.max_lines) + " lines, called in order by " + main.name +
-                         " (blending does not carry across CALL JOB)");
-  } else {
+  if (jobs.size() > 1)
+    add_caller_job(prog, jobs, base, plan, o, date);
+  else
     prog.main_file = prog.files.front().name;
-  }
-  if (plan.in_user_frame)
-    prog.notes.push_back("positions are in user frame UF#(" + std::to_string(o.user_frame) +
-                         "); it must be taught as " + describe_frame(plan.base_from_user));
-  if (counts.raised)
-    prog.notes.push_back(std::to_string(counts.raised) + " speeds below 0.1 mm/s raised to V=0.1");
-  if (io_stops)
-    prog.notes.push_back(std::to_string(io_stops) +
-                         " output switch points stop the robot (PL=0): the next target is too "
-                         "close for a PL zone entry point");
-  if (counts.timers_split)
-    prog.notes.push_back(std::to_string(counts.timers_split) +
-                         " waits longer than 655.35 s written as several TIMERs");
+  add_notes(prog, plan, o, counts, zone.stopped);
   return prog;
 }
 
