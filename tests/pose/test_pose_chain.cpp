@@ -58,6 +58,24 @@ Vector3d random_position(std::mt19937& rng) {
   return {x(rng), y(rng), z(rng)};
 }
 
+// The marker at a random pose: the blobs every camera sees of it, which LED each blob is
+// (led[camera][blob]), and the matcher's candidates for them.
+struct View {
+  Quaterniond q;
+  Vector3d x;
+  std::vector<std::vector<int>> led;
+  mimic::CandidateSet cands;
+};
+View random_view(const Chain& ch, const mimic::marker_pose::SyntheticBlobOptions& opt,
+                 std::mt19937& rng) {
+  View v;
+  v.q = random_orientation(rng);
+  v.x = random_position(rng);
+  v.cands = ch.matcher.match(
+      mimic::marker_pose::synthetic_blobs(ch.rig, ch.marker, v.q, v.x, opt, rng, &v.led));
+  return v;
+}
+
 struct Score {
   int frames = 0, ok = 0, gross = 0;
   double max_pos = 0, max_ang = 0, sum_pos = 0, sum_ang = 0;
@@ -82,11 +100,7 @@ TEST(EpipolarMatcher, EveryLedSeenTwiceBecomesACandidateAtItsPosition) {
   mimic::marker_pose::SyntheticBlobOptions opt;
   opt.noise_px = 0.05;
   for (int trial = 0; trial < 30; ++trial) {
-    const Quaterniond q = random_orientation(rng);
-    const Vector3d x = random_position(rng);
-    std::vector<std::vector<int>> led;
-    const auto blobs = mimic::marker_pose::synthetic_blobs(ch.rig, ch.marker, q, x, opt, rng, &led);
-    const auto cands = ch.matcher.match(blobs);
+    const auto [q, x, led, cands] = random_view(ch, opt, rng);
     int both = 0;
     for (int l0 : led[0])
       for (int l1 : led[1]) both += l0 == l1;
@@ -130,11 +144,7 @@ TEST(EpipolarMatcher, FourCamerasTriangulateWithEveryViewAndImproveDepth) {
   opt.noise_px = 0.0;
   int multi = 0;
   for (int trial = 0; trial < 20; ++trial) {
-    const Quaterniond q = random_orientation(rng);
-    const Vector3d x = random_position(rng);
-    std::vector<std::vector<int>> led;
-    const auto blobs = mimic::marker_pose::synthetic_blobs(ch.rig, ch.marker, q, x, opt, rng, &led);
-    const auto cands = ch.matcher.match(blobs);
+    const auto [q, x, led, cands] = random_view(ch, opt, rng);
     for (const auto& c : cands.candidates) {
       const int l = led[c.views[0].camera][c.views[0].blob];
       bool same = true;
