@@ -74,14 +74,7 @@ TEST(RunSummaryCli, TooManyLostWarnsOrFailsUnderStrict) {
   {
     mimic_test::write_lossy_poses(dir / "poses.csv", 300, 3);
     std::ofstream p(dir / "p.yaml");
-    p << "version: 1\nresources:\n  robot: {kind: robot}\nstages:\n"
-         "  source: {plugin: pose_csv, path: poses.csv}\n"
-         "  collect: {plugin: trajectory_accumulator, inputs: {poses: source.poses}}\n"
-         "  fill: {plugin: gap_filler, inputs: {trajectory: collect.trajectory}}\n"
-         "  segment: {plugin: segmenter, inputs: {trajectory: fill.trajectory}}\n"
-         "  writer: {plugin: abb_rapid, inputs: {plan: segment.plan}}\n"
-         "  out: {plugin: program_files, inputs: {program: writer.program}, dir: "
-      << (dir / "out").string() << "}\n";
+    p << mimic_test::pose_file_to_program("abb_rapid", "}, dir: " + (dir / "out").string());
   }
   const std::string run = std::string(MIMIC_CLI) + " run " + (dir / "p.yaml").string() + " --quiet";
   const auto warned = mimic_test::run_command(run);

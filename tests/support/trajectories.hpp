@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "mimic/packets/trajectory.hpp"
 
@@ -33,6 +34,21 @@ inline void write_lossy_poses(const std::filesystem::path& file, int n, int ok_e
     f << i << "," << 0.04 * i << "," << x0_mm + 2.0 * i << ",0,200,0,1,0,0,";
     f << (i % ok_every == 0 ? "ok" : "lost: marker hidden") << "\n";
   }
+}
+
+// A pipeline from the pose file `poses.csv` beside it to a program set of `writer`: the offline
+// chain with its defaults. `out_tail`: the rest of the program_files stage's map (its `dir`, ...).
+inline std::string pose_file_to_program(const std::string& writer, const std::string& out_tail) {
+  return "version: 1\nresources:\n  robot: {kind: robot}\nstages:\n"
+         "  source: {plugin: pose_csv, path: poses.csv}\n"
+         "  collect: {plugin: trajectory_accumulator, inputs: {poses: source.poses}}\n"
+         "  fill: {plugin: gap_filler, inputs: {trajectory: collect.trajectory}}\n"
+         "  segment: {plugin: segmenter, inputs: {trajectory: fill.trajectory}}\n"
+         "  writer: {plugin: " +
+         writer +
+         ", inputs: {plan: segment.plan}}\n"
+         "  out: {plugin: program_files, inputs: {program: writer.program" +
+         out_tail + "}\n";
 }
 
 }  // namespace mimic_test

@@ -18,14 +18,8 @@ namespace fs = std::filesystem;
 
 void write_pipeline(const fs::path& dir) {
   std::ofstream p(dir / "p.yaml");
-  p << "version: 1\nresources:\n  robot: {kind: robot}\nstages:\n"
-       "  source: {plugin: pose_csv, path: poses.csv}\n"
-       "  collect: {plugin: trajectory_accumulator, inputs: {poses: source.poses}}\n"
-       "  fill: {plugin: gap_filler, inputs: {trajectory: collect.trajectory}}\n"
-       "  segment: {plugin: segmenter, inputs: {trajectory: fill.trajectory}}\n"
-       "  writer: {plugin: kuka_krl, inputs: {plan: segment.plan}}\n"
-       "  out: {plugin: program_files, inputs: {program: writer.program, trajectory: "
-       "fill.trajectory}, dir: out, report: false}\n";
+  p << mimic_test::pose_file_to_program("kuka_krl",
+                                        ", trajectory: fill.trajectory}, dir: out, report: false");
 }
 
 // Every regular file of a folder and its bytes.
