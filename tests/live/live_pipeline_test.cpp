@@ -4,6 +4,9 @@
 // loopback addresses, and aravis_camera discovers and opens them over GVCP/GVSP as it would real
 // cameras. Tracked poses are checked against the renderer's truth, joined by the trigger instant
 // on the cameras' clock.
+#include <algorithm>
+#include <vector>
+
 #include "live_support.hpp"
 
 namespace {
@@ -102,17 +105,21 @@ TEST(LivePipeline, TrackFakeCamerasPipelineRuns) {
   const auto poses = mimic::read_pose_csv(dir / "poses.csv");
   ASSERT_EQ(poses.size(), 40u);
   // Its times count from the first set, so each pose is held against the nearest point of the
-  // true path: a wrong pose lies off it.
+  // true path: a wrong pose lies off it. As in the first test, a frame set with one camera's
+  // frame incomplete (a loaded machine) is tracked from the other camera's view, less exactly in
+  // depth, but never grossly wrong (thesis Table 5.4: off by more than 10 mm).
   const auto truth = mimic::read_pose_csv(dir / "truth.csv");
-  size_t ok = 0;
+  std::vector<double> off_mm;
   for (const auto& p : poses) {
     if (p.status != mimic::PoseStatus::ok) continue;
-    ++ok;
     double nearest = 1e9;
     for (const auto& t : truth) nearest = std::min(nearest, (p.position_mm - t.position_mm).norm());
-    EXPECT_LT(nearest, 3.0) << "pose of frame " << p.frame;
+    EXPECT_LT(nearest, 10.0) << "pose of frame " << p.frame;
+    off_mm.push_back(nearest);
   }
-  EXPECT_GE(ok, 20u) << r.output;
+  ASSERT_GE(off_mm.size(), 20u) << r.output;
+  std::sort(off_mm.begin(), off_mm.end());
+  EXPECT_LT(off_mm[off_mm.size() / 2], 0.5) << "median distance from the true path";
 }
 
 TEST(LivePipeline, CameraSmallerThanTheCalibrationIsRefused) {
