@@ -447,14 +447,18 @@ TEST(Plugins, MatcherPoseAndCsvThroughTheirSharedObjects) {
   ASSERT_EQ(cands.size(), 1u);
   EXPECT_GE(cands[0].candidates.size(), 4u);
 
-  for (const char* refine :
-       {"{method: thesis, refine: true}", "{method: thesis, refine: false}", "{}"}) {
-    mimic::testing::StageHarness p("marker_pose", refine);
+  // The poses marker_pose with `options` makes of the candidates, through the real .so.
+  const auto poses_of = [&](const std::string& options) {
+    mimic::testing::StageHarness p("marker_pose", options);
     p.resource("rig", "rig_calibration", "calibration: " + kRig2.string());
     p.resource("marker", "marker_model", "file: " + kMarker85.string());
     p.push("candidates", mimic::Packet::make(cands[0], 7, 0.28));
     p.end();
-    const auto poses = p.outputs<mimic::MarkerPose>("pose");
+    return p.outputs<mimic::MarkerPose>("pose");
+  };
+  for (const char* refine :
+       {"{method: thesis, refine: true}", "{method: thesis, refine: false}", "{}"}) {
+    const auto poses = poses_of(refine);
     ASSERT_EQ(poses.size(), 1u);
     EXPECT_EQ(poses[0].status, mimic::PoseStatus::ok) << poses[0].lost_reason;
     EXPECT_EQ(poses[0].frame, 7);
@@ -468,12 +472,7 @@ TEST(Plugins, MatcherPoseAndCsvThroughTheirSharedObjects) {
   EXPECT_THROW(mimic::testing::StageHarness("marker_pose", "{min_leds: 3}"),
                mimic::ValidationError);
   {
-    mimic::testing::StageHarness p("marker_pose", "{method: thesis, min_leds: 1000}");
-    p.resource("rig", "rig_calibration", "calibration: " + kRig2.string());
-    p.resource("marker", "marker_model", "file: " + kMarker85.string());
-    p.push("candidates", mimic::Packet::make(cands[0], 7, 0.28));
-    p.end();
-    const auto poses = p.outputs<mimic::MarkerPose>("pose");
+    const auto poses = poses_of("{method: thesis, min_leds: 1000}");
     ASSERT_EQ(poses.size(), 1u);
     EXPECT_EQ(poses[0].status, mimic::PoseStatus::lost);
     EXPECT_EQ(poses[0].lost_reason, "few LEDs");
