@@ -18,7 +18,6 @@ namespace {
 using mimic::MotionPlan;
 using mimic::testing::Errors;
 using mimic::testing::every_writer;
-using mimic::testing::flowing;
 using mimic::testing::measure;
 using mimic::testing::ReadLimits;
 using mimic::testing::spray_demonstration;
@@ -31,26 +30,21 @@ TEST(IoTriggers, OutputsSwitchWhereTheOperatorSwitched) {
   mimic::trajectory::SegmentReport rep;
   const MotionPlan segmented =
       mimic::trajectory::segment_trajectory(demo.trajectory, robot, opt, rep);
-  const MotionPlan flows = flowing(segmented, 10.0);
   std::cout << "  trigger error per writer (path distance / distance to the demonstrated switch "
                "point, mm), plan from the segmenter with its default blend "
-            << opt.tolerance_mm << " mm, and flowing through the switch points (10 mm):\n";
+            << opt.tolerance_mm << " mm:\n";
   for (const auto& lang : every_writer(ReadLimits::none, robot.pl_mm)) {
-    for (const MotionPlan* plan : {&segmented, &flows}) {
-      const Errors e = measure(demo, lang, lang.write(*plan));
-      std::printf(
-          "    %-15s %-9s %zu outputs: worst %.3f mm along the path, %.3f mm away; a "
-          "plain output line: %.3f mm\n",
-          lang.name.c_str(), plan == &flows ? "flowing" : "segmenter", e.outputs, e.worst_path_mm,
-          e.worst_offset_mm, e.worst_plain_mm);
-      EXPECT_EQ(e.outputs, demo.trajectory.io.size()) << lang.name;
-      EXPECT_LE(e.worst_path_mm, 2.0) << lang.name;
-      EXPECT_LE(e.worst_offset_mm, 2.0) << lang.name;
-      // The measure can fail: on the flowing plan a plain output line would fire early.
-      if (plan == &flows) {
-        EXPECT_GT(e.worst_plain_mm, 2.0) << lang.name;
-      }
-    }
+    const Errors e = measure(demo, lang, lang.write(segmented));
+    std::printf(
+        "    %-15s %zu outputs: worst %.3f mm along the path, %.3f mm away; a plain output "
+        "line: %.3f mm\n",
+        lang.name.c_str(), e.outputs, e.worst_path_mm, e.worst_offset_mm, e.worst_plain_mm);
+    EXPECT_EQ(e.outputs, demo.trajectory.io.size()) << lang.name;
+    EXPECT_LE(e.worst_path_mm, 2.0) << lang.name;
+    EXPECT_LE(e.worst_offset_mm, 2.0) << lang.name;
+    // The measure can fail: the segmenter blends through switches made in motion, where a plain
+    // output line would fire early.
+    EXPECT_GT(e.worst_plain_mm, 2.0) << lang.name;
   }
 }
 
@@ -62,8 +56,7 @@ TEST(IoTriggers, TwoOutputsAtOnePoint) {
   io.push_back({io.back().t_s, "turntable", 0.0});
   const mimic::RobotCell robot = mimic::demonstrator_robot_cell();
   mimic::trajectory::SegmentReport rep;
-  const MotionPlan plan =
-      flowing(mimic::trajectory::segment_trajectory(demo.trajectory, robot, {}, rep), 10.0);
+  const MotionPlan plan = mimic::trajectory::segment_trajectory(demo.trajectory, robot, {}, rep);
   for (const auto& lang : every_writer(ReadLimits::none, robot.pl_mm)) {
     if (lang.name == "fanuc_ls") continue;  // one DB option per motion line
     const Errors e = measure(demo, lang, lang.write(plan));

@@ -164,18 +164,6 @@ inline Eigen::Vector3d plain_output_position(ReadProgram read, size_t i,
   return trigger_position(read, i, zone);
 }
 
-// The segmenter's plan, made to flow through its switch points: it ends a segment at each I/O
-// change with a fine point; with positioned outputs the robot need not stop there, and a blended
-// switch point is the case where a plain output line fires early.
-inline MotionPlan flowing(MotionPlan plan, double blend_mm) {
-  for (size_t i = 0; i + 2 < plan.steps.size(); ++i)
-    if (plan.steps[i].kind == PlanStep::Kind::move &&
-        plan.steps[i + 1].kind == PlanStep::Kind::set_output &&
-        plan.steps[i + 2].kind == PlanStep::Kind::move && plan.steps[i].move.blend_mm == 0)
-      plan.steps[i].move.blend_mm = blend_mm;
-  return plan;
-}
-
 // The worst trigger errors of a program against the demonstration (measure).
 struct Errors {
   double worst_path_mm = 0, worst_offset_mm = 0, worst_plain_mm = 0;

@@ -80,7 +80,7 @@ class SyncFrames : public mimic::Stage {
       const double offset_s = e.t_s - static_cast<double>(frame) * period_s_;
       x.t_s = matcher_.tracker_time(frame, offset_s);
       out.emit("events", mimic::Packet::make(x, -1, x.t_s));
-      retimed_.push_back(x);
+      if (path_) retimed_.push_back(x);  // only the CSV needs them all
       pending_.pop_front();
     }
   }
