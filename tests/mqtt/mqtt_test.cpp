@@ -225,7 +225,10 @@ void record_and_stop(bool by_mqtt) {
   Child run({MIMIC_CLI, "run", "--quiet", take_test::src("pipelines/record.yaml"), "--set",
              "cameras.plugin=synthetic_rig", "--set", "live.port=" + std::to_string(broker.port()),
              "--set", "recorder.path=" + take.string(), "--set", "recorder.note=stop test", "--set",
-             "io.port=" + device.link.string(), "--set", "io.start_delay_s=0"},
+             "io.port=" + device.link.string(), "--set", "io.start_delay_s=0", "--set",
+             // 15000 frame sets (60 s at 250 fps) render for several seconds even on a fast
+             // machine, so the stop below comes before the rig's demonstration has run out.
+             "cameras.fps=250"},
             dir / "run.log");
   // At least a second of demonstration, so that the device has seen two presses.
   ASSERT_TRUE(sub.wait_for("mimic/poses", 30, 120)) << mimic_test::read_file(run.log);
