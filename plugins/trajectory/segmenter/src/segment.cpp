@@ -283,7 +283,7 @@ class Builder {
     PlanStep s;
     s.kind = PlanStep::Kind::move;
     s.move = m;
-    plan_.steps.push_back(s);
+    plan_.steps.push_back(std::move(s));
     ++rep_.moves;
   }
   void finish_segment(PlanSegment& seg) {
@@ -361,6 +361,8 @@ std::vector<std::vector<Node>> tcp_nodes(const Trajectory& tr, const RobotCell& 
                                          SegmentReport& rep) {
   std::vector<std::vector<Node>> pieces;
   double prev_t = -1e300;
+  const Eigen::Quaterniond tool(robot.marker_from_tcp.linear());
+  const Eigen::Vector3d tool_offset_mm = robot.marker_from_tcp.translation();
   for (const auto& piece : tr.pieces) {
     if (piece.empty()) continue;
     std::vector<Node> nodes;
@@ -379,8 +381,8 @@ std::vector<std::vector<Node>> tcp_nodes(const Trajectory& tr, const RobotCell& 
       Node n;
       n.t_s = s.t_s;
       const Eigen::Quaterniond q = s.orientation.normalized();
-      n.p = s.position_mm + q * robot.marker_from_tcp.translation();
-      n.q = (q * Eigen::Quaterniond(robot.marker_from_tcp.linear())).normalized();
+      n.p = s.position_mm + q * tool_offset_mm;
+      n.q = (q * tool).normalized();
       n.speed_mm_s = s.speed_mm_s;
       check_envelope(robot, n.p, n.t_s, "trajectory sample", rep);
       nodes.push_back(std::move(n));
