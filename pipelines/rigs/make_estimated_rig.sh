@@ -9,20 +9,30 @@
 #   demonstrator-4cam-estimated.yaml   estimated from the capture of cell-true-4cam.yaml
 # (each with its hold-out evaluation, <name>.report.txt, beside it)
 #
-# Usage: sh pipelines/rigs/make_estimated_rig.sh [MIMIC [OUT_DIR]]
+# Usage: sh pipelines/rigs/make_estimated_rig.sh [MIMIC [OUT_DIR [NAME]]]
 #   MIMIC    the mimic command (default: build/bin/mimic)
 #   OUT_DIR  where the files are written (default: this folder)
+#   NAME     only this one: demonstrator-estimated or demonstrator-4cam-estimated (default: both)
 # The capture is seeded, so a re-run writes the same calibrations.
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 pipelines=$(dirname "$here")
 mimic=${1:-build/bin/mimic}
 out=${2:-$here}
+only=${3:-}
+case "$only" in
+  "" | demonstrator-estimated | demonstrator-4cam-estimated) ;;
+  *)
+    echo "make_estimated_rig.sh: unknown calibration '$only' (demonstrator-estimated or demonstrator-4cam-estimated)" >&2
+    exit 2
+    ;;
+esac
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT INT TERM
 
 # estimate TRUE_RIG OUTPUT_NAME CAMERAS
 estimate() {
+  if [ -n "$only" ] && [ "$only" != "$2" ]; then return 0; fi
   cap="$work/$2"
   "$mimic" run "$pipelines/render-calibration-grid.yaml" --quiet \
     --set "true_rig.calibration=$here/$1" --set "frames.dir=$cap" \

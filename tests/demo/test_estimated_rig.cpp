@@ -34,37 +34,45 @@ double max_projection_difference_px(const mimic::RigCalibration& a,
   return worst;
 }
 
-}  // namespace
-
-TEST(EstimatedRig, ShippedCalibrationsAreCurrentAndEstimated) {
-  const fs::path out = fs::temp_directory_path() / ("mimic-estimated-" + std::to_string(getpid()));
+// Re-runs the script for one calibration (the two take minutes each, and apart they run in
+// parallel) and compares it with the shipped file and with the truth.
+void check_estimated(const char* estimated, const char* truth) {
+  const fs::path out =
+      fs::temp_directory_path() / ("mimic-estimated-" + std::to_string(getpid()) + "-" + estimated);
   fs::remove_all(out);
   fs::create_directories(out);
+  const std::string name = fs::path(estimated).stem().string();
   const std::string cmd = "sh " + (kSource / "pipelines/rigs/make_estimated_rig.sh").string() +
-                          " " + MIMIC_CLI + " " + out.string() + " 2>&1";
+                          " " + MIMIC_CLI + " " + out.string() + " " + name + " 2>&1";
   std::string log;
   FILE* pipe = popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr) << cmd;
   char buf[4096];
   size_t n;
   while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) log.append(buf, n);
   ASSERT_EQ(pclose(pipe), 0) << log;
-  for (const auto& [estimated, truth] :
-       {std::pair{"demonstrator-estimated.yaml", "cell-true.yaml"},
-        std::pair{"demonstrator-4cam-estimated.yaml", "cell-true-4cam.yaml"}}) {
-    const auto shipped = mimic::read_rig_calibration(kSource / "pipelines/rigs" / estimated);
-    const auto fresh = mimic::read_rig_calibration(out / estimated);
-    const auto true_cell = mimic::read_rig_calibration(kSource / "pipelines/rigs" / truth);
-    // Current: the seeded capture and the fit reproduce the shipped file.
-    const double rerun = max_projection_difference_px(shipped, fresh);
-    EXPECT_LT(rerun, 1e-3) << estimated
-                           << " is not current: run pipelines/rigs/make_estimated_rig.sh";
-    // Estimated: close to the truth over the workspace, but not the truth's numbers.
-    const double to_truth = max_projection_difference_px(shipped, true_cell);
-    EXPECT_LT(to_truth, 0.5) << estimated;
-    EXPECT_GT((shipped.cameras[0].K - true_cell.cameras[0].K).norm(), 1e-6) << estimated;
-    std::printf(
-        "%s: re-run differs by %.2g px, the true cell by %.3f px (max over the workspace)\n",
-        estimated, rerun, to_truth);
-  }
+  const auto shipped = mimic::read_rig_calibration(kSource / "pipelines/rigs" / estimated);
+  const auto fresh = mimic::read_rig_calibration(out / estimated);
+  const auto true_cell = mimic::read_rig_calibration(kSource / "pipelines/rigs" / truth);
+  // Current: the seeded capture and the fit reproduce the shipped file.
+  const double rerun = max_projection_difference_px(shipped, fresh);
+  EXPECT_LT(rerun, 1e-3) << estimated
+                         << " is not current: run pipelines/rigs/make_estimated_rig.sh";
+  // Estimated: close to the truth over the workspace, but not the truth's numbers.
+  const double to_truth = max_projection_difference_px(shipped, true_cell);
+  EXPECT_LT(to_truth, 0.5) << estimated;
+  EXPECT_GT((shipped.cameras[0].K - true_cell.cameras[0].K).norm(), 1e-6) << estimated;
+  std::printf("%s: re-run differs by %.2g px, the true cell by %.3f px (max over the workspace)\n",
+              estimated, rerun, to_truth);
   fs::remove_all(out);
+}
+
+}  // namespace
+
+TEST(EstimatedRig, TwoCameraCalibrationIsCurrentAndEstimated) {
+  check_estimated("demonstrator-estimated.yaml", "cell-true.yaml");
+}
+
+TEST(EstimatedRig, FourCameraCalibrationIsCurrentAndEstimated) {
+  check_estimated("demonstrator-4cam-estimated.yaml", "cell-true-4cam.yaml");
 }

@@ -1,8 +1,11 @@
 #include "mimic/image_writer/png_writer.hpp"
 
+#include <mimic/trajectory_io.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace mimic::image_writer {
 
@@ -22,13 +25,21 @@ void write_png(const Image& image, const std::filesystem::path& file) {
     cv::cvtColor(view, out, cv::COLOR_RGB2BGR);
   else
     out = view;
+  std::vector<uint8_t> png;
   bool ok = false;
   try {
-    ok = cv::imwrite(file.string(), out);
+    ok = cv::imencode(".png", out, png);
   } catch (const cv::Exception& e) {
-    throw std::runtime_error("image_writer: cannot write " + file.string() + " (" + e.msg + ")");
+    throw std::runtime_error("image_writer: cannot encode " + file.string() + " (" + e.msg + ")");
   }
-  if (!ok) throw std::runtime_error("image_writer: cannot write " + file.string());
+  if (!ok) throw std::runtime_error("image_writer: cannot encode " + file.string());
+  // Through a part file renamed into place: a run stopped mid-write leaves no truncated image
+  // that image_files would later read as a frame.
+  try {
+    write_text_file(file, std::string(png.begin(), png.end()));
+  } catch (const std::exception& e) {
+    throw std::runtime_error("image_writer: " + std::string(e.what()));
+  }
 }
 
 }  // namespace mimic::image_writer
