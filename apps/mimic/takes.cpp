@@ -73,6 +73,7 @@ int takes_command(const std::vector<std::string>& args) {
       std::cout << std::setw(21) << utc(s.meta.start_unix_s) << std::right << std::setw(10)
                 << dur.str() << std::setw(8) << s.frames << std::setw(9) << pct.str() << "  "
                 << std::left << std::setw(20) << ending(s) << s.meta.note << "\n";
+      if (!s.meta.failure.empty()) std::cout << "    " << s.meta.failure << "\n";
       for (const auto& d : s.damage) std::cout << "    " << d << "\n";
     } catch (const std::exception& e) {
       ++bad;

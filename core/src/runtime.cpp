@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "mimic/packets/pose.hpp"
+#include "mimic/packets/robot_program.hpp"
 #include "mimic/run_summary.hpp"
 #include "mimic/text_format.hpp"
 
@@ -23,6 +24,16 @@ std::atomic<bool> g_stop{false};
 std::atomic<int> g_signals{0};
 std::atomic<int> g_last_signal{0};
 std::atomic<bool> g_stop_requested{false};  // by a signal or request_stop(), not by a failure
+
+// How the running pipeline is ending, for run_ending(): set before g_stop, so that a stage that
+// sees the stop (or the end of stream it causes) also sees why.
+std::mutex g_ending_mu;
+RunEnding g_ending;
+
+void note_failure(const std::string& error) {
+  std::lock_guard lock(g_ending_mu);
+  if (g_ending.failure.empty()) g_ending.failure = error;
+}
 
 extern "C" void on_stop_signal(int sig) {
   // First signal: stop the demonstration (sources stop, every stage finishes, outputs are
@@ -113,6 +124,8 @@ struct Shared {
   std::condition_variable producers_done;
   int producers_running = 0;          // stages with output ports still running, under the mutex
   std::vector<std::string> withheld;  // "stage 'out' (program_files)", under `mu`
+  // A stage has failed; set before g_stop, so that whoever sees a stop it caused sees it too.
+  std::atomic<bool> any_failed{false};
 };
 
 struct Node : Emitter {
@@ -124,6 +137,7 @@ struct Node : Emitter {
   int in_edges = 0;
   bool is_source = false;
   bool failed = false;
+  bool stopped_early = false;  // a source that ended before its input did (read downstream)
   bool emitted_poses = false;  // read by sinks after every producer has ended
   uint64_t warned = 0;
 
@@ -158,13 +172,19 @@ struct Node : Emitter {
                    << "): " << message << '\n';
   }
 
+  std::string label() const { return "stage '" + stage->name + "' (" + stage->kind + ")"; }
+
   void fail(const std::string& where, const std::exception* e) {
     failed = true;
+    const std::string error =
+        label() + " failed " + where + ": " + (e ? e->what() : "unknown exception");
+    {
+      std::lock_guard lock(shared->mu);
+      if (shared->error.empty()) shared->error = error;
+    }
+    note_failure(error);
+    shared->any_failed.store(true);
     g_stop.store(true);
-    std::lock_guard lock(shared->mu);
-    if (shared->error.empty())
-      shared->error = "stage '" + stage->name + "' (" + stage->kind + ") failed " + where + ": " +
-                      (e ? e->what() : "unknown exception");
   }
 
   void end_outputs() {
@@ -177,8 +197,10 @@ struct Node : Emitter {
 
   bool is_sink() const { return !is_source && out_edges.empty(); }
 
-  // Whether a stage upstream of this one (or this one) emitted poses.
-  bool downstream_of_poses() const {
+  // Whether a stage upstream of this one satisfies `pred`. Upstream nodes have ended (their end
+  // of stream reached this one), so what they wrote before is visible here.
+  template <typename Pred>
+  bool any_upstream(Pred pred) const {
     std::vector<const PipelineStage*> todo{stage};
     std::vector<bool> seen(shared->nodes.size(), false);
     while (!todo.empty()) {
@@ -188,11 +210,47 @@ struct Node : Emitter {
         if (seen[size_t(c.from_stage_index)]) continue;
         seen[size_t(c.from_stage_index)] = true;
         const Node& from = *shared->nodes[size_t(c.from_stage_index)];
-        if (from.emitted_poses) return true;
+        if (pred(from)) return true;
         todo.push_back(from.stage);
       }
     }
     return false;
+  }
+
+  // Whether a stage upstream of this one emitted poses.
+  bool downstream_of_poses() const {
+    return any_upstream([](const Node& n) { return n.emitted_poses; });
+  }
+
+  // A sink that takes a robot program commits the program the controller will run.
+  bool takes_robot_program() const {
+    if (!is_sink()) return false;
+    for (const auto& port : stage->factory->spec.inputs())
+      if (port.type == PacketTraits<RobotProgram>::name) return true;
+    return false;
+  }
+
+  // After a failure, a program sink whose input is a part of the demonstration is not finished:
+  // a stage upstream of it failed (it stopped passing packets on), or a failure anywhere stopped
+  // a source upstream of it before its end. The folder keeps the previous set, as under --strict.
+  // A failure that came after its sources had ended leaves a complete program, and one that
+  // comes after this sink finished cannot reach back: both keep the written set.
+  bool withheld_after_failure() {
+    if (!shared->any_failed.load() || !takes_robot_program()) return false;
+    const bool partial =
+        any_upstream([](const Node& n) { return n.failed || (n.is_source && n.stopped_early); });
+    if (!partial) return false;
+    withhold("the run failed");
+    return true;
+  }
+
+  // Records a sink whose finish is withheld: the run's error lists it, the summary says why.
+  void withhold(const std::string& why) {
+    shared->summary.stage_line(
+        stage->name, "withheld",
+        "nothing written (" + why + "; the folder keeps its previous outputs)");
+    std::lock_guard lock(shared->mu);
+    shared->withheld.push_back(label());
   }
 
   // --strict: a sink's finish commits what the run made, so it waits for the verdict, known
@@ -206,8 +264,7 @@ struct Node : Emitter {
     }
     if (!shared->summary.lost_verdict(shared->max_lost_fraction).too_many) return false;
     if (!downstream_of_poses()) return false;
-    std::lock_guard lock(shared->mu);
-    shared->withheld.push_back("stage '" + stage->name + "' (" + stage->kind + ")");
+    withhold("too many poses lost, --strict");
     return true;
   }
 
@@ -220,7 +277,8 @@ struct Node : Emitter {
   }
 
   void finish_stage() {
-    if (failed || shared->cut_short.load() || withheld_by_verdict()) return;
+    if (failed || shared->cut_short.load() || withheld_after_failure() || withheld_by_verdict())
+      return;
     try {
       instance->finish(*this);
     } catch (const std::exception& e) {
@@ -236,9 +294,12 @@ struct Node : Emitter {
     if (reached_end || failed || !g_stop_requested.load()) return;
     if (stage->policy == SourcePolicy::drop_oldest) return;
     if (static_cast<const Source*>(instance.get())->live()) return;
+    {
+      std::lock_guard lock(g_ending_mu);
+      if (g_ending.cut_short_by.empty()) g_ending.cut_short_by = label();
+    }
     std::lock_guard lock(shared->mu);
-    if (shared->cut_short_by.empty())
-      shared->cut_short_by = "stage '" + stage->name + "' (" + stage->kind + ")";
+    if (shared->cut_short_by.empty()) shared->cut_short_by = label();
     shared->cut_short.store(true);
   }
 
@@ -263,6 +324,7 @@ struct Node : Emitter {
       }
       ++last_frame;
     }
+    stopped_early = !reached_end;
     note_stopped_source(reached_end);
     finish_stage();
     end_outputs();
@@ -460,14 +522,18 @@ void summarise(Shared& shared, const RunOptions& options, RunResult& result) {
     if (options.strict) {
       result.ok = false;
       result.error = why + " (--strict)";
-      for (size_t i = 0; i < shared.withheld.size(); ++i)
-        result.error += (i ? ", " : "; nothing written by ") + shared.withheld[i];
-      if (!shared.withheld.empty()) result.error += " (its folder keeps the previous outputs)";
     } else {
       shared.summary.warning("mimic", why);
       ++shared.warnings;
       *shared.log << "warning: " << why << "\n";
     }
+  }
+  // The sinks withheld by the verdict or after a failure: the error says their folders are as
+  // they were.
+  if (!result.ok) {
+    for (size_t i = 0; i < shared.withheld.size(); ++i)
+      result.error += (i ? ", " : "; nothing written by ") + shared.withheld[i];
+    if (!shared.withheld.empty()) result.error += " (its folder keeps the previous outputs)";
   }
   result.warnings = shared.warnings;
   for (const auto& e : shared.edges) {
@@ -490,6 +556,16 @@ void request_stop() {
   g_stop.store(true);
 }
 
+RunEnding run_ending() {
+  RunEnding ending;
+  {
+    std::lock_guard lock(g_ending_mu);
+    ending = g_ending;
+  }
+  ending.stop_requested = g_stop_requested.load();
+  return ending;
+}
+
 RunResult run_pipeline(const Pipeline& pipeline, const RunOptions& options) {
   RunResult result;
   Shared shared;
@@ -498,6 +574,10 @@ RunResult run_pipeline(const Pipeline& pipeline, const RunOptions& options) {
   g_signals.store(0);
   g_last_signal.store(0);
   g_stop_requested.store(false);
+  {
+    std::lock_guard lock(g_ending_mu);
+    g_ending = {};
+  }
 
   Resources resources;
   for (const auto& r : pipeline.resources) resources.add(r.name, r.kind, r.value);
@@ -507,6 +587,9 @@ RunResult run_pipeline(const Pipeline& pipeline, const RunOptions& options) {
   for (const auto& node : shared.nodes) shared.producers_running += node->is_sink() ? 0 : 1;
   result.error = create_stages(shared, resources, pipeline);
   if (!result.error.empty()) {
+    // The stages built before the one that could not start are destroyed unfinished, and may
+    // ask why (the recorder's take).
+    note_failure(result.error);
     result.ok = false;
     return result;
   }

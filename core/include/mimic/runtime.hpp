@@ -50,4 +50,14 @@ RunResult run_pipeline(const Pipeline& pipeline, const RunOptions& options = {})
 // Asks a running pipeline to stop as at SIGINT (for embedding and tests).
 void request_stop();
 
+// How the pipeline running in this process is ending, as far as known when asked, for a stage
+// that records it (the recorder's stop reason). All empty while the run goes on normally, and
+// for a stage built alone (the test harness).
+struct RunEnding {
+  std::string failure;          // the first failure: "stage 'io' (sync_serial) failed while ..."
+  std::string cut_short_by;     // a finite source stopped before its end: "stage 'source' (...)"
+  bool stop_requested = false;  // a signal or request_stop()
+};
+RunEnding run_ending();
+
 }  // namespace mimic

@@ -15,6 +15,7 @@
 #include <mimic/pipeline.hpp>
 #include <mimic/plugin.hpp>
 #include <mimic/recorder/take.hpp>
+#include <mimic/runtime.hpp>
 #include <mimic/version.hpp>
 #include <sstream>
 
@@ -138,17 +139,56 @@ class Recorder : public mimic::Stage {
       writer_->add_io(p.get<mimic::IoEvent>(), now);
   }
 
+  // The take ends with the stream, also after another stage failed: what arrived is the record
+  // of what happened, and says that the run failed.
   void finish(mimic::Emitter&) override {
-    const auto stats = writer_->stats();
-    writer_->close(ctx_.stopping() ? "stop request" : "end of stream");
-    std::cerr << "recorder: " << writer_->path().string() << ": " << stats.frames << " frame sets, "
-              << stats.poses << " poses, " << stats.io_events << " I/O events, " << stats.images
-              << " images\n";
+    const mimic::RunEnding ending = mimic::run_ending();
+    if (!ending.failure.empty())
+      end_take("failure", ending.failure);
+    else
+      end_take(ctx_.stopping() ? "stop request" : "end of stream", {});
+  }
+
+  // Not finished by the run: this or another stage failed (perhaps before the first frame), a
+  // finite source was cut short, or --strict withheld the end.
+  ~Recorder() override {
+    if (ended_) return;
+    try {
+      const mimic::RunEnding ending = mimic::run_ending();
+      if (!ending.failure.empty())
+        end_take("failure", ending.failure);
+      else if (!ending.cut_short_by.empty())
+        end_take("cut short", {});
+      else
+        end_take("not finished", {});
+    } catch (const std::exception& e) {
+      std::cerr << "recorder: " << writer_->path().string() << ": " << e.what() << "\n";
+    } catch (...) {
+      // A destructor must not throw; the take keeps its last commit.
+    }
   }
 
  private:
   mimic::StageContext ctx_;
   std::unique_ptr<rec::TakeWriter> writer_;
+  bool ended_ = false;
+
+  // A failed run that recorded nothing leaves no take; any other take is closed with its reason.
+  void end_take(const std::string& reason, const std::string& failure) {
+    ended_ = true;
+    if (!failure.empty() && !writer_->recorded_anything()) {
+      writer_->discard();
+      std::cerr << "recorder: the run failed before anything was recorded; no take left ("
+                << writer_->path().string() << " removed)\n";
+      return;
+    }
+    if (!failure.empty()) writer_->set_meta("failure", failure);
+    const auto stats = writer_->stats();
+    writer_->close(reason);
+    std::cerr << "recorder: " << writer_->path().string() << ": " << stats.frames << " frame sets, "
+              << stats.poses << " poses, " << stats.io_events << " I/O events, " << stats.images
+              << " images" << (failure.empty() ? "" : " (the run failed)") << "\n";
+  }
 };
 
 }  // namespace

@@ -98,6 +98,7 @@ struct TakeReader::Impl {
     meta.stop_unix_s = meta_seconds(kv, "stop_unix_s");
     meta.last_commit_unix_s = meta_seconds(kv, "last_commit_unix_s");
     meta.stop_reason = kv["stop_reason"];
+    meta.failure = kv["failure"];
     sql::Stmt f(*db, "SELECT role, path, sha256, content FROM files ORDER BY rowid");
     while (f.step()) {
       TakeFile tf{f.col_text(0), f.col_text(1), f.col_text(2), {}};

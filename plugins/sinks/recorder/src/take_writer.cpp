@@ -58,6 +58,7 @@ struct TakeWriter::Impl {
   mutable std::mutex mu;
   std::condition_variable cv;
   bool dirty = false, closing = false, closed = false;
+  bool recorded = false;  // an add_* call recorded something
   WriterStats stats;
   std::thread committer;
 
@@ -86,6 +87,27 @@ struct TakeWriter::Impl {
   }
   void add_frame_row(int64_t frame, double t_s, double recv) {
     this->frame.bind(1, frame).bind(2, t_s).bind(3, recv).run();
+    recorded = true;
+  }
+  // Stops the committer thread; true when this call is the one that closes.
+  bool stop_committer() {
+    {
+      std::lock_guard lock(mu);
+      if (closed) return false;
+      closing = true;
+    }
+    cv.notify_all();
+    if (committer.joinable()) committer.join();
+    return true;
+  }
+  void release() {
+    frame = {};
+    blob = {};
+    image = {};
+    pose = {};
+    io = {};
+    meta = {};
+    db.reset();
   }
   void set_meta(const std::string& key, const std::string& value) {
     meta.bind(1, key).bind(2, value).run();
@@ -205,6 +227,7 @@ void TakeWriter::add_pose(const MarkerPose& p, double recv_unix_s) {
   m.pose.bind(14, recv_unix_s).run();
   ++m.stats.poses;
   m.dirty = true;
+  m.recorded = true;
 }
 
 void TakeWriter::add_io(const IoEvent& e, double recv_unix_s) {
@@ -214,6 +237,7 @@ void TakeWriter::add_io(const IoEvent& e, double recv_unix_s) {
   m.io.bind(1, e.t_s).bind(2, e.signal).bind(3, e.value).bind(4, recv_unix_s).run();
   ++m.stats.io_events;
   m.dirty = true;
+  m.recorded = true;
 }
 
 void TakeWriter::set_meta(const std::string& key, const std::string& value) {
@@ -232,13 +256,7 @@ void TakeWriter::commit() {
 
 void TakeWriter::close(const std::string& stop_reason) {
   auto& m = *impl_;
-  {
-    std::lock_guard lock(m.mu);
-    if (m.closed) return;
-    m.closing = true;
-  }
-  m.cv.notify_all();
-  if (m.committer.joinable()) m.committer.join();
+  if (!m.stop_committer()) return;
   std::lock_guard lock(m.mu);
   m.closed = true;
   m.set_meta("stop_unix_s", format_real(unix_now_s()));
@@ -247,13 +265,24 @@ void TakeWriter::close(const std::string& stop_reason) {
   ++m.stats.commits;
   // Fold the WAL into the file, so that a finished take is one self-contained file.
   m.db->exec("PRAGMA wal_checkpoint(TRUNCATE)");
-  m.frame = {};
-  m.blob = {};
-  m.image = {};
-  m.pose = {};
-  m.io = {};
-  m.meta = {};
-  m.db.reset();
+  m.release();
+}
+
+bool TakeWriter::recorded_anything() const {
+  std::lock_guard lock(impl_->mu);
+  return impl_->recorded;
+}
+
+void TakeWriter::discard() {
+  auto& m = *impl_;
+  if (!m.stop_committer()) return;
+  std::lock_guard lock(m.mu);
+  m.closed = true;
+  m.release();  // closing the connection rolls back the open transaction
+  // create_exclusive() refused a journal lying beside the file, so any there now is this run's.
+  std::error_code ec;
+  for (const char* suffix : {"", "-wal", "-journal"})
+    std::filesystem::remove(m.path.string() + suffix, ec);
 }
 
 WriterStats TakeWriter::stats() const {

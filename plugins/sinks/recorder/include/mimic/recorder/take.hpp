@@ -49,7 +49,8 @@ struct TakeMeta {
   std::optional<double> stop_unix_s;  // unset: the run did not end cleanly (killed, cut)
   // The periodic commits' own time stamp: a killed run lost at most what reached it after this.
   std::optional<double> last_commit_unix_s;
-  std::string stop_reason;  // "end of stream", "stop request", ...
+  std::string stop_reason;  // "end of stream", "stop request", "failure", ...
+  std::string failure;      // with stop reason "failure": the run's error, naming the stage
   std::vector<TakeFile> files;
 };
 
@@ -98,6 +99,11 @@ class TakeWriter {
   void commit();  // now, besides the periodic ones
   // Writes the stop time and reason, commits, checkpoints the WAL into the file and closes.
   void close(const std::string& stop_reason);
+  // Whether anything besides the metadata was recorded (a frame set, a pose, an I/O event).
+  bool recorded_anything() const;
+  // Closes without committing and removes the take file and its journal: a run that failed
+  // before recording anything leaves no take. Only for a file this writer created.
+  void discard();
   WriterStats stats() const;
   const std::filesystem::path& path() const;
 
