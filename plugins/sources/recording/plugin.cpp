@@ -43,6 +43,10 @@ class Recording : public mimic::Source {
       notes_.push_back(path_ +
                        ": the recording run did not end cleanly (killed or cut); replaying up to "
                        "its last commit");
+    // A program made from it is a program of what arrived before the failure.
+    if (s.meta.stop_reason == "failure")
+      notes_.push_back(path_ + ": the recording run failed (" + s.meta.failure +
+                       "); the take holds what was recorded before it");
     if (feed_ == "images" && s.images == 0)
       throw std::runtime_error(path_ +
                                ": the take has no images (it was recorded without "
