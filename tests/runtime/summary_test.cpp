@@ -98,8 +98,8 @@ TEST(RunSummaryCli, TooManyLostWarnsOrFailsUnderStrict) {
   fs::remove_all(dir);
 }
 
-// A failing stage's error comes before the consequences other stages report ("no program
-// arrived"), which the summary after it still counts.
+// A failing stage's error comes before its consequences (the program sink behind it is not
+// finished), which the summary after it reports; no other stage's warning is printed before it.
 TEST(RunSummaryCli, TheRealErrorComesFirst) {
   const fs::path dir = mimic_test::temp_dir("summary_error");
   fs::create_directories(dir);
@@ -121,7 +121,8 @@ TEST(RunSummaryCli, TheRealErrorComesFirst) {
                                          (dir / "p.yaml").string() + " --quiet");
   EXPECT_EQ(r.exit_code, 1) << r.output;
   const size_t error = r.output.find("mimic: stage 'segment' (segmenter) failed");
-  const size_t consequence = r.output.find("no program arrived");
+  // The program sink behind the failed stage is not finished; the summary says so after the error.
+  const size_t consequence = r.output.find("  out: nothing written (the run failed");
   ASSERT_NE(error, std::string::npos) << r.output;
   ASSERT_NE(consequence, std::string::npos) << r.output;
   EXPECT_LT(error, consequence) << r.output;
