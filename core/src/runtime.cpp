@@ -35,6 +35,19 @@ void note_failure(const std::string& error) {
   if (g_ending.failure.empty()) g_ending.failure = error;
 }
 
+// The ending belongs to one run: cleared when it starts, and again once its stages are destroyed
+// (their destructors may ask), so that a stage built alone later (the test harness) sees none.
+struct EndingScope {
+  EndingScope() { clear(); }
+  ~EndingScope() { clear(); }
+  EndingScope(const EndingScope&) = delete;
+  EndingScope& operator=(const EndingScope&) = delete;
+  static void clear() {
+    std::lock_guard lock(g_ending_mu);
+    g_ending = {};
+  }
+};
+
 extern "C" void on_stop_signal(int sig) {
   // First signal: stop the demonstration (sources stop, every stage finishes, outputs are
   // written). Second: the user really means it.
@@ -557,27 +570,19 @@ void request_stop() {
 }
 
 RunEnding run_ending() {
-  RunEnding ending;
-  {
-    std::lock_guard lock(g_ending_mu);
-    ending = g_ending;
-  }
-  ending.stop_requested = g_stop_requested.load();
-  return ending;
+  std::lock_guard lock(g_ending_mu);
+  return g_ending;
 }
 
 RunResult run_pipeline(const Pipeline& pipeline, const RunOptions& options) {
   RunResult result;
+  const EndingScope ending;  // outlives `shared`, whose nodes own the stages
   Shared shared;
   shared.log = options.log ? options.log : &std::cerr;
   g_stop.store(false);
   g_signals.store(0);
   g_last_signal.store(0);
   g_stop_requested.store(false);
-  {
-    std::lock_guard lock(g_ending_mu);
-    g_ending = {};
-  }
 
   Resources resources;
   for (const auto& r : pipeline.resources) resources.add(r.name, r.kind, r.value);

@@ -54,9 +54,8 @@ void request_stop();
 // that records it (the recorder's stop reason). All empty while the run goes on normally, and
 // for a stage built alone (the test harness).
 struct RunEnding {
-  std::string failure;          // the first failure: "stage 'io' (sync_serial) failed while ..."
-  std::string cut_short_by;     // a finite source stopped before its end: "stage 'source' (...)"
-  bool stop_requested = false;  // a signal or request_stop()
+  std::string failure;       // the first failure: "stage 'io' (sync_serial) failed while ..."
+  std::string cut_short_by;  // a finite source stopped before its end: "stage 'source' (...)"
 };
 RunEnding run_ending();
 
