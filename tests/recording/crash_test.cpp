@@ -65,7 +65,8 @@ TEST(KilledRun, EveryKilledTakeHoldsItsCommittedFramesAndReplays) {
   // with the next random delay, 40 runs at most.
   int runs = 0;
   for (int i = 0; i < 20; ++i) {
-    ASSERT_LT(runs++, 40) << "the runs keep ending before their kill";
+    ASSERT_LT(runs++, 40) << "the runs keep ending before their kill, or being killed before "
+                             "their first frame set was committed";
     const fs::path take = dir / ("kill-" + std::to_string(i) + ".sqlite");
     fs::remove(take);
     fs::remove(take.string() + "-wal");
@@ -93,7 +94,12 @@ TEST(KilledRun, EveryKilledTakeHoldsItsCommittedFramesAndReplays) {
       --i;
       continue;
     }
-    ASSERT_GT(s.frames, 0) << "kill " << i << ": no frame set committed";
+    // Killed before the first frame set was committed (a loaded machine renders the first frame
+    // late): there is nothing to keep yet, so it is no test of what a kill keeps; run again.
+    if (s.frames == 0) {
+      --i;
+      continue;
+    }
     // What the recorder lost reached it after its last commit and before the kill: the span is
     // at most kill - last commit. (kill - last committed arrival also counts upstream stalls.)
     ASSERT_TRUE(s.meta.last_commit_unix_s.has_value());
