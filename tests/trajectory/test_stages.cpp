@@ -566,6 +566,81 @@ TEST(Smoother, AutomaticNoiseNeverWorseThanRaw) {
       raw, [&](double t) { return spray_truth(sc, t).position_mm; }, "synthetic spray path");
 }
 
+// SURE (RSS / sigma^2 + 2 dims tr(H)) at log10(lambda) = x, from its definition.
+double sure_at(const std::vector<double>& t, const std::vector<double>& y, int dims,
+               const std::vector<double>& w, const std::vector<double>& sigma, double x) {
+  const double lambda = std::pow(10.0, x);
+  const auto z = whittaker_smooth(t, y, dims, w, lambda, 3);
+  double rss = 0;
+  for (size_t i = 0; i < t.size(); ++i)
+    for (int k = 0; k < dims; ++k) {
+      const double r = y[i * size_t(dims) + size_t(k)] - z[i * size_t(dims) + size_t(k)];
+      rss += w[i] * r * r / (sigma[size_t(k)] * sigma[size_t(k)]);
+    }
+  return rss + 2.0 * dims * whittaker_trace(t.size(), lambda, 3);
+}
+
+// The search finds the minimum of SURE that a scan of log10(lambda) in steps of 0.01 finds, on
+// signals whose minimum lies inside the grid, below it (little noise on a fast signal) and
+// above it (noise on a constant), and returns the smoothing at the lambda it chose.
+TEST(Smoother, SureSearchFindsTheScannedMinimum) {
+  struct World {
+    const char* name;
+    std::vector<double> t, y, w, sigma;
+    int dims;
+  };
+  std::vector<World> worlds;
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> n01(0, 1);
+  {
+    const TremorWorld tw = tremor_world({0.08, 0.1, 0.25}, 4);
+    World w{"tremor world", tw.t, {}, std::vector<double>(tw.t.size(), 1.0), {0.08, 0.1, 0.25}, 3};
+    for (const auto& p : tw.measured) w.y.insert(w.y.end(), p.data(), p.data() + 3);
+    for (size_t i = 300; i < 320; ++i) w.w[i] = 1e-3;  // a filled run
+    worlds.push_back(std::move(w));
+  }
+  {
+    World w{"rotation, 4 components", {}, {}, {}, {0.004, 0.004, 0.004, 0.004}, 4};
+    for (int i = 0; i < 900; ++i) {
+      const double t = i / 25.0;
+      const Eigen::Quaterniond q(Eigen::AngleAxisd(
+          0.8 * std::sin(0.7 * t), Eigen::Vector3d(1, 0.3 * std::cos(0.2 * t), 0.5).normalized()));
+      w.t.push_back(t), w.w.push_back(1.0);
+      for (int k = 0; k < 4; ++k) w.y.push_back(q.coeffs()[k] + 0.004 * n01(rng));
+    }
+    worlds.push_back(std::move(w));
+  }
+  {
+    World w{"fast signal, little noise", {}, {}, {}, {1e-4}, 1};
+    for (int i = 0; i < 600; ++i)
+      w.t.push_back(i / 25.0), w.w.push_back(1.0),
+          w.y.push_back(50 * std::sin(1.9 * i) + 1e-4 * n01(rng));
+    worlds.push_back(std::move(w));
+  }
+  {
+    World w{"noise on a constant", {}, {}, {}, {0.5, 0.5}, 2};
+    for (int i = 0; i < 600; ++i)
+      w.t.push_back(i / 25.0), w.w.push_back(1.0), w.y.push_back(0.5 * n01(rng)),
+          w.y.push_back(100 + 0.5 * n01(rng));
+    worlds.push_back(std::move(w));
+  }
+  for (const World& w : worlds) {
+    std::vector<double> z;
+    const double x = std::log10(choose_lambda_sure(w.t, w.y, w.dims, w.w, w.sigma, 3, &z));
+    double best_x = 0, best = 1e300;
+    for (int i = -400; i <= 1000; ++i) {
+      const double r = sure_at(w.t, w.y, w.dims, w.w, w.sigma, i / 100.0);
+      if (r < best) best = r, best_x = i / 100.0;
+    }
+    const double got = sure_at(w.t, w.y, w.dims, w.w, w.sigma, x);
+    std::cout << w.name << ": log10 lambda " << x << " (SURE " << got << "), scan " << best_x
+              << " (" << best << ")\n";
+    EXPECT_NEAR(x, best_x, 0.05) << w.name;
+    EXPECT_LE(got, best + 1e-5 * std::abs(best)) << w.name;
+    EXPECT_EQ(z, whittaker_smooth(w.t, w.y, w.dims, w.w, std::pow(10.0, x), 3)) << w.name;
+  }
+}
+
 TEST(Smoother, TinyPiecesPassThrough) {
   const auto one = smooth_trajectory(traj_of(line_poses(1)), SmoothOptions{});
   ASSERT_EQ(one.sample_count(), 1u);
