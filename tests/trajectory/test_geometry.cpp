@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "mimic/geometry/bspline.hpp"
@@ -148,6 +149,51 @@ TEST(Slerp, MatchesScipy) {
     const Eigen::Quaterniond q = slerp(a6, b6, ts[i]);
     const Eigen::Quaterniond r(ref[i * 4 + 3], ref[i * 4], ref[i * 4 + 1], ref[i * 4 + 2]);
     EXPECT_NEAR(rotation_angle_between(q, r), 0.0, 1e-5) << "t " << ts[i];
+  }
+}
+
+// Slerp against the axis-angle formula q0 * (t theta about the axis), for rotations from 1e-10
+// rad (the lerp branch) to a hair under a half turn, with the end points exact and the other
+// hemisphere's sign of q1 giving the same arc.
+TEST(Slerp, MatchesTheAxisAngleFormulaFromTinyToHalfTurn) {
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> g(0, 1);
+  const double pi = std::numbers::pi;
+  for (double angle : {1e-10, 1e-8, 1e-6, 1e-4, 1e-2, 0.3, 1.0, 2.0, 3.0, pi - 1e-3, pi - 1e-6})
+    for (int trial = 0; trial < 4; ++trial) {
+      const Eigen::Vector3d axis = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      const Eigen::Quaterniond q0 = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized();
+      const Eigen::Quaterniond q1 = q0 * Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis));
+      for (const Eigen::Quaterniond& end : {q1, Eigen::Quaterniond(-q1.coeffs())})
+        for (double t : {0.0, 1e-3, 0.1, 0.25, 0.5, 0.5 + 1e-9, 0.75, 0.9, 1.0}) {
+          const Eigen::Quaterniond got = slerp(q0, end, t);
+          const Eigen::Quaterniond want =
+              q0 * Eigen::Quaterniond(Eigen::AngleAxisd(t * angle, axis));
+          EXPECT_LT(rotation_angle_between(got, want), 1e-14)
+              << "angle " << angle << ", t " << t;
+          EXPECT_NEAR(got.norm(), 1.0, 1e-15);
+          EXPECT_GE(got.coeffs().dot(q0.coeffs()), 0.0);  // in q0's hemisphere
+        }
+      EXPECT_LT((slerp(q0, q1, 0.0).coeffs() - q0.coeffs()).norm(), 1e-15);
+      EXPECT_LT((slerp(q0, q1, 1.0).coeffs() - q1.coeffs()).norm(), 1e-15);
+      EXPECT_LT((slerp(q0, Eigen::Quaterniond(-q1.coeffs()), 1.0).coeffs() - q1.coeffs()).norm(),
+                1e-15);
+    }
+}
+
+// Squad's ends are its nodes, whatever the control points.
+TEST(Squad, EndsAreTheNodes) {
+  const Eigen::Quaterniond qi(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 0).normalized()));
+  const Eigen::Quaterniond qj(Eigen::AngleAxisd(1.1, Eigen::Vector3d(0, 1, 3).normalized()));
+  const Eigen::Quaterniond a(Eigen::AngleAxisd(0.7, Eigen::Vector3d(2, -1, 1).normalized()));
+  const Eigen::Quaterniond b(Eigen::AngleAxisd(0.9, Eigen::Vector3d(-1, 1, 1).normalized()));
+  for (const Eigen::Quaterniond& end : {qj, Eigen::Quaterniond(-qj.coeffs())}) {
+    EXPECT_LT(rotation_angle_between(squad(qi, end, a, b, 0.0), qi), 1e-15);
+    EXPECT_LT(rotation_angle_between(squad(qi, end, a, b, 1.0), qj), 1e-15);
+    EXPECT_GE(squad(qi, end, a, b, 1.0).coeffs().dot(qi.coeffs()), 0.0);
+    // Just inside the ends: continuous with them.
+    EXPECT_LT(rotation_angle_between(squad(qi, end, a, b, 1e-9), qi), 1e-8);
+    EXPECT_LT(rotation_angle_between(squad(qi, end, a, b, 1 - 1e-9), qj), 1e-8);
   }
 }
 

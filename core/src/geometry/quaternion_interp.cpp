@@ -41,17 +41,28 @@ Eigen::Quaterniond quat_exp(const Eigen::Vector3d& v) {
 
 Eigen::Quaterniond slerp(const Eigen::Quaterniond& q0, const Eigen::Quaterniond& q1_in, double t) {
   // The short arc: q1 and -q1 are one orientation, and the arc through the nearer is the rotation.
-  const Eigen::Quaterniond q1 = quaternion_near(q1_in, q0);
-  const double c = std::clamp(q0.dot(q1), -1.0, 1.0);
-  const double theta = std::acos(c);
-  const double s = std::sin(theta);
+  const double dot = q0.dot(q1_in);
+  const Eigen::Vector4d q1 = dot < 0 ? Eigen::Vector4d(-q1_in.coeffs()) : q1_in.coeffs();
+  const double c = std::min(std::abs(dot), 1.0);      // cos theta, theta in [0, pi/2]
+  const double s = std::sqrt((1.0 - c) * (1.0 + c));  // sin theta
   Eigen::Quaterniond r;
   if (s < 1e-9) {
-    r.coeffs() = (1.0 - t) * q0.coeffs() + t * q1.coeffs();
-  } else {
-    r.coeffs() = (std::sin((1.0 - t) * theta) / s) * q0.coeffs() +
-                 (std::sin(t * theta) / s) * q1.coeffs();  // eq. 4.19
+    r.coeffs() = (1.0 - t) * q0.coeffs() + t * q1;
+    return r.normalized();
   }
+  // eq. 4.19 with one sine and one cosine: sin((1-t) theta) = sin theta cos(t theta) - cos theta
+  // sin(t theta), and the same with the ends swapped past t = 1/2, so that the larger weight is
+  // the one computed by difference (no cancellation) and t = 0 and t = 1 give the ends exactly.
+  const double theta = std::acos(c);
+  double w0, w1;
+  if (t <= 0.5) {
+    w1 = std::sin(t * theta) / s;
+    w0 = std::cos(t * theta) - c * w1;
+  } else {
+    w0 = std::sin((1.0 - t) * theta) / s;
+    w1 = std::cos((1.0 - t) * theta) - c * w0;
+  }
+  r.coeffs() = w0 * q0.coeffs() + w1 * q1;
   return r.normalized();
 }
 
@@ -69,6 +80,10 @@ Eigen::Quaterniond squad_control(const Eigen::Quaterniond& q_prev, const Eigen::
 
 Eigen::Quaterniond squad(const Eigen::Quaterniond& q_i, const Eigen::Quaterniond& q_i1,
                          const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, double t) {
+  // The ends: Slerp(q_i, q_i1, t) at t = 0 or 1 is q_i or q_i1 (in q_i's hemisphere), and the
+  // outer Slerp's weight 2 t (1 - t) is 0.
+  if (t == 0.0) return q_i.normalized();
+  if (t == 1.0) return quaternion_near(q_i1, q_i).normalized();
   const Eigen::Quaterniond x = slerp(q_i, q_i1, t), y = slerp(a, b, t);
   return slerp(x, y, 2.0 * t * (1.0 - t));  // eq. 4.20 (slerp takes the short arc)
 }
