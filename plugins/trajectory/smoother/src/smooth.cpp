@@ -20,15 +20,17 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// Symmetric banded matrix, half bandwidth B (the penalty order): a[i*(B+1) + k] = A(i, i+k).
-// The bandwidth is a template argument so that the inner loops of the factorisation, which
-// dominate the smoother's time, have fixed trip counts.
+// Symmetric banded matrix, half bandwidth B (the penalty order): a[i*(B+1) + k] = A(i, i+k),
+// followed by n reciprocals of the pivots once factored (`inv`: a division per row instead of
+// one per band entry and solved column). The bandwidth is a template argument so that the inner
+// loops of the factorisation, which dominate the smoother's time, have fixed trip counts.
 template <int B>
 struct Banded {
   static constexpr size_t W = size_t(B) + 1;
   size_t n;
   double* a;
   double& at(size_t i, size_t k) const { return a[i * W + k]; }
+  double* inv() const { return a + n * W; }
   // In-place LDL^T; returns false when not positive definite. Rows with a whole band on both
   // sides take loops of fixed length B (the same operations in the same order as `factor_row`).
   bool factor() const {
@@ -44,11 +46,12 @@ struct Banded {
       }
       if (!(d > 0)) return false;
       at(j, 0) = d;
+      const double inv_d = inv()[j] = 1.0 / d;
       for (size_t r = 1; r <= b; ++r) {
         const size_t i = j + r;
         double s = at(j, r);
         for (size_t k = i - b; k < j; ++k) s -= at(k, i - k) * at(k, j - k) * at(k, 0);
-        at(j, r) = s / d;
+        at(j, r) = s * inv_d;
       }
     }
     for (size_t j = tail; j < n; ++j)
@@ -65,12 +68,13 @@ struct Banded {
     }
     if (!(d > 0)) return false;
     at(j, 0) = d;
+    const double inv_d = inv()[j] = 1.0 / d;
     for (size_t r = 1; r <= size_t(B) && j + r < n; ++r) {
       const size_t i = j + r;
       double s = at(j, r);
       const size_t m0 = i >= size_t(B) ? i - size_t(B) : 0;
       for (size_t k = std::max(k0, m0); k < j; ++k) s -= at(k, i - k) * at(k, j - k) * at(k, 0);
-      at(j, r) = s / d;
+      at(j, r) = s * inv_d;
     }
     return true;
   }
@@ -115,7 +119,7 @@ struct Banded {
       }
     }
     for (size_t i = 0; i < n; ++i)
-      for (size_t c = 0; c < dims; ++c) x[i * dims + c] /= at(i, 0);
+      for (size_t c = 0; c < dims; ++c) x[i * dims + c] *= inv()[i];
     const size_t tail = n > b ? n - b : 0;  // rows from `tail` on have fewer than B below
     for (size_t ii = n; ii-- > tail;) backward(ii);
     for (size_t ii = tail; ii-- > 0;) {
@@ -133,8 +137,8 @@ struct Banded {
 template <int B>
 bool factor_banded(size_t n, const std::vector<double>& p, double lambda, std::span<const double> w,
                    std::vector<double>& scratch) {
-  scratch.resize(n * (size_t(B) + 1));
-  for (size_t i = 0; i < scratch.size(); ++i) scratch[i] = lambda * p[i];
+  scratch.resize(n * (size_t(B) + 2));  // the band, then the pivots' reciprocals
+  for (size_t i = 0; i < p.size(); ++i) scratch[i] = lambda * p[i];
   const Banded<B> a{n, scratch.data()};
   for (size_t i = 0; i < n; ++i) a.at(i, 0) += w[i];
   return a.factor();
