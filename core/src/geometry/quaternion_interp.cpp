@@ -63,7 +63,16 @@ Eigen::Quaterniond slerp(const Eigen::Quaterniond& q0, const Eigen::Quaterniond&
     w1 = std::cos((1.0 - t) * theta) - c * w0;
   }
   r.coeffs() = w0 * q0.coeffs() + w1 * q1;
-  return r.normalized();
+  // |r|^2 = w0^2 + w1^2 + 2 w0 w1 cos theta = 1 for unit ends (with sin^2 theta = 1 - cos^2
+  // theta): one Newton step of 1 / sqrt from 1 then normalises to rounding (error 3/8 e^2 for
+  // |r|^2 = 1 + e) without a square root and a division; ends off the unit sphere take the
+  // full normalisation.
+  const double n2 = r.coeffs().squaredNorm();
+  if (std::abs(n2 - 1.0) < 1e-9)
+    r.coeffs() *= 1.5 - 0.5 * n2;
+  else
+    r.normalize();
+  return r;
 }
 
 Eigen::Quaterniond squad_control(const Eigen::Quaterniond& q_prev, const Eigen::Quaterniond& q,
