@@ -161,24 +161,37 @@ double estimate_noise_sigma_mad(std::span<const double> y) {
   return 1.4826 * median(std::move(d4)) / std::sqrt(70.0);
 }
 
+namespace {
+constexpr size_t kNoiseSegment =
+    128;  // 5 s at 25 Hz: short enough for the motion to stay stationary
+
+// What every noise estimate shares: the Hann window and its energy, the gain of the first
+// difference per bin, and the FFT with its plan.
+struct NoiseFloorTables {
+  std::vector<double> window, gain;
+  double w2 = 0;
+  Eigen::FFT<double> fft;
+  NoiseFloorTables() : window(kNoiseSegment), gain(kNoiseSegment / 2) {
+    for (size_t i = 0; i < kNoiseSegment; ++i) {
+      window[i] = 0.5 - 0.5 * std::cos(2 * std::numbers::pi * (double(i) + 0.5) / kNoiseSegment);
+      w2 += window[i] * window[i];
+    }
+    // |1 - e^{-i w}|^2 = 4 sin^2(w / 2), divided out of the spectrum of the differences.
+    for (size_t k = 0; k < kNoiseSegment / 2; ++k)
+      gain[k] = std::pow(2 * std::sin(std::numbers::pi * double(k) / kNoiseSegment), 2);
+  }
+};
+}  // namespace
+
 double estimate_noise_sigma(std::span<const double> y) {
-  constexpr size_t kSegment = 128;  // 5 s at 25 Hz: short enough for the motion to stay stationary
+  constexpr size_t kSegment = kNoiseSegment;
   constexpr double kQuantile = 0.25;
   if (y.size() < kSegment + 1) return estimate_noise_sigma_mad(y);
   // First differences: the motion's low frequencies (metres of travel) cannot leak upwards.
   std::vector<double> d(y.size() - 1);
   for (size_t i = 0; i + 1 < y.size(); ++i) d[i] = y[i + 1] - y[i];
-  std::vector<double> window(kSegment);
-  double w2 = 0;
-  for (size_t i = 0; i < kSegment; ++i) {
-    window[i] = 0.5 - 0.5 * std::cos(2 * std::numbers::pi * (double(i) + 0.5) / kSegment);
-    w2 += window[i] * window[i];
-  }
-  // The gain of the first difference at bin k, |1 - e^{-i w}|^2 = 4 sin^2(w / 2), divided out.
-  std::vector<double> gain(kSegment / 2);
-  for (size_t k = 0; k < kSegment / 2; ++k)
-    gain[k] = std::pow(2 * std::sin(std::numbers::pi * double(k) / kSegment), 2);
-  Eigen::FFT<double> fft;
+  static thread_local NoiseFloorTables tables;  // thread_local: the FFT keeps its plans
+  const std::vector<double>& window = tables.window;
   std::vector<double> seg(kSegment);
   std::vector<std::complex<double>> spectrum;
   std::vector<double> floor_values;
@@ -187,9 +200,9 @@ double estimate_noise_sigma(std::span<const double> y) {
     for (size_t i = 0; i < kSegment; ++i) mean += d[s0 + i];
     mean /= kSegment;
     for (size_t i = 0; i < kSegment; ++i) seg[i] = (d[s0 + i] - mean) * window[i];
-    fft.fwd(spectrum, seg);
+    tables.fft.fwd(spectrum, seg);
     for (size_t k = kSegment / 4; k < kSegment / 2; ++k)
-      floor_values.push_back(std::norm(spectrum[k]) / w2 / gain[k]);
+      floor_values.push_back(std::norm(spectrum[k]) / tables.w2 / tables.gain[k]);
   }
   // White noise: every periodogram value is sigma^2 times an Exp(1) variable, whose q-quantile is
   // -ln(1 - q).
