@@ -10,6 +10,7 @@
 #include "mimic/geometry/line_fit.hpp"
 #include "mimic/geometry/quaternion_interp.hpp"
 #include "mimic/geometry/rotation.hpp"
+#include "mimic/geometry/squad_samples.hpp"
 #include "trajectory/reference_python.hpp"
 
 using namespace mimic;
@@ -169,8 +170,7 @@ TEST(Slerp, MatchesTheAxisAngleFormulaFromTinyToHalfTurn) {
           const Eigen::Quaterniond got = slerp(q0, end, t);
           const Eigen::Quaterniond want =
               q0 * Eigen::Quaterniond(Eigen::AngleAxisd(t * angle, axis));
-          EXPECT_LT(rotation_angle_between(got, want), 1e-14)
-              << "angle " << angle << ", t " << t;
+          EXPECT_LT(rotation_angle_between(got, want), 1e-14) << "angle " << angle << ", t " << t;
           EXPECT_NEAR(got.norm(), 1.0, 1e-15);
           EXPECT_GE(got.coeffs().dot(q0.coeffs()), 0.0);  // in q0's hemisphere
         }
@@ -240,6 +240,47 @@ TEST(Squad, SingleAxisClosedForm) {
       const double signed_angle = got.angle() * (got.axis().dot(axis) >= 0 ? 1 : -1);
       EXPECT_NEAR(signed_angle, want, 1e-9) << "segment " << i << " t " << t;
     }
+}
+
+// The resampling of a whole spline: on one axis the closed form above at t = j / k, and on any
+// nodes (signs mixed) the values of SquadSpline itself, then the last node.
+TEST(Squad, SamplesAreTheSplineAtEvenParameters) {
+  const Eigen::Vector3d axis = Eigen::Vector3d(1, 1, 0).normalized();
+  const std::vector<double> phi = {0.0, 0.2, 0.7, 0.8, 1.4};
+  std::vector<Eigen::Quaterniond> q;
+  for (double f : phi) q.emplace_back(Eigen::AngleAxisd(f, axis));
+  auto sigma = [&](size_t i) {
+    if (i == 0 || i + 1 == phi.size()) return phi[i];
+    return phi[i] - ((phi[i + 1] - phi[i]) + (phi[i - 1] - phi[i])) / 4.0;
+  };
+  const int k = 4;
+  const auto samples = squad_samples(q, k);
+  ASSERT_EQ(samples.size(), (phi.size() - 1) * k + 1);
+  for (size_t i = 0; i + 1 < phi.size(); ++i)
+    for (int j = 0; j < k; ++j) {
+      const double t = double(j) / k;
+      const double a = phi[i] + t * (phi[i + 1] - phi[i]);
+      const double b = sigma(i) + t * (sigma(i + 1) - sigma(i));
+      const Eigen::AngleAxisd got(samples[i * k + size_t(j)]);
+      const double signed_angle = got.angle() * (got.axis().dot(axis) >= 0 ? 1 : -1);
+      EXPECT_NEAR(signed_angle, a + 2 * t * (1 - t) * (b - a), 1e-9) << i << ", " << t;
+    }
+  EXPECT_LT(rotation_angle_between(samples.back(), q.back()), 1e-15);
+
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> g(0, 1);
+  std::vector<Eigen::Quaterniond> r;
+  for (int i = 0; i < 30; ++i)
+    r.push_back(Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized());
+  for (int kk : {1, 3, 4}) {
+    const SquadSpline sp(r);
+    const auto got = squad_samples(r, kk);
+    ASSERT_EQ(got.size(), (r.size() - 1) * size_t(kk) + 1);
+    for (size_t i = 0; i + 1 < r.size(); ++i)
+      for (int j = 0; j < kk; ++j)
+        EXPECT_EQ(got[i * size_t(kk) + size_t(j)].coeffs(), sp(i, double(j) / kk).coeffs());
+    EXPECT_EQ(got.back().coeffs(), sp.nodes().back().coeffs());
+  }
 }
 
 TEST(Squad, UniformRotationIsSlerp) {

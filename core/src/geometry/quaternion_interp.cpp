@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "mimic/geometry/rotation.hpp"
+#include "mimic/geometry/squad_samples.hpp"
 
 namespace mimic {
 
@@ -39,40 +40,58 @@ Eigen::Quaterniond quat_exp(const Eigen::Vector3d& v) {
   return Eigen::Quaterniond(std::cos(theta), axis.x(), axis.y(), axis.z());
 }
 
-Eigen::Quaterniond slerp(const Eigen::Quaterniond& q0, const Eigen::Quaterniond& q1_in, double t) {
-  // The short arc: q1 and -q1 are one orientation, and the arc through the nearer is the rotation.
-  const double dot = q0.dot(q1_in);
-  const Eigen::Vector4d q1 = dot < 0 ? Eigen::Vector4d(-q1_in.coeffs()) : q1_in.coeffs();
-  const double c = std::min(std::abs(dot), 1.0);      // cos theta, theta in [0, pi/2]
-  const double s = std::sqrt((1.0 - c) * (1.0 + c));  // sin theta
-  Eigen::Quaterniond r;
-  if (s < 1e-9) {
-    r.coeffs() = (1.0 - t) * q0.coeffs() + t * q1;
-    return r.normalized();
+namespace {
+
+// The arc of eq. 4.19 from q0 to q1 along the short way (q1 and -q1 are one orientation, and the
+// arc through the nearer is the rotation), with what every parameter t shares.
+class SlerpArc {
+ public:
+  SlerpArc(const Eigen::Quaterniond& q0, const Eigen::Quaterniond& q1_in) : q0_(q0.coeffs()) {
+    const double dot = q0.dot(q1_in);
+    q1_ = dot < 0 ? Eigen::Vector4d(-q1_in.coeffs()) : q1_in.coeffs();
+    c_ = std::min(std::abs(dot), 1.0);        // cos theta, theta in [0, pi/2]
+    s_ = std::sqrt((1.0 - c_) * (1.0 + c_));  // sin theta
+    theta_ = s_ < 1e-9 ? 0.0 : std::acos(c_);
   }
-  // eq. 4.19 with one sine and one cosine: sin((1-t) theta) = sin theta cos(t theta) - cos theta
-  // sin(t theta), and the same with the ends swapped past t = 1/2, so that the larger weight is
-  // the one computed by difference (no cancellation) and t = 0 and t = 1 give the ends exactly.
-  const double theta = std::acos(c);
-  double w0, w1;
-  if (t <= 0.5) {
-    w1 = std::sin(t * theta) / s;
-    w0 = std::cos(t * theta) - c * w1;
-  } else {
-    w0 = std::sin((1.0 - t) * theta) / s;
-    w1 = std::cos((1.0 - t) * theta) - c * w0;
+  Eigen::Quaterniond at(double t) const {
+    Eigen::Quaterniond r;
+    if (s_ < 1e-9) {  // lerp and normalise
+      r.coeffs() = (1.0 - t) * q0_ + t * q1_;
+      return r.normalized();
+    }
+    // One sine and one cosine: sin((1-t) theta) = sin theta cos(t theta) - cos theta
+    // sin(t theta), and the same with the ends swapped past t = 1/2, so that the larger weight is
+    // the one computed by difference (no cancellation) and t = 0 and t = 1 give the ends exactly.
+    double w0, w1;
+    if (t <= 0.5) {
+      w1 = std::sin(t * theta_) / s_;
+      w0 = std::cos(t * theta_) - c_ * w1;
+    } else {
+      w0 = std::sin((1.0 - t) * theta_) / s_;
+      w1 = std::cos((1.0 - t) * theta_) - c_ * w0;
+    }
+    r.coeffs() = w0 * q0_ + w1 * q1_;
+    // |r|^2 = w0^2 + w1^2 + 2 w0 w1 cos theta = 1 for unit ends (with sin^2 theta = 1 - cos^2
+    // theta): one Newton step of 1 / sqrt from 1 then normalises to rounding (error 3/8 e^2 for
+    // |r|^2 = 1 + e) without a square root and a division; ends off the unit sphere take the
+    // full normalisation.
+    const double n2 = r.coeffs().squaredNorm();
+    if (std::abs(n2 - 1.0) < 1e-9)
+      r.coeffs() *= 1.5 - 0.5 * n2;
+    else
+      r.normalize();
+    return r;
   }
-  r.coeffs() = w0 * q0.coeffs() + w1 * q1;
-  // |r|^2 = w0^2 + w1^2 + 2 w0 w1 cos theta = 1 for unit ends (with sin^2 theta = 1 - cos^2
-  // theta): one Newton step of 1 / sqrt from 1 then normalises to rounding (error 3/8 e^2 for
-  // |r|^2 = 1 + e) without a square root and a division; ends off the unit sphere take the
-  // full normalisation.
-  const double n2 = r.coeffs().squaredNorm();
-  if (std::abs(n2 - 1.0) < 1e-9)
-    r.coeffs() *= 1.5 - 0.5 * n2;
-  else
-    r.normalize();
-  return r;
+
+ private:
+  Eigen::Vector4d q0_, q1_;
+  double c_ = 1, s_ = 0, theta_ = 0;
+};
+
+}  // namespace
+
+Eigen::Quaterniond slerp(const Eigen::Quaterniond& q0, const Eigen::Quaterniond& q1, double t) {
+  return SlerpArc(q0, q1).at(t);
 }
 
 Eigen::Quaterniond squad_control(const Eigen::Quaterniond& q_prev, const Eigen::Quaterniond& q,
@@ -97,18 +116,49 @@ Eigen::Quaterniond squad(const Eigen::Quaterniond& q_i, const Eigen::Quaterniond
   return slerp(x, y, 2.0 * t * (1.0 - t));  // eq. 4.20 (slerp takes the short arc)
 }
 
+namespace {
+// The nodes normalised with consistent signs, and their control points (eq. 4.21; s_0 = q_0 and
+// s_n = q_n).
+std::vector<Eigen::Quaterniond> squad_nodes_and_controls(std::vector<Eigen::Quaterniond>& q) {
+  for (auto& x : q) x.normalize();
+  make_signs_consistent(q);
+  std::vector<Eigen::Quaterniond> s(q.size());
+  for (size_t i = 0; i < q.size(); ++i)
+    s[i] = (i == 0 || i + 1 == q.size()) ? q[i] : squad_control(q[i - 1], q[i], q[i + 1]);
+  return s;
+}
+}  // namespace
+
 SquadSpline::SquadSpline(std::vector<Eigen::Quaterniond> q) : q_(std::move(q)) {
-  for (auto& x : q_) x.normalize();
-  make_signs_consistent(q_);
-  s_.resize(q_.size());
-  for (size_t i = 0; i < q_.size(); ++i)
-    s_[i] = (i == 0 || i + 1 == q_.size()) ? q_[i] : squad_control(q_[i - 1], q_[i], q_[i + 1]);
+  s_ = squad_nodes_and_controls(q_);
 }
 
 Eigen::Quaterniond SquadSpline::operator()(size_t i, double t) const {
   if (q_.size() == 1) return q_[0];
   i = std::min(i, q_.size() - 2);
   return squad(q_[i], q_[i + 1], s_[i], s_[i + 1], std::clamp(t, 0.0, 1.0));
+}
+
+std::vector<Eigen::Quaterniond> squad_samples(std::vector<Eigen::Quaterniond> q, int k) {
+  if (q.size() < 2 || k < 1) {
+    for (auto& x : q) x.normalize();
+    make_signs_consistent(q);
+    return q;
+  }
+  const std::vector<Eigen::Quaterniond> s = squad_nodes_and_controls(q);
+  std::vector<Eigen::Quaterniond> out;
+  out.reserve((q.size() - 1) * size_t(k) + 1);
+  for (size_t i = 0; i + 1 < q.size(); ++i) {
+    // squad() at t = j / k with its two inner arcs set up once
+    const SlerpArc inner(q[i], q[i + 1]), outer(s[i], s[i + 1]);
+    out.push_back(q[i].normalized());
+    for (int j = 1; j < k; ++j) {
+      const double t = double(j) / k;
+      out.push_back(slerp(inner.at(t), outer.at(t), 2.0 * t * (1.0 - t)));
+    }
+  }
+  out.push_back(q.back());
+  return out;
 }
 
 std::vector<Eigen::Quaterniond> squad_filter(std::span<const Eigen::Quaterniond> in,

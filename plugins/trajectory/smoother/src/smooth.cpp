@@ -9,6 +9,7 @@
 
 #include "mimic/geometry/bspline.hpp"
 #include "mimic/geometry/quaternion_interp.hpp"
+#include "mimic/geometry/squad_samples.hpp"
 
 namespace mimic::trajectory {
 
@@ -561,8 +562,8 @@ std::vector<TrajectorySample> thesis_piece(std::span<const TrajectorySample> in,
   v[n - 1] = n > 1 ? v[n - 2] : 0.0;
   std::vector<Eigen::Quaterniond> qf =
       opt.orientation == OrientationSmoothing::none ? q : squad_filter(q, opt.squad_weight);
-  const SquadSpline qs(qf);
   const int k = std::max(1, opt.oversample);
+  const std::vector<Eigen::Quaterniond> qs = squad_samples(qf, k);
   std::vector<double> ue;
   ue.reserve((n - 1) * size_t(k) + 1);
   for (size_t i = 0; i + 1 < n; ++i)
@@ -578,7 +579,7 @@ std::vector<TrajectorySample> thesis_piece(std::span<const TrajectorySample> in,
       s.frame = j == 0 ? in[i].frame : -1;
       s.t_s = in[i].t_s + a * (in[i + 1].t_s - in[i].t_s);
       s.position_mm = pos[out.size()];
-      s.orientation = qs(i, a);
+      s.orientation = qs[out.size()];
       s.speed_mm_s = v[i] + a * (v[i + 1] - v[i]);
       s.source = SampleSource::smoothed;
       out.push_back(s);
@@ -647,12 +648,12 @@ std::vector<Eigen::Quaterniond> orientations(const PieceData& d, const std::vect
 }
 
 // k samples per interval on the cubic Hermite curve through the smoothed positions p (tangents:
-// central differences in time), with the speed of its derivative; orientations on the Squad
-// spline through the smoothed ones.
+// central differences in time), with the speed of its derivative; orientations: the samples of
+// the Squad spline through the smoothed ones at the same parameters (squad_samples).
 std::vector<TrajectorySample> hermite_resample(std::span<const TrajectorySample> in,
                                                const std::vector<double>& t,
                                                const std::vector<Eigen::Vector3d>& p,
-                                               const SquadSpline& qs, int k) {
+                                               const std::vector<Eigen::Quaterniond>& qs, int k) {
   const size_t n = p.size();
   std::vector<Eigen::Vector3d> m(n);
   for (size_t i = 0; i < n; ++i) {
@@ -677,7 +678,7 @@ std::vector<TrajectorySample> hermite_resample(std::span<const TrajectorySample>
       const Eigen::Vector3d vel =
           (d00 * p[i] + d01 * p[i + 1]) / std::max(1e-12, h) + d10 * m[i] + d11 * m[i + 1];
       s.speed_mm_s = vel.norm();
-      s.orientation = qs(i, a);
+      s.orientation = qs[out.size()];
       s.source = SampleSource::smoothed;
       out.push_back(s);
     }
@@ -686,7 +687,7 @@ std::vector<TrajectorySample> hermite_resample(std::span<const TrajectorySample>
   last.frame = in[n - 1].frame;
   last.t_s = t[n - 1];
   last.position_mm = p[n - 1];
-  last.orientation = qs.nodes().back();
+  last.orientation = qs.back();
   last.speed_mm_s = m[n - 1].norm();
   last.source = SampleSource::smoothed;
   out.push_back(last);
@@ -714,8 +715,8 @@ std::vector<TrajectorySample> time_spline_piece(std::span<const TrajectorySample
   }
   std::vector<Eigen::Vector3d> p(n);
   for (size_t i = 0; i < n; ++i) p[i] = {z[i * 3], z[i * 3 + 1], z[i * 3 + 2]};
-  return hermite_resample(in, d.t, p, SquadSpline(orientations(d, zq, opt)),
-                          std::max(1, opt.oversample));
+  const int k = std::max(1, opt.oversample);
+  return hermite_resample(in, d.t, p, squad_samples(orientations(d, zq, opt), k), k);
 }
 
 }  // namespace
