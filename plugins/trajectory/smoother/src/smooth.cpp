@@ -368,6 +368,7 @@ class NaturalSpline {
   NaturalSpline(std::vector<double> x, std::vector<double> v)
       : x_(std::move(x)), v_(std::move(v)), m_(x_.size(), 0.0) {
     const size_t k = x_.size();
+    if (k < 3) return;                         // a line: m = 0
     std::vector<double> c(k, 0.0), r(k, 0.0);  // Thomas algorithm: the forward sweep
     for (size_t i = 1; i + 1 < k; ++i) {
       const double h0 = x_[i] - x_[i - 1], h1 = x_[i + 1] - x_[i];
