@@ -1,12 +1,10 @@
 #include "mimic/text_format.hpp"
 
 #include <charconv>
-#include <cmath>
 #include <cstdarg>
 #include <cstdio>
-#include <stdexcept>
 
-#include "mimic/fixed_chars.hpp"
+#include "mimic/line_buffer.hpp"
 
 namespace mimic {
 
@@ -30,11 +28,9 @@ std::string strformat(const char* format, ...) {
 std::string fixed(double value, int digits) { return strformat("%.*f", digits, value); }
 
 void append_fixed(std::string& out, double value, int digits) {
-  if (!std::isfinite(value)) throw std::runtime_error("a non-finite number cannot be written");
-  char buf[64];
-  const char* end = to_chars_fixed(buf, buf + sizeof buf, value, digits, false);
-  if (!end) throw std::runtime_error("a number too large to be written");
-  out.append(buf, size_t(end - buf));
+  LineBuffer line(out);
+  line.fixed(value, digits);
+  line.flush();
 }
 
 void append_int(std::string& out, long long value) {

@@ -11,7 +11,7 @@
 #include <stdexcept>
 
 #include "mimic/csv_table.hpp"
-#include "mimic/fixed_chars.hpp"
+#include "mimic/line_buffer.hpp"
 #include "mimic/text_format.hpp"
 
 namespace mimic {
@@ -108,32 +108,17 @@ std::vector<IoEvent> read_io_csv(const std::filesystem::path& file) {
 }
 
 namespace {
-// printf's "%.<digits>f" of `v`, appended (to_chars_fixed writes the same correctly rounded
-// digits, also "-0.0000", "nan" and "inf", without parsing a format or a string per number).
-void append_printf_fixed(std::string& s, double v, int digits) {
-  char buf[64];
-  if (const char* end = to_chars_fixed(buf, buf + sizeof buf, v, digits))
-    s.append(buf, size_t(end - buf));
-  else  // beyond 1e40 or so: rare enough for printf
-    s += strformat("%.*f", digits, v);
-}
+// The CSV's numbers are printf's "%.<digits>f" (LineBuffer::printf_fixed: the same bytes, also
+// "-0.0000", "nan" and "inf"); each row is put together in a LineBuffer and appended whole.
+constexpr size_t kRowChars = 128;  // a row is ~115 characters: one reservation for the file
 
-// The columns frame..status, each followed by ','; the status is appended as it is (any length).
-void append_row(std::string& s, int64_t frame, double t, const Eigen::Vector3d& p,
-                const Eigen::Quaterniond& q, std::string_view status) {
-  append_int(s, frame);
-  s += ',';
-  append_printf_fixed(s, t, 6);
-  for (int k = 0; k < 3; ++k) {
-    s += ',';
-    append_printf_fixed(s, p[k], 4);
-  }
-  for (const double c : {q.w(), q.x(), q.y(), q.z()}) {
-    s += ',';
-    append_printf_fixed(s, c, 8);
-  }
-  s += ',';
-  s += status;
+// The columns frame..status, each followed by ','; the status is put as it is (any length).
+void put_row(LineBuffer& line, int64_t frame, double t, const Eigen::Vector3d& p,
+             const Eigen::Quaterniond& q, std::string_view status) {
+  line.integer(frame).put(',').printf_fixed(t, 6);
+  for (int k = 0; k < 3; ++k) line.put(',').printf_fixed(p[k], 4);
+  for (const double c : {q.w(), q.x(), q.y(), q.z()}) line.put(',').printf_fixed(c, 8);
+  line.put(',').put(status);
 }
 
 const char* source_name(SampleSource source) {
@@ -143,23 +128,20 @@ const char* source_name(SampleSource source) {
 }
 
 // One pose row without its newline (format_pose_row).
-void append_pose_row(std::string& s, const MarkerPose& p) {
+void put_pose_row(LineBuffer& line, const MarkerPose& p) {
   const bool ok = p.status == PoseStatus::ok;
   const double nan = std::nan("");
   const Eigen::Vector3d x = ok ? p.position_mm : Eigen::Vector3d::Constant(nan);
   const Eigen::Quaterniond q = ok ? p.orientation : Eigen::Quaterniond(nan, nan, nan, nan);
   if (ok) {
-    append_row(s, p.frame, p.t_s, x, q, "ok");
+    put_row(line, p.frame, p.t_s, x, q, "ok");
   } else {
     std::string status = p.lost_reason.empty() ? "lost" : "lost: " + p.lost_reason;
     for (char& ch : status)
       if (ch == ',' || ch == '\n' || ch == '\r') ch = ';';
-    append_row(s, p.frame, p.t_s, x, q, status);
+    put_row(line, p.frame, p.t_s, x, q, status);
   }
-  s += ',';
-  append_int(s, p.leds_used);
-  s += ',';
-  append_printf_fixed(s, p.rms_px, 4);
+  line.put(',').integer(p.leds_used).put(',').printf_fixed(p.rms_px, 4);
 }
 }  // namespace
 
@@ -167,39 +149,37 @@ std::string format_trajectory_csv(const Trajectory& tr) {
   // The pose CSV's columns (so every pose CSV reader takes it), then the speed and where the
   // sample came from; only a tracked sample has an LED count and a residual of its own.
   std::string s = "frame,t,x,y,z,qw,qx,qy,qz,status,leds,rms_px,speed_mm_s,source\n";
-  s.reserve(s.size() + tr.sample_count() * 128);
+  s.reserve(s.size() + tr.sample_count() * kRowChars);
+  LineBuffer line(s);
   for (const auto& piece : tr.pieces)
     for (const auto& x : piece) {
-      append_row(s, x.frame, x.t_s, x.position_mm, x.orientation, "ok");
-      if (x.source == SampleSource::tracked && x.leds_used >= 0) {
-        s += ',';
-        append_int(s, x.leds_used);
-        s += ',';
-        append_printf_fixed(s, x.rms_px, 4);
-      } else {
-        s += ",,";
-      }
-      s += ',';
-      append_printf_fixed(s, x.speed_mm_s, 4);
-      s += ',';
-      s += source_name(x.source);
-      s += '\n';
+      put_row(line, x.frame, x.t_s, x.position_mm, x.orientation, "ok");
+      if (x.source == SampleSource::tracked && x.leds_used >= 0)
+        line.put(',').integer(x.leds_used).put(',').printf_fixed(x.rms_px, 4);
+      else
+        line.put(",,");
+      line.put(',').printf_fixed(x.speed_mm_s, 4).put(',').put(source_name(x.source)).put('\n');
+      line.flush();
     }
   return s;
 }
 
 std::string format_pose_row(const MarkerPose& p) {
   std::string s;
-  append_pose_row(s, p);
+  LineBuffer line(s);
+  put_pose_row(line, p);
+  line.flush();
   return s;
 }
 
 std::string format_pose_csv(const std::vector<MarkerPose>& poses) {
   std::string s = std::string(kPoseCsvHeader) + "\n";
-  s.reserve(s.size() + poses.size() * 128);
+  s.reserve(s.size() + poses.size() * kRowChars);
+  LineBuffer line(s);
   for (const auto& p : poses) {
-    append_pose_row(s, p);
-    s += '\n';
+    put_pose_row(line, p);
+    line.put('\n');
+    line.flush();
   }
   return s;
 }

@@ -15,10 +15,32 @@ constexpr double kGimbalCos = 1e-9;
 
 // Maps to (-180, 180].
 double wrap_deg(double a) {
+  if (a > -180.0 && a <= 180.0) return a;  // what fmod and the steps below give: a itself
   a = std::fmod(a, 360.0);
   if (a <= -180.0) a += 360.0;
   if (a > 180.0) a -= 360.0;
   return a;
+}
+
+// euler_xyz_deg_from_matrix, given c = hypot(r11, r21) = |cos(ry)| (euler_xyz_deg_near needs c
+// too, and hypot is not cheap).
+inline Eigen::Vector3d euler_xyz_deg(const Eigen::Matrix3d& R, double c) {
+  // With R = Rz Ry Rx: r31 = -sin(ry), r32 = cos(ry) sin(rx), r33 = cos(ry) cos(rx),
+  // r21 = sin(rz) cos(ry), r11 = cos(rz) cos(ry). (The printed eq. 3.9 reads r23, r13, r12: that
+  // is the inverse order Rx Ry Rz.)
+  double rx, ry, rz;
+  if (c > kGimbalCos) {
+    rx = std::atan2(R(2, 1), R(2, 2));
+    ry = std::atan2(-R(2, 0), c);
+    rz = std::atan2(R(1, 0), R(0, 0));
+  } else {
+    // ry = +-90: R = Rz(rz) Ry(+-90) Rx(rx) depends on rz -+ rx only; with rx = 0,
+    // r12 = -sin(rz), r22 = cos(rz) for both signs.
+    rx = 0.0;
+    ry = R(2, 0) < 0 ? std::numbers::pi / 2 : -std::numbers::pi / 2;
+    rz = std::atan2(-R(0, 1), R(1, 1));
+  }
+  return {wrap_deg(rx * kDegPerRad), ry * kDegPerRad, wrap_deg(rz * kDegPerRad)};
 }
 
 }  // namespace
@@ -40,23 +62,7 @@ Eigen::Quaterniond quaternion_from_euler_xyz_deg(const Eigen::Vector3d& rxyz_deg
 }
 
 Eigen::Vector3d euler_xyz_deg_from_matrix(const Eigen::Matrix3d& R) {
-  // With R = Rz Ry Rx: r31 = -sin(ry), r32 = cos(ry) sin(rx), r33 = cos(ry) cos(rx),
-  // r21 = sin(rz) cos(ry), r11 = cos(rz) cos(ry). (The printed eq. 3.9 reads r23, r13, r12: that
-  // is the inverse order Rx Ry Rz.)
-  const double c = std::hypot(R(0, 0), R(1, 0));
-  double rx, ry, rz;
-  if (c > kGimbalCos) {
-    rx = std::atan2(R(2, 1), R(2, 2));
-    ry = std::atan2(-R(2, 0), c);
-    rz = std::atan2(R(1, 0), R(0, 0));
-  } else {
-    // ry = +-90: R = Rz(rz) Ry(+-90) Rx(rx) depends on rz -+ rx only; with rx = 0,
-    // r12 = -sin(rz), r22 = cos(rz) for both signs.
-    rx = 0.0;
-    ry = R(2, 0) < 0 ? std::numbers::pi / 2 : -std::numbers::pi / 2;
-    rz = std::atan2(-R(0, 1), R(1, 1));
-  }
-  return {wrap_deg(rx * kDegPerRad), ry * kDegPerRad, wrap_deg(rz * kDegPerRad)};
+  return euler_xyz_deg(R, std::hypot(R(0, 0), R(1, 0)));
 }
 
 Eigen::Vector3d euler_xyz_deg_from_quaternion(const Eigen::Quaterniond& q) {
@@ -66,8 +72,8 @@ Eigen::Vector3d euler_xyz_deg_from_quaternion(const Eigen::Quaterniond& q) {
 Eigen::Vector3d euler_xyz_deg_near(const Eigen::Quaterniond& q,
                                    const Eigen::Vector3d& previous_deg) {
   const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
-  Eigen::Vector3d e = euler_xyz_deg_from_matrix(R);
   const double c = std::hypot(R(0, 0), R(1, 0));
+  Eigen::Vector3d e = euler_xyz_deg(R, c);
   if (c <= kGimbalCos) {
     // Keep the previous rx and put the rest into rz: R = Rz(rz) Ry(ry) Rx(rx) is a function of
     // rz - rx (ry = +90) or rz + rx (ry = -90).

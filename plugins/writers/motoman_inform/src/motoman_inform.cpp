@@ -9,6 +9,7 @@
 
 #include "mimic/geometry/quaternion_interp.hpp"
 #include "mimic/geometry/rotation.hpp"
+#include "mimic/line_buffer.hpp"
 #include "mimic/program_text.hpp"
 #include "mimic/text_format.hpp"
 
@@ -32,8 +33,7 @@ std::string rconf_line(const std::vector<int>& flags) {
   return s;
 }
 
-// A job's C records and instructions, each a text of CRLF-terminated lines (appended a number
-// at a time, no string per line: this is the writer's inner loop, bench_offline_chain).
+// A job's C records and instructions, each a text of CRLF-terminated lines.
 struct JobText {
   std::string name;
   std::string pos, inst;
@@ -112,7 +112,8 @@ class PositionLabel {
   size_t size_;
 };
 
-// A move's C record and MOVL.
+// A move's C record and MOVL, each put together in a LineBuffer (this is the writer's inner
+// loop, bench_offline_chain).
 void append_move(const JobMove& jm, const MotionPlan& plan, const std::vector<double>& pl,
                  JobText& job, Eigen::Vector3d& prev_euler, Counts& counts) {
   const LinearMove& m = *jm.move;
@@ -120,32 +121,19 @@ void append_move(const JobMove& jm, const MotionPlan& plan, const std::vector<do
   prev_euler = e;
   const PositionLabel label(job.positions++);
   const std::string_view l = label;
-  std::string& c = job.pos;
-  c += l;
-  c += '=';
-  append_fixed(c, m.position_mm.x(), 3);
-  c += ',';
-  append_fixed(c, m.position_mm.y(), 3);
-  c += ',';
-  append_fixed(c, m.position_mm.z(), 3);
-  c += ',';
-  append_fixed(c, e.x(), 4);
-  c += ',';
-  append_fixed(c, e.y(), 4);
-  c += ',';
-  append_fixed(c, e.z(), 4);
-  c += kEol;
+  LineBuffer c(job.pos);
+  c.put(l).put('=');
+  c.fixed(m.position_mm.x(), 3).put(',').fixed(m.position_mm.y(), 3).put(',');
+  c.fixed(m.position_mm.z(), 3).put(',');
+  c.fixed(e.x(), 4).put(',').fixed(e.y(), 4).put(',').fixed(e.z(), 4).put(kEol);
+  c.flush();
   // V= has 0.1 mm/s steps, and V=0 is an INFORM error
   const double v =
       programmed_speed(plan, jm.speed_step, kWriter, 10, plan.max_tcp_speed_mm_s, counts.raised);
-  std::string& mv = job.inst;
-  mv += "MOVL ";
-  mv += l;
-  mv += " V=";
-  append_fixed(mv, v, 1);
-  mv += " PL=";
-  append_int(mv, pl_level(pl, jm.blend_mm));
-  mv += kEol;
+  LineBuffer mv(job.inst);
+  mv.put("MOVL ").put(l).put(" V=").fixed(v, 1).put(" PL=").integer(pl_level(pl, jm.blend_mm));
+  mv.put(kEol);
+  mv.flush();
 }
 
 // A DOUT, or the TIMERs of a wait (several for a long one).
