@@ -3,6 +3,7 @@
 // ties (k / 2^n), values that round to zero from below, and the fallbacks (huge, nan, inf).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -55,6 +56,28 @@ TEST(FixedChars, WritesWhatPrintfWrites) {
                    double(INFINITY), -double(INFINITY)})
     for (int d = 0; d <= 12; ++d) check(v, d);
   EXPECT_EQ(bad, 0u) << "of " << n;
+}
+
+// Every room from none to one more than printf's text: nullptr exactly when the text does not
+// fit, nothing written past the end, and printf's text when it fits.
+TEST(FixedChars, FitsExactlyWherePrintfsTextFits) {
+  std::mt19937_64 g(20261217);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  for (int i = 0; i < 20000; ++i) {
+    const double v = std::ldexp(unit(g), int(g() % 70) - 20);
+    const int digits = int(g() % 10);
+    const std::string want = printf_fixed(v, digits);
+    for (size_t room = 0; room <= want.size() + 1; ++room) {
+      char b[600];
+      std::fill(b, b + sizeof b, '#');
+      const char* e = mimic::to_chars_fixed(b, b + room, v, digits);
+      ASSERT_EQ(e != nullptr, room >= want.size()) << v << " %." << digits << "f room " << room;
+      if (e) {
+        ASSERT_EQ(std::string(b, size_t(e - b)), want);
+      }
+      ASSERT_EQ(b[room], '#') << "written past the end: " << v << " room " << room;
+    }
+  }
 }
 
 TEST(FixedChars, WithoutMinusZeroAsTheProgramsWriteIt) {

@@ -6,45 +6,54 @@
 // value goes to std::to_chars (the same digits, more slowly).
 #pragma once
 
+#include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <system_error>
 
 namespace mimic {
 
-// Writes "%.<digits>f" of v into [first, last) and returns the end, or nullptr when it does not
-// fit. minus_zero false: a value that rounds to zero is written without its '-' ("0.000", not
-// printf's "-0.000").
-inline char* to_chars_fixed(char* first, char* last, double v, int digits, bool minus_zero = true) {
-  static constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
-  static constexpr uint64_t kIntPow10[] = {1,      10,      100,      1000,      10000,
-                                           100000, 1000000, 10000000, 100000000, 1000000000};
-  if (digits >= 0 && digits <= 9 && std::isfinite(v)) {
-    const double a = std::fabs(v) * kPow10[digits];
-    if (a < 4.0e15) {
-      const double whole = std::floor(a);
-      const double frac = a - whole;  // exact
-      if (std::fabs(frac - 0.5) > 4.5e-16 * a + 1e-300) {
-        const uint64_t n = uint64_t(whole) + (frac > 0.5 ? 1 : 0);
-        const uint64_t ip = n / kIntPow10[digits], fp = n % kIntPow10[digits];
-        char* p = first;
-        if (std::signbit(v) && (minus_zero || n != 0)) {
-          if (p == last) return nullptr;
-          *p++ = '-';
-        }
-        const auto r = std::to_chars(p, last, ip);
-        if (r.ec != std::errc()) return nullptr;
-        p = r.ptr;
-        if (digits == 0) return p;
-        if (last - p < digits + 1) return nullptr;
-        *p++ = '.';
-        uint64_t f = fp;
-        for (int k = digits - 1; k >= 0; --k, f /= 10) p[k] = char('0' + f % 10);
-        return p + digits;
-      }
-    }
+namespace fixed_chars_detail {
+
+// The last `count` decimal digits of n (zero-padded), written backwards so that they end at
+// `end`, two at a time; returns where they start, and leaves in n what is left of it.
+inline char* put_digits_before(char* end, uint64_t& n, int count) {
+  static constexpr char kPairs[] =
+      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+      "8081828384858687888990919293949596979899";
+  for (; count >= 2; count -= 2, n /= 100) {
+    end -= 2;
+    const size_t pair = 2 * size_t(n % 100);
+    end[0] = kPairs[pair];
+    end[1] = kPairs[pair + 1];
   }
+  if (count == 1) {
+    *--end = char('0' + n % 10);
+    n /= 10;
+  }
+  return end;
+}
+
+// Decimal digits of n (1 for 0): with log10(2) ~ 1233 / 4096 the bit length gives
+// floor(log10(n)) or one more, and one comparison settles it.
+inline int decimal_digits(uint64_t n) {
+  // clang-format off
+  static constexpr uint64_t kPow10[] = {
+      1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000, 1000000000, 10000000000,
+      100000000000, 1000000000000, 10000000000000, 100000000000000, 1000000000000000,
+      10000000000000000, 100000000000000000, 1000000000000000000, 10000000000000000000u};
+  // clang-format on
+  const int d = (std::bit_width(n | 1) * 1233) >> 12;  // floor(log10(n)), or one more
+  return d + 1 - ((n | 1) < kPow10[d] ? 1 : 0);
+}
+
+// to_chars_fixed for the values its fast path leaves (and every other): std::to_chars, and the
+// '-' of a zero removed when minus_zero is false. Out of line: rare, and large.
+[[gnu::noinline]] inline char* to_chars_fixed_exact(char* first, char* last, double v, int digits,
+                                                    bool minus_zero) {
   const auto r = std::to_chars(first, last, v, std::chars_format::fixed, digits);
   if (r.ec != std::errc()) return nullptr;
   if (!minus_zero && *first == '-') {  // "-0.000" -> "0.000"
@@ -56,6 +65,43 @@ inline char* to_chars_fixed(char* first, char* last, double v, int digits, bool 
     }
   }
   return r.ptr;
+}
+
+}  // namespace fixed_chars_detail
+
+// Writes "%.<digits>f" of v into [first, last) and returns the end, or nullptr when it does not
+// fit. minus_zero false: a value that rounds to zero is written without its '-' ("0.000", not
+// printf's "-0.000"). Inlined: it is the inner loop of every file of numbers.
+[[gnu::always_inline]] inline char* to_chars_fixed(char* first, char* last, double v, int digits,
+                                                   bool minus_zero = true) {
+  static constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
+  if (digits >= 0 && digits <= 9 && std::isfinite(v)) {
+    const double a = std::fabs(v) * kPow10[digits];
+    if (a < 4.0e15) {
+      const double whole = std::floor(a);
+      const double frac = a - whole;  // exact
+      if (std::fabs(frac - 0.5) > 4.5e-16 * a + 1e-300) {
+        // n = the digits of the result without the point; its integer part has at least one.
+        const uint64_t n = uint64_t(whole) + (frac > 0.5 ? 1 : 0);
+        const int nd = fixed_chars_detail::decimal_digits(n);
+        const int int_digits = nd > digits ? nd - digits : 1;
+        const bool minus = std::signbit(v) && (minus_zero || n != 0);
+        const ptrdiff_t length = ptrdiff_t(minus) + int_digits + (digits ? digits + 1 : 0);
+        if (last - first < length) return nullptr;
+        char* const end = first + length;
+        char* p = end;
+        uint64_t rest = n;
+        if (digits) {
+          p = fixed_chars_detail::put_digits_before(p, rest, digits);
+          *--p = '.';
+        }
+        fixed_chars_detail::put_digits_before(p, rest, int_digits);
+        if (minus) *first = '-';
+        return end;
+      }
+    }
+  }
+  return fixed_chars_detail::to_chars_fixed_exact(first, last, v, digits, minus_zero);
 }
 
 }  // namespace mimic

@@ -1,9 +1,10 @@
 // A line of text put together in a buffer on the stack and appended to its string once, for the
 // files written a line at a time with a dozen numbers on each (robot programs, trajectory CSV):
 // one std::string::append per line instead of one per number and separator (each a capacity
-// check and a small copy) is most of what writing such a file costs. The numbers are exactly the
-// text of the single-number functions: `fixed` is append_fixed (text_format.hpp), `printf_fixed`
-// printf's "%.<digits>f".
+// check and a call to copy a few bytes). The numbers are exactly the text of the single-number
+// functions: `fixed` is append_fixed (text_format.hpp), `printf_fixed` printf's "%.<digits>f".
+// The number functions are inlined: with the digits known where they are called, the digit loops
+// become straight code.
 #pragma once
 
 #include <charconv>
@@ -54,7 +55,7 @@ class LineBuffer {
   // `value` with `digits` digits after the point, '.' whatever the locale, never "-0.000", as
   // append_fixed writes it: throws std::runtime_error on a non-finite value and on one longer
   // than kNumberChars.
-  LineBuffer& fixed(double value, int digits) {
+  [[gnu::always_inline]] LineBuffer& fixed(double value, int digits) {
     if (!std::isfinite(value)) throw std::runtime_error("a non-finite number cannot be written");
     make_room(kNumberChars);
     char* end = to_chars_fixed(end_, end_ + kNumberChars, value, digits, false);
@@ -64,7 +65,7 @@ class LineBuffer {
   }
 
   // printf's "%.<digits>f" of `value`, byte for byte: also "-0.0000", "nan", "-inf".
-  LineBuffer& printf_fixed(double value, int digits) {
+  [[gnu::always_inline]] LineBuffer& printf_fixed(double value, int digits) {
     make_room(kNumberChars);
     if (char* end = to_chars_fixed(end_, end_ + kNumberChars, value, digits)) {
       end_ = end;
