@@ -78,8 +78,8 @@ inline int decimal_digits(uint64_t n) {
   if (digits >= 0 && digits <= 9 && std::isfinite(v)) {
     const double a = std::fabs(v) * kPow10[digits];
     if (a < 4.0e15) {
-      const double whole = std::floor(a);
-      const double frac = a - whole;  // exact
+      const int64_t whole = int64_t(a);       // 0 <= a < 2^52: the truncation is floor(a)
+      const double frac = a - double(whole);  // exact
       if (std::fabs(frac - 0.5) > 4.5e-16 * a + 1e-300) {
         // n = the digits of the result without the point; its integer part has at least one.
         const uint64_t n = uint64_t(whole) + (frac > 0.5 ? 1 : 0);
