@@ -338,6 +338,11 @@ void BM_WriteMotoman(benchmark::State& st) {
   o.date = "2026/01/01 00:00";
   run(st, [&] { benchmark::DoNotOptimize(motoman::write(plan, o)); });
 }
+// The filtered trajectory's CSV text (format_trajectory_csv), as the chain writes it.
+void BM_FormatTrajectoryCsv(benchmark::State& st) {
+  const Trajectory s = smooth_trajectory(filled(demo(size_arg(st))), default_options(4));
+  run(st, [&] { benchmark::DoNotOptimize(format_trajectory_csv(s)); });
+}
 // The default chain up to the motion plan: assemble, glitch rejection and gap fill, smooth
 // (time_spline, 4x), segment.
 MotionPlan plan_chain(const Demo& d, const RobotCell& robot, Trajectory& smoothed) {
@@ -377,6 +382,7 @@ BENCHMARK(BM_SmoothThesis) SIZES;
 BENCHMARK(BM_SmoothTimeSpline) SIZES;
 BENCHMARK(BM_Segment) SIZES;
 BENCHMARK(BM_WriteMotoman) SIZES;
+BENCHMARK(BM_FormatTrajectoryCsv) SIZES;
 BENCHMARK(BM_ChainToPlan) SIZES;
 BENCHMARK(BM_Chain) SIZES;
 

@@ -18,8 +18,10 @@ namespace mimic {
 namespace fixed_chars_detail {
 
 // The last `count` decimal digits of n (zero-padded), written backwards so that they end at
-// `end`, two at a time; returns where they start, and leaves in n what is left of it.
-inline char* put_digits_before(char* end, uint64_t& n, int count) {
+// `end`, two at a time; returns where they start, and leaves in n what is left of it. U is
+// uint32_t where n fits (cheaper divisions by 100) or uint64_t.
+template <typename U>
+inline char* put_digits_before(char* end, U& n, int count) {
   static constexpr char kPairs[] =
       "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
       "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
@@ -90,12 +92,17 @@ inline int decimal_digits(uint64_t n) {
         if (last - first < length) return nullptr;
         char* const end = first + length;
         char* p = end;
-        uint64_t rest = n;
-        if (digits) {
-          p = fixed_chars_detail::put_digits_before(p, rest, digits);
-          *--p = '.';
-        }
-        fixed_chars_detail::put_digits_before(p, rest, int_digits);
+        auto put = [&](auto rest) {  // rest: n as uint32_t or uint64_t
+          if (digits) {
+            p = fixed_chars_detail::put_digits_before(p, rest, digits);
+            *--p = '.';
+          }
+          fixed_chars_detail::put_digits_before(p, rest, int_digits);
+        };
+        if (n <= UINT32_MAX)
+          put(uint32_t(n));
+        else
+          put(n);
         if (minus) *first = '-';
         return end;
       }
