@@ -111,7 +111,7 @@ TEST(LineBuffer, LinesAreWhatPrintfWrites) {
     const int items = int(g() % 40);  // up to ~600 characters: lines longer than the buffer
     for (int i = 0; i < items; ++i) {
       const int digits = int(g() % 10);
-      switch (g() % 6) {
+      switch (g() % 7) {
         case 0: {
           const double v = mm(g);
           line.fixed(v, digits);
@@ -136,6 +136,14 @@ TEST(LineBuffer, LinesAreWhatPrintfWrites) {
           char b[32];
           std::snprintf(b, sizeof b, "%lld", v);
           want += b;
+          break;
+        }
+        case 5: {  // right-aligned, as the Fanuc /POS values
+          const double v = mm(g) * std::pow(10.0, -double(g() % 8));
+          const size_t width = g() % 16;
+          line.fixed(v, digits, width);
+          const std::string s = printf_no_minus_zero(v, digits);
+          want += std::string(width > s.size() ? width - s.size() : 0, ' ') + s;
           break;
         }
         case 4: {

@@ -64,6 +64,22 @@ class LineBuffer {
     return *this;
   }
 
+  // fixed(value, digits) right-aligned in `width` (at most kNumberChars) characters, spaces
+  // before it: "%*.*f" without "-0.000".
+  LineBuffer& fixed(double value, int digits, size_t width) {
+    if (width > kNumberChars) width = kNumberChars;
+    make_room(kNumberChars + width);
+    char* const start = end_;
+    fixed(value, digits);
+    const size_t n = size_t(end_ - start);
+    if (n < width) {
+      std::memmove(start + (width - n), start, n);
+      std::memset(start, ' ', width - n);
+      end_ = start + width;
+    }
+    return *this;
+  }
+
   // printf's "%.<digits>f" of `value`, byte for byte: also "-0.0000", "nan", "-inf".
   [[gnu::always_inline]] LineBuffer& printf_fixed(double value, int digits) {
     make_room(kNumberChars);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "mimic/geometry/rotation.hpp"
+#include "mimic/line_buffer.hpp"
 #include "mimic/program_text.hpp"
 #include "mimic/text_format.hpp"
 
@@ -23,22 +24,18 @@ std::string number_name(double v) {
 }
 
 // "[x,y,z],[q1,q2,q3,q4]" of a RAPID pose (q1 = w, q1 >= 0).
-std::string pose_text(const Eigen::Vector3d& t, const Eigen::Quaterniond& rotation) {
+void put_pose(LineBuffer& line, const Eigen::Vector3d& t, const Eigen::Quaterniond& rotation) {
   const Eigen::Vector4d q = abb_quaternion(rotation);
-  // appended a number at a time: this is the writer's inner loop (bench_writers)
+  line.put('[').fixed(t[0], 3).put(',').fixed(t[1], 3).put(',').fixed(t[2], 3).put("],[");
+  line.fixed(q[0], 8).put(',').fixed(q[1], 8).put(',').fixed(q[2], 8).put(',').fixed(q[3], 8);
+  line.put(']');
+}
+
+std::string pose_text(const Eigen::Vector3d& t, const Eigen::Quaterniond& rotation) {
   std::string s;
-  s.reserve(96);
-  s += '[';
-  for (int k = 0; k < 3; ++k) {
-    if (k) s += ',';
-    append_fixed(s, t[k], 3);
-  }
-  s += "],[";
-  for (int k = 0; k < 4; ++k) {
-    if (k) s += ',';
-    append_fixed(s, q[k], 8);
-  }
-  s += ']';
+  LineBuffer line(s);
+  put_pose(line, t, rotation);
+  line.flush();
   return s;
 }
 
@@ -73,8 +70,10 @@ MotionData motion_data(const MotionPlan& plan, const Options& o) {
     if (plan.steps[i].kind != PlanStep::Kind::move) continue;
     const auto& m = plan.steps[i].move;
     const double v = programmed_speed(plan, i, kWriter, 10, plan.max_tcp_speed_mm_s, d.raised);
+    // A name stands for one value (v and z are whole tenths), so its declaration is made once.
     d.speed[i] = "sd" + number_name(v);
-    d.speed_decl[d.speed[i]] = speed_declaration(d.speed[i], v, o);
+    if (!d.speed_decl.count(d.speed[i]))
+      d.speed_decl[d.speed[i]] = speed_declaration(d.speed[i], v, o);
     double z = limited_blend_mm(plan, lengths, i, 0.5);
     if (z < m.blend_mm - 1e-9 && lengths.after_mm[i] > 0) ++d.reduced;
     z = std::floor(z * 10.0) / 10.0;  // never round a zone up past the limit
@@ -82,7 +81,7 @@ MotionData motion_data(const MotionPlan& plan, const Options& o) {
       d.zone[i] = "fine";
     } else {
       d.zone[i] = "zd" + number_name(z);
-      d.zone_decl[d.zone[i]] = zone_declaration(d.zone[i], z);
+      if (!d.zone_decl.count(d.zone[i])) d.zone_decl[d.zone[i]] = zone_declaration(d.zone[i], z);
     }
   }
   return d;
@@ -149,10 +148,13 @@ Body body(const MotionPlan& plan, const MotionData& d, const SwitchPoints& sp, s
       std::string pn = "p";
       pn += std::to_string(++target);
       // cf1, cf4, cf6, cfx = 0 and ConfL \Off: the controller picks the configuration nearest
-      // the current one along linear moves.
-      out.targets.push_back("  CONST robtarget " + pn + ":=[" +
-                            pose_text(st.move.position_mm, st.move.orientation) +
-                            ",[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];");
+      // the current one along linear moves. (The writer's inner loop, bench_writers: the line is
+      // put together in a LineBuffer.)
+      LineBuffer line(out.targets.emplace_back());
+      line.put("  CONST robtarget ").put(pn).put(":=[");
+      put_pose(line, st.move.position_mm, st.move.orientation);
+      line.put(",[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];");
+      line.flush();
       if (sp.blended[i]) {
         triggered_move(plan, d, i, pn, names, o, out.instructions);
         continue;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "mimic/geometry/rotation.hpp"
+#include "mimic/line_buffer.hpp"
 #include "mimic/program_text.hpp"
 #include "mimic/text_format.hpp"
 
@@ -25,13 +26,6 @@ std::string padded(double v, int decimals, size_t width) {
   std::string s = format_fixed(v, decimals);
   if (s.size() < width) s.insert(0, width - s.size(), ' ');
   return s;
-}
-
-void append_padded(std::string& out, double v, int decimals, size_t width) {
-  const size_t at = out.size();
-  append_fixed(out, v, decimals);
-  const size_t n = out.size() - at;
-  if (n < width) out.insert(at, width - n, ' ');
 }
 
 std::string program(const std::string& name, const std::string& comment, const std::string& date,
@@ -121,20 +115,21 @@ void append_step(const PlanStep& st, size_t i, const Context& ctx, std::vector<s
     pos.push_back("   GP1:");
     pos.push_back("\tUF : " + std::to_string(ctx.uf) + ", UT : " + std::to_string(o.tool) +
                   ",\t\tCONFIG : '" + o.config + "',");
-    std::string& xyz = pos.emplace_back("\tX = ");
-    append_padded(xyz, m.position_mm.x(), 3, 9);
-    xyz += "  mm,\tY = ";
-    append_padded(xyz, m.position_mm.y(), 3, 9);
-    xyz += "  mm,\tZ = ";
-    append_padded(xyz, m.position_mm.z(), 3, 9);
-    xyz += "  mm,";
-    std::string& w = pos.emplace_back("\tW = ");
-    append_padded(w, wpr[0], 3, 9);
-    w += " deg,\tP = ";
-    append_padded(w, wpr[1], 3, 9);
-    w += " deg,\tR = ";
-    append_padded(w, wpr[2], 3, 9);
-    w += " deg";
+    // "   100.000" as ROBOGUIDE aligns the /POS values (the writer's inner loop, bench_writers:
+    // each line put together in a LineBuffer)
+    {
+      LineBuffer xyz(pos.emplace_back());
+      xyz.put("\tX = ").fixed(m.position_mm.x(), 3, 9).put("  mm,\tY = ");
+      xyz.fixed(m.position_mm.y(), 3, 9).put("  mm,\tZ = ").fixed(m.position_mm.z(), 3, 9);
+      xyz.put("  mm,");
+      xyz.flush();
+    }
+    {
+      LineBuffer w(pos.emplace_back());
+      w.put("\tW = ").fixed(wpr[0], 3, 9).put(" deg,\tP = ").fixed(wpr[1], 3, 9);
+      w.put(" deg,\tR = ").fixed(wpr[2], 3, 9).put(" deg");
+      w.flush();
+    }
     pos.push_back("};");
   } else if (st.kind == PlanStep::Kind::set_output) {
     const long m = ctx.sp.move_of[i];

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "mimic/geometry/rotation.hpp"
+#include "mimic/line_buffer.hpp"
 #include "mimic/program_text.hpp"
 
 namespace mimic::kuka {
@@ -29,11 +30,17 @@ struct StepTexts {
   size_t reduced = 0, raised = 0;
 };
 
+// "{X x,Y y,Z z,A a,B b,C c}" (the writer's inner loop, bench_writers: put together in a
+// LineBuffer).
 std::string frame_text(const Eigen::Vector3d& p_mm, const Eigen::Quaterniond& q) {
   const Eigen::Vector3d abc = kuka_abc_deg(q);
-  return "{X " + format_fixed(p_mm.x(), 3) + ",Y " + format_fixed(p_mm.y(), 3) + ",Z " +
-         format_fixed(p_mm.z(), 3) + ",A " + format_fixed(abc[0], 4) + ",B " +
-         format_fixed(abc[1], 4) + ",C " + format_fixed(abc[2], 4) + "}";
+  std::string s;
+  LineBuffer line(s);
+  line.put("{X ").fixed(p_mm.x(), 3).put(",Y ").fixed(p_mm.y(), 3).put(",Z ").fixed(p_mm.z(), 3);
+  line.put(",A ").fixed(abc[0], 4).put(",B ").fixed(abc[1], 4).put(",C ").fixed(abc[2], 4);
+  line.put('}');
+  line.flush();
+  return s;
 }
 
 // Outputs at an approximated switch point: `TRIGGER WHEN DISTANCE=1 DELAY=0 DO $OUT[n]=...`

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "mimic/geometry/rotation.hpp"
+#include "mimic/line_buffer.hpp"
 #include "mimic/program_text.hpp"
 
 namespace mimic::ur {
@@ -31,10 +32,10 @@ std::string digital_out(int n, bool on) {
   return "set_standard_digital_out(" + std::to_string(n) + ", " + (on ? "True" : "False") + ")";
 }
 
-std::string pose_m(const Eigen::Vector3d& p, const Eigen::Vector3d& rv) {
-  return "p[" + format_fixed(p.x(), 6) + "," + format_fixed(p.y(), 6) + "," +
-         format_fixed(p.z(), 6) + "," + format_fixed(rv.x(), 6) + "," + format_fixed(rv.y(), 6) +
-         "," + format_fixed(rv.z(), 6) + "]";
+// "p[x,y,z,rx,ry,rz]" of a pose in metres and radians.
+void put_pose_m(LineBuffer& line, const Eigen::Vector3d& p, const Eigen::Vector3d& rv) {
+  line.put("p[").fixed(p.x(), 6).put(',').fixed(p.y(), 6).put(',').fixed(p.z(), 6);
+  line.put(',').fixed(rv.x(), 6).put(',').fixed(rv.y(), 6).put(',').fixed(rv.z(), 6).put(']');
 }
 
 void check_options(const Options& o) {
@@ -89,8 +90,11 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> base_pose_m(const MotionPlan& plan,
 void append_trigger_thread(const MotionPlan& plan, size_t i, const Eigen::Vector3d& p,
                            ScriptText& out) {
   const std::string t = "mimic_io_" + std::to_string(++out.triggers);
-  out.threads +=
-      "  thread " + t + "():\n    mimic_pass(" + pose_m(p, Eigen::Vector3d::Zero()) + ")\n";
+  LineBuffer line(out.threads);
+  line.put("  thread ").put(t).put("():\n    mimic_pass(");
+  put_pose_m(line, p, Eigen::Vector3d::Zero());
+  line.put(")\n");
+  line.flush();
   for (size_t j = i + 1; j < plan.steps.size() && plan.steps[j].kind == PlanStep::Kind::set_output;
        ++j) {
     const auto& so = plan.steps[j].set_output;
@@ -115,8 +119,13 @@ void append_move(const MotionPlan& plan, size_t i, const Options& o, const std::
   }
   const auto [p, rv] = base_pose_m(plan, m);
   if (sp.blended[i]) append_trigger_thread(plan, i, p, out);
-  out.body += "  movel(" + pose_m(p, rv) + ", a=" + format_fixed(o.accel_m_s2, 3) +
-              ", v=" + format_fixed(v_m_s, 5) + ", r=" + format_fixed(r_m[i], 5) + ")\n";
+  // the writer's inner loop (bench_writers): one line put together and appended once
+  LineBuffer line(out.body);
+  line.put("  movel(");
+  put_pose_m(line, p, rv);
+  line.put(", a=").fixed(o.accel_m_s2, 3).put(", v=").fixed(v_m_s, 5);
+  line.put(", r=").fixed(r_m[i], 5).put(")\n");
+  line.flush();
   ++out.positions;
 }
 
