@@ -66,7 +66,7 @@ class LineBuffer {
 
   // fixed(value, digits) right-aligned in `width` (at most kNumberChars) characters, spaces
   // before it: "%*.*f" without "-0.000".
-  LineBuffer& fixed(double value, int digits, size_t width) {
+  [[gnu::always_inline]] LineBuffer& fixed(double value, int digits, size_t width) {
     if (width > kNumberChars) width = kNumberChars;
     make_room(kNumberChars + width);
     char* const start = end_;

@@ -1,8 +1,8 @@
 #include "mimic/fanuc_ls/fanuc_ls.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
 #include "mimic/geometry/rotation.hpp"
@@ -15,10 +15,30 @@ namespace {
 
 constexpr const char* kWriter = "fanuc_ls";
 
-std::string numbered(size_t n, const std::string& body) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%4zu:", n);
-  return buf + body;
+constexpr const char* kEol = "\r\n";
+
+// A program's /MN lines, numbered as they are added ("   1:" as printf's "%4zu:"), and its /POS
+// records, each text of CRLF-terminated lines (the writer's inner loop, bench_writers: each line
+// is put together in a LineBuffer and appended once).
+struct ProgramText {
+  std::string mn, pos;
+  size_t mn_lines = 0;
+};
+
+// Starts /MN line number mn_lines + 1 in `line` (a LineBuffer on t.mn).
+void put_line_number(LineBuffer& line, ProgramText& t) {
+  char digits[24];
+  const auto r = std::to_chars(digits, digits + sizeof digits, ++t.mn_lines);
+  const size_t n = size_t(r.ptr - digits);
+  for (size_t k = n; k < 4; ++k) line.put(' ');
+  line.put(std::string_view(digits, n)).put(':');
+}
+
+void add_mn(ProgramText& t, std::string_view body) {
+  LineBuffer line(t.mn);
+  put_line_number(line, t);
+  line.put(body).put(kEol);
+  line.flush();
 }
 
 // "   100.000" as ROBOGUIDE aligns the /POS values
@@ -29,7 +49,7 @@ std::string padded(double v, int decimals, size_t width) {
 }
 
 std::string program(const std::string& name, const std::string& comment, const std::string& date,
-                    const std::vector<std::string>& mn, const std::vector<std::string>& pos) {
+                    const ProgramText& t) {
   std::vector<std::string> l = {
       "/PROG  " + name,
       "/ATTR",
@@ -40,7 +60,7 @@ std::string program(const std::string& name, const std::string& comment, const s
       "MODIFIED\t= DATE " + date + "  TIME 00:00:00;",
       "FILE_NAME\t= ;",
       "VERSION\t\t= 0;",
-      "LINE_COUNT\t= " + std::to_string(mn.size()) + ";",
+      "LINE_COUNT\t= " + std::to_string(t.mn_lines) + ";",
       "MEMORY_SIZE\t= 0;",
       "PROTECT\t\t= READ_WRITE;",
       "TCD:  STACK_SIZE\t= 0,",
@@ -49,14 +69,18 @@ std::string program(const std::string& name, const std::string& comment, const s
       "      BUSY_LAMP_OFF\t= 0,",
       "      ABORT_REQUEST\t= 0,",
       "      PAUSE_REQUEST\t= 0;",
-      "DEFAULT_GROUP\t= " + std::string(pos.empty() ? "*" : "1") + ",*,*,*,*;",
+      "DEFAULT_GROUP\t= " + std::string(t.pos.empty() ? "*" : "1") + ",*,*,*,*;",
       "CONTROL_CODE\t= 00000000 00000000;",
       "/MN"};
-  for (size_t i = 0; i < mn.size(); ++i) l.push_back(numbered(i + 1, mn[i]));
-  l.push_back("/POS");
-  l.insert(l.end(), pos.begin(), pos.end());
-  l.push_back("/END");
-  return join_lines(l, "\r\n");
+  std::string s = join_lines(l, kEol);
+  s.reserve(s.size() + t.mn.size() + t.pos.size() + 16);
+  s += t.mn;
+  s += "/POS";
+  s += kEol;
+  s += t.pos;
+  s += "/END";
+  s += kEol;
+  return s;
 }
 
 // What the steps of a program adjusted, for the notes.
@@ -87,57 +111,53 @@ std::vector<double> cnt_blend(const MotionPlan& plan) {
 }
 
 // "L P[n] ..." (and the position's /POS record), "DO[n]=..." or "WAIT ...".
-void append_step(const PlanStep& st, size_t i, const Context& ctx, std::vector<std::string>& mn,
-                 std::vector<std::string>& pos, size_t& n, Counts& counts) {
+void append_step(const PlanStep& st, size_t i, const Context& ctx, ProgramText& t, size_t& n,
+                 Counts& counts) {
   const Options& o = ctx.o;
   if (st.kind == PlanStep::Kind::move) {
     const auto& m = st.move;
     // TP takes whole mm/sec
     const double v = programmed_speed(ctx.plan, i, kWriter, 1, ctx.vmax, counts.raised);
-    std::string term = "FINE";
+    ++n;
+    LineBuffer line(t.mn);
+    put_line_number(line, t);
+    line.put("L P[").integer((long long)n).put("] ").fixed(v, 0).put("mm/sec ");
     if (m.blend_mm > 0) {
       double c = std::round(m.blend_mm * o.cnt_per_mm);
       if (c > 100) ++counts.capped_cnt;
-      term = "CNT" + std::to_string(int(std::clamp(c, 1.0, 100.0)));
+      line.put("CNT").integer(int(std::clamp(c, 1.0, 100.0)));
+    } else {
+      line.put("FINE");
     }
-    ++n;
-    std::string line = "L P[" + std::to_string(n) + "] " + format_fixed(v, 0) + "mm/sec " + term;
     if (ctx.sp.blended[i]) {
       // A motion line takes one DB option: a second output at the same point follows as a
       // plain DO line (it switches where the corner begins).
       const auto& so = ctx.plan.steps[i + 1].set_output;
-      line += " DB " + format_fixed(kDistanceBefore_mm, 1) + "mm,DO[" + std::to_string(so.output) +
-              "]=" + (so.on ? "ON" : "OFF");
+      line.put(" DB ").fixed(kDistanceBefore_mm, 1).put("mm,DO[").integer(so.output).put("]=");
+      line.put(so.on ? "ON" : "OFF");
     }
-    mn.push_back(line + " ;");
+    line.put(" ;").put(kEol);
+    line.flush();
     const Eigen::Vector3d wpr = fanuc_wpr_deg(m.orientation);
-    pos.push_back("P[" + std::to_string(n) + "]{");
-    pos.push_back("   GP1:");
-    pos.push_back("\tUF : " + std::to_string(ctx.uf) + ", UT : " + std::to_string(o.tool) +
-                  ",\t\tCONFIG : '" + o.config + "',");
-    // "   100.000" as ROBOGUIDE aligns the /POS values (the writer's inner loop, bench_writers:
-    // each line put together in a LineBuffer)
-    {
-      LineBuffer xyz(pos.emplace_back());
-      xyz.put("\tX = ").fixed(m.position_mm.x(), 3, 9).put("  mm,\tY = ");
-      xyz.fixed(m.position_mm.y(), 3, 9).put("  mm,\tZ = ").fixed(m.position_mm.z(), 3, 9);
-      xyz.put("  mm,");
-      xyz.flush();
-    }
-    {
-      LineBuffer w(pos.emplace_back());
-      w.put("\tW = ").fixed(wpr[0], 3, 9).put(" deg,\tP = ").fixed(wpr[1], 3, 9);
-      w.put(" deg,\tR = ").fixed(wpr[2], 3, 9).put(" deg");
-      w.flush();
-    }
-    pos.push_back("};");
+    LineBuffer rec(t.pos);
+    rec.put("P[").integer((long long)n).put("]{").put(kEol).put("   GP1:").put(kEol);
+    rec.put("\tUF : ").integer(ctx.uf).put(", UT : ").integer(o.tool).put(",\t\tCONFIG : '");
+    rec.put(o.config).put("',").put(kEol);
+    // "   100.000" as ROBOGUIDE aligns the /POS values
+    rec.put("\tX = ").fixed(m.position_mm.x(), 3, 9).put("  mm,\tY = ");
+    rec.fixed(m.position_mm.y(), 3, 9).put("  mm,\tZ = ").fixed(m.position_mm.z(), 3, 9);
+    rec.put("  mm,").put(kEol);
+    rec.put("\tW = ").fixed(wpr[0], 3, 9).put(" deg,\tP = ").fixed(wpr[1], 3, 9);
+    rec.put(" deg,\tR = ").fixed(wpr[2], 3, 9).put(" deg").put(kEol);
+    rec.put("};").put(kEol);
+    rec.flush();
   } else if (st.kind == PlanStep::Kind::set_output) {
     const long m = ctx.sp.move_of[i];
     if (m >= 0 && ctx.sp.blended[size_t(m)] && size_t(m) + 1 == i) return;  // in the DB option
-    mn.push_back("  DO[" + std::to_string(st.set_output.output) +
-                 "]=" + (st.set_output.on ? "ON" : "OFF") + " ;");
+    add_mn(t, "  DO[" + std::to_string(st.set_output.output) +
+                  "]=" + (st.set_output.on ? "ON" : "OFF") + " ;");
   } else {
-    mn.push_back("  WAIT " + padded(st.wait.duration_s, 2, 6) + "(sec) ;");
+    add_mn(t, "  WAIT " + padded(st.wait.duration_s, 2, 6) + "(sec) ;");
   }
 }
 
@@ -174,21 +194,24 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
 
   for (size_t p = 0; p < parts.size(); ++p) {
     const std::string name = parts.size() == 1 ? base : pb + "_" + std::to_string(p + 1);
-    std::vector<std::string> mn = {"  UFRAME_NUM=" + std::to_string(uf) + " ;",
-                                   "  UTOOL_NUM=" + std::to_string(o.tool) + " ;"};
-    std::vector<std::string> pos;
+    ProgramText t;
+    const size_t steps = parts[p].second - parts[p].first;
+    t.mn.reserve(48 * (steps + 2));
+    t.pos.reserve(160 * steps);
+    add_mn(t, "  UFRAME_NUM=" + std::to_string(uf) + " ;");
+    add_mn(t, "  UTOOL_NUM=" + std::to_string(o.tool) + " ;");
     size_t n = 0;
     for (size_t i = parts[p].first; i < parts[p].second; ++i)
-      append_step(plan.steps[i], i, ctx, mn, pos, n, counts);
+      append_step(plan.steps[i], i, ctx, t, n, counts);
     prog.positions += n;
-    prog.files.push_back({name + ".ls", program(name, comment, date, mn, pos)});
+    prog.files.push_back({name + ".ls", program(name, comment, date, t)});
   }
   prog.parts = parts.size();
   if (parts.size() > 1) {
-    std::vector<std::string> mn;
+    ProgramText t;
     for (size_t p = 0; p < parts.size(); ++p)
-      mn.push_back("  CALL " + pb + "_" + std::to_string(p + 1) + " ;");
-    prog.files.insert(prog.files.begin(), {base + ".ls", program(base, comment, date, mn, {})});
+      add_mn(t, "  CALL " + pb + "_" + std::to_string(p + 1) + " ;");
+    prog.files.insert(prog.files.begin(), {base + ".ls", program(base, comment, date, t)});
     prog.notes.push_back("split into " + std::to_string(parts.size()) + " programs of at most " +
                          std::to_string(o.max_lines) + " lines, called in order by " + base);
   }
