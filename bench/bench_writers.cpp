@@ -3,6 +3,7 @@
 // copy of the plan measured in the same run (the baseline).
 //   build/bin/bench_writers
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 
 #include <cmath>
 #include <cstdio>
@@ -151,8 +152,14 @@ void print_ratios(const bench::RunTimes& rt) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The steady state of a heap that is reused (as bench_offline_chain): without this, glibc maps
+  // each text over its mmap threshold afresh and the first touch of every page (~10 us on this
+  // VM) decides the times, depending on what the writer measured before left behind. CPU time:
+  // the machine is shared.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   benchmark::Initialize(&argc, argv);
-  bench::RatioReporter reporter(bench::RatioReporter::Clock::wall, print_ratios);
+  bench::RatioReporter reporter(bench::RatioReporter::Clock::cpu, print_ratios);
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   return 0;
