@@ -21,7 +21,7 @@ namespace fixed_chars_detail {
 // `end`, two at a time; returns where they start, and leaves in n what is left of it. U is
 // uint32_t where n fits (cheaper divisions by 100) or uint64_t.
 template <typename U>
-inline char* put_digits_before(char* end, U& n, int count) {
+[[gnu::always_inline]] inline char* put_digits_before(char* end, U& n, int count) {
   static constexpr char kPairs[] =
       "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
       "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
@@ -37,6 +37,17 @@ inline char* put_digits_before(char* end, U& n, int count) {
     n /= 10;
   }
   return end;
+}
+
+// n's digits with a '.' before the last `digits` of them (none when digits is 0), at least
+// int_digits before it, ending at `end`.
+template <typename U>
+[[gnu::always_inline]] inline void put_fixed_digits(char* end, U n, int digits, int int_digits) {
+  if (digits) {
+    end = put_digits_before(end, n, digits);
+    *--end = '.';
+  }
+  put_digits_before(end, n, int_digits);
 }
 
 // Decimal digits of n (1 for 0): with log10(2) ~ 1233 / 4096 the bit length gives
@@ -91,18 +102,10 @@ inline int decimal_digits(uint64_t n) {
         const ptrdiff_t length = ptrdiff_t(minus) + int_digits + (digits ? digits + 1 : 0);
         if (last - first < length) return nullptr;
         char* const end = first + length;
-        char* p = end;
-        auto put = [&](auto rest) {  // rest: n as uint32_t or uint64_t
-          if (digits) {
-            p = fixed_chars_detail::put_digits_before(p, rest, digits);
-            *--p = '.';
-          }
-          fixed_chars_detail::put_digits_before(p, rest, int_digits);
-        };
         if (n <= UINT32_MAX)
-          put(uint32_t(n));
+          fixed_chars_detail::put_fixed_digits(end, uint32_t(n), digits, int_digits);
         else
-          put(n);
+          fixed_chars_detail::put_fixed_digits(end, n, digits, int_digits);
         if (minus) *first = '-';
         return end;
       }
