@@ -196,8 +196,8 @@ RobotProgram write(const MotionPlan& plan, const Options& o) {
     const std::string name = parts.size() == 1 ? base : pb + "_" + std::to_string(p + 1);
     ProgramText t;
     const size_t steps = parts[p].second - parts[p].first;
-    t.mn.reserve(48 * (steps + 2));
-    t.pos.reserve(160 * steps);
+    t.mn.reserve(48 * (steps + 2));  // an /MN line is ~35 characters
+    t.pos.reserve(192 * steps);      // a /POS record is ~185 characters
     add_mn(t, "  UFRAME_NUM=" + std::to_string(uf) + " ;");
     add_mn(t, "  UTOOL_NUM=" + std::to_string(o.tool) + " ;");
     size_t n = 0;
