@@ -227,8 +227,10 @@ void record_and_stop(bool by_mqtt) {
              "--set", "recorder.path=" + take.string(), "--set", "recorder.note=stop test", "--set",
              "io.port=" + device.link.string(), "--set", "io.start_delay_s=0", "--set",
              // 15000 frame sets (60 s at 250 fps) render for several seconds even on a fast
-             // machine, so the stop below comes before the rig's demonstration has run out.
-             "cameras.fps=250"},
+             // machine, so the stop below comes before the rig's demonstration has run out. The
+             // device triggers at the same rate, as it would the cameras: frame k is trigger k,
+             // and an edge lands between its frame's time and the next one's.
+             "cameras.fps=250", "--set", "io.rate_hz=250", "--set", "io.strobe_width_s=0.001"},
             dir / "run.log");
   // At least a second of demonstration, so that the device has seen two presses.
   ASSERT_TRUE(sub.wait_for("mimic/poses", 30, 120)) << mimic_test::read_file(run.log);
