@@ -244,6 +244,37 @@ TEST(SyncSerialPlugin, OutOfRangeSettingsAreRefusedBeforeAnythingRuns) {
   EXPECT_NE(err.find("over a quarter of the period"), std::string::npos) << err;
 }
 
+// Frames that do not follow the triggers (cameras free-running at 250 fps against a 25 Hz
+// device): an edge late in device frame 7 and one early in frame 10 would land in the wrong order
+// on the frames' clock; they keep the device's order, and the run says so.
+TEST(SyncFramesPlugin, EdgesKeepTheirOrderWhenTheFramesDoNotFollowTheTriggers) {
+  StageHarness h("sync_frames", "{}");
+  for (int64_t k = 0; k < 40; ++k) {
+    mimic::FrameSet f;
+    f.frame = k;
+    f.t_s = 0.004 * static_cast<double>(k);
+    h.push("frames", mimic::Packet::make(f, k, f.t_s));
+  }
+  h.push("ticks", mimic::Packet::make(ss::SyncTicks{40, true, 0.04}, 39, 1.6));
+  const mimic::IoEvent on{7 * 0.04 + 0.030, "spray", 1}, off{10 * 0.04 + 0.001, "spray", 0};
+  h.push("events", mimic::Packet::make(on, 7, on.t_s));
+  h.push("events", mimic::Packet::make(off, 10, off.t_s));
+  h.end();
+  const auto got = h.outputs<mimic::IoEvent>("events");
+  ASSERT_EQ(got.size(), 2u);
+  const auto& a = got[0];
+  const auto& b = got[1];
+  // On the frames' clock: frame 7 at 0.028 s + 0.030 s, frame 10 at 0.040 s + 0.001 s.
+  EXPECT_EQ(a.value, 1.0);
+  EXPECT_NEAR(a.t_s, 0.058, 1e-12);
+  EXPECT_EQ(b.value, 0.0);
+  EXPECT_NEAR(b.t_s, 0.058, 1e-12);  // not 0.041: before the switch-on
+  bool said = false;
+  for (const auto& w : h.warnings())
+    said = said || w.find("1 I/O events fell before the event preceding them") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
 // sync_frames against hand-made input: frames 0..99 with 3 missing, one frame beyond the device's
 // count, the device's count 102, and an edge in frame 50 whose frame set came 1.5 ms late.
 TEST(SyncFramesPlugin, CountsAndRetiming) {

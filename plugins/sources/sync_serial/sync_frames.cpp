@@ -66,19 +66,32 @@ class SyncFrames : public mimic::Stage {
                std::to_string(r.frames_without_tick) + " frames without a trigger, " +
                std::to_string(r.ticks_without_frame) + " triggers without a frame, " +
                std::to_string(r.frames_off_time) + " frames off their trigger's time");
+    if (reordered_)
+      out.warn(std::to_string(reordered_) +
+               " I/O events fell before the event preceding them on the frames' clock (frame k is "
+               "not trigger k: are the cameras triggered by the device, at its rate?); they keep "
+               "the device's order, at the preceding event's time");
     if (path_) mimic::write_text_file(*path_, mimic::format_io_csv(retimed_));
   }
 
  private:
   // An event is put on the frames' clock once its own frame (or a later one) has arrived, so
   // that a recorder downstream keeps it even when the run is killed before its end; the device
-  // reports edges in time order, so emitting them in arrival order keeps them sorted.
+  // reports edges in time order, so emitting them in arrival order keeps them sorted. Frames
+  // that do not follow the triggers (free-running cameras at another rate) can move an edge
+  // before the one preceding it: an output switched in the wrong order is worse than one
+  // switched late, so the order wins, and the run says so.
   void emit_retimed(mimic::Emitter& out, int64_t up_to_frame) {
     while (!pending_.empty() && pending_.front().second <= up_to_frame) {
       const auto& [e, frame] = pending_.front();
       mimic::IoEvent x = e;
       const double offset_s = e.t_s - static_cast<double>(frame) * period_s_;
       x.t_s = matcher_.tracker_time(frame, offset_s);
+      if (last_t_s_ && x.t_s < *last_t_s_) {
+        x.t_s = *last_t_s_;
+        ++reordered_;
+      }
+      last_t_s_ = x.t_s;
       out.emit("events", mimic::Packet::make(x, -1, x.t_s));
       if (path_) retimed_.push_back(x);  // only the CSV needs them all
       pending_.pop_front();
@@ -91,6 +104,8 @@ class SyncFrames : public mimic::Stage {
   int64_t latest_frame_ = -1;
   std::deque<std::pair<mimic::IoEvent, int64_t>> pending_;
   std::vector<mimic::IoEvent> retimed_;
+  std::optional<double> last_t_s_;  // of the last event emitted
+  int64_t reordered_ = 0;           // events held at their predecessor's time
 };
 
 }  // namespace
