@@ -119,16 +119,14 @@ struct Node;
 struct Shared {
   std::vector<std::unique_ptr<Node>> nodes;
   std::vector<Edge> edges;
-  std::mutex mu;  // guards `error`, `warnings`, the log
-  std::string error;
+  std::mutex mu;  // guards `warnings`, the log
   uint64_t warnings = 0;
   std::ostream* log = nullptr;
   std::atomic<uint64_t> source_packets{0};
   RunSummary summary;
   // A finite source stopped before its end: no stage finishes after that (nothing final is
   // written from a part of the input).
-  std::atomic<bool> cut_short{false};
-  std::string cut_short_by;  // "stage 'source' (pose_csv)", under `mu`
+  std::atomic<bool> cut_short{false};  // which source: run_ending().cut_short_by
   // --strict: a sink downstream of the poses finishes (commits its files) only once every stage
   // with outputs has ended and the lost-pose verdict passes; else it is withheld, as after a cut.
   bool strict = false;
@@ -137,8 +135,6 @@ struct Shared {
   std::condition_variable producers_done;
   int producers_running = 0;          // stages with output ports still running, under the mutex
   std::vector<std::string> withheld;  // "stage 'out' (program_files)", under `mu`
-  // A stage has failed; set before g_stop, so that whoever sees a stop it caused sees it too.
-  std::atomic<bool> any_failed{false};
 };
 
 struct Node : Emitter {
@@ -178,7 +174,7 @@ struct Node : Emitter {
     ++shared->warnings;
     // After a stage failed, the others' warnings are consequences ("no program arrived"): they
     // are not printed before the error, only counted in the summary that follows it.
-    if (!shared->error.empty()) return;
+    if (!run_ending().failure.empty()) return;
     // The first few of each stage are printed; the rest are counted in the summary.
     if (++warned <= 20)
       *shared->log << "\rwarning: stage '" << stage->name << "' (" << stage->kind
@@ -191,12 +187,7 @@ struct Node : Emitter {
     failed = true;
     const std::string error =
         label() + " failed " + where + ": " + (e ? e->what() : "unknown exception");
-    {
-      std::lock_guard lock(shared->mu);
-      if (shared->error.empty()) shared->error = error;
-    }
     note_failure(error);
-    shared->any_failed.store(true);
     g_stop.store(true);
   }
 
@@ -249,7 +240,7 @@ struct Node : Emitter {
   // A failure that came after its sources had ended leaves a complete program, and one that
   // comes after this sink finished cannot reach back: both keep the written set.
   bool withheld_after_failure() {
-    if (!shared->any_failed.load() || !takes_robot_program()) return false;
+    if (run_ending().failure.empty() || !takes_robot_program()) return false;
     const bool partial =
         any_upstream([](const Node& n) { return n.failed || (n.is_source && n.stopped_early); });
     if (!partial) return false;
@@ -311,8 +302,6 @@ struct Node : Emitter {
       std::lock_guard lock(g_ending_mu);
       if (g_ending.cut_short_by.empty()) g_ending.cut_short_by = label();
     }
-    std::lock_guard lock(shared->mu);
-    if (shared->cut_short_by.empty()) shared->cut_short_by = label();
     shared->cut_short.store(true);
   }
 
@@ -521,9 +510,10 @@ void summarise(Shared& shared, const RunOptions& options, RunResult& result) {
   result.stopped = g_stop_requested.load();
   result.signal = g_last_signal.load();
   result.cut_short = shared.cut_short.load();
-  result.cut_short_by = shared.cut_short_by;
-  result.error = shared.error;
-  result.ok = shared.error.empty();
+  const RunEnding ending = run_ending();
+  result.cut_short_by = ending.cut_short_by;
+  result.error = ending.failure;
+  result.ok = ending.failure.empty();
   result.source_packets = shared.source_packets.load();
   result.frame_sets = shared.summary.frame_sets();
   // A run that loses every pose, or more than the threshold, says so; under --strict it fails.

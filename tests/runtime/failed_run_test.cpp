@@ -134,24 +134,26 @@ TEST_F(FailedRun, AFrameThatCannotBeReadKeepsThePreviousProgramSet) {
   EXPECT_NE(replaced.at("MIMIC.dat"), before.at("MIMIC.dat"));
 }
 
-// A failure in a branch the program does not depend on still stops the image source, whose
-// images then stop reaching the program: the program would be partial too.
+// A failure in a branch the program does not depend on (a sink chain beside it, fed by the same
+// poses) still stops the image source, whose images then stop reaching the program: the program
+// would be made of the first 20-odd frames.
 TEST_F(FailedRun, AFailureInAnotherBranchStopsTheSourceAndKeepsTheSet) {
   const auto before = good_set(kFrames);
-  const auto failed = run(image_pipeline("  count: {plugin: test_pose_source, count: 10}\n"
-                                         "  thrower: {plugin: test_thrower, throw_at: 3, inputs: "
-                                         "{poses: count.poses}}\n"
+  const auto failed = run(image_pipeline("  thrower: {plugin: test_thrower, throw_at: 20, inputs: "
+                                         "{poses: pose.pose}}\n"
                                          "  thrown: {plugin: test_sink, path: thrown.txt, inputs: "
                                          "{poses: thrower.poses}}\n"),
                           std::string("--plugin-path ") + MIMIC_TEST_PLUGIN_DIR);
   EXPECT_EQ(failed.exit_code, 1) << failed.output;
-  EXPECT_NE(failed.output.find("stage 'thrower' (test_thrower) failed on frame 3"),
+  EXPECT_NE(failed.output.find("stage 'thrower' (test_thrower) failed on frame 20"),
             std::string::npos)
       << failed.output;
   EXPECT_NE(failed.output.find(kWithheld), std::string::npos) << failed.output;
   EXPECT_EQ(contents(dir_ / "out"), before);
-  EXPECT_LT(data_rows(mimic_test::read_file(dir_ / "poses.csv")), size_t(kFrames))
-      << "the failure stopped the image source early";
+  // Poses enough for a program reached the chain, and the source stopped before its end.
+  const size_t tracked = data_rows(mimic_test::read_file(dir_ / "poses.csv"));
+  EXPECT_GE(tracked, 20u) << failed.output;
+  EXPECT_LT(tracked, size_t(kFrames)) << "the failure stopped the image source early";
 }
 
 // A sink failing at its own end of stream comes after every source ended: the program is whole,

@@ -117,11 +117,16 @@ Eigen::Quaterniond squad(const Eigen::Quaterniond& q_i, const Eigen::Quaterniond
 }
 
 namespace {
+// Unit quaternions on one hemisphere after another, as the interpolations need them.
+void normalise_with_consistent_signs(std::span<Eigen::Quaterniond> q) {
+  for (auto& x : q) x.normalize();
+  make_signs_consistent(q);
+}
+
 // The nodes normalised with consistent signs, and their control points (eq. 4.21; s_0 = q_0 and
 // s_n = q_n).
 std::vector<Eigen::Quaterniond> squad_nodes_and_controls(std::vector<Eigen::Quaterniond>& q) {
-  for (auto& x : q) x.normalize();
-  make_signs_consistent(q);
+  normalise_with_consistent_signs(q);
   std::vector<Eigen::Quaterniond> s(q.size());
   for (size_t i = 0; i < q.size(); ++i)
     s[i] = (i == 0 || i + 1 == q.size()) ? q[i] : squad_control(q[i - 1], q[i], q[i + 1]);
@@ -141,8 +146,7 @@ Eigen::Quaterniond SquadSpline::operator()(size_t i, double t) const {
 
 std::vector<Eigen::Quaterniond> squad_samples(std::vector<Eigen::Quaterniond> q, int k) {
   if (q.size() < 2 || k < 1) {
-    for (auto& x : q) x.normalize();
-    make_signs_consistent(q);
+    normalise_with_consistent_signs(q);
     return q;
   }
   const std::vector<Eigen::Quaterniond> s = squad_nodes_and_controls(q);
@@ -164,8 +168,7 @@ std::vector<Eigen::Quaterniond> squad_samples(std::vector<Eigen::Quaterniond> q,
 std::vector<Eigen::Quaterniond> squad_filter(std::span<const Eigen::Quaterniond> in,
                                              double measurement_weight) {
   std::vector<Eigen::Quaterniond> q(in.begin(), in.end());
-  for (auto& x : q) x.normalize();
-  make_signs_consistent(q);
+  normalise_with_consistent_signs(q);
   const size_t n = q.size();
   if (n < 3) return q;
   // q_i^s = f(q_{i-2}, q_{i-1}, q_{i+1}, q_{i+2}): the control points of the neighbours are those
